@@ -1,0 +1,5 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+
+// facade-reexports (one line per crate; keep this comment as an anchor)
+pub use mav_aero as aero;
