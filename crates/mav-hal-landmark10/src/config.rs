@@ -1,0 +1,233 @@
+//! Configuration: everything about the thesis's LandMark 10 that is inferred rather than
+//! confirmed is a field here, with the documented default (see the README's protocol table).
+
+use crate::error::Error;
+
+/// Byte order of the 16-bit fields.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ByteOrder {
+    /// Least significant byte first (the 2012 Gladiator AHRS guide; default, inferred for the LM10).
+    #[default]
+    LittleEndian,
+    /// Most significant byte first.
+    BigEndian,
+}
+
+/// Serial parity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Parity {
+    /// No parity bit.
+    None,
+    /// Even parity (the 2012 Gladiator convention, 8E2; default).
+    #[default]
+    Even,
+    /// Odd parity.
+    Odd,
+}
+
+/// Number of stop bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StopBits {
+    /// One stop bit.
+    One,
+    /// Two stop bits (the 2012 Gladiator convention, 8E2; default).
+    #[default]
+    Two,
+}
+
+/// Serial line settings. The thesis does not give them; the defaults are the 2012 Gladiator
+/// AHRS convention (115 200 bps, 8E2), which is the most likely but unconfirmed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SerialSettings {
+    /// Baud rate in bits per second (default 115 200).
+    pub baud: u32,
+    /// Parity (default even).
+    pub parity: Parity,
+    /// Stop bits (default two).
+    pub stop_bits: StopBits,
+}
+
+impl Default for SerialSettings {
+    fn default() -> Self {
+        Self {
+            baud: 115_200,
+            parity: Parity::Even,
+            stop_bits: StopBits::Two,
+        }
+    }
+}
+
+impl SerialSettings {
+    /// Bits on the wire per byte: start + 8 data + parity + stop bits.
+    #[must_use]
+    pub fn bits_per_byte(&self) -> u32 {
+        let parity = u32::from(self.parity != Parity::None);
+        let stop = match self.stop_bits {
+            StopBits::One => 1,
+            StopBits::Two => 2,
+        };
+        1 + 8 + parity + stop
+    }
+}
+
+/// Rotation from the IMU's sensor axes into the vehicle body frame: `v_body = M · v_sensor`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mounting {
+    m: [[f64; 3]; 3],
+}
+
+impl Default for Mounting {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl Mounting {
+    /// Sensor axes coincide with body axes (default).
+    pub const IDENTITY: Self = Self {
+        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    };
+
+    /// Builds a mounting from a row-major matrix `M` with `v_body = M · v_sensor`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidMounting`] unless `M` is orthonormal to 1e-9 with determinant +1.
+    pub fn from_matrix(m: [[f64; 3]; 3]) -> Result<Self, Error> {
+        let mut worst = 0.0f64;
+        for i in 0..3 {
+            for j in 0..3 {
+                let dot: f64 = (0..3).map(|k| m[i][k] * m[j][k]).sum();
+                let target = if i == j { 1.0 } else { 0.0 };
+                let e = (dot - target).abs();
+                worst = if e.is_nan() {
+                    f64::INFINITY
+                } else {
+                    worst.max(e)
+                };
+            }
+        }
+        let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        let det_ok = (det - 1.0).abs() <= 1e-9;
+        if worst > 1e-9 || !det_ok {
+            return Err(Error::InvalidMounting {
+                orthogonality_error: worst,
+                determinant: det,
+            });
+        }
+        Ok(Self { m })
+    }
+
+    /// The row-major matrix `M`.
+    #[must_use]
+    pub fn matrix(&self) -> [[f64; 3]; 3] {
+        self.m
+    }
+
+    /// `M · v` (sensor → body).
+    #[inline]
+    #[must_use]
+    pub fn to_body(&self, v: [f64; 3]) -> [f64; 3] {
+        let m = &self.m;
+        [
+            m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
+            m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
+            m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2],
+        ]
+    }
+
+    /// `Mᵀ · v` (body → sensor).
+    #[inline]
+    #[must_use]
+    pub fn to_sensor(&self, v: [f64; 3]) -> [f64; 3] {
+        let m = &self.m;
+        [
+            m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2],
+            m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
+            m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2],
+        ]
+    }
+}
+
+/// Frame format, scale factors and mounting of one LandMark 10.
+///
+/// ```
+/// use mav_hal_landmark10::{ByteOrder, Config};
+/// // The LM-series IMU header from 2012+ firmware, everything else at the defaults:
+/// let cfg = Config { start_byte: 0x2A, ..Config::default() };
+/// assert_eq!(cfg.byte_order, ByteOrder::LittleEndian);
+/// cfg.validate().unwrap();
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Config {
+    /// First byte of every frame (default 0x3E = 62, thesis ch. 5 sec. 1.2).
+    pub start_byte: u8,
+    /// Byte order of the 16-bit fields (default little-endian, inferred).
+    pub byte_order: ByteOrder,
+    /// Gyro LSB in °/s per count (default 0.01, inferred from the 2012 Gladiator documents).
+    pub gyro_lsb_dps: f64,
+    /// Accelerometer LSB in g per count (default 0.001, inferred).
+    pub accel_lsb_g: f64,
+    /// Temperature LSB in °C per count (default 0.01, inferred).
+    pub temperature_lsb_c: f64,
+    /// The value of 1 g in m/s² used to convert accelerations (default 9.80665, standard gravity).
+    pub g_mps2: f64,
+    /// Sensor → body rotation (default identity).
+    pub mounting: Mounting,
+    /// Serial line settings (default 115 200 8E2, inferred).
+    pub serial: SerialSettings,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            start_byte: 0x3E,
+            byte_order: ByteOrder::LittleEndian,
+            gyro_lsb_dps: 0.01,
+            accel_lsb_g: 0.001,
+            temperature_lsb_c: 0.01,
+            g_mps2: 9.80665,
+            mounting: Mounting::IDENTITY,
+            serial: SerialSettings::default(),
+        }
+    }
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), Error> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidScale { name, value })
+    }
+}
+
+impl Config {
+    /// Checks the scale factors and baud rate (the mounting is validated when it is built).
+    ///
+    /// # Errors
+    /// [`Error::InvalidScale`] for a non-finite or non-positive LSB or gravity constant,
+    /// [`Error::InvalidBaud`] for a zero baud rate.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("gyro_lsb_dps", self.gyro_lsb_dps)?;
+        positive("accel_lsb_g", self.accel_lsb_g)?;
+        positive("temperature_lsb_c", self.temperature_lsb_c)?;
+        positive("g_mps2", self.g_mps2)?;
+        if self.serial.baud == 0 {
+            return Err(Error::InvalidBaud { baud: 0 });
+        }
+        Ok(())
+    }
+
+    /// Gyro scale in rad/s per count.
+    #[must_use]
+    pub fn gyro_rps_per_count(&self) -> f64 {
+        self.gyro_lsb_dps * core::f64::consts::PI / 180.0
+    }
+
+    /// Accelerometer scale in m/s² per count.
+    #[must_use]
+    pub fn accel_mps2_per_count(&self) -> f64 {
+        self.accel_lsb_g * self.g_mps2
+    }
+}

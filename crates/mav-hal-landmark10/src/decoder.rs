@@ -1,0 +1,362 @@
+//! The streaming decoder: push bytes in any chunking, get samples out.
+//!
+//! ```text
+//! hunting:  find i with buf[i] = S and sum(buf[i..i+18]) ≡ 0 (mod 256), then CONFIRM:
+//!           buf[i+18] = S and sum(buf[i+18..i+36]) ≡ 0. Only then emit frame i and lock.
+//!           A failed candidate advances one byte.
+//! locked:   the next frame must sit exactly 18 bytes later with start byte S and sum ≡ 0.
+//!           A failure is reported once, lock is dropped and hunting restarts at +1.
+//! ```
+//!
+//! The confirmation is what rejects the +1 alias of protocols.md §2.3: the window starting
+//! at the counter byte of frame k always sums to 0 (`(0 − S) + S`), and starts with S when
+//! the counter equals S, but the window 18 bytes after it starts at the next counter
+//! `C + 1 ≠ S`.
+//!
+//! Memory is a fixed 36-byte buffer; nothing allocates. Whole frames are decoded straight
+//! from the input slice while locked.
+
+use crate::config::{ByteOrder, Config, Mounting};
+use crate::error::Error;
+use crate::frame::{FRAME_LEN, RawFrame, byte_sum};
+
+const BUF_LEN: usize = 2 * FRAME_LEN;
+
+/// Link statistics kept by the [`Decoder`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Stats {
+    /// Frames decoded and emitted.
+    pub frames: u64,
+    /// Locked frames with the right start byte but a bad sum.
+    pub checksum_failures: u64,
+    /// Locked frames whose start byte was wrong (bytes dropped or inserted).
+    pub sync_losses: u64,
+    /// Bytes discarded while hunting for a frame.
+    pub bytes_skipped: u64,
+    /// Checksum-valid candidates rejected because the following frame did not confirm them
+    /// (this is where the +1 alias ends up).
+    pub candidates_rejected: u64,
+    /// Counter discontinuities other than a reset to 0.
+    pub counter_gaps: u64,
+    /// Frames missing according to the counter (sum of the gap sizes).
+    pub frames_missed: u64,
+    /// Counter jumps to 0 not explained by wrap-around (the 1 pps reset).
+    pub counter_resets: u64,
+}
+
+/// One decoded sample, in SI units and the body frame, with the raw frame kept.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// The raw counts, counter and status as received (sensor axes).
+    pub raw: RawFrame,
+    /// Angular rate in the body frame, rad/s.
+    pub rate_body_rps: [f64; 3],
+    /// Specific force (accelerometer reading) in the body frame, m/s².
+    pub accel_body_mps2: [f64; 3],
+    /// Temperature in °C.
+    pub temperature_c: f64,
+}
+
+/// Attitude from the gravity vector, thesis eqs 5.1–5.4.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tilt {
+    /// Pitch θ in rad: `asin(−a_x / g)`, ±π/2 when `|a_x| > g` (thesis ch. 5 sec. 1.3).
+    pub pitch_rad: f64,
+    /// Roll φ in rad: `atan2(a_y, a_z)`.
+    pub roll_rad: f64,
+}
+
+impl Sample {
+    /// Message counter.
+    #[must_use]
+    pub fn counter(&self) -> u8 {
+        self.raw.counter
+    }
+
+    /// Status byte.
+    #[must_use]
+    pub fn status(&self) -> u8 {
+        self.raw.status
+    }
+
+    /// Pitch and roll from the accelerometer, assuming the vehicle's own acceleration is
+    /// small against gravity (thesis eqs 5.1–5.4):
+    ///
+    /// ```text
+    /// [a_x, a_y, a_z] = [−g sin θ, g sin φ cos θ, g cos φ cos θ]
+    /// ```
+    ///
+    /// `g_mps2` is the gravity used by the thesis (9.81).
+    #[must_use]
+    pub fn tilt(&self, g_mps2: f64) -> Tilt {
+        let [ax, ay, az] = self.accel_body_mps2;
+        let ratio = -ax / g_mps2;
+        let pitch_rad = if ratio >= 1.0 {
+            core::f64::consts::FRAC_PI_2
+        } else if ratio <= -1.0 {
+            -core::f64::consts::FRAC_PI_2
+        } else {
+            libm::asin(ratio)
+        };
+        Tilt {
+            pitch_rad,
+            roll_rad: libm::atan2(ay, az),
+        }
+    }
+}
+
+/// Precomputed conversion from raw frames to [`Sample`]s.
+#[derive(Debug, Clone, Copy)]
+struct Scale {
+    gyro: f64,
+    accel: f64,
+    temperature: f64,
+    mounting: Mounting,
+}
+
+impl Scale {
+    #[inline]
+    fn sample(&self, raw: RawFrame) -> Sample {
+        let g = raw.gyro.map(|c| f64::from(c) * self.gyro);
+        let a = raw.accel.map(|c| f64::from(c) * self.accel);
+        Sample {
+            raw,
+            rate_body_rps: self.mounting.to_body(g),
+            accel_body_mps2: self.mounting.to_body(a),
+            temperature_c: f64::from(raw.temperature) * self.temperature,
+        }
+    }
+}
+
+/// Sans-IO streaming decoder for the 18-byte LandMark 10 frame.
+///
+/// ```
+/// use mav_hal_landmark10::{Config, Decoder, RawFrame};
+/// let cfg = Config::default();
+/// let mut stream = Vec::new();
+/// for counter in 0..3u8 {
+///     let raw = RawFrame { counter, accel: [0, 0, 1000], ..RawFrame::default() };
+///     stream.extend_from_slice(&raw.encode(cfg.start_byte, cfg.byte_order));
+/// }
+/// let mut dec = Decoder::new(&cfg).unwrap();
+/// let mut input = &stream[..];
+/// let mut counters = Vec::new();
+/// while let Some(item) = dec.decode(&mut input) {
+///     counters.push(item.unwrap().counter());
+/// }
+/// assert_eq!(counters, [0, 1, 2]);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Decoder {
+    scale: Scale,
+    start: u8,
+    order: ByteOrder,
+    buf: [u8; BUF_LEN],
+    len: usize,
+    locked: bool,
+    last_counter: Option<u8>,
+    stats: Stats,
+}
+
+impl Decoder {
+    /// A decoder for the given configuration.
+    ///
+    /// # Errors
+    /// Whatever [`Config::validate`] rejects.
+    pub fn new(config: &Config) -> Result<Self, Error> {
+        config.validate()?;
+        Ok(Self {
+            scale: Scale {
+                gyro: config.gyro_rps_per_count(),
+                accel: config.accel_mps2_per_count(),
+                temperature: config.temperature_lsb_c,
+                mounting: config.mounting,
+            },
+            start: config.start_byte,
+            order: config.byte_order,
+            buf: [0; BUF_LEN],
+            len: 0,
+            locked: false,
+            last_counter: None,
+            stats: Stats::default(),
+        })
+    }
+
+    /// Link statistics so far.
+    #[must_use]
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Whether the decoder is locked onto the frame boundary.
+    #[must_use]
+    pub fn is_locked(&self) -> bool {
+        self.locked
+    }
+
+    /// Forgets the buffered bytes and the lock (statistics are kept).
+    pub fn reset(&mut self) {
+        self.len = 0;
+        self.locked = false;
+        self.last_counter = None;
+    }
+
+    /// Consumes bytes from the front of `input` until one item is ready, and returns it;
+    /// returns `None` once `input` is empty and nothing more can be emitted. Call it in a loop
+    /// (`while let Some(item) = dec.decode(&mut input)`); any split of a stream into calls
+    /// gives the same items.
+    ///
+    /// # Errors
+    /// An item is [`Error::ChecksumMismatch`] or [`Error::StartByteMismatch`] when a locked
+    /// frame fails; the decoder has then already dropped lock and carries on by itself.
+    pub fn decode(&mut self, input: &mut &[u8]) -> Option<Result<Sample, Error>> {
+        loop {
+            if self.locked {
+                let orig: &[u8] = input;
+                if let (0, Some((frame, rest))) = (self.len, orig.split_first_chunk::<FRAME_LEN>())
+                {
+                    match self.check_locked(frame) {
+                        Ok(raw) => {
+                            *input = rest;
+                            return Some(Ok(self.emit(raw)));
+                        }
+                        Err(e) => {
+                            // Hunt again from the byte after the failed frame's first byte.
+                            *input = &orig[1..];
+                            self.stats.bytes_skipped += 1;
+                            return Some(Err(e));
+                        }
+                    }
+                }
+                self.fill(input, FRAME_LEN);
+                if self.len < FRAME_LEN {
+                    return None;
+                }
+                let frame = self.head();
+                match self.check_locked(&frame) {
+                    Ok(raw) => {
+                        self.consume(FRAME_LEN);
+                        return Some(Ok(self.emit(raw)));
+                    }
+                    Err(e) => {
+                        self.consume(1);
+                        self.stats.bytes_skipped += 1;
+                        return Some(Err(e));
+                    }
+                }
+            }
+            // Hunting.
+            while self.len > 0 && self.buf[0] != self.start {
+                self.consume(1);
+                self.stats.bytes_skipped += 1;
+            }
+            if self.len == 0 {
+                let skip = input
+                    .iter()
+                    .position(|&b| b == self.start)
+                    .unwrap_or(input.len());
+                self.stats.bytes_skipped += skip as u64;
+                *input = &input[skip..];
+                if input.is_empty() {
+                    return None;
+                }
+            }
+            self.fill(input, FRAME_LEN);
+            if self.len < FRAME_LEN {
+                return None;
+            }
+            if byte_sum(&self.buf[..FRAME_LEN]) != 0 {
+                self.consume(1);
+                self.stats.bytes_skipped += 1;
+                continue;
+            }
+            self.fill(input, BUF_LEN);
+            if self.len < BUF_LEN {
+                return None;
+            }
+            if self.buf[FRAME_LEN] == self.start && byte_sum(&self.buf[FRAME_LEN..]) == 0 {
+                let frame = self.head();
+                self.consume(FRAME_LEN);
+                self.locked = true;
+                let raw = RawFrame::parse_unchecked(&frame, self.order);
+                return Some(Ok(self.emit(raw)));
+            }
+            self.stats.candidates_rejected += 1;
+            self.consume(1);
+            self.stats.bytes_skipped += 1;
+        }
+    }
+
+    /// Decodes all of `bytes`, handing every item to `sink`.
+    pub fn feed(&mut self, bytes: &[u8], mut sink: impl FnMut(Result<Sample, Error>)) {
+        let mut input = bytes;
+        while let Some(item) = self.decode(&mut input) {
+            sink(item);
+        }
+    }
+
+    #[inline]
+    fn head(&self) -> [u8; FRAME_LEN] {
+        let mut f = [0u8; FRAME_LEN];
+        f.copy_from_slice(&self.buf[..FRAME_LEN]);
+        f
+    }
+
+    #[inline]
+    fn check_locked(&mut self, frame: &[u8; FRAME_LEN]) -> Result<RawFrame, Error> {
+        if frame[0] != self.start {
+            self.locked = false;
+            self.stats.sync_losses += 1;
+            return Err(Error::StartByteMismatch {
+                expected: self.start,
+                got: frame[0],
+            });
+        }
+        let sum = byte_sum(frame);
+        if sum != 0 {
+            self.locked = false;
+            self.stats.checksum_failures += 1;
+            return Err(Error::ChecksumMismatch {
+                counter: frame[1],
+                sum,
+            });
+        }
+        Ok(RawFrame::parse_unchecked(frame, self.order))
+    }
+
+    #[inline]
+    fn emit(&mut self, raw: RawFrame) -> Sample {
+        if let Some(prev) = self.last_counter {
+            let expected = prev.wrapping_add(1);
+            if raw.counter != expected {
+                if raw.counter == 0 {
+                    self.stats.counter_resets += 1;
+                } else {
+                    self.stats.counter_gaps += 1;
+                    self.stats.frames_missed += u64::from(raw.counter.wrapping_sub(expected));
+                }
+            }
+        }
+        self.last_counter = Some(raw.counter);
+        self.stats.frames += 1;
+        self.scale.sample(raw)
+    }
+
+    /// Moves bytes from `input` into the buffer until it holds `upto` bytes or input runs out.
+    #[inline]
+    fn fill(&mut self, input: &mut &[u8], upto: usize) {
+        if self.len >= upto {
+            return;
+        }
+        let n = (upto - self.len).min(input.len());
+        self.buf[self.len..self.len + n].copy_from_slice(&input[..n]);
+        self.len += n;
+        *input = &input[n..];
+    }
+
+    #[inline]
+    fn consume(&mut self, n: usize) {
+        self.buf.copy_within(n..self.len, 0);
+        self.len -= n;
+    }
+}

@@ -1,0 +1,20 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+
+pub mod config;
+pub mod decoder;
+mod error;
+pub mod frame;
+pub mod sim;
+pub mod thesis;
+#[cfg(feature = "std")]
+pub mod transport;
+
+pub use config::{ByteOrder, Config, Mounting, Parity, SerialSettings, StopBits};
+pub use decoder::{Decoder, Sample, Stats, Tilt};
+pub use error::Error;
+pub use frame::{FRAME_LEN, RawFrame};
+pub use sim::{Encoder, Motion, SampleSource, SimulatedLm10};
+#[cfg(feature = "std")]
+pub use transport::{Lm10Port, PortOptions, Received};
