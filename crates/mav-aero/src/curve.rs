@@ -1,0 +1,511 @@
+//! Coefficient building blocks: polynomials and 1-D tables with an explicit out-of-range policy.
+//!
+//! ```text
+//! Polynomial:  c(x) = sum_k a_k x^k            (coefficients in ascending powers)
+//! Table1D:     piecewise-linear through (x_i, y_i), x strictly increasing
+//! ```
+//! Every curve has a validity range (`[lo, hi]`; a table's is `[x_0, x_n]`). What happens
+//! outside it is the curve's [`OutOfRange`] policy, never silent: `Clamp` holds the end value,
+//! `Extrapolate` continues the polynomial or the end segment, `Error` returns
+//! [`AeroError::OutOfRange`]. Whatever the policy, [`Curve::eval`] says whether `x` was inside.
+
+use serde::{Deserialize, Serialize};
+
+use crate::AeroError;
+
+/// What a curve does when evaluated outside its validity range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum OutOfRange {
+    /// Evaluate at the nearest end of the range (the value is held).
+    Clamp,
+    /// Continue the polynomial, or the end segment of a table (the thesis's behaviour).
+    #[default]
+    Extrapolate,
+    /// Refuse: the evaluation returns [`AeroError::OutOfRange`].
+    Error,
+}
+
+/// A curve evaluated outside its range with the [`OutOfRange::Error`] policy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeError {
+    /// The argument.
+    pub x: f64,
+    /// Lower end of the range.
+    pub lo: f64,
+    /// Upper end of the range.
+    pub hi: f64,
+}
+
+impl RangeError {
+    /// The crate error for this range error, naming the model input.
+    pub fn named(self, quantity: &'static str) -> AeroError {
+        AeroError::OutOfRange {
+            quantity,
+            value: self.x,
+            lo: self.lo,
+            hi: self.hi,
+        }
+    }
+}
+
+/// One evaluation of a curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveValue {
+    /// The coefficient.
+    pub value: f64,
+    /// Its derivative with respect to the argument (the slope of the active segment for a
+    /// table; zero where a clamp holds the value).
+    pub slope: f64,
+    /// Whether the argument was inside the validity range.
+    pub in_range: bool,
+}
+
+/// A polynomial in ascending powers with a validity range.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "PolynomialSpec", into = "PolynomialSpec")]
+pub struct Polynomial {
+    coefficients: Vec<f64>,
+    range: [f64; 2],
+    out_of_range: OutOfRange,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PolynomialSpec {
+    coefficients: Vec<f64>,
+    range: [f64; 2],
+    #[serde(default)]
+    out_of_range: OutOfRange,
+}
+
+impl TryFrom<PolynomialSpec> for Polynomial {
+    type Error = AeroError;
+    fn try_from(s: PolynomialSpec) -> Result<Self, AeroError> {
+        Polynomial::new(s.coefficients, s.range, s.out_of_range)
+    }
+}
+
+impl From<Polynomial> for PolynomialSpec {
+    fn from(p: Polynomial) -> Self {
+        PolynomialSpec {
+            coefficients: p.coefficients,
+            range: p.range,
+            out_of_range: p.out_of_range,
+        }
+    }
+}
+
+fn check_range(field: &str, range: [f64; 2]) -> Result<(), AeroError> {
+    for (k, v) in range.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(AeroError::NonFinite {
+                field: format!("{field}.range[{k}]"),
+                value: *v,
+            });
+        }
+    }
+    if range[0] >= range[1] {
+        return Err(AeroError::InvalidCurve {
+            field: field.to_owned(),
+            reason: "range must be [lo, hi] with lo < hi",
+        });
+    }
+    Ok(())
+}
+
+fn check_finite(field: &str, name: &str, values: &[f64]) -> Result<(), AeroError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(k) => Err(AeroError::NonFinite {
+            field: format!("{field}.{name}[{k}]"),
+            value: values[k],
+        }),
+        None => Ok(()),
+    }
+}
+
+impl Polynomial {
+    /// A polynomial `sum_k coefficients[k] x^k`, valid on `range = [lo, hi]`.
+    ///
+    /// # Errors
+    /// No coefficients, a non-finite coefficient or range bound, or `lo >= hi`.
+    pub fn new(
+        coefficients: Vec<f64>,
+        range: [f64; 2],
+        out_of_range: OutOfRange,
+    ) -> Result<Self, AeroError> {
+        let p = Polynomial {
+            coefficients,
+            range,
+            out_of_range,
+        };
+        p.validate("polynomial")?;
+        Ok(p)
+    }
+
+    fn validate(&self, field: &str) -> Result<(), AeroError> {
+        if self.coefficients.is_empty() {
+            return Err(AeroError::InvalidCurve {
+                field: field.to_owned(),
+                reason: "a polynomial needs a coefficient",
+            });
+        }
+        check_finite(field, "coefficients", &self.coefficients)?;
+        check_range(field, self.range)
+    }
+
+    /// Coefficients in ascending powers.
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coefficients
+    }
+
+    /// Value and derivative at `x` (Horner), without any range handling.
+    #[inline]
+    pub fn value_and_slope(&self, x: f64) -> (f64, f64) {
+        let mut value = 0.0;
+        let mut slope = 0.0;
+        for &a in self.coefficients.iter().rev() {
+            slope = slope * x + value;
+            value = value * x + a;
+        }
+        (value, slope)
+    }
+}
+
+/// A piecewise-linear table with strictly increasing abscissae.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "TableSpec", into = "TableSpec")]
+pub struct Table1D {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    out_of_range: OutOfRange,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TableSpec {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    #[serde(default)]
+    out_of_range: OutOfRange,
+}
+
+impl TryFrom<TableSpec> for Table1D {
+    type Error = AeroError;
+    fn try_from(s: TableSpec) -> Result<Self, AeroError> {
+        Table1D::new(s.x, s.y, s.out_of_range)
+    }
+}
+
+impl From<Table1D> for TableSpec {
+    fn from(t: Table1D) -> Self {
+        TableSpec {
+            x: t.x,
+            y: t.y,
+            out_of_range: t.out_of_range,
+        }
+    }
+}
+
+impl Table1D {
+    /// A table through `(x[i], y[i])`, valid on `[x[0], x[n-1]]`.
+    ///
+    /// # Errors
+    /// Fewer than two points, lengths that differ, non-finite values, or abscissae that do not
+    /// increase strictly.
+    pub fn new(x: Vec<f64>, y: Vec<f64>, out_of_range: OutOfRange) -> Result<Self, AeroError> {
+        let t = Table1D { x, y, out_of_range };
+        t.validate("table")?;
+        Ok(t)
+    }
+
+    fn validate(&self, field: &str) -> Result<(), AeroError> {
+        if self.x.len() != self.y.len() || self.x.len() < 2 {
+            return Err(AeroError::TableShape {
+                field: field.to_owned(),
+                x_len: self.x.len(),
+                y_len: self.y.len(),
+            });
+        }
+        check_finite(field, "x", &self.x)?;
+        check_finite(field, "y", &self.y)?;
+        for k in 1..self.x.len() {
+            if self.x[k] <= self.x[k - 1] {
+                return Err(AeroError::NonIncreasingAbscissa {
+                    field: field.to_owned(),
+                    index: k,
+                    previous: self.x[k - 1],
+                    value: self.x[k],
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The abscissae.
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The ordinates.
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Linear interpolation, and linear extrapolation beyond the ends.
+    #[inline]
+    fn value_and_slope(&self, x: f64) -> (f64, f64) {
+        let n = self.x.len();
+        // Segment k spans [x[k], x[k+1]]; binary search keeps long tables cheap.
+        let k = match self.x.partition_point(|&xi| xi <= x) {
+            0 => 0,
+            p if p >= n => n - 2,
+            p => p - 1,
+        };
+        let slope = (self.y[k + 1] - self.y[k]) / (self.x[k + 1] - self.x[k]);
+        (self.y[k] + slope * (x - self.x[k]), slope)
+    }
+}
+
+/// A coefficient as a function of one variable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Curve {
+    /// A polynomial with a validity range.
+    Polynomial(Polynomial),
+    /// A piecewise-linear table.
+    Table(Table1D),
+}
+
+impl Curve {
+    /// Shorthand for a polynomial curve (see [`Polynomial::new`]).
+    ///
+    /// # Errors
+    /// As [`Polynomial::new`].
+    pub fn polynomial(
+        coefficients: &[f64],
+        range: [f64; 2],
+        out_of_range: OutOfRange,
+    ) -> Result<Self, AeroError> {
+        Polynomial::new(coefficients.to_vec(), range, out_of_range).map(Curve::Polynomial)
+    }
+
+    /// Shorthand for a table curve (see [`Table1D::new`]).
+    ///
+    /// # Errors
+    /// As [`Table1D::new`].
+    pub fn table(x: &[f64], y: &[f64], out_of_range: OutOfRange) -> Result<Self, AeroError> {
+        Table1D::new(x.to_vec(), y.to_vec(), out_of_range).map(Curve::Table)
+    }
+
+    /// The validity range `[lo, hi]`.
+    pub fn range(&self) -> [f64; 2] {
+        match self {
+            Curve::Polynomial(p) => p.range,
+            Curve::Table(t) => [t.x[0], t.x[t.x.len() - 1]],
+        }
+    }
+
+    /// The out-of-range policy.
+    pub fn out_of_range(&self) -> OutOfRange {
+        match self {
+            Curve::Polynomial(p) => p.out_of_range,
+            Curve::Table(t) => t.out_of_range,
+        }
+    }
+
+    /// The same curve with another out-of-range policy.
+    #[must_use]
+    pub fn with_out_of_range(mut self, policy: OutOfRange) -> Self {
+        match &mut self {
+            Curve::Polynomial(p) => p.out_of_range = policy,
+            Curve::Table(t) => t.out_of_range = policy,
+        }
+        self
+    }
+
+    /// Checks the curve's data; `field` names it in the error.
+    ///
+    /// # Errors
+    /// As [`Polynomial::new`] and [`Table1D::new`].
+    pub fn validate(&self, field: &str) -> Result<(), AeroError> {
+        match self {
+            Curve::Polynomial(p) => p.validate(field),
+            Curve::Table(t) => t.validate(field),
+        }
+    }
+
+    /// Value and slope at `x`, applying the out-of-range policy.
+    ///
+    /// # Errors
+    /// [`RangeError`] when `x` is outside the range and the policy is [`OutOfRange::Error`].
+    #[inline]
+    pub fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
+        let [lo, hi] = self.range();
+        let in_range = (lo..=hi).contains(&x);
+        let (arg, held) = if in_range {
+            (x, false)
+        } else {
+            match self.out_of_range() {
+                OutOfRange::Extrapolate => (x, false),
+                OutOfRange::Clamp => (x.clamp(lo, hi), true),
+                OutOfRange::Error => return Err(RangeError { x, lo, hi }),
+            }
+        };
+        let (value, slope) = match self {
+            Curve::Polynomial(p) => p.value_and_slope(arg),
+            Curve::Table(t) => t.value_and_slope(arg),
+        };
+        Ok(CurveValue {
+            value,
+            slope: if held { 0.0 } else { slope },
+            in_range,
+        })
+    }
+}
+
+/// Least-squares fit of `y ~ sum_j c_j x^powers[j]`, the way the thesis fitted its CFD tables
+/// (eqs 3.1-3.12 from App. A). Returns the coefficients in the order of `powers`.
+///
+/// # Errors
+/// Lengths that differ, non-finite data, or a singular normal matrix (too few distinct points).
+pub fn fit_least_squares(x: &[f64], y: &[f64], powers: &[i32]) -> Result<Vec<f64>, AeroError> {
+    if x.len() != y.len() {
+        return Err(AeroError::TableShape {
+            field: "fit".into(),
+            x_len: x.len(),
+            y_len: y.len(),
+        });
+    }
+    check_finite("fit", "x", x)?;
+    check_finite("fit", "y", y)?;
+    let m = powers.len();
+    if m == 0 || x.len() < m {
+        return Err(AeroError::SingularFit {
+            points: x.len(),
+            unknowns: m,
+        });
+    }
+    // Normal equations (A^T A) c = A^T y, solved by Gaussian elimination with partial pivoting.
+    let mut a = vec![vec![0.0; m + 1]; m];
+    for (&xi, &yi) in x.iter().zip(y) {
+        for r in 0..m {
+            let br = xi.powi(powers[r]);
+            for c in 0..m {
+                a[r][c] += br * xi.powi(powers[c]);
+            }
+            a[r][m] += br * yi;
+        }
+    }
+    let scale = a
+        .iter()
+        .map(|row| row[..m].iter().fold(0.0_f64, |s, v| s.max(v.abs())))
+        .fold(0.0, f64::max);
+    for col in 0..m {
+        let pivot = (col..m)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .unwrap_or(col);
+        if a[pivot][col].abs() <= 1e-13 * scale.max(f64::MIN_POSITIVE) {
+            return Err(AeroError::SingularFit {
+                points: x.len(),
+                unknowns: m,
+            });
+        }
+        a.swap(col, pivot);
+        let pivot_row = a[col].clone();
+        for (r, row) in a.iter_mut().enumerate() {
+            if r != col {
+                let f = row[col] / pivot_row[col];
+                for (v, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                    *v -= f * p;
+                }
+            }
+        }
+    }
+    Ok((0..m).map(|r| a[r][m] / a[r][r]).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn analytic_polynomial_value_and_slope() {
+        // 1 + 2x + 3x^2 at x = 2: value 17, slope 2 + 6x = 14.
+        let p = Polynomial::new(vec![1.0, 2.0, 3.0], [0.0, 1.0], OutOfRange::Extrapolate).unwrap();
+        assert_eq!(p.value_and_slope(2.0), (17.0, 14.0));
+    }
+
+    #[test]
+    fn analytic_table_policies() {
+        let t = Curve::table(&[0.0, 1.0, 2.0], &[0.0, 2.0, 3.0], OutOfRange::Extrapolate).unwrap();
+        let v = t.eval(1.5).unwrap();
+        assert!((v.value - 2.5).abs() < 1e-15 && (v.slope - 1.0).abs() < 1e-15 && v.in_range);
+        let v = t.eval(3.0).unwrap();
+        assert!((v.value - 4.0).abs() < 1e-15 && !v.in_range);
+        let c = t
+            .clone()
+            .with_out_of_range(OutOfRange::Clamp)
+            .eval(-1.0)
+            .unwrap();
+        assert_eq!((c.value, c.slope, c.in_range), (0.0, 0.0, false));
+        let e = t.with_out_of_range(OutOfRange::Error).eval(2.5);
+        assert_eq!(
+            e,
+            Err(RangeError {
+                x: 2.5,
+                lo: 0.0,
+                hi: 2.0
+            })
+        );
+    }
+
+    #[test]
+    fn analytic_least_squares_recovers_exact_polynomial() {
+        let x = [0.0, 0.5, 1.0, 1.5];
+        let y: Vec<f64> = x.iter().map(|v| 0.3 - 2.0 * v * v).collect();
+        let c = fit_least_squares(&x, &y, &[0, 2]).unwrap();
+        assert!((c[0] - 0.3).abs() < 1e-12 && (c[1] + 2.0).abs() < 1e-12);
+        assert!(matches!(
+            fit_least_squares(&[1.0], &[1.0], &[0, 1]),
+            Err(AeroError::SingularFit { .. })
+        ));
+        assert!(matches!(
+            fit_least_squares(&[1.0, 1.0], &[1.0, 2.0], &[0, 1]),
+            Err(AeroError::SingularFit { .. })
+        ));
+    }
+
+    #[test]
+    fn bad_curves_are_rejected_with_the_values() {
+        assert_eq!(
+            Table1D::new(vec![0.0, 0.2, 0.2], vec![1.0, 2.0, 3.0], OutOfRange::Clamp),
+            Err(AeroError::NonIncreasingAbscissa {
+                field: "table".into(),
+                index: 2,
+                previous: 0.2,
+                value: 0.2
+            })
+        );
+        assert!(matches!(
+            Table1D::new(vec![0.0, 1.0], vec![1.0], OutOfRange::Clamp),
+            Err(AeroError::TableShape {
+                x_len: 2,
+                y_len: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            Polynomial::new(vec![1.0, f64::NAN], [0.0, 1.0], OutOfRange::Clamp),
+            Err(AeroError::NonFinite { ref field, .. }) if field == "polynomial.coefficients[1]"
+        ));
+        assert!(matches!(
+            Polynomial::new(vec![], [0.0, 1.0], OutOfRange::Clamp),
+            Err(AeroError::InvalidCurve { .. })
+        ));
+        assert!(matches!(
+            Polynomial::new(vec![1.0], [1.0, 0.0], OutOfRange::Clamp),
+            Err(AeroError::InvalidCurve { .. })
+        ));
+    }
+}

@@ -1,0 +1,119 @@
+//! The crate's error type.
+
+/// Everything that can go wrong in `mav-aero`: invalid vehicle data, a curve evaluated outside
+/// its range under [`OutOfRange::Error`](crate::OutOfRange::Error), non-finite inputs, TOML
+/// problems. Every variant carries the offending numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AeroError {
+    /// A value that must be finite is NaN or infinite.
+    #[error("{field} must be finite, got {value}")]
+    NonFinite {
+        /// Dotted path of the field (`mass.mass_kg`, `aero.wing_body.cl.coefficients[1]`).
+        field: String,
+        /// The value found.
+        value: f64,
+    },
+    /// A value that must be strictly positive is zero or negative.
+    #[error("{field} must be positive, got {value}")]
+    NonPositive {
+        /// Dotted path of the field.
+        field: String,
+        /// The value found.
+        value: f64,
+    },
+    /// The inertia tensor is not positive definite (`Ixx Izz > Ixz^2` fails).
+    #[error(
+        "inertia tensor is not positive definite: ixx = {ixx}, izz = {izz}, ixz = {ixz} (needs ixx*izz > ixz^2)"
+    )]
+    InertiaNotPositiveDefinite {
+        /// Ixx, kg m^2.
+        ixx: f64,
+        /// Izz, kg m^2.
+        izz: f64,
+        /// Ixz, kg m^2.
+        ixz: f64,
+    },
+    /// The principal moments of inertia break the triangle inequality (`I1 + I2 >= I3`),
+    /// which no physical body can do.
+    #[error(
+        "principal moments of inertia {principal:?} break the triangle inequality: {largest} > {sum_of_others}"
+    )]
+    InertiaTriangleInequality {
+        /// The three principal moments, kg m^2.
+        principal: [f64; 3],
+        /// The largest moment.
+        largest: f64,
+        /// The sum of the two others.
+        sum_of_others: f64,
+    },
+    /// Table abscissae must increase strictly.
+    #[error(
+        "{field}: abscissae must increase strictly, but x[{index}] = {value} follows {previous}"
+    )]
+    NonIncreasingAbscissa {
+        /// Dotted path of the table.
+        field: String,
+        /// Index of the offending abscissa.
+        index: usize,
+        /// The abscissa before it.
+        previous: f64,
+        /// The offending abscissa.
+        value: f64,
+    },
+    /// Abscissae and ordinates of a table differ in length, or there are too few points.
+    #[error(
+        "{field}: a table needs at least 2 points and equal lengths, got x: {x_len}, y: {y_len}"
+    )]
+    TableShape {
+        /// Dotted path of the table.
+        field: String,
+        /// Number of abscissae.
+        x_len: usize,
+        /// Number of ordinates.
+        y_len: usize,
+    },
+    /// A polynomial has no coefficients, or a range whose bounds are not ordered.
+    #[error("{field}: {reason}")]
+    InvalidCurve {
+        /// Dotted path of the curve.
+        field: String,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A curve whose policy is [`OutOfRange::Error`](crate::OutOfRange::Error) was evaluated
+    /// outside its range.
+    #[error("{quantity} = {value} is outside the model range [{lo}, {hi}]")]
+    OutOfRange {
+        /// Which model input (`alpha`, `beta`, `delta_ht`, ...).
+        quantity: &'static str,
+        /// The value asked for.
+        value: f64,
+        /// Lower end of the range.
+        lo: f64,
+        /// Upper end of the range.
+        hi: f64,
+    },
+    /// An input of an evaluation is NaN or infinite (nothing was computed).
+    #[error("aerodynamic input {quantity} must be finite, got {value}")]
+    NonFiniteInput {
+        /// Which input.
+        quantity: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A least-squares fit is singular (too few distinct points for the requested powers).
+    #[error("least-squares fit is singular: {points} points for {unknowns} unknowns")]
+    SingularFit {
+        /// Number of data points.
+        points: usize,
+        /// Number of coefficients asked for.
+        unknowns: usize,
+    },
+    /// The TOML text could not be parsed or does not have the expected shape.
+    #[error("vehicle TOML: {message}")]
+    Toml {
+        /// The parser's message (it names the line and the key).
+        message: String,
+    },
+}

@@ -1,0 +1,680 @@
+//! The component build-up model of the thesis (ch.3 §2, eqs 3.1-3.16, 4.29-4.36, App. B).
+//!
+//! ```text
+//! qbar = rho V^2 / 2,  q_t = rho V_exit^2 / 2 = n^2 qbar        (duct-exit dynamic pressure)
+//! V_exit = V cos(alpha) + sqrt(T / (rho A))   (eq 3.14, first form: the one that fits the trims)
+//!
+//! wing-body (wind axes):   [-D, C, -L] = qbar S [-C_D(a), C_y(b), -C_L(a)]
+//!   moments (stability):   [l, m, n]   = qbar S b [C_l(b), C_m(a), C_n(b)]
+//!   strip-theory damping:  l_s += rho V J [-(C_La + C_D) p_s + 2 C_L r_s]          (App. B3)
+//!                          n_s += rho V J [ (C_Da - C_L) p_s - 2 C_D r_s]
+//! horizontal tail, in the duct flow along body x (incidence a_h = d_HT + q l_HT / V):
+//!   F = q_t S [-C_D,HT(a_h), 0, -C_L,HT(a_h)]
+//!   M = q_t S b C_m,HT(d_HT) - l_HT q_t S [C_L,HT(a_h) - C_L,HT(d_HT)]          (rate damping)
+//! vertical tail (incidence a_v = d_VT + r l_VT / V):
+//!   F = q_t S [-C_D,VT(a_v), C_Y,VT(a_v), 0],  N = -l_VT F_y  (or a moment curve like the HT)
+//! stators: F = q_t S [-C_D,S(d_S), 0, 0],  L = q_t S b C_l,S(d_S)
+//! motor reaction torque: L = k_Q T
+//! ```
+//! Every moment coefficient, pitch included, is normalised with `qbar S b` (thesis eq 3.37).
+
+use serde::{Deserialize, Serialize};
+
+use crate::AeroError;
+use crate::axes::{BodyVector, Wrench, stability_to_body, wind_to_body};
+use crate::curve::{Curve, CurveValue, RangeError};
+
+/// Air-relative flight condition at the centre of gravity.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct AirData {
+    /// True airspeed V, m/s (>= 0).
+    pub airspeed_mps: f64,
+    /// Angle of attack of the duct axis, rad.
+    pub alpha_rad: f64,
+    /// Sideslip angle, rad.
+    pub beta_rad: f64,
+    /// Air density, kg/m^3.
+    pub density_kgpm3: f64,
+    /// Body roll rate relative to the air, rad/s.
+    pub p_radps: f64,
+    /// Body pitch rate relative to the air, rad/s.
+    pub q_radps: f64,
+    /// Body yaw rate relative to the air, rad/s.
+    pub r_radps: f64,
+}
+
+/// Control-surface deflections, rad (thesis sign conventions: positive `delta_ht` gives tail
+/// lift up and a nose-down moment; positive `delta_vt` gives side force to the right and a
+/// nose-left yaw moment; positive `delta_s` gives a negative rolling moment).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Surfaces {
+    /// Horizontal tail, rad.
+    pub delta_ht_rad: f64,
+    /// Vertical tail, rad.
+    pub delta_vt_rad: f64,
+    /// Stators (asymmetric deflection), rad.
+    pub delta_s_rad: f64,
+}
+
+/// Everything an aerodynamic evaluation depends on.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct AeroInput {
+    /// Air-relative flight condition.
+    pub air: AirData,
+    /// Surface deflections.
+    pub surfaces: Surfaces,
+    /// Fan thrust, N: the duct-exit flow depends on it.
+    pub thrust_n: f64,
+}
+
+/// Which inputs of an evaluation lay outside the model's validity envelope (a bit set).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct EnvelopeFlags(u8);
+
+impl EnvelopeFlags {
+    /// Angle of attack outside the fits.
+    pub const ALPHA: EnvelopeFlags = EnvelopeFlags(1);
+    /// Sideslip outside the fits.
+    pub const BETA: EnvelopeFlags = EnvelopeFlags(2);
+    /// Horizontal-tail deflection (incidence) outside the fits.
+    pub const DELTA_HT: EnvelopeFlags = EnvelopeFlags(4);
+    /// Vertical-tail deflection (incidence) outside the fits.
+    pub const DELTA_VT: EnvelopeFlags = EnvelopeFlags(8);
+    /// Stator deflection outside the fits.
+    pub const DELTA_S: EnvelopeFlags = EnvelopeFlags(16);
+    /// Negative thrust (the duct law takes no induced velocity then).
+    pub const THRUST: EnvelopeFlags = EnvelopeFlags(32);
+
+    const NAMES: [&'static str; 6] = ["alpha", "beta", "delta_ht", "delta_vt", "delta_s", "thrust"];
+
+    /// No input outside the envelope.
+    pub fn is_inside(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Whether every flag of `other` is set.
+    pub fn contains(self, other: EnvelopeFlags) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Names of the inputs that were outside.
+    pub fn names(self) -> impl Iterator<Item = &'static str> {
+        (0..Self::NAMES.len())
+            .filter(move |k| self.0 & (1 << k) != 0)
+            .map(|k| Self::NAMES[k])
+    }
+
+    fn set_if(&mut self, flag: EnvelopeFlags, outside: bool) {
+        if outside {
+            self.0 |= flag.0;
+        }
+    }
+}
+
+/// The duct-exit flow at one evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct DuctFlow {
+    /// Induced velocity `sqrt(T/(rho A))`, m/s.
+    pub induced_mps: f64,
+    /// Exit velocity, m/s (for the constant-factor law: `sqrt(factor) V`).
+    pub exit_mps: f64,
+    /// Dynamic pressure acting on tails and stators, Pa (`n^2 qbar`).
+    pub dynamic_pressure_pa: f64,
+    /// Free-stream dynamic pressure `qbar`, Pa.
+    pub freestream_dynamic_pressure_pa: f64,
+}
+
+impl DuctFlow {
+    /// The dynamic-pressure factor `q_t / qbar` (= n^2), `None` at zero airspeed.
+    pub fn factor(&self) -> Option<f64> {
+        (self.freestream_dynamic_pressure_pa > 0.0)
+            .then(|| self.dynamic_pressure_pa / self.freestream_dynamic_pressure_pa)
+    }
+
+    /// The velocity ratio `n = V_exit / V` of eq 3.16, `None` at zero airspeed.
+    pub fn n(&self) -> Option<f64> {
+        self.factor().map(f64::sqrt)
+    }
+}
+
+/// The duct-exit velocity law (thesis eqs 3.14-3.16), a run-time choice.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum DuctFlowLaw {
+    /// `V_exit = V cos(alpha) + sqrt(T/(rho A))`: the only form that reproduces both Table 3.1
+    /// trims with one exit area (reference b).
+    CosAlphaPlusInduced,
+    /// `V_exit = V + sqrt(T/(rho A))`: the small-angle form of eq 3.14.
+    OnePlusInduced,
+    /// `q_t = factor * qbar` with a constant factor: the thesis's derivatives used 1.52361
+    /// (reference b, c.1 item 2).
+    ConstantFactor {
+        /// The dynamic-pressure factor (takes the place of `n^2`).
+        factor: f64,
+    },
+}
+
+/// Validity envelope of the fits; evaluations outside are flagged in [`EnvelopeFlags`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Envelope {
+    /// Angle of attack range, rad.
+    pub alpha_rad: [f64; 2],
+    /// Sideslip range, rad.
+    pub beta_rad: [f64; 2],
+    /// Horizontal-tail incidence range, rad.
+    pub delta_ht_rad: [f64; 2],
+    /// Vertical-tail incidence range, rad.
+    pub delta_vt_rad: [f64; 2],
+    /// Stator deflection range, rad.
+    pub delta_s_rad: [f64; 2],
+}
+
+/// Reference geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceGeometry {
+    /// Wing reference area S, m^2.
+    pub wing_area_m2: f64,
+    /// Span b (the length of every moment normalisation), m.
+    pub span_m: f64,
+    /// Duct exit area A of eq 3.14, m^2.
+    pub duct_exit_area_m2: f64,
+}
+
+/// Wing and duct together (thesis eqs 3.1-3.3, 3.9-3.11), coefficients of `qbar S` and
+/// `qbar S b`. Lift, drag and side force act in wind axes; the moments are stability-axis
+/// moments (eqs 4.25-4.26 rotate them to body axes).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WingBody {
+    /// Lift coefficient C_L(alpha).
+    pub lift: Curve,
+    /// Drag coefficient C_D(alpha).
+    pub drag: Curve,
+    /// Pitching-moment coefficient C_m(alpha).
+    pub pitch: Curve,
+    /// Side-force coefficient C_y(beta).
+    pub side: Curve,
+    /// Rolling-moment coefficient C_l(beta).
+    pub roll: Curve,
+    /// Yawing-moment coefficient C_n(beta).
+    pub yaw: Curve,
+    /// Strip integral `J = integral_0^{b/2} c(y) y^2 dy`, m^4, for roll and yaw damping
+    /// (thesis eqs 4.30-4.33, App. B).
+    pub strip_integral_m4: f64,
+}
+
+/// A tail surface in the duct-exit flow (the thesis's HT and VT, eqs 3.4-3.7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DuctSurface {
+    /// Lift (HT, up) or side-force (VT, right) coefficient of the incidence.
+    pub lift: Curve,
+    /// Drag coefficient of the incidence.
+    pub drag: Curve,
+    /// Own moment coefficient of the deflection about the c.g. (`qbar S b`), if the data has
+    /// one (the HT: eq 3.6). Without it the moment is `-arm x force`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment: Option<Curve>,
+    /// Distance from the c.g. back to the surface's aerodynamic centre, m (l_HT, l_VT): the
+    /// arm of the rate-induced incidence and of its force.
+    pub arm_m: f64,
+}
+
+/// The stators in the duct exit (eqs 3.8, 3.12): drag and rolling moment only.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stators {
+    /// Drag coefficient C_D,S(delta_S).
+    pub drag: Curve,
+    /// Rolling-moment coefficient C_l,S(delta_S) (`qbar S b`).
+    pub roll: Curve,
+}
+
+/// The motor's reaction torque on the airframe, `L = k_Q T` about body x.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Motor {
+    /// k_Q, m (negative for the opposite sense of rotation).
+    pub torque_per_thrust_m: f64,
+}
+
+/// The description of a component build-up model: plain data, checked by
+/// [`ComponentBuildUp::new`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSpec {
+    /// Reference geometry.
+    pub geometry: ReferenceGeometry,
+    /// Duct-exit velocity law.
+    pub duct_law: DuctFlowLaw,
+    /// Validity envelope of the fits.
+    pub envelope: Envelope,
+    /// Airspeed floor, m/s, of the rate-induced tail incidences `q l / V` (keeps hover finite).
+    pub rate_min_airspeed_mps: f64,
+    /// Wing and duct.
+    pub wing_body: WingBody,
+    /// Horizontal tail.
+    pub horizontal_tail: DuctSurface,
+    /// Vertical tail.
+    pub vertical_tail: DuctSurface,
+    /// Stators.
+    pub stators: Stators,
+    /// Motor reaction torque.
+    pub motor: Motor,
+}
+
+/// Per-component contributions of one evaluation, body axes about the c.g.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Breakdown {
+    /// Wing and duct.
+    pub wing_body: Wrench,
+    /// Horizontal tail.
+    pub horizontal_tail: Wrench,
+    /// Vertical tail.
+    pub vertical_tail: Wrench,
+    /// Stators.
+    pub stators: Wrench,
+    /// Motor reaction torque.
+    pub motor: Wrench,
+    /// The duct-exit flow that acted on tails and stators.
+    pub duct: DuctFlow,
+    /// Inputs that were outside the envelope.
+    pub envelope: EnvelopeFlags,
+}
+
+impl Breakdown {
+    /// The sum of all components.
+    pub fn total(&self) -> Wrench {
+        self.wing_body + self.horizontal_tail + self.vertical_tail + self.stators + self.motor
+    }
+}
+
+/// Result of [`AeroModel::evaluate`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AeroOutput {
+    /// Aerodynamic force and moment (with the motor reaction torque), body axes about the c.g.
+    /// Thrust itself is not included: it is the propulsion model's.
+    pub wrench: Wrench,
+    /// Inputs that were outside the validity envelope.
+    pub envelope: EnvelopeFlags,
+}
+
+/// An aerodynamic model: body-axis force and moment from air data, surfaces and thrust.
+pub trait AeroModel {
+    /// Evaluates the model. Allocation-free for the models of this crate.
+    ///
+    /// # Errors
+    /// Non-finite inputs, or a curve with the `Error` policy evaluated outside its range.
+    fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError>;
+}
+
+impl<M: AeroModel + ?Sized> AeroModel for &M {
+    fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError> {
+        (**self).evaluate(input)
+    }
+}
+
+/// The thesis's component build-up: wing-body, horizontal and vertical tails and stators in
+/// the duct-exit flow, and the motor reaction torque. Validated on construction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "AeroSpec", into = "AeroSpec")]
+pub struct ComponentBuildUp {
+    spec: AeroSpec,
+}
+
+impl TryFrom<AeroSpec> for ComponentBuildUp {
+    type Error = AeroError;
+    fn try_from(spec: AeroSpec) -> Result<Self, AeroError> {
+        ComponentBuildUp::new(spec)
+    }
+}
+
+impl From<ComponentBuildUp> for AeroSpec {
+    fn from(m: ComponentBuildUp) -> Self {
+        m.spec
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<(), AeroError> {
+    if !value.is_finite() {
+        Err(AeroError::NonFinite {
+            field: field.to_owned(),
+            value,
+        })
+    } else if value <= 0.0 {
+        Err(AeroError::NonPositive {
+            field: field.to_owned(),
+            value,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<(), AeroError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(AeroError::NonFinite {
+            field: field.to_owned(),
+            value,
+        })
+    }
+}
+
+fn ordered(field: &str, r: [f64; 2]) -> Result<(), AeroError> {
+    finite(&format!("{field}[0]"), r[0])?;
+    finite(&format!("{field}[1]"), r[1])?;
+    if r[0] < r[1] {
+        Ok(())
+    } else {
+        Err(AeroError::InvalidCurve {
+            field: field.to_owned(),
+            reason: "range must be [lo, hi] with lo < hi",
+        })
+    }
+}
+
+#[inline]
+fn outside(r: [f64; 2], x: f64) -> bool {
+    x < r[0] || x > r[1]
+}
+
+#[inline]
+fn eval(curve: &Curve, x: f64, quantity: &'static str) -> Result<CurveValue, AeroError> {
+    curve.eval(x).map_err(|e: RangeError| e.named(quantity))
+}
+
+impl ComponentBuildUp {
+    /// Validates a description into a model.
+    ///
+    /// # Errors
+    /// Non-positive or non-finite geometry, a non-finite arm, strip integral, motor constant
+    /// or duct factor, a negative strip integral, unordered envelope ranges, invalid curves.
+    pub fn new(spec: AeroSpec) -> Result<Self, AeroError> {
+        let g = &spec.geometry;
+        positive("aero.geometry.wing_area_m2", g.wing_area_m2)?;
+        positive("aero.geometry.span_m", g.span_m)?;
+        positive("aero.geometry.duct_exit_area_m2", g.duct_exit_area_m2)?;
+        if let DuctFlowLaw::ConstantFactor { factor } = spec.duct_law {
+            positive("aero.duct_law.factor", factor)?;
+        }
+        let e = &spec.envelope;
+        ordered("aero.envelope.alpha_rad", e.alpha_rad)?;
+        ordered("aero.envelope.beta_rad", e.beta_rad)?;
+        ordered("aero.envelope.delta_ht_rad", e.delta_ht_rad)?;
+        ordered("aero.envelope.delta_vt_rad", e.delta_vt_rad)?;
+        ordered("aero.envelope.delta_s_rad", e.delta_s_rad)?;
+        positive("aero.rate_min_airspeed_mps", spec.rate_min_airspeed_mps)?;
+        let wb = &spec.wing_body;
+        finite("aero.wing_body.strip_integral_m4", wb.strip_integral_m4)?;
+        if wb.strip_integral_m4 < 0.0 {
+            return Err(AeroError::NonPositive {
+                field: "aero.wing_body.strip_integral_m4".into(),
+                value: wb.strip_integral_m4,
+            });
+        }
+        for (name, c) in [
+            ("lift", &wb.lift),
+            ("drag", &wb.drag),
+            ("pitch", &wb.pitch),
+            ("side", &wb.side),
+            ("roll", &wb.roll),
+            ("yaw", &wb.yaw),
+        ] {
+            c.validate(&format!("aero.wing_body.{name}"))?;
+        }
+        for (name, s) in [
+            ("horizontal_tail", &spec.horizontal_tail),
+            ("vertical_tail", &spec.vertical_tail),
+        ] {
+            finite(&format!("aero.{name}.arm_m"), s.arm_m)?;
+            s.lift.validate(&format!("aero.{name}.lift"))?;
+            s.drag.validate(&format!("aero.{name}.drag"))?;
+            if let Some(m) = &s.moment {
+                m.validate(&format!("aero.{name}.moment"))?;
+            }
+        }
+        spec.stators.drag.validate("aero.stators.drag")?;
+        spec.stators.roll.validate("aero.stators.roll")?;
+        finite(
+            "aero.motor.torque_per_thrust_m",
+            spec.motor.torque_per_thrust_m,
+        )?;
+        Ok(ComponentBuildUp { spec })
+    }
+
+    /// The description this model was built from.
+    pub fn spec(&self) -> &AeroSpec {
+        &self.spec
+    }
+
+    /// The reference geometry.
+    pub fn geometry(&self) -> &ReferenceGeometry {
+        &self.spec.geometry
+    }
+
+    /// The duct-exit velocity law in use.
+    pub fn duct_law(&self) -> DuctFlowLaw {
+        self.spec.duct_law
+    }
+
+    /// The same model with another duct-exit velocity law.
+    ///
+    /// # Errors
+    /// A constant factor that is not positive and finite.
+    pub fn with_duct_law(mut self, law: DuctFlowLaw) -> Result<Self, AeroError> {
+        if let DuctFlowLaw::ConstantFactor { factor } = law {
+            positive("aero.duct_law.factor", factor)?;
+        }
+        self.spec.duct_law = law;
+        Ok(self)
+    }
+
+    /// The duct-exit flow for an airspeed, angle of attack, density and thrust (eqs 3.14-3.16).
+    #[inline]
+    pub fn duct_flow(
+        &self,
+        airspeed_mps: f64,
+        alpha_rad: f64,
+        density_kgpm3: f64,
+        thrust_n: f64,
+    ) -> DuctFlow {
+        self.duct_flow_cos(airspeed_mps, alpha_rad.cos(), density_kgpm3, thrust_n)
+    }
+
+    #[inline]
+    fn duct_flow_cos(
+        &self,
+        airspeed_mps: f64,
+        cos_alpha: f64,
+        density_kgpm3: f64,
+        thrust_n: f64,
+    ) -> DuctFlow {
+        let qbar = 0.5 * density_kgpm3 * airspeed_mps * airspeed_mps;
+        let induced =
+            (thrust_n.max(0.0) / (density_kgpm3 * self.spec.geometry.duct_exit_area_m2)).sqrt();
+        let exit = match self.spec.duct_law {
+            DuctFlowLaw::CosAlphaPlusInduced => airspeed_mps * cos_alpha + induced,
+            DuctFlowLaw::OnePlusInduced => airspeed_mps + induced,
+            DuctFlowLaw::ConstantFactor { factor } => factor.sqrt() * airspeed_mps,
+        };
+        let dynamic_pressure_pa = match self.spec.duct_law {
+            DuctFlowLaw::ConstantFactor { factor } => factor * qbar,
+            _ => 0.5 * density_kgpm3 * exit * exit,
+        };
+        DuctFlow {
+            induced_mps: induced,
+            exit_mps: exit,
+            dynamic_pressure_pa,
+            freestream_dynamic_pressure_pa: qbar,
+        }
+    }
+
+    /// Evaluates the model component by component.
+    ///
+    /// # Errors
+    /// Non-finite inputs, negative airspeed or non-positive density, or a curve with the
+    /// `Error` policy evaluated outside its range.
+    pub fn breakdown(&self, input: &AeroInput) -> Result<Breakdown, AeroError> {
+        let AeroInput {
+            air,
+            surfaces: d,
+            thrust_n,
+        } = *input;
+        for (quantity, value) in [
+            ("airspeed_mps", air.airspeed_mps),
+            ("alpha_rad", air.alpha_rad),
+            ("beta_rad", air.beta_rad),
+            ("density_kgpm3", air.density_kgpm3),
+            ("p_radps", air.p_radps),
+            ("q_radps", air.q_radps),
+            ("r_radps", air.r_radps),
+            ("delta_ht_rad", d.delta_ht_rad),
+            ("delta_vt_rad", d.delta_vt_rad),
+            ("delta_s_rad", d.delta_s_rad),
+            ("thrust_n", thrust_n),
+        ] {
+            if !value.is_finite() {
+                return Err(AeroError::NonFiniteInput { quantity, value });
+            }
+        }
+        if air.airspeed_mps < 0.0 {
+            return Err(AeroError::OutOfRange {
+                quantity: "airspeed_mps",
+                value: air.airspeed_mps,
+                lo: 0.0,
+                hi: f64::INFINITY,
+            });
+        }
+        if air.density_kgpm3 <= 0.0 {
+            return Err(AeroError::OutOfRange {
+                quantity: "density_kgpm3",
+                value: air.density_kgpm3,
+                lo: 0.0,
+                hi: f64::INFINITY,
+            });
+        }
+        let s = &self.spec;
+        let (area, span) = (s.geometry.wing_area_m2, s.geometry.span_m);
+        let v = air.airspeed_mps;
+        let (alpha, beta) = (air.alpha_rad, air.beta_rad);
+        let sca = alpha.sin_cos();
+        let scb = beta.sin_cos();
+        let duct = self.duct_flow_cos(v, sca.1, air.density_kgpm3, thrust_n);
+        let qs = duct.freestream_dynamic_pressure_pa * area;
+        let qsb = qs * span;
+
+        // Wing-body: forces in wind axes, moments in stability axes (eqs 3.1-3.3, 3.9-3.11).
+        let wb = &s.wing_body;
+        let cl = eval(&wb.lift, alpha, "alpha")?;
+        let cd = eval(&wb.drag, alpha, "alpha")?;
+        let cm = eval(&wb.pitch, alpha, "alpha")?;
+        let cy = eval(&wb.side, beta, "beta")?;
+        let croll = eval(&wb.roll, beta, "beta")?;
+        let cn = eval(&wb.yaw, beta, "beta")?;
+        let force_wind = BodyVector::new(-cd.value * qs, cy.value * qs, -cl.value * qs);
+        // Strip-theory roll and yaw damping in stability axes (App. B3, eqs B.50-B.55).
+        let (sa, ca) = sca;
+        let p_s = air.p_radps * ca + air.r_radps * sa;
+        let r_s = -air.p_radps * sa + air.r_radps * ca;
+        let k = air.density_kgpm3 * v * wb.strip_integral_m4;
+        let l_damp = k * (-(cl.slope + cd.value) * p_s + 2.0 * cl.value * r_s);
+        let n_damp = k * ((cd.slope - cl.value) * p_s - 2.0 * cd.value * r_s);
+        let moment_stab = BodyVector::new(
+            croll.value * qsb + l_damp,
+            cm.value * qsb,
+            cn.value * qsb + n_damp,
+        );
+        let wing_body = Wrench {
+            force_n: wind_to_body(force_wind, sca, scb),
+            moment_nm: stability_to_body(moment_stab, sca),
+        };
+
+        // Tails and stators in the duct-exit flow along body x (eqs 3.4-3.8, 3.12, 3.14-3.16).
+        let qt_s = duct.dynamic_pressure_pa * area;
+        let v_rate = v.max(s.rate_min_airspeed_mps);
+        let ht = &s.horizontal_tail;
+        let a_h = d.delta_ht_rad + air.q_radps * ht.arm_m / v_rate;
+        let (ht_lift, ht_drag, ht_moment) =
+            surface(ht, d.delta_ht_rad, a_h, qt_s, span, "delta_ht")?;
+        let horizontal_tail = Wrench {
+            force_n: BodyVector::new(-ht_drag, 0.0, -ht_lift),
+            moment_nm: BodyVector::new(0.0, ht_moment, 0.0),
+        };
+        let vt = &s.vertical_tail;
+        let a_v = d.delta_vt_rad + air.r_radps * vt.arm_m / v_rate;
+        let (vt_side, vt_drag, vt_moment) =
+            surface(vt, d.delta_vt_rad, a_v, qt_s, span, "delta_vt")?;
+        let vertical_tail = Wrench {
+            force_n: BodyVector::new(-vt_drag, vt_side, 0.0),
+            moment_nm: BodyVector::new(0.0, 0.0, vt_moment),
+        };
+        let st_drag = eval(&s.stators.drag, d.delta_s_rad, "delta_s")?;
+        let st_roll = eval(&s.stators.roll, d.delta_s_rad, "delta_s")?;
+        let stators = Wrench {
+            force_n: BodyVector::new(-st_drag.value * qt_s, 0.0, 0.0),
+            moment_nm: BodyVector::new(st_roll.value * qt_s * span, 0.0, 0.0),
+        };
+        let motor = Wrench {
+            force_n: BodyVector::ZERO,
+            moment_nm: BodyVector::new(s.motor.torque_per_thrust_m * thrust_n, 0.0, 0.0),
+        };
+
+        let e = &s.envelope;
+        let mut envelope = EnvelopeFlags::default();
+        envelope.set_if(EnvelopeFlags::ALPHA, outside(e.alpha_rad, alpha));
+        envelope.set_if(EnvelopeFlags::BETA, outside(e.beta_rad, beta));
+        envelope.set_if(EnvelopeFlags::DELTA_HT, outside(e.delta_ht_rad, a_h));
+        envelope.set_if(EnvelopeFlags::DELTA_VT, outside(e.delta_vt_rad, a_v));
+        envelope.set_if(
+            EnvelopeFlags::DELTA_S,
+            outside(e.delta_s_rad, d.delta_s_rad),
+        );
+        envelope.set_if(EnvelopeFlags::THRUST, thrust_n < 0.0);
+        Ok(Breakdown {
+            wing_body,
+            horizontal_tail,
+            vertical_tail,
+            stators,
+            motor,
+            duct,
+            envelope,
+        })
+    }
+}
+
+/// Force along the surface normal, drag, and moment of a duct surface (see the module docs).
+#[inline]
+fn surface(
+    s: &DuctSurface,
+    deflection: f64,
+    incidence: f64,
+    qt_s: f64,
+    span: f64,
+    quantity: &'static str,
+) -> Result<(f64, f64, f64), AeroError> {
+    let lift = eval(&s.lift, incidence, quantity)?.value * qt_s;
+    let drag = eval(&s.drag, incidence, quantity)?.value * qt_s;
+    let moment = match &s.moment {
+        Some(cm) => {
+            let static_lift = eval(&s.lift, deflection, quantity)?.value * qt_s;
+            eval(cm, deflection, quantity)?.value * qt_s * span - s.arm_m * (lift - static_lift)
+        }
+        None => -s.arm_m * lift,
+    };
+    Ok((lift, drag, moment))
+}
+
+impl AeroModel for ComponentBuildUp {
+    #[inline]
+    fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError> {
+        let b = self.breakdown(input)?;
+        Ok(AeroOutput {
+            wrench: b.total(),
+            envelope: b.envelope,
+        })
+    }
+}

@@ -1,0 +1,244 @@
+//! Vehicle description: mass properties plus an aerodynamic model, loaded from and saved to TOML.
+
+use serde::{Deserialize, Serialize};
+
+use crate::AeroError;
+use crate::model::ComponentBuildUp;
+
+/// The inertia tensor about the c.g. in body axes, with the product of inertia `Ixz`
+/// (`Ixz = integral x z dm`; the tensor is `[[Ixx, 0, -Ixz], [0, Iyy, 0], [-Ixz, 0, Izz]]`,
+/// the sign convention of thesis eqs 3.20-3.22). The body is symmetric about its x-z plane.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "InertiaSpec", into = "InertiaSpec")]
+pub struct Inertia {
+    ixx: f64,
+    iyy: f64,
+    izz: f64,
+    ixz: f64,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InertiaSpec {
+    ixx_kgm2: f64,
+    iyy_kgm2: f64,
+    izz_kgm2: f64,
+    #[serde(default)]
+    ixz_kgm2: f64,
+}
+
+impl TryFrom<InertiaSpec> for Inertia {
+    type Error = AeroError;
+    fn try_from(s: InertiaSpec) -> Result<Self, AeroError> {
+        Inertia::new(s.ixx_kgm2, s.iyy_kgm2, s.izz_kgm2, s.ixz_kgm2)
+    }
+}
+
+impl From<Inertia> for InertiaSpec {
+    fn from(i: Inertia) -> Self {
+        InertiaSpec {
+            ixx_kgm2: i.ixx,
+            iyy_kgm2: i.iyy,
+            izz_kgm2: i.izz,
+            ixz_kgm2: i.ixz,
+        }
+    }
+}
+
+impl Inertia {
+    /// A validated inertia tensor, kg m^2.
+    ///
+    /// # Errors
+    /// A non-finite or non-positive moment, a non-finite `ixz`, a tensor that is not positive
+    /// definite (`ixx izz <= ixz^2`), or principal moments that break the triangle inequality.
+    pub fn new(
+        ixx_kgm2: f64,
+        iyy_kgm2: f64,
+        izz_kgm2: f64,
+        ixz_kgm2: f64,
+    ) -> Result<Self, AeroError> {
+        for (field, v) in [
+            ("ixx_kgm2", ixx_kgm2),
+            ("iyy_kgm2", iyy_kgm2),
+            ("izz_kgm2", izz_kgm2),
+        ] {
+            if !v.is_finite() {
+                return Err(AeroError::NonFinite {
+                    field: format!("inertia.{field}"),
+                    value: v,
+                });
+            }
+            if v <= 0.0 {
+                return Err(AeroError::NonPositive {
+                    field: format!("inertia.{field}"),
+                    value: v,
+                });
+            }
+        }
+        if !ixz_kgm2.is_finite() {
+            return Err(AeroError::NonFinite {
+                field: "inertia.ixz_kgm2".into(),
+                value: ixz_kgm2,
+            });
+        }
+        if ixx_kgm2 * izz_kgm2 <= ixz_kgm2 * ixz_kgm2 {
+            return Err(AeroError::InertiaNotPositiveDefinite {
+                ixx: ixx_kgm2,
+                izz: izz_kgm2,
+                ixz: ixz_kgm2,
+            });
+        }
+        let i = Inertia {
+            ixx: ixx_kgm2,
+            iyy: iyy_kgm2,
+            izz: izz_kgm2,
+            ixz: ixz_kgm2,
+        };
+        let p = i.principal();
+        let largest = p[2];
+        let sum_of_others = p[0] + p[1];
+        // A relative slack of 1e-12 accepts a flat plate (I3 = I1 + I2) despite rounding.
+        if largest > sum_of_others * (1.0 + 1e-12) {
+            return Err(AeroError::InertiaTriangleInequality {
+                principal: p,
+                largest,
+                sum_of_others,
+            });
+        }
+        Ok(i)
+    }
+
+    /// Ixx, kg m^2.
+    pub fn ixx(&self) -> f64 {
+        self.ixx
+    }
+    /// Iyy, kg m^2.
+    pub fn iyy(&self) -> f64 {
+        self.iyy
+    }
+    /// Izz, kg m^2.
+    pub fn izz(&self) -> f64 {
+        self.izz
+    }
+    /// Ixz, kg m^2.
+    pub fn ixz(&self) -> f64 {
+        self.ixz
+    }
+
+    /// The tensor as a row-major 3x3 array.
+    pub fn matrix(&self) -> [[f64; 3]; 3] {
+        [
+            [self.ixx, 0.0, -self.ixz],
+            [0.0, self.iyy, 0.0],
+            [-self.ixz, 0.0, self.izz],
+        ]
+    }
+
+    /// Principal moments in ascending order (the x-z block's eigenvalues and Iyy).
+    pub fn principal(&self) -> [f64; 3] {
+        let mean = 0.5 * (self.ixx + self.izz);
+        let half = (0.25 * (self.ixx - self.izz).powi(2) + self.ixz * self.ixz).sqrt();
+        let mut p = [mean - half, self.iyy, mean + half];
+        p.sort_by(f64::total_cmp);
+        p
+    }
+}
+
+/// Mass and inertia of a rigid vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "MassSpec", into = "MassSpec")]
+pub struct MassProperties {
+    mass_kg: f64,
+    inertia: Inertia,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MassSpec {
+    mass_kg: f64,
+    inertia: Inertia,
+}
+
+impl TryFrom<MassSpec> for MassProperties {
+    type Error = AeroError;
+    fn try_from(s: MassSpec) -> Result<Self, AeroError> {
+        MassProperties::new(s.mass_kg, s.inertia)
+    }
+}
+
+impl From<MassProperties> for MassSpec {
+    fn from(m: MassProperties) -> Self {
+        MassSpec {
+            mass_kg: m.mass_kg,
+            inertia: m.inertia,
+        }
+    }
+}
+
+impl MassProperties {
+    /// Validated mass properties.
+    ///
+    /// # Errors
+    /// A mass that is not finite and positive.
+    pub fn new(mass_kg: f64, inertia: Inertia) -> Result<Self, AeroError> {
+        if !mass_kg.is_finite() {
+            return Err(AeroError::NonFinite {
+                field: "mass.mass_kg".into(),
+                value: mass_kg,
+            });
+        }
+        if mass_kg <= 0.0 {
+            return Err(AeroError::NonPositive {
+                field: "mass.mass_kg".into(),
+                value: mass_kg,
+            });
+        }
+        Ok(MassProperties { mass_kg, inertia })
+    }
+
+    /// Mass, kg.
+    pub fn mass_kg(&self) -> f64 {
+        self.mass_kg
+    }
+
+    /// Inertia tensor about the c.g.
+    pub fn inertia(&self) -> &Inertia {
+        &self.inertia
+    }
+}
+
+/// A vehicle: a name, mass properties and an aerodynamic model. Every part is validated when
+/// it is built or loaded, so a `Vehicle` is always physically meaningful.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    /// A human-readable name.
+    pub name: String,
+    /// Mass and inertia.
+    pub mass: MassProperties,
+    /// The aerodynamic model.
+    pub aero: ComponentBuildUp,
+}
+
+impl Vehicle {
+    /// Loads a vehicle from TOML text (the format of `data/thesis_mav.toml`).
+    ///
+    /// # Errors
+    /// [`AeroError::Toml`] with the parser's message, which names the key and carries the
+    /// validation error (field and value) of whatever part is invalid.
+    pub fn from_toml_str(text: &str) -> Result<Self, AeroError> {
+        toml::from_str(text).map_err(|e| AeroError::Toml {
+            message: e.to_string(),
+        })
+    }
+
+    /// Saves the vehicle as TOML text; [`Vehicle::from_toml_str`] reads it back identically.
+    ///
+    /// # Errors
+    /// [`AeroError::Toml`] if serialisation fails (it does not for valid vehicles).
+    pub fn to_toml_string(&self) -> Result<String, AeroError> {
+        toml::to_string(self).map_err(|e| AeroError::Toml {
+            message: e.to_string(),
+        })
+    }
+}
