@@ -2,6 +2,6 @@
 #![forbid(unsafe_code)]
 
 // facade-reexports (one line per crate; keep this comment as an anchor)
-pub use mav_hal_pololu as hal_pololu;
 pub use mav_aero as aero;
 pub use mav_hal_landmark10 as hal_landmark10;
+pub use mav_hal_pololu as hal_pololu;

@@ -57,6 +57,15 @@ impl<W: Write> ServoLink<W> {
         self.lost.is_some()
     }
 
+    /// The port, unless it was lost.
+    #[must_use]
+    pub fn get_ref(&self) -> Option<&W> {
+        if self.lost.is_some() {
+            return None;
+        }
+        self.port.as_ref()
+    }
+
     /// Bytes successfully written so far.
     #[must_use]
     pub fn bytes_written(&self) -> u64 {

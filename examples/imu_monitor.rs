@@ -1,0 +1,249 @@
+//! LandMark 10 monitor: prints angular rates, accelerations, tilt (thesis eqs 5.1–5.4) and
+//! link statistics, from a real serial port or from the simulated IMU.
+//!
+//! ```text
+//! cargo run --example imu_monitor -- --simulate                 # 3 s, then exits
+//! cargo run --example imu_monitor -- --simulate --seconds 10 --corrupt-every 25
+//! cargo run --example imu_monitor -- --port /dev/ttyUSB0 --baud 115200 --parity even --stop-bits 2
+//! ```
+//!
+//! Options (all inferred protocol facts are options; defaults as in the crate README):
+//! `--port PATH` | `--simulate`, `--seconds S` (simulate: default 3; port: default 0 = until
+//! Ctrl-C), `--baud N` (115200), `--parity none|even|odd` (even), `--stop-bits 1|2` (2),
+//! `--start-byte 0xNN` (0x3E), `--big-endian`, `--gyro-lsb DPS` (0.01), `--accel-lsb G`
+//! (0.001), `--print-hz N` (5), `--corrupt-every N` (simulate only: flip a bit in every N-th
+//! frame, default 0 = never).
+
+use mav::hal_landmark10::sim::{Lm10Stream, Pacing};
+use mav::hal_landmark10::{
+    ByteOrder, Config, Error, Lm10Port, Motion, Parity, PortOptions, SimulatedLm10, StopBits,
+    transport,
+};
+use std::io::Read;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+struct Args {
+    port: Option<String>,
+    simulate: bool,
+    seconds: Option<f64>,
+    print_hz: f64,
+    corrupt_every: u64,
+    config: Config,
+}
+
+fn usage() -> &'static str {
+    "usage: imu_monitor (--simulate | --port PATH) [--seconds S] [--baud N] \
+     [--parity none|even|odd] [--stop-bits 1|2] [--start-byte 0xNN] [--big-endian] \
+     [--gyro-lsb DPS] [--accel-lsb G] [--print-hz N] [--corrupt-every N]"
+}
+
+fn parse_u8(s: &str) -> Result<u8, String> {
+    let r = match s.strip_prefix("0x").or_else(|| s.strip_prefix("0X")) {
+        Some(hex) => u8::from_str_radix(hex, 16),
+        None => s.parse(),
+    };
+    r.map_err(|e| format!("bad byte {s:?}: {e}"))
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args {
+        port: None,
+        simulate: false,
+        seconds: None,
+        print_hz: 5.0,
+        corrupt_every: 0,
+        config: Config::default(),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--simulate" => a.simulate = true,
+            "--port" => a.port = Some(value()?),
+            "--seconds" => {
+                a.seconds = Some(value()?.parse().map_err(|e| format!("--seconds: {e}"))?)
+            }
+            "--baud" => {
+                a.config.serial.baud = value()?.parse().map_err(|e| format!("--baud: {e}"))?
+            }
+            "--parity" => {
+                a.config.serial.parity = match value()?.as_str() {
+                    "none" => Parity::None,
+                    "even" => Parity::Even,
+                    "odd" => Parity::Odd,
+                    other => return Err(format!("--parity: unknown {other:?}")),
+                }
+            }
+            "--stop-bits" => {
+                a.config.serial.stop_bits = match value()?.as_str() {
+                    "1" => StopBits::One,
+                    "2" => StopBits::Two,
+                    other => return Err(format!("--stop-bits: unknown {other:?}")),
+                }
+            }
+            "--start-byte" => a.config.start_byte = parse_u8(&value()?)?,
+            "--big-endian" => a.config.byte_order = ByteOrder::BigEndian,
+            "--gyro-lsb" => {
+                a.config.gyro_lsb_dps = value()?.parse().map_err(|e| format!("--gyro-lsb: {e}"))?
+            }
+            "--accel-lsb" => {
+                a.config.accel_lsb_g = value()?.parse().map_err(|e| format!("--accel-lsb: {e}"))?
+            }
+            "--print-hz" => {
+                a.print_hz = value()?.parse().map_err(|e| format!("--print-hz: {e}"))?
+            }
+            "--corrupt-every" => {
+                a.corrupt_every = value()?
+                    .parse()
+                    .map_err(|e| format!("--corrupt-every: {e}"))?
+            }
+            "--help" | "-h" => return Err(usage().to_owned()),
+            other => return Err(format!("unknown argument {other:?}\n{}", usage())),
+        }
+    }
+    if a.simulate == a.port.is_some() {
+        return Err(format!(
+            "give exactly one of --simulate and --port\n{}",
+            usage()
+        ));
+    }
+    if !(a.print_hz.is_finite() && a.print_hz > 0.0) {
+        return Err("--print-hz must be positive".to_owned());
+    }
+    if a.seconds.is_some_and(|s| !(s.is_finite() && s >= 0.0)) {
+        return Err("--seconds must be non-negative".to_owned());
+    }
+    Ok(a)
+}
+
+/// A slow pitch oscillation θ(t) = 0.5 sin(0.5 t) rad with some roll, as the IMU would sense
+/// it at rest otherwise (thesis eq. 5.1 with g = 9.81).
+fn pitching(t: f64) -> Motion {
+    let theta = 0.5 * (0.5 * t).sin();
+    let q = 0.25 * (0.5 * t).cos();
+    let phi: f64 = 0.1;
+    let g: f64 = 9.81;
+    Motion {
+        rate_body_rps: [0.0, q, 0.0],
+        accel_body_mps2: [
+            -g * theta.sin(),
+            g * phi.sin() * theta.cos(),
+            g * phi.cos() * theta.cos(),
+        ],
+        temperature_c: 25.0 + 0.02 * t,
+    }
+}
+
+fn monitor<P: Read>(
+    mut port: Lm10Port<P>,
+    seconds: Option<f64>,
+    print_hz: f64,
+) -> Result<(), Error> {
+    let start = Instant::now();
+    let end = seconds.filter(|&s| s > 0.0).map(Duration::from_secs_f64);
+    let print_every = Duration::from_secs_f64(1.0 / print_hz);
+    let mut next_print = start;
+    let mut frames_at_print = 0u64;
+    let mut last_print = start;
+    println!(
+        "{:>6} {:>4} | {:>24} | {:>24} | {:>13} | {:>6} {:>6} {:>4} {:>5} {:>4} {:>4}",
+        "t s",
+        "cnt",
+        "rate deg/s (x y z)",
+        "accel m/s^2 (x y z)",
+        "pitch roll °",
+        "Hz",
+        "frames",
+        "csum",
+        "skip",
+        "gap",
+        "rst"
+    );
+    loop {
+        if end.is_some_and(|e| start.elapsed() >= e) {
+            break;
+        }
+        let rx = match port.read_sample() {
+            Ok(rx) => rx,
+            Err(Error::Disconnected { .. }) if seconds.is_some() => break,
+            Err(e) => return Err(e),
+        };
+        let now = rx.read_at;
+        if now >= next_print {
+            let s = rx.sample;
+            let st = port.stats();
+            let dt = now.duration_since(last_print).as_secs_f64();
+            let hz = if dt > 0.0 {
+                (st.frames - frames_at_print) as f64 / dt
+            } else {
+                0.0
+            };
+            let tilt = s.tilt(9.81);
+            let r = s.rate_body_rps.map(f64::to_degrees);
+            let a = s.accel_body_mps2;
+            println!(
+                "{:6.2} {:4} | {:7.2} {:7.2} {:7.2}  | {:7.3} {:7.3} {:7.3}  | {:6.1} {:6.1} | {:6.1} {:6} {:4} {:5} {:4} {:4}",
+                now.duration_since(start).as_secs_f64(),
+                s.counter(),
+                r[0],
+                r[1],
+                r[2],
+                a[0],
+                a[1],
+                a[2],
+                tilt.pitch_rad.to_degrees(),
+                tilt.roll_rad.to_degrees(),
+                hz,
+                st.frames,
+                st.checksum_failures,
+                st.bytes_skipped,
+                st.counter_gaps,
+                st.counter_resets
+            );
+            frames_at_print = st.frames;
+            last_print = now;
+            next_print += print_every;
+        }
+    }
+    let st = port.stats();
+    println!("link statistics: {st:?}");
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(msg) => {
+            eprintln!("{msg}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = if args.simulate {
+        let seconds = args.seconds.unwrap_or(3.0);
+        let frames = (seconds * 100.0).ceil() as u64;
+        SimulatedLm10::new(&args.config, pitching)
+            .map(|sim| {
+                Lm10Stream::new(sim, Pacing::RealTime, Some(frames))
+                    .with_corruption_every(args.corrupt_every)
+            })
+            .and_then(|stream| Lm10Port::new(stream, &args.config, PortOptions::default()))
+            .and_then(|port| monitor(port, Some(seconds), args.print_hz))
+    } else {
+        let path = args.port.clone().unwrap_or_default();
+        transport::open(
+            &path,
+            &args.config,
+            Duration::from_millis(100),
+            PortOptions::default(),
+        )
+        .and_then(|port| monitor(port, args.seconds, args.print_hz))
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("imu_monitor: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
