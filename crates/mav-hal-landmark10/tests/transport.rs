@@ -211,3 +211,34 @@ fn analytic_open_missing_port_is_an_error() {
     );
     assert!(matches!(r, Err(Error::Open { .. })));
 }
+
+/// The real-port path: `transport::open` by device name (termios with 8E2 and a read timeout)
+/// on the slave side of a pty.
+#[test]
+fn regress_open_by_path_on_a_pty() {
+    let (mut master, slave) = TTYPort::pair().expect("pty pair");
+    let path = slave.name().expect("slave name");
+    drop(slave); // reopen it by name below, as a user would
+    master.set_timeout(Duration::from_secs(1)).unwrap();
+    let cfg = Config::default();
+    let mut port = mav_hal_landmark10::transport::open(
+        &path,
+        &cfg,
+        Duration::from_millis(50),
+        PortOptions {
+            sample_timeout: Duration::from_millis(300),
+        },
+    )
+    .expect("open pty slave by path");
+    let mut sim = SimulatedLm10::new(&cfg, at_rest).unwrap();
+    let mut bytes = Vec::new();
+    for _ in 0..20 {
+        bytes.extend_from_slice(&sim.next_frame());
+    }
+    master.write_all(&bytes).unwrap();
+    for c in 0..20u8 {
+        assert_eq!(port.read_sample().unwrap().sample.counter(), c);
+    }
+    // Nothing more arrives: a timeout, not a hang.
+    assert!(matches!(port.read_sample(), Err(Error::Timeout { .. })));
+}

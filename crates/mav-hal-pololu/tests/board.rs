@@ -288,3 +288,52 @@ fn regress_pty_servo_sweep_arrives_byte_exact() {
             .all(|p| p.1 >= 1100.0 - 4.0 && p.1 <= 1900.0 + 4.0)
     );
 }
+
+/// The real-port path: `transport::open` by device name (8N1, 9600 baud) on a pty slave; the
+/// master side reads what the board would receive.
+#[test]
+fn regress_open_by_path_on_a_pty() {
+    let (mut master, slave) = TTYPort::pair().expect("pty pair");
+    let path = slave.name().expect("slave name");
+    drop(slave);
+    master.set_timeout(Duration::from_millis(300)).unwrap();
+    let neutral: Command = MiniSscCommand::new(8, 127).unwrap().into();
+    assert!(matches!(
+        mav_hal_pololu::transport::open(
+            &path,
+            Mode::MiniSsc,
+            19_200,
+            Duration::from_millis(100),
+            &[neutral]
+        ),
+        Err(Error::BaudOutOfRange { baud: 19_200, .. })
+    ));
+    assert!(matches!(
+        mav_hal_pololu::transport::open(
+            &path,
+            Mode::Pololu,
+            57_600,
+            Duration::from_millis(100),
+            &[]
+        ),
+        Err(Error::BaudOutOfRange { max: 40_000, .. })
+    ));
+    let mut link = mav_hal_pololu::transport::open(
+        &path,
+        Mode::MiniSsc,
+        9600,
+        Duration::from_millis(100),
+        &[neutral],
+    )
+    .expect("open pty slave by path");
+    link.send(&MiniSscCommand::new(9, 0).unwrap().into())
+        .unwrap();
+    link.go_safe().unwrap();
+    let mut got = Vec::new();
+    let mut buf = [0u8; 16];
+    while got.len() < 6 {
+        let n = master.read(&mut buf).expect("bytes from the link");
+        got.extend_from_slice(&buf[..n]);
+    }
+    assert_eq!(got, [0xFF, 0x09, 0x00, 0xFF, 0x08, 0x7F]);
+}
