@@ -1,0 +1,5 @@
+//! Benches of mav-linear (see the crate README).
+use criterion::{Criterion, criterion_group, criterion_main};
+fn bench(_c: &mut Criterion) {}
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,28 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+
+pub mod derivatives;
+mod error;
+pub mod formulas;
+mod linalg;
+pub mod models;
+pub mod modes;
+#[cfg(feature = "plot")]
+pub mod plot;
+pub mod quality;
+pub mod root_locus;
+mod state_space;
+pub mod tf;
+pub mod thesis;
+pub mod time;
+
+pub use derivatives::{
+    Axes, AxisSystem, Body, LateralDerivatives, LongitudinalDerivatives, MuConvention,
+    ReferenceCondition, Stability,
+};
+pub use error::{LinearError, Result};
+pub use formulas::DerivativeInputs;
+pub use linalg::C64;
+pub use modes::{Mode, ModeKind, Modes, lateral_modes, longitudinal_modes};
+pub use state_space::{Eigen, StateSpace};
+pub use tf::{BodePoint, TransferFunction};

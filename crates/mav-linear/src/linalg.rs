@@ -1,0 +1,213 @@
+//! Dense eigen problems through faer. faer types stay inside this module.
+
+use crate::error::{LinearError, Result};
+use faer::Mat;
+use nalgebra::{Complex, DMatrix};
+
+/// `Complex<f64>` as used in the public API (nalgebra's re-export of `num_complex`).
+pub type C64 = Complex<f64>;
+
+fn to_faer(a: &DMatrix<f64>) -> Mat<f64> {
+    Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}
+
+fn c(z: faer::c64) -> C64 {
+    C64::new(z.re, z.im)
+}
+
+/// Eigenvalues of a square real matrix (unsorted).
+pub(crate) fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<C64>> {
+    let n = a.nrows();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let m = to_faer(a);
+    let s = m
+        .eigenvalues()
+        .map_err(|_| LinearError::EigenNotConverged { n })?;
+    Ok(s.into_iter().map(c).collect())
+}
+
+/// Eigenvalues and right eigenvectors (columns, unit 2-norm) of a square real matrix.
+pub(crate) fn eigen(a: &DMatrix<f64>) -> Result<(Vec<C64>, DMatrix<C64>)> {
+    let n = a.nrows();
+    if n == 0 {
+        return Ok((Vec::new(), DMatrix::zeros(0, 0)));
+    }
+    let m = to_faer(a);
+    let e = m
+        .eigen()
+        .map_err(|_| LinearError::EigenNotConverged { n })?;
+    let s = e.S();
+    let u = e.U();
+    let values: Vec<C64> = (0..n).map(|i| c(s[i])).collect();
+    let mut vectors = DMatrix::from_fn(n, n, |i, j| c(u[(i, j)]));
+    for mut col in vectors.column_iter_mut() {
+        let norm = col.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            col.iter_mut().for_each(|z| *z /= norm);
+        }
+    }
+    Ok((values, vectors))
+}
+
+/// Generalised eigenvalues `(alpha, beta)` of the pencil `A - s E`: `s = alpha / beta`.
+pub(crate) fn generalized_eigenvalues(
+    a: &DMatrix<f64>,
+    e: &DMatrix<f64>,
+) -> Result<Vec<(C64, C64)>> {
+    let n = a.nrows();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let ma = to_faer(a);
+    let me = to_faer(e);
+    let g = ma
+        .generalized_eigen(&me)
+        .map_err(|_| LinearError::EigenNotConverged { n })?;
+    let sa = g.S_a();
+    let sb = g.S_b();
+    Ok((0..n).map(|i| (c(sa[i]), c(sb[i]))).collect())
+}
+
+/// Roots of a real polynomial given in descending powers (leading coefficient non-zero),
+/// as the eigenvalues of its companion matrix.
+pub(crate) fn poly_roots(coeffs: &[f64]) -> Result<Vec<C64>> {
+    let first = coeffs.iter().position(|&x| x != 0.0);
+    let Some(first) = first else {
+        return Err(LinearError::DegeneratePolynomial {
+            name: "p",
+            reason: "all coefficients are zero",
+        });
+    };
+    let p = &coeffs[first..];
+    for (i, &x) in p.iter().enumerate() {
+        crate::error::finite("polynomial coefficient", x).map_err(|_| LinearError::NonFinite {
+            name: "polynomial coefficient",
+            row: 0,
+            col: i,
+            value: x,
+        })?;
+    }
+    let n = p.len() - 1;
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let lead = p[0];
+    let mut comp = DMatrix::<f64>::zeros(n, n);
+    for j in 0..n {
+        comp[(0, j)] = -p[j + 1] / lead;
+    }
+    for i in 1..n {
+        comp[(i, i - 1)] = 1.0;
+    }
+    eigenvalues(&comp)
+}
+
+/// Sorts roots by the crate's stated rule: ascending modulus, then ascending real part,
+/// then the member with positive imaginary part first.
+pub(crate) fn sort_roots(r: &mut [C64]) {
+    r.sort_by(|a, b| {
+        a.norm()
+            .total_cmp(&b.norm())
+            .then(a.re.total_cmp(&b.re))
+            .then(b.im.total_cmp(&a.im))
+    });
+}
+
+/// Makes a set of roots of a real polynomial exactly conjugate-symmetric: members with
+/// `|im| <= tol * (1 + |z|)` become real, the others are paired with their nearest conjugate
+/// and the pair is replaced by its mean.
+pub(crate) fn symmetrize(r: &mut [C64], tol: f64) {
+    let n = r.len();
+    let mut used = vec![false; n];
+    for i in 0..n {
+        if used[i] {
+            continue;
+        }
+        let z = r[i];
+        if z.im.abs() <= tol * (1.0 + z.norm()) {
+            r[i] = C64::new(z.re, 0.0);
+            used[i] = true;
+            continue;
+        }
+        let mut best = None;
+        let mut best_d = f64::INFINITY;
+        for (j, w) in r.iter().enumerate().skip(i + 1) {
+            if used[j] || w.im * z.im >= 0.0 {
+                continue;
+            }
+            let d = (w - z.conj()).norm();
+            if d < best_d {
+                best_d = d;
+                best = Some(j);
+            }
+        }
+        used[i] = true;
+        if let Some(j) = best {
+            used[j] = true;
+            let re = 0.5 * (z.re + r[j].re);
+            let im = 0.5 * (z.im.abs() + r[j].im.abs());
+            r[i] = C64::new(re, im * z.im.signum());
+            r[j] = C64::new(re, -im * z.im.signum());
+        }
+    }
+}
+
+/// Expands `prod (s - r_i)` into descending real coefficients (imaginary parts dropped).
+pub(crate) fn poly_from_roots(roots: &[C64]) -> Vec<f64> {
+    let mut p = vec![C64::new(1.0, 0.0)];
+    for &r in roots {
+        p.push(C64::new(0.0, 0.0));
+        for k in (1..p.len()).rev() {
+            let prev = p[k - 1];
+            p[k] -= r * prev;
+        }
+    }
+    p.into_iter().map(|z| z.re).collect()
+}
+
+/// Evaluates a real polynomial (descending powers) at a complex point (Horner).
+pub(crate) fn polyval(p: &[f64], s: C64) -> C64 {
+    p.iter().fold(C64::new(0.0, 0.0), |acc, &a| acc * s + a)
+}
+
+/// Descending-power derivative.
+pub(crate) fn polyder(p: &[f64]) -> Vec<f64> {
+    let n = p.len();
+    if n <= 1 {
+        return vec![0.0];
+    }
+    p[..n - 1]
+        .iter()
+        .enumerate()
+        .map(|(i, &a)| a * (n - 1 - i) as f64)
+        .collect()
+}
+
+/// Product of two descending-power polynomials.
+pub(crate) fn polymul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    if a.is_empty() || b.is_empty() {
+        return Vec::new();
+    }
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, &x) in a.iter().enumerate() {
+        for (j, &y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+/// Difference `a - b` of descending-power polynomials (aligned at the constant term).
+pub(crate) fn polysub(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let n = a.len().max(b.len());
+    let mut out = vec![0.0; n];
+    for (i, &x) in a.iter().enumerate() {
+        out[n - a.len() + i] += x;
+    }
+    for (i, &y) in b.iter().enumerate() {
+        out[n - b.len() + i] -= y;
+    }
+    out
+}

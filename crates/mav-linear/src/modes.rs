@@ -1,0 +1,258 @@
+//! Dynamic modes: identification and characteristics.
+//!
+//! ```text
+//! lambda = sigma + j omega_d
+//! omega_n = |lambda|,  zeta = -sigma / omega_n,  omega_d = |Im lambda|
+//! time constant T = -1 / sigma (thesis eq 4.52 convention: T = -1/s, negative if unstable)
+//! time to half amplitude   t_half   = ln 2 / (-sigma)   (sigma < 0)
+//! time to double amplitude t_double = ln 2 / sigma      (sigma > 0)
+//! ```
+//!
+//! Identification rule (stated; eigenvalue order is otherwise unspecified):
+//! * Longitudinal (`u, w, q, theta`, optionally `h`): eigenvalues with
+//!   `|lambda| <= 1e-9 (1 + max |lambda|)` are the altitude mode. Of the remaining four, the two
+//!   of largest modulus form the short period, the two of smallest modulus the phugoid (a
+//!   complex pair is one oscillatory mode; two real roots are reported as two aperiodic roots
+//!   of that mode).
+//! * Lateral (`beta, p, r, phi, psi`): near-zero eigenvalues (same test) are the heading mode.
+//!   Of the remaining four: if there is exactly one complex pair it is the Dutch roll, the real
+//!   root of largest modulus the roll, the other the spiral. If there are two complex pairs,
+//!   the pair whose eigenvector has the larger `(|beta| + |r|)/(|p| + |phi|)` share is the
+//!   Dutch roll and the other is a coupled roll-spiral oscillation. With four real roots the
+//!   largest modulus is the roll, the smallest the spiral, the middle two the (aperiodic)
+//!   Dutch roll.
+
+use crate::error::{LinearError, Result};
+use crate::linalg::C64;
+use crate::state_space::{Eigen, StateSpace};
+use core::f64::consts::LN_2;
+
+/// Which mode an eigenvalue belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ModeKind {
+    /// Longitudinal short period.
+    ShortPeriod,
+    /// Longitudinal phugoid.
+    Phugoid,
+    /// Altitude (integrator) mode.
+    Altitude,
+    /// Lateral Dutch roll.
+    DutchRoll,
+    /// Lateral roll subsidence.
+    Roll,
+    /// Lateral spiral.
+    Spiral,
+    /// Coupled roll-spiral oscillation (only when the lateral roots form two complex pairs).
+    RollSpiral,
+    /// Heading (integrator) mode.
+    Heading,
+}
+
+/// One mode: an eigenvalue (upper half plane for a pair) and its eigenvector.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// The mode's identity.
+    pub kind: ModeKind,
+    /// Eigenvalue (for a complex pair, the member with positive imaginary part).
+    pub eigenvalue: C64,
+    /// Unit-norm eigenvector of `eigenvalue`.
+    pub eigenvector: Vec<C64>,
+}
+
+impl Mode {
+    /// `true` for a complex pair.
+    pub fn is_oscillatory(&self) -> bool {
+        self.eigenvalue.im != 0.0
+    }
+    /// Natural frequency `|lambda|` (rad/s).
+    pub fn natural_frequency(&self) -> f64 {
+        self.eigenvalue.norm()
+    }
+    /// Damping ratio `-Re(lambda)/|lambda|` (+-1 for a real root, NaN for lambda = 0).
+    pub fn damping_ratio(&self) -> f64 {
+        -self.eigenvalue.re / self.eigenvalue.norm()
+    }
+    /// Damped frequency `|Im lambda|` (rad/s).
+    pub fn damped_frequency(&self) -> f64 {
+        self.eigenvalue.im.abs()
+    }
+    /// Period `2 pi / omega_d` (s) (infinite for a real root).
+    pub fn period(&self) -> f64 {
+        core::f64::consts::TAU / self.damped_frequency()
+    }
+    /// Time constant `-1/Re(lambda)` (s) (thesis convention; negative if unstable).
+    pub fn time_constant(&self) -> f64 {
+        -1.0 / self.eigenvalue.re
+    }
+    /// Time to half amplitude `ln2 / -Re(lambda)` (s), `None` if not decaying.
+    pub fn time_to_half(&self) -> Option<f64> {
+        (self.eigenvalue.re < 0.0).then(|| LN_2 / -self.eigenvalue.re)
+    }
+    /// Time to double amplitude `ln2 / Re(lambda)` (s), `None` if not growing.
+    pub fn time_to_double(&self) -> Option<f64> {
+        (self.eigenvalue.re > 0.0).then(|| LN_2 / self.eigenvalue.re)
+    }
+}
+
+/// Modes found in a system, in the order of the identification rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Modes {
+    /// The modes (a complex pair appears once; two real roots of one mode appear twice).
+    pub modes: Vec<Mode>,
+}
+
+impl Modes {
+    /// The first mode of a kind.
+    pub fn get(&self, kind: ModeKind) -> Option<&Mode> {
+        self.modes.iter().find(|m| m.kind == kind)
+    }
+    /// All modes of a kind.
+    pub fn all(&self, kind: ModeKind) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().filter(move |m| m.kind == kind)
+    }
+}
+
+fn column(e: &Eigen, k: usize) -> Vec<C64> {
+    e.vectors.column(k).iter().copied().collect()
+}
+
+fn split(e: &Eigen) -> (Vec<usize>, Vec<usize>) {
+    let big = e.values.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let tol = 1e-9 * (1.0 + big);
+    (0..e.values.len()).partition(|&k| e.values[k].norm() <= tol)
+}
+
+/// One entry per mode: complex pairs keep only the member with `im > 0`.
+fn representatives(e: &Eigen, idx: &[usize]) -> Vec<usize> {
+    idx.iter()
+        .copied()
+        .filter(|&k| e.values[k].im >= 0.0)
+        .collect()
+}
+
+/// Identifies the longitudinal modes of a `u, w, q, theta (, h)` model.
+///
+/// # Errors
+/// [`LinearError::DimensionMismatch`] unless the system has 4 or 5 states,
+/// [`LinearError::EigenNotConverged`].
+pub fn longitudinal_modes(sys: &StateSpace) -> Result<Modes> {
+    let n = sys.n_states();
+    if n != 4 && n != 5 {
+        return Err(LinearError::DimensionMismatch {
+            name: "A (longitudinal)",
+            rows: n,
+            cols: n,
+            expected_rows: 4,
+            expected_cols: 4,
+        });
+    }
+    let e = sys.eigen()?;
+    let (zero, mut rest) = split(&e);
+    let mut modes = Vec::new();
+    // If fewer than n-4 roots are (numerically) zero, the smallest ones are the altitude mode.
+    let mut zero = zero;
+    rest.sort_by(|&a, &b| e.values[a].norm().total_cmp(&e.values[b].norm()));
+    while rest.len() > 4 {
+        zero.push(rest.remove(0));
+    }
+    for &k in &zero {
+        modes.push(Mode {
+            kind: ModeKind::Altitude,
+            eigenvalue: e.values[k],
+            eigenvector: column(&e, k),
+        });
+    }
+    // rest: ascending modulus; first two phugoid, last two short period
+    let (ph, sp) = rest.split_at(rest.len().min(2));
+    for (kind, set) in [(ModeKind::ShortPeriod, sp), (ModeKind::Phugoid, ph)] {
+        for k in representatives(&e, set) {
+            modes.push(Mode {
+                kind,
+                eigenvalue: e.values[k],
+                eigenvector: column(&e, k),
+            });
+        }
+    }
+    Ok(Modes { modes })
+}
+
+/// Identifies the lateral-directional modes of a `beta, p, r, phi, psi` model.
+///
+/// # Errors
+/// [`LinearError::DimensionMismatch`] unless the system has 5 states,
+/// [`LinearError::EigenNotConverged`].
+pub fn lateral_modes(sys: &StateSpace) -> Result<Modes> {
+    let n = sys.n_states();
+    if n != 5 {
+        return Err(LinearError::DimensionMismatch {
+            name: "A (lateral)",
+            rows: n,
+            cols: n,
+            expected_rows: 5,
+            expected_cols: 5,
+        });
+    }
+    let e = sys.eigen()?;
+    let (mut zero, mut rest) = split(&e);
+    rest.sort_by(|&a, &b| e.values[a].norm().total_cmp(&e.values[b].norm()));
+    while rest.len() > 4 {
+        zero.push(rest.remove(0));
+    }
+    let mut modes = Vec::new();
+    let mk = |kind, k: usize| Mode {
+        kind,
+        eigenvalue: e.values[k],
+        eigenvector: column(&e, k),
+    };
+    let complex: Vec<usize> = rest
+        .iter()
+        .copied()
+        .filter(|&k| e.values[k].im > 0.0)
+        .collect();
+    let real: Vec<usize> = rest
+        .iter()
+        .copied()
+        .filter(|&k| e.values[k].im == 0.0)
+        .collect();
+    match complex.len() {
+        1 => {
+            modes.push(mk(ModeKind::DutchRoll, complex[0]));
+            if let (Some(&roll), Some(&spiral)) = (real.last(), real.first()) {
+                modes.push(mk(ModeKind::Roll, roll));
+                if spiral != roll {
+                    modes.push(mk(ModeKind::Spiral, spiral));
+                }
+            }
+        }
+        2 => {
+            let share = |k: usize| {
+                let v = e.vectors.column(k);
+                (v[0].norm() + v[2].norm()) / (v[1].norm() + v[3].norm()).max(f64::MIN_POSITIVE)
+            };
+            let (dr, rs) = if share(complex[0]) >= share(complex[1]) {
+                (complex[0], complex[1])
+            } else {
+                (complex[1], complex[0])
+            };
+            modes.push(mk(ModeKind::DutchRoll, dr));
+            modes.push(mk(ModeKind::RollSpiral, rs));
+        }
+        _ => {
+            // all real: largest = roll, smallest = spiral, middle = aperiodic Dutch roll
+            if let Some(&roll) = real.last() {
+                modes.push(mk(ModeKind::Roll, roll));
+            }
+            for &k in real.iter().skip(1).take(real.len().saturating_sub(2)) {
+                modes.push(mk(ModeKind::DutchRoll, k));
+            }
+            if real.len() > 1 {
+                modes.push(mk(ModeKind::Spiral, real[0]));
+            }
+        }
+    }
+    for &k in &zero {
+        modes.push(mk(ModeKind::Heading, k));
+    }
+    Ok(Modes { modes })
+}

@@ -1,0 +1,424 @@
+//! Continuous-time linear state-space systems with named states, inputs and outputs.
+//!
+//! ```text
+//! x' = A x + B u        A: n x n, B: n x m
+//! y  = C x + D u        C: p x n, D: p x m
+//! ```
+
+use crate::error::{LinearError, Result};
+use crate::linalg::{self, C64};
+use crate::tf::TransferFunction;
+use nalgebra::{DMatrix, DVector};
+
+/// A validated continuous-time state-space model `(A, B, C, D)` with labels.
+///
+/// Construction checks every dimension and that every entry is finite.
+///
+/// ```
+/// use mav_linear::StateSpace;
+/// use nalgebra::DMatrix;
+/// let m = |v| DMatrix::from_element(1, 1, v);
+/// let sys = StateSpace::new(m(-1.0), m(1.0), m(1.0), m(0.0))?;
+/// assert_eq!(sys.poles()?[0].re, -1.0);
+/// # Ok::<(), mav_linear::LinearError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpace {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+    states: Vec<String>,
+    inputs: Vec<String>,
+    outputs: Vec<String>,
+}
+
+/// Eigenvalues and unit-norm right eigenvectors (columns) of `A`, sorted by the crate rule
+/// (ascending modulus, then ascending real part, then positive imaginary part first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Eigen {
+    /// Eigenvalues.
+    pub values: Vec<C64>,
+    /// Eigenvectors, column `i` belongs to `values(i)`.
+    pub vectors: DMatrix<C64>,
+}
+
+fn check(name: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Result<()> {
+    if m.nrows() != rows || m.ncols() != cols {
+        return Err(LinearError::DimensionMismatch {
+            name,
+            rows: m.nrows(),
+            cols: m.ncols(),
+            expected_rows: rows,
+            expected_cols: cols,
+        });
+    }
+    for j in 0..cols {
+        for i in 0..rows {
+            let v = m[(i, j)];
+            if !v.is_finite() {
+                return Err(LinearError::NonFinite {
+                    name,
+                    row: i,
+                    col: j,
+                    value: v,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn default_labels(prefix: &str, n: usize) -> Vec<String> {
+    (0..n).map(|i| format!("{prefix}{i}")).collect()
+}
+
+impl StateSpace {
+    /// Builds a system from its four matrices, with labels `x0.., u0.., y0..`.
+    ///
+    /// # Errors
+    /// [`LinearError::DimensionMismatch`] if `B`, `C` or `D` do not fit `A` (square, n x n),
+    /// [`LinearError::NonFinite`] for a NaN or infinite entry (with its position).
+    pub fn new(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, d: DMatrix<f64>) -> Result<Self> {
+        let n = a.nrows();
+        check("A", &a, n, n)?;
+        let m = b.ncols();
+        check("B", &b, n, m)?;
+        let p = c.nrows();
+        check("C", &c, p, n)?;
+        check("D", &d, p, m)?;
+        Ok(Self {
+            a,
+            b,
+            c,
+            d,
+            states: default_labels("x", n),
+            inputs: default_labels("u", m),
+            outputs: default_labels("y", p),
+        })
+    }
+
+    /// Replaces the labels.
+    ///
+    /// # Errors
+    /// [`LinearError::LabelCount`] if a list does not have one label per state/input/output.
+    pub fn with_labels(
+        mut self,
+        states: &[&str],
+        inputs: &[&str],
+        outputs: &[&str],
+    ) -> Result<Self> {
+        for (kind, got, expected) in [
+            ("state", states.len(), self.n_states()),
+            ("input", inputs.len(), self.n_inputs()),
+            ("output", outputs.len(), self.n_outputs()),
+        ] {
+            if got != expected {
+                return Err(LinearError::LabelCount {
+                    kind,
+                    got,
+                    expected,
+                });
+            }
+        }
+        self.states = states.iter().map(|s| (*s).to_owned()).collect();
+        self.inputs = inputs.iter().map(|s| (*s).to_owned()).collect();
+        self.outputs = outputs.iter().map(|s| (*s).to_owned()).collect();
+        Ok(self)
+    }
+
+    /// `A` (n x n).
+    pub fn a(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    /// `B` (n x m).
+    pub fn b(&self) -> &DMatrix<f64> {
+        &self.b
+    }
+    /// `C` (p x n).
+    pub fn c(&self) -> &DMatrix<f64> {
+        &self.c
+    }
+    /// `D` (p x m).
+    pub fn d(&self) -> &DMatrix<f64> {
+        &self.d
+    }
+    /// Number of states n.
+    pub fn n_states(&self) -> usize {
+        self.a.nrows()
+    }
+    /// Number of inputs m.
+    pub fn n_inputs(&self) -> usize {
+        self.b.ncols()
+    }
+    /// Number of outputs p.
+    pub fn n_outputs(&self) -> usize {
+        self.c.nrows()
+    }
+    /// State labels.
+    pub fn states(&self) -> &[String] {
+        &self.states
+    }
+    /// Input labels.
+    pub fn inputs(&self) -> &[String] {
+        &self.inputs
+    }
+    /// Output labels.
+    pub fn outputs(&self) -> &[String] {
+        &self.outputs
+    }
+
+    fn find(kind: &'static str, labels: &[String], label: &str) -> Result<usize> {
+        labels
+            .iter()
+            .position(|l| l == label)
+            .ok_or_else(|| LinearError::UnknownLabel {
+                kind,
+                label: label.to_owned(),
+            })
+    }
+    /// Index of a state label.
+    ///
+    /// # Errors
+    /// [`LinearError::UnknownLabel`].
+    pub fn state_index(&self, label: &str) -> Result<usize> {
+        Self::find("state", &self.states, label)
+    }
+    /// Index of an input label.
+    ///
+    /// # Errors
+    /// [`LinearError::UnknownLabel`].
+    pub fn input_index(&self, label: &str) -> Result<usize> {
+        Self::find("input", &self.inputs, label)
+    }
+    /// Index of an output label.
+    ///
+    /// # Errors
+    /// [`LinearError::UnknownLabel`].
+    pub fn output_index(&self, label: &str) -> Result<usize> {
+        Self::find("output", &self.outputs, label)
+    }
+
+    fn check_io(&self, input: usize, output: usize) -> Result<()> {
+        if input >= self.n_inputs() {
+            return Err(LinearError::IndexOutOfRange {
+                kind: "input",
+                index: input,
+                count: self.n_inputs(),
+            });
+        }
+        if output >= self.n_outputs() {
+            return Err(LinearError::IndexOutOfRange {
+                kind: "output",
+                index: output,
+                count: self.n_outputs(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The single-input single-output subsystem from `input` to `output`.
+    ///
+    /// # Errors
+    /// [`LinearError::IndexOutOfRange`].
+    pub fn siso(&self, input: usize, output: usize) -> Result<StateSpace> {
+        self.check_io(input, output)?;
+        Ok(StateSpace {
+            a: self.a.clone(),
+            b: self.b.columns(input, 1).into_owned(),
+            c: self.c.rows(output, 1).into_owned(),
+            d: DMatrix::from_element(1, 1, self.d[(output, input)]),
+            states: self.states.clone(),
+            inputs: vec![self.inputs[input].clone()],
+            outputs: vec![self.outputs[output].clone()],
+        })
+    }
+
+    /// Poles: eigenvalues of `A`, sorted by the crate rule (ascending modulus, then real part,
+    /// positive imaginary part first), conjugate pairs made exactly symmetric.
+    ///
+    /// # Errors
+    /// [`LinearError::EigenNotConverged`].
+    pub fn poles(&self) -> Result<Vec<C64>> {
+        let mut p = linalg::eigenvalues(&self.a)?;
+        linalg::symmetrize(&mut p, 1e-13);
+        linalg::sort_roots(&mut p);
+        Ok(p)
+    }
+
+    /// Eigenvalues and eigenvectors of `A` (faer), sorted like [`StateSpace::poles`].
+    ///
+    /// # Errors
+    /// [`LinearError::EigenNotConverged`].
+    pub fn eigen(&self) -> Result<Eigen> {
+        let (vals, vecs) = linalg::eigen(&self.a)?;
+        let mut idx: Vec<usize> = (0..vals.len()).collect();
+        let mut keyed: Vec<C64> = vals.clone();
+        linalg::symmetrize(&mut keyed, 1e-13);
+        idx.sort_by(|&i, &j| {
+            let (a, b) = (keyed[i], keyed[j]);
+            a.norm()
+                .total_cmp(&b.norm())
+                .then(a.re.total_cmp(&b.re))
+                .then(b.im.total_cmp(&a.im))
+        });
+        let values = idx.iter().map(|&i| keyed[i]).collect();
+        let vectors = DMatrix::from_fn(vecs.nrows(), vecs.ncols(), |r, k| vecs[(r, idx[k])]);
+        Ok(Eigen { values, vectors })
+    }
+
+    /// Markov parameters `C A^k B` (k = 0..n-1) of a SISO pair and the relative degree
+    /// (`0` if `D != 0`; `None` if the transfer function is identically zero).
+    fn relative_degree(&self, input: usize, output: usize) -> (Option<usize>, f64) {
+        let n = self.n_states();
+        let d = self.d[(output, input)];
+        if d != 0.0 {
+            return (Some(0), d);
+        }
+        let c = self.c.row(output).transpose();
+        let mut v: DVector<f64> = self.b.column(input).into_owned();
+        let a_norm = self.a.norm().max(f64::MIN_POSITIVE);
+        let cn = c.norm();
+        let mut scale = cn * v.norm();
+        for k in 0..n {
+            let mk = c.dot(&v);
+            // Relative test: C A^k B against |C| |A|^k |B|; exact structural zeros are 0.
+            if mk != 0.0 && mk.abs() > 1e-12 * scale {
+                return (Some(k + 1), mk);
+            }
+            v = &self.a * v;
+            scale *= a_norm;
+        }
+        (None, 0.0)
+    }
+
+    /// Transfer function from `input` to `output` in factored form (gain, zeros, poles).
+    ///
+    /// ```text
+    /// G(s) = C (sI - A)^-1 B + D = K prod(s - z_i) / prod(s - p_i)
+    /// poles: eigenvalues of A (faer)
+    /// zeros: finite generalised eigenvalues of the Rosenbrock pencil
+    ///        (A B; C D) - s (I 0; 0 0)   (QZ, Emami-Naeini & Van Dooren 1982)
+    ///        the n - r most finite ones, r = relative degree from the Markov parameters
+    /// K:     D if D != 0, otherwise the first non-zero Markov parameter C A^(r-1) B
+    /// ```
+    /// No pole-zero cancellation is done here (see [`TransferFunction::cancel`]).
+    ///
+    /// # Errors
+    /// [`LinearError::IndexOutOfRange`], [`LinearError::EigenNotConverged`].
+    pub fn transfer_function(&self, input: usize, output: usize) -> Result<TransferFunction> {
+        self.check_io(input, output)?;
+        let poles = self.poles()?;
+        self.transfer_function_with_poles(input, output, &poles)
+    }
+
+    /// Transfer function by labels, see [`StateSpace::transfer_function`].
+    ///
+    /// # Errors
+    /// [`LinearError::UnknownLabel`], [`LinearError::EigenNotConverged`].
+    pub fn transfer_function_by_label(
+        &self,
+        input: &str,
+        output: &str,
+    ) -> Result<TransferFunction> {
+        self.transfer_function(self.input_index(input)?, self.output_index(output)?)
+    }
+
+    /// All transfer functions, `(output)(input)`, sharing one eigenvalue computation.
+    ///
+    /// # Errors
+    /// [`LinearError::EigenNotConverged`].
+    pub fn transfer_functions(&self) -> Result<Vec<Vec<TransferFunction>>> {
+        let poles = self.poles()?;
+        (0..self.n_outputs())
+            .map(|o| {
+                (0..self.n_inputs())
+                    .map(|i| self.transfer_function_with_poles(i, o, &poles))
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn transfer_function_with_poles(
+        &self,
+        input: usize,
+        output: usize,
+        poles: &[C64],
+    ) -> Result<TransferFunction> {
+        let n = self.n_states();
+        let (r, gain) = self.relative_degree(input, output);
+        let Some(r) = r else {
+            return TransferFunction::new(0.0, Vec::new(), poles.to_vec());
+        };
+        let nz = n - r.min(n);
+        let mut zeros = Vec::with_capacity(nz);
+        if nz > 0 {
+            let (l, m) = self.pencil(&[input], &[output]);
+            let mut ev = linalg::generalized_eigenvalues(&l, &m)?;
+            // most finite first: largest |beta| / (|alpha| + |beta|)
+            ev.sort_by(|x, y| {
+                let fx = x.1.norm() / (x.0.norm() + x.1.norm());
+                let fy = y.1.norm() / (y.0.norm() + y.1.norm());
+                fy.total_cmp(&fx)
+            });
+            zeros.extend(ev.iter().take(nz).map(|(a, b)| a / b));
+            linalg::symmetrize(&mut zeros, 1e-10);
+            linalg::sort_roots(&mut zeros);
+        }
+        TransferFunction::new(gain, zeros, poles.to_vec())
+    }
+
+    fn pencil(&self, inputs: &[usize], outputs: &[usize]) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.n_states();
+        let m = inputs.len();
+        let p = outputs.len();
+        let mut l = DMatrix::zeros(n + p, n + m);
+        let mut e = DMatrix::zeros(n + p, n + m);
+        l.view_mut((0, 0), (n, n)).copy_from(&self.a);
+        for (k, &i) in inputs.iter().enumerate() {
+            l.view_mut((0, n + k), (n, 1)).copy_from(&self.b.column(i));
+        }
+        for (k, &o) in outputs.iter().enumerate() {
+            l.view_mut((n + k, 0), (1, n)).copy_from(&self.c.row(o));
+            for (q, &i) in inputs.iter().enumerate() {
+                l[(n + k, n + q)] = self.d[(o, i)];
+            }
+        }
+        for i in 0..n {
+            e[(i, i)] = 1.0;
+        }
+        (l, e)
+    }
+
+    /// Invariant (transmission) zeros of a square system (as many outputs as inputs): the
+    /// finite generalised eigenvalues of the Rosenbrock pencil. For a SISO system the count is
+    /// `n - r` (relative degree, as in [`StateSpace::transfer_function`]); for a MIMO system
+    /// an eigenvalue counts as finite if `|s| <= 1e8 (1 + ||(A B; C D)||_F)`.
+    ///
+    /// # Errors
+    /// [`LinearError::NotSquare`], [`LinearError::EigenNotConverged`].
+    pub fn zeros(&self) -> Result<Vec<C64>> {
+        let (m, p) = (self.n_inputs(), self.n_outputs());
+        if m != p {
+            return Err(LinearError::NotSquare {
+                inputs: m,
+                outputs: p,
+            });
+        }
+        if m == 1 {
+            return Ok(self.transfer_function(0, 0)?.zeros().to_vec());
+        }
+        let ins: Vec<usize> = (0..m).collect();
+        let (l, e) = self.pencil(&ins, &ins);
+        let limit = 1e8 * (1.0 + l.norm());
+        let ev = linalg::generalized_eigenvalues(&l, &e)?;
+        let mut z: Vec<C64> = ev
+            .iter()
+            .filter(|(a, b)| b.norm() > 0.0 && (a / b).norm() <= limit)
+            .map(|(a, b)| a / b)
+            .collect();
+        linalg::symmetrize(&mut z, 1e-10);
+        linalg::sort_roots(&mut z);
+        Ok(z)
+    }
+}

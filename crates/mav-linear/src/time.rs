@@ -1,0 +1,298 @@
+//! Time responses by exact zero-order-hold discretisation.
+//!
+//! ```text
+//! exp([[A, B], [0, 0]] dt) = [[Phi, Gamma], [0, I]]     (Pade 13, scaling and squaring,
+//!                                                        Higham 2005)
+//! x[k+1] = Phi x[k] + Gamma u[k],  y[k] = C x[k] + D u[k],  t_k = k dt
+//! ```
+//! For a piecewise-constant input (a step) the samples are exact up to rounding. The impulse
+//! response is `y(t_k) = C Phi^k B` (the `D delta(t)` term is not sampled).
+
+use crate::error::{LinearError, Result, positive};
+use crate::state_space::StateSpace;
+use nalgebra::DMatrix;
+
+/// Matrix exponential by the degree-13 Pade approximant with scaling and squaring
+/// (N. J. Higham, SIAM J. Matrix Anal. Appl. 26(4), 2005, Algorithm 2.3 for m = 13).
+///
+/// # Errors
+/// [`LinearError::DimensionMismatch`] for a non-square matrix, [`LinearError::NonFinite`]
+/// for a non-finite entry.
+pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(LinearError::DimensionMismatch {
+            name: "expm argument",
+            rows: n,
+            cols: a.ncols(),
+            expected_rows: n,
+            expected_cols: n,
+        });
+    }
+    if let Some((k, v)) = a.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(LinearError::NonFinite {
+            name: "expm argument",
+            row: k % n.max(1),
+            col: k / n.max(1),
+            value: *v,
+        });
+    }
+    const B: [f64; 14] = [
+        64764752532480000.0,
+        32382376266240000.0,
+        7771770303897600.0,
+        1187353796428800.0,
+        129060195264000.0,
+        10559470521600.0,
+        670442572800.0,
+        33522128640.0,
+        1323241920.0,
+        40840800.0,
+        960960.0,
+        16380.0,
+        182.0,
+        1.0,
+    ];
+    const THETA13: f64 = 5.371920351148152;
+    let norm1 = (0..n)
+        .map(|j| a.column(j).iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let s = if norm1 > THETA13 {
+        (norm1 / THETA13).log2().ceil() as i32
+    } else {
+        0
+    };
+    let a = a * 2f64.powi(-s);
+    let id = DMatrix::<f64>::identity(n, n);
+    let a2 = &a * &a;
+    let a4 = &a2 * &a2;
+    let a6 = &a2 * &a4;
+    let u_inner = &a6 * (&a6 * B[13] + &a4 * B[11] + &a2 * B[9])
+        + &a6 * B[7]
+        + &a4 * B[5]
+        + &a2 * B[3]
+        + &id * B[1];
+    let u = &a * u_inner;
+    let v = &a6 * (&a6 * B[12] + &a4 * B[10] + &a2 * B[8])
+        + &a6 * B[6]
+        + &a4 * B[4]
+        + &a2 * B[2]
+        + &id * B[0];
+    let p = &v + &u;
+    let q = &v - &u;
+    let lu = q.lu();
+    let mut r = lu.solve(&p).ok_or(LinearError::InvalidParameter {
+        name: "expm argument norm",
+        value: norm1,
+        reason: "Pade denominator is singular",
+    })?;
+    for _ in 0..s {
+        r = &r * &r;
+    }
+    Ok(r)
+}
+
+/// A zero-order-hold discretisation of a [`StateSpace`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Discrete {
+    /// `Phi = exp(A dt)`.
+    pub phi: DMatrix<f64>,
+    /// `Gamma = int_0^dt exp(A t) dt B`.
+    pub gamma: DMatrix<f64>,
+    /// `C`.
+    pub c: DMatrix<f64>,
+    /// `D`.
+    pub d: DMatrix<f64>,
+    /// Sample time (s).
+    pub dt_s: f64,
+}
+
+/// Sampled response: `y(output)(k)` at `t(k)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeResponse {
+    /// Sample times (s).
+    pub t: Vec<f64>,
+    /// Outputs, one vector per output.
+    pub y: Vec<Vec<f64>>,
+}
+
+impl Discrete {
+    /// Exact ZOH discretisation with sample time `dt_s`.
+    ///
+    /// # Errors
+    /// [`LinearError::InvalidParameter`] for `dt_s <= 0`, [`LinearError::NonFinite`].
+    pub fn zoh(sys: &StateSpace, dt_s: f64) -> Result<Self> {
+        positive("dt_s", dt_s)?;
+        let (n, m) = (sys.n_states(), sys.n_inputs());
+        let mut big = DMatrix::zeros(n + m, n + m);
+        big.view_mut((0, 0), (n, n)).copy_from(&(sys.a() * dt_s));
+        big.view_mut((0, n), (n, m)).copy_from(&(sys.b() * dt_s));
+        let e = expm(&big)?;
+        Ok(Self {
+            phi: e.view((0, 0), (n, n)).into_owned(),
+            gamma: e.view((0, n), (n, m)).into_owned(),
+            c: sys.c().clone(),
+            d: sys.d().clone(),
+            dt_s,
+        })
+    }
+
+    /// Unit-step response of every output to `input`, written into `out(output)(k)`
+    /// (`out.len()` outputs, each of the same length = number of samples). `x` is scratch
+    /// space of length 2 n. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`LinearError::IndexOutOfRange`] / [`LinearError::DimensionMismatch`] for a bad input
+    /// index or buffer shape.
+    pub fn step_into(&self, input: usize, x: &mut [f64], out: &mut [Vec<f64>]) -> Result<()> {
+        self.run(input, x, out)
+    }
+
+    /// Impulse response `C Phi^k B` into `out` (see [`Discrete::step_into`]).
+    ///
+    /// # Errors
+    /// As [`Discrete::step_into`], and [`LinearError::DimensionMismatch`] if `b` (the column
+    /// of `B` for the input, the state right after the impulse) does not have n entries.
+    pub fn impulse_into(&self, b: &[f64], x: &mut [f64], out: &mut [Vec<f64>]) -> Result<()> {
+        let n = self.phi.nrows();
+        self.check_buffers(x, out)?;
+        if b.len() != n {
+            return Err(LinearError::DimensionMismatch {
+                name: "b",
+                rows: b.len(),
+                cols: 1,
+                expected_rows: n,
+                expected_cols: 1,
+            });
+        }
+        let (cur, next) = x.split_at_mut(n);
+        cur.copy_from_slice(b);
+        let len = out.first().map_or(0, Vec::len);
+        for k in 0..len {
+            for (o, row) in out.iter_mut().enumerate() {
+                let mut y = 0.0;
+                for (j, xj) in cur.iter().enumerate() {
+                    y += self.c[(o, j)] * xj;
+                }
+                row[k] = y;
+            }
+            for (i, ni) in next.iter_mut().enumerate() {
+                let mut s = 0.0;
+                for (j, xj) in cur.iter().enumerate() {
+                    s += self.phi[(i, j)] * xj;
+                }
+                *ni = s;
+            }
+            cur.copy_from_slice(next);
+        }
+        Ok(())
+    }
+
+    fn check_buffers(&self, x: &[f64], out: &[Vec<f64>]) -> Result<()> {
+        let n = self.phi.nrows();
+        if x.len() < 2 * n {
+            return Err(LinearError::DimensionMismatch {
+                name: "scratch",
+                rows: x.len(),
+                cols: 1,
+                expected_rows: 2 * n,
+                expected_cols: 1,
+            });
+        }
+        if out.len() != self.c.nrows() {
+            return Err(LinearError::DimensionMismatch {
+                name: "output buffer",
+                rows: out.len(),
+                cols: 0,
+                expected_rows: self.c.nrows(),
+                expected_cols: 0,
+            });
+        }
+        Ok(())
+    }
+
+    fn run(&self, input: usize, x: &mut [f64], out: &mut [Vec<f64>]) -> Result<()> {
+        let n = self.phi.nrows();
+        if input >= self.gamma.ncols() {
+            return Err(LinearError::IndexOutOfRange {
+                kind: "input",
+                index: input,
+                count: self.gamma.ncols(),
+            });
+        }
+        self.check_buffers(x, out)?;
+        let (cur, next) = x.split_at_mut(n);
+        cur.iter_mut().for_each(|v| *v = 0.0);
+        let g = self.gamma.column(input);
+        let len = out.first().map_or(0, Vec::len);
+        for k in 0..len {
+            for (o, row) in out.iter_mut().enumerate() {
+                let mut y = self.d[(o, input)];
+                for (j, xj) in cur.iter().enumerate() {
+                    y += self.c[(o, j)] * xj;
+                }
+                row[k] = y;
+            }
+            for (i, ni) in next.iter_mut().enumerate() {
+                let mut s = g[i];
+                for (j, xj) in cur.iter().enumerate() {
+                    s += self.phi[(i, j)] * xj;
+                }
+                *ni = s;
+            }
+            cur.copy_from_slice(next);
+        }
+        Ok(())
+    }
+}
+
+fn grid(t_final_s: f64, n_samples: usize) -> Result<(f64, Vec<f64>)> {
+    positive("t_final_s", t_final_s)?;
+    if n_samples < 2 {
+        return Err(LinearError::InvalidParameter {
+            name: "n_samples",
+            value: n_samples as f64,
+            reason: "must be >= 2",
+        });
+    }
+    let dt = t_final_s / (n_samples - 1) as f64;
+    Ok((dt, (0..n_samples).map(|k| k as f64 * dt).collect()))
+}
+
+impl StateSpace {
+    /// Unit-step response of all outputs to `input` on `n_samples` equally spaced times from 0
+    /// to `t_final_s` (exact ZOH, zero initial state).
+    ///
+    /// # Errors
+    /// [`LinearError::InvalidParameter`] for `t_final_s <= 0` or fewer than 2 samples,
+    /// [`LinearError::IndexOutOfRange`] for a bad input.
+    pub fn step(&self, input: usize, t_final_s: f64, n_samples: usize) -> Result<TimeResponse> {
+        let (dt, t) = grid(t_final_s, n_samples)?;
+        let disc = Discrete::zoh(self, dt)?;
+        let mut y = vec![vec![0.0; n_samples]; self.n_outputs()];
+        let mut x = vec![0.0; 2 * self.n_states()];
+        disc.step_into(input, &mut x, &mut y)?;
+        Ok(TimeResponse { t, y })
+    }
+
+    /// Impulse response `C exp(A t) B[:, input]` of all outputs (see [`StateSpace::step`]).
+    ///
+    /// # Errors
+    /// As [`StateSpace::step`].
+    pub fn impulse(&self, input: usize, t_final_s: f64, n_samples: usize) -> Result<TimeResponse> {
+        if input >= self.n_inputs() {
+            return Err(LinearError::IndexOutOfRange {
+                kind: "input",
+                index: input,
+                count: self.n_inputs(),
+            });
+        }
+        let (dt, t) = grid(t_final_s, n_samples)?;
+        let disc = Discrete::zoh(self, dt)?;
+        let mut y = vec![vec![0.0; n_samples]; self.n_outputs()];
+        let mut x = vec![0.0; 2 * self.n_states()];
+        let b: Vec<f64> = self.b().column(input).iter().copied().collect();
+        disc.impulse_into(&b, &mut x, &mut y)?;
+        Ok(TimeResponse { t, y })
+    }
+}
