@@ -428,3 +428,24 @@ proptest! {
         prop_assert!(dec.stats().candidates_rejected >= 1);
     }
 }
+
+#[test]
+fn analytic_thesis_window_decoder_halves_the_rate() {
+    use mav_hal_landmark10::thesis::ThesisWindowDecoder;
+    // 300 continuous frames (the counter passes 0x3E → 0x3F once, which the thesis's exception
+    // handles): one packet per 35-byte window, so ⌊300·18/35⌋ = 154 packets, ≤ 50 Hz at 100 Hz
+    // input (thesis ch. 5 sec. 1.2), all of them true frames here.
+    let frames = frames_from(0, 300);
+    let bytes = stream_of(&frames);
+    let mut thesis = ThesisWindowDecoder::new(S);
+    let packets: Vec<[u8; 18]> = bytes.iter().filter_map(|&b| thesis.push(b)).collect();
+    assert_eq!(packets.len(), 300 * 18 / THESIS_WINDOW);
+    for p in &packets {
+        assert!(
+            bytes.chunks(18).any(|f| f == p),
+            "misaligned packet {p:02x?}"
+        );
+    }
+    let (items, _) = decode_chunks(&bytes, &[]);
+    assert_eq!(ok_raws(&items).len(), 300);
+}

@@ -181,3 +181,12 @@ fn val_protocols_md_2_3_thesis_accepts_alias_after_pps_reset() {
     assert_eq!(counters, [0x00, 0x01]);
     assert_eq!(frames[0].gyro, [11, -6, 2]);
 }
+
+#[test]
+fn val_protocols_md_2_3_sum_rule_alone_takes_the_alias() {
+    // Without the thesis's exception, "a 62 starts a packet iff the 18-byte sum is divisible
+    // by 256" (thesis ch. 5 sec. 1.2; GLAMR steps A–E, protocols.md §3 item 1) picks byte 1 of
+    // the 35-byte read: the +1 alias. This is why the thesis needed the exception.
+    let first = (0..18).find(|&i| READ_35[i] == THESIS_START && sum(&READ_35[i..i + 18]) == 0);
+    assert_eq!(first, Some(0));
+}
