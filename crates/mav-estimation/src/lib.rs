@@ -1,0 +1,28 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+
+pub mod attitude;
+mod error;
+pub mod imu;
+pub mod kalman;
+mod math;
+pub mod noise;
+pub mod pitch;
+pub mod rng;
+pub mod tilt;
+
+pub use attitude::{AttitudeEstimator, AttitudeOptions, AttitudeUpdate};
+pub use error::EstimationError;
+pub use imu::{
+    EulerWaypoint, ImuErrorModel, ImuRecord, ImuSample, ScriptedAttitude, Sinusoid, SyntheticImu,
+    Trajectory, TrajectoryPoint,
+};
+pub use kalman::{CovarianceUpdate, KalmanFilter, KalmanOptions, LinearModel, UpdateReport};
+pub use pitch::{PitchEstimate, PitchFilter, PitchFilterConfig, PitchForm, SteadyState};
+
+/// Result alias of this crate.
+pub type Result<T> = core::result::Result<T, EstimationError>;
+
+/// Standard gravity used by the thesis (eqs 5.1–5.4 write `9.81`), m/s².
+pub const GRAVITY_MPS2: f64 = 9.81;
