@@ -22,10 +22,11 @@
 //!
 //! The attitude error is taken in NED axes (the "left" or world-frame error
 //! of the invariant EKF): then the heading direction of `H` is the fixed
-//! axis `e₃`, exactly zero whatever the estimate, and accelerometer noise
-//! cannot leak into heading and into the unobservable bias component as it
-//! does with a body-frame error (a 1° heading walk in 10 s at rest at 90°
-//! pitch in our tests with the body-frame form).
+//! axis `e₃`, exactly zero whatever the estimate, and the update can move the
+//! heading only through its correlation with the bias. With a body-frame
+//! error the estimate's own tilt noise couples heading and tilt; in the
+//! motion-sequence test (90° → 45° → 120° → 90°) the body-frame form reached
+//! 2.7° of attitude error, the NED form 0.9°.
 //!
 //! Only roll and pitch (the down direction) are observable from the
 //! accelerometer; heading drifts with the bias component along gravity, and

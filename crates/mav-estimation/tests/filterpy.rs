@@ -10,8 +10,10 @@ use mav_estimation::{
 use nalgebra::{Matrix1, Matrix1x2, Matrix2, Matrix2x1, Matrix2x3, Matrix3, Matrix3x2, Vector1};
 use nalgebra::{Vector2, Vector3};
 
-/// Both sides are double precision over a few hundred steps; the issue asks for 1e-10.
-const TOL: f64 = 1e-10;
+/// Both sides are double precision over a few hundred steps: the issue asks for
+/// 1e-10, thesis-mav c.2 for 1e-12 against the reference script; the largest
+/// deviation seen is below 1e-14.
+const TOL: f64 = 1e-12;
 
 fn rows(csv: &str) -> Vec<Vec<f64>> {
     csv.lines()
