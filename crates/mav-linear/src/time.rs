@@ -221,28 +221,102 @@ impl Discrete {
             });
         }
         self.check_buffers(x, out)?;
-        let (cur, next) = x.split_at_mut(n);
+        let (cur, next) = x[..2 * n].split_at_mut(n);
         cur.iter_mut().for_each(|v| *v = 0.0);
-        let g = self.gamma.column(input);
-        let len = out.first().map_or(0, Vec::len);
-        for k in 0..len {
-            for (o, row) in out.iter_mut().enumerate() {
-                let mut y = self.d[(o, input)];
-                for (j, xj) in cur.iter().enumerate() {
-                    y += self.c[(o, j)] * xj;
+        let g = &self.gamma.as_slice()[input * n..(input + 1) * n];
+        let phi = self.phi.as_slice(); // column-major
+        let p = self.c.nrows();
+        let c = self.c.as_slice(); // column-major p x n
+        let d = &self.d.as_slice()[input * p..(input + 1) * p]; // column `input` of D
+        macro_rules! fixed {
+            ($($n:literal),*) => {
+                match n {
+                    $($n => step_fixed::<$n>(phi, g, c, d, out),)*
+                    _ => step_dyn(n, phi, g, c, d, cur, next, out),
                 }
-                row[k] = y;
-            }
-            for (i, ni) in next.iter_mut().enumerate() {
-                let mut s = g[i];
-                for (j, xj) in cur.iter().enumerate() {
-                    s += self.phi[(i, j)] * xj;
-                }
-                *ni = s;
-            }
-            cur.copy_from_slice(next);
+            };
         }
+        fixed!(1, 2, 3, 4, 5, 6, 7, 8);
         Ok(())
+    }
+}
+
+/// Step recursion with the state size known at compile time (kept in registers).
+fn step_fixed<const N: usize>(phi: &[f64], g: &[f64], c: &[f64], d: &[f64], out: &mut [Vec<f64>]) {
+    let mut a = [[0.0; N]; N]; // a[i][j] = Phi(i, j)
+    let mut gv = [0.0; N];
+    for i in 0..N {
+        gv[i] = g[i];
+        for j in 0..N {
+            a[i][j] = phi[j * N + i];
+        }
+    }
+    let p = d.len();
+    let mut x = [0.0; N];
+    let len = out.first().map_or(0, Vec::len);
+    for k in 0..len {
+        for (o, row) in out.iter_mut().enumerate() {
+            let mut y = d[o];
+            for j in 0..N {
+                y += c[j * p + o] * x[j];
+            }
+            if let Some(slot) = row.get_mut(k) {
+                *slot = y;
+            }
+        }
+        let mut nx = [0.0; N];
+        for i in 0..N {
+            // pairwise sum: shorter dependency chain than a running sum
+            let mut terms = [0.0; N];
+            for j in 0..N {
+                terms[j] = a[i][j] * x[j];
+            }
+            let mut w = N;
+            while w > 1 {
+                let h = w / 2;
+                for t in 0..h {
+                    terms[t] += terms[w - 1 - t];
+                }
+                w -= h;
+            }
+            nx[i] = gv[i] + terms[0];
+        }
+        x = nx;
+    }
+}
+
+/// Step recursion for any state size.
+#[allow(clippy::too_many_arguments)]
+fn step_dyn(
+    n: usize,
+    phi: &[f64],
+    g: &[f64],
+    c: &[f64],
+    d: &[f64],
+    cur: &mut [f64],
+    next: &mut [f64],
+    out: &mut [Vec<f64>],
+) {
+    let p = d.len();
+    let len = out.first().map_or(0, Vec::len);
+    for k in 0..len {
+        for (o, row) in out.iter_mut().enumerate() {
+            let mut y = d[o];
+            for (j, xj) in cur.iter().enumerate() {
+                y += c[j * p + o] * xj;
+            }
+            if let Some(slot) = row.get_mut(k) {
+                *slot = y;
+            }
+        }
+        next.copy_from_slice(g);
+        for (j, col) in phi.chunks_exact(n).enumerate() {
+            let xj = cur[j];
+            for (ni, a) in next.iter_mut().zip(col) {
+                *ni += a * xj;
+            }
+        }
+        cur.copy_from_slice(next);
     }
 }
 
