@@ -6,3 +6,4 @@ pub use mav_aero as aero;
 pub use mav_estimation as estimation;
 pub use mav_hal_landmark10 as hal_landmark10;
 pub use mav_hal_pololu as hal_pololu;
+pub use mav_linear as linear;

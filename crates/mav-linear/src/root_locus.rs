@@ -114,6 +114,16 @@ pub fn closed_loop_poles(l: &TransferFunction, k: f64) -> Result<Vec<C64>> {
     Ok(r)
 }
 
+/// The closed loop `K L / (1 + K L)` (unity negative feedback through `K L`): the zeros of
+/// `L`, the closed-loop poles, gain `K K_L`.
+///
+/// # Errors
+/// As [`closed_loop_poles`].
+pub fn closed_loop(l: &TransferFunction, k: f64) -> Result<TransferFunction> {
+    let poles = closed_loop_poles(l, k)?;
+    TransferFunction::new(k * l.gain(), l.zeros().to_vec(), poles)
+}
+
 fn split_jw(p: &[f64]) -> (Vec<f64>, Vec<f64>) {
     // p(jw) = Re(w) + j Im(w), both descending in w, same length as p
     let n = p.len();

@@ -174,6 +174,39 @@ impl TransferFunction {
         }
     }
 
+    /// A minimal state-space realisation (controllable canonical form). Needs a proper
+    /// transfer function (no more zeros than poles).
+    ///
+    /// # Errors
+    /// [`LinearError::DegeneratePolynomial`] if there are more zeros than poles or no poles.
+    pub fn to_state_space(&self) -> Result<crate::StateSpace> {
+        use nalgebra::DMatrix;
+        let n = self.poles.len();
+        if self.zeros.len() > n || n == 0 {
+            return Err(LinearError::DegeneratePolynomial {
+                name: "transfer function",
+                reason: "needs at least one pole and no more zeros than poles",
+            });
+        }
+        let den = self.denominator(); // monic, n + 1 coefficients
+        let mut num = vec![0.0; n + 1 - self.zeros.len() - 1];
+        num.extend(self.numerator());
+        let d = num[0];
+        // strictly proper remainder: num - d den (coefficients s^(n-1) .. s^0)
+        let rem: Vec<f64> = (1..=n).map(|k| num[k] - d * den[k]).collect();
+        let mut a = DMatrix::zeros(n, n);
+        for i in 0..n.saturating_sub(1) {
+            a[(i, i + 1)] = 1.0;
+        }
+        for j in 0..n {
+            a[(n - 1, j)] = -den[n - j];
+        }
+        let mut b = DMatrix::zeros(n, 1);
+        b[(n - 1, 0)] = 1.0;
+        let c = DMatrix::from_fn(1, n, |_, j| rem[n - 1 - j]);
+        crate::StateSpace::new(a, b, c, DMatrix::from_element(1, 1, d))
+    }
+
     /// Frequency response at the given angular frequencies (rad/s) (any order; the phase is
     /// unwrapped along the given sequence).
     pub fn bode(&self, omegas_rad_s: &[f64]) -> Vec<BodePoint> {

@@ -226,3 +226,25 @@ fn analytic_errors_carry_the_numbers() {
     .to_string();
     assert_eq!(msg, "matrix C is 1x3, expected 1x2");
 }
+
+#[test]
+fn analytic_realisation_round_trip_and_closed_loop() {
+    // (2 s + 3)/(s^2 + 3 s + 2) -> state space -> TF gives back the same coefficients
+    let tf = TransferFunction::from_coefficients(&[2.0, 3.0], &[1.0, 3.0, 2.0]).unwrap();
+    let back = tf
+        .to_state_space()
+        .unwrap()
+        .transfer_function(0, 0)
+        .unwrap();
+    for (a, b) in back.numerator().iter().zip([2.0, 3.0]) {
+        assert!((a - b).abs() < 1e-12);
+    }
+    // closed loop of L = 1/(s (s + 2)) with K = 1: 1/(s^2 + 2 s + 1), double pole at -1
+    let l =
+        TransferFunction::new(1.0, vec![], vec![C64::new(0.0, 0.0), C64::new(-2.0, 0.0)]).unwrap();
+    let cl = mav_linear::root_locus::closed_loop(&l, 1.0).unwrap();
+    for (a, b) in cl.denominator().iter().zip([1.0, 2.0, 1.0]) {
+        assert!((a - b).abs() < 1e-7, "{a} vs {b}");
+    }
+    assert!((cl.dc_gain() - 1.0).abs() < 1e-7);
+}
