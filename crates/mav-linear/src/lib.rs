@@ -11,6 +11,7 @@ pub mod modes;
 pub mod plot;
 pub mod quality;
 pub mod root_locus;
+mod small;
 mod state_space;
 pub mod tf;
 pub mod thesis;

@@ -7,8 +7,9 @@
 
 use crate::error::{LinearError, Result};
 use crate::linalg::{self, C64};
+use crate::small;
 use crate::tf::TransferFunction;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// A validated continuous-time state-space model `(A, B, C, D)` with labels.
 ///
@@ -240,10 +241,34 @@ impl StateSpace {
     /// # Errors
     /// [`LinearError::EigenNotConverged`].
     pub fn poles(&self) -> Result<Vec<C64>> {
-        let mut p = linalg::eigenvalues(&self.a)?;
+        let mut p = self.eigenvalues_unsorted()?;
         linalg::symmetrize(&mut p, 1e-13);
         linalg::sort_roots(&mut p);
         Ok(p)
+    }
+
+    fn small_a(&self) -> small::Mat {
+        let n = self.n_states();
+        let mut m = small::Mat::zeros(n);
+        for i in 0..n {
+            for j in 0..n {
+                m.set(i, j, self.a[(i, j)]);
+            }
+        }
+        m
+    }
+
+    /// Eigenvalues of `A`: the allocation-free QR kernel for n <= 12, faer otherwise (and as
+    /// the fallback if the kernel does not converge).
+    fn eigenvalues_unsorted(&self) -> Result<Vec<C64>> {
+        let n = self.n_states();
+        if n <= small::MAX {
+            let mut out = vec![C64::new(0.0, 0.0); n];
+            if small::eigenvalues(&self.small_a(), &mut out) {
+                return Ok(out);
+            }
+        }
+        linalg::eigenvalues(&self.a)
     }
 
     /// Eigenvalues and eigenvectors of `A` (faer), sorted like [`StateSpace::poles`].
@@ -275,18 +300,31 @@ impl StateSpace {
         if d != 0.0 {
             return (Some(0), d);
         }
-        let c = self.c.row(output).transpose();
-        let mut v: DVector<f64> = self.b.column(input).into_owned();
+        let mut stack = [0.0; 2 * small::MAX];
+        let mut heap = Vec::new();
+        let buf: &mut [f64] = if n <= small::MAX {
+            &mut stack[..2 * n]
+        } else {
+            heap.resize(2 * n, 0.0);
+            &mut heap
+        };
+        let (v, w) = buf.split_at_mut(n);
+        for (i, vi) in v.iter_mut().enumerate() {
+            *vi = self.b[(i, input)];
+        }
         let a_norm = self.a.norm().max(f64::MIN_POSITIVE);
-        let cn = c.norm();
-        let mut scale = cn * v.norm();
+        let cn = self.c.row(output).norm();
+        let mut scale = cn * v.iter().map(|x| x * x).sum::<f64>().sqrt();
         for k in 0..n {
-            let mk = c.dot(&v);
+            let mk: f64 = (0..n).map(|i| self.c[(output, i)] * v[i]).sum();
             // Relative test: C A^k B against |C| |A|^k |B|; exact structural zeros are 0.
             if mk != 0.0 && mk.abs() > 1e-12 * scale {
                 return (Some(k + 1), mk);
             }
-            v = &self.a * v;
+            for (i, wi) in w.iter_mut().enumerate() {
+                *wi = (0..n).map(|j| self.a[(i, j)] * v[j]).sum();
+            }
+            v.copy_from_slice(w);
             scale *= a_norm;
         }
         (None, 0.0)
@@ -352,7 +390,20 @@ impl StateSpace {
         };
         let nz = n - r.min(n);
         let mut zeros = Vec::with_capacity(nz);
-        if nz > 0 {
+        if nz > 0 && n <= small::MAX {
+            let a = self.small_a();
+            let mut b = [0.0; small::MAX];
+            let mut c = [0.0; small::MAX];
+            for i in 0..n {
+                b[i] = self.b[(i, input)];
+                c[i] = self.c[(output, i)];
+            }
+            zeros.resize(nz, C64::new(0.0, 0.0));
+            if !small::siso_zeros(&a, &b, &c, r, gain, &mut zeros) {
+                zeros.clear();
+            }
+        }
+        if nz > 0 && zeros.is_empty() {
             let (l, m) = self.pencil(&[input], &[output]);
             let mut ev = linalg::generalized_eigenvalues(&l, &m)?;
             // most finite first: largest |beta| / (|alpha| + |beta|)
@@ -362,9 +413,9 @@ impl StateSpace {
                 fy.total_cmp(&fx)
             });
             zeros.extend(ev.iter().take(nz).map(|(a, b)| a / b));
-            linalg::symmetrize(&mut zeros, 1e-10);
-            linalg::sort_roots(&mut zeros);
         }
+        linalg::symmetrize(&mut zeros, 1e-10);
+        linalg::sort_roots(&mut zeros);
         TransferFunction::new(gain, zeros, poles.to_vec())
     }
 

@@ -248,3 +248,34 @@ fn analytic_realisation_round_trip_and_closed_loop() {
     }
     assert!((cl.dc_gain() - 1.0).abs() < 1e-7);
 }
+
+#[test]
+fn analytic_large_system_uses_qz_path() {
+    // 14 states (above the small-kernel limit): a chain of first-order lags 1/(s + k) feeding
+    // each other, observed at the end, plus a feedthrough path; compare the factored TF with
+    // the resolvent C (sI - A)^-1 B at a few points
+    let n = 14;
+    let a = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            -(1.0 + i as f64 * 0.5)
+        } else if i == j + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let b = DMatrix::from_fn(n, 1, |i, _| if i < 2 { 1.0 } else { 0.0 });
+    let c = DMatrix::from_fn(1, n, |_, j| if j == n - 1 || j == 3 { 1.0 } else { 0.0 });
+    let sys = ss(a.clone(), b.clone(), c.clone(), DMatrix::zeros(1, 1));
+    let tf = sys.transfer_function(0, 0).unwrap();
+    for s in [C64::new(0.1, 0.7), C64::new(-0.3, 2.0), C64::new(1.0, 0.0)] {
+        let m = DMatrix::<C64>::identity(n, n) * s - a.map(|x| C64::new(x, 0.0));
+        let x = m.lu().solve(&b.map(|x| C64::new(x, 0.0))).unwrap();
+        let g = (c.map(|x| C64::new(x, 0.0)) * x)[(0, 0)];
+        assert!(
+            (tf.eval(s) - g).norm() <= 1e-8 * g.norm(),
+            "{} vs {g}",
+            tf.eval(s)
+        );
+    }
+}

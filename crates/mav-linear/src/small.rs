@@ -1,0 +1,469 @@
+//! Allocation-free dense kernels for small systems (n <= `MAX`): balancing, reduction to
+//! Hessenberg form and the Francis double-shift QR iteration for eigenvalues (EISPACK
+//! `balanc`/`elmhes`/`hqr`, as in Press et al., *Numerical Recipes*, 2nd ed., sec. 11.5-11.6),
+//! and the zero dynamics of a SISO system.
+//!
+//! ```text
+//! SISO zeros (relative degree r, m = C A^(r-1) B != 0, D = 0):
+//!   A_z = A - B (C A^r) / m ;  N = null([C; C A; ...; C A^(r-1)])  (orthonormal, Householder)
+//!   N is A_z-invariant and the zeros are eig(N^T A_z N)   ((n - r) x (n - r))
+//! with D != 0: zeros = eig(A - B C / D)
+//! ```
+
+// Index loops mirror the reference algorithms line by line, which keeps them checkable.
+#![allow(clippy::needless_range_loop)]
+
+use crate::linalg::C64;
+
+/// Largest state dimension handled here (larger systems go through faer).
+pub(crate) const MAX: usize = 12;
+
+/// Row-major n x n matrix in a fixed buffer.
+#[derive(Clone, Copy)]
+pub(crate) struct Mat {
+    pub(crate) n: usize,
+    pub(crate) a: [f64; MAX * MAX],
+}
+
+impl Mat {
+    pub(crate) fn zeros(n: usize) -> Self {
+        Self {
+            n,
+            a: [0.0; MAX * MAX],
+        }
+    }
+    #[inline]
+    pub(crate) fn at(&self, i: usize, j: usize) -> f64 {
+        self.a[i * MAX + j]
+    }
+    #[inline]
+    pub(crate) fn set(&mut self, i: usize, j: usize, v: f64) {
+        self.a[i * MAX + j] = v;
+    }
+    #[inline]
+    fn get_mut(&mut self, i: usize, j: usize) -> &mut f64 {
+        &mut self.a[i * MAX + j]
+    }
+}
+
+fn balance(m: &mut Mat) {
+    const RADIX: f64 = 2.0;
+    let n = m.n;
+    let sqrdx = RADIX * RADIX;
+    let mut done = false;
+    let mut sweeps = 0;
+    while !done && sweeps < 100 {
+        done = true;
+        sweeps += 1;
+        for i in 0..n {
+            let mut r = 0.0;
+            let mut c = 0.0;
+            for j in 0..n {
+                if j != i {
+                    c += m.at(j, i).abs();
+                    r += m.at(i, j).abs();
+                }
+            }
+            if c != 0.0 && r != 0.0 {
+                let mut g = r / RADIX;
+                let mut f = 1.0;
+                let s = c + r;
+                while c < g {
+                    f *= RADIX;
+                    c *= sqrdx;
+                }
+                g = r * RADIX;
+                while c > g {
+                    f /= RADIX;
+                    c /= sqrdx;
+                }
+                if (c + r) / f < 0.95 * s {
+                    done = false;
+                    let g = 1.0 / f;
+                    for j in 0..n {
+                        *m.get_mut(i, j) *= g;
+                        *m.get_mut(j, i) *= f;
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn hessenberg(m: &mut Mat) {
+    let n = m.n;
+    for k in 1..n.saturating_sub(1) {
+        let mut x = 0.0f64;
+        let mut piv = k;
+        for j in k..n {
+            if m.at(j, k - 1).abs() > x.abs() {
+                x = m.at(j, k - 1);
+                piv = j;
+            }
+        }
+        if piv != k {
+            for j in (k - 1)..n {
+                let t = m.at(piv, j);
+                m.set(piv, j, m.at(k, j));
+                m.set(k, j, t);
+            }
+            for j in 0..n {
+                let t = m.at(j, piv);
+                m.set(j, piv, m.at(j, k));
+                m.set(j, k, t);
+            }
+        }
+        if x != 0.0 {
+            for i in (k + 1)..n {
+                let mut y = m.at(i, k - 1);
+                if y != 0.0 {
+                    y /= x;
+                    m.set(i, k - 1, y);
+                    for j in k..n {
+                        let v = m.at(i, j) - y * m.at(k, j);
+                        m.set(i, j, v);
+                    }
+                    for j in 0..n {
+                        let v = m.at(j, k) + y * m.at(j, i);
+                        m.set(j, k, v);
+                    }
+                }
+            }
+        }
+    }
+    for i in 0..n {
+        for j in 0..i.saturating_sub(1) {
+            m.set(i, j, 0.0);
+        }
+    }
+}
+
+/// Eigenvalues of an upper Hessenberg matrix (destroyed). Returns `false` if the iteration
+/// does not converge in 30 iterations per eigenvalue.
+fn hqr(m: &mut Mat, wr: &mut [f64], wi: &mut [f64]) -> bool {
+    let n = m.n;
+    let mut anorm = 0.0;
+    for i in 0..n {
+        for j in i.saturating_sub(1)..n {
+            anorm += m.at(i, j).abs();
+        }
+    }
+    // 1-based indices below, as in the reference algorithm: a(i, j) = m[i - 1][j - 1]
+    let a = |m: &Mat, i: usize, j: usize| m.at(i - 1, j - 1);
+    let mut nn = n;
+    let mut t = 0.0;
+    let (mut p, mut q, mut r): (f64, f64, f64);
+    let (mut x, mut y, mut z, mut w): (f64, f64, f64, f64);
+    while nn >= 1 {
+        let mut its = 0;
+        loop {
+            let mut l = nn;
+            while l >= 2 {
+                let mut s = a(m, l - 1, l - 1).abs() + a(m, l, l).abs();
+                if s == 0.0 {
+                    s = anorm;
+                }
+                if a(m, l, l - 1).abs() + s == s {
+                    m.set(l - 1, l - 2, 0.0);
+                    break;
+                }
+                l -= 1;
+            }
+            x = a(m, nn, nn);
+            if l == nn {
+                wr[nn - 1] = x + t;
+                wi[nn - 1] = 0.0;
+                nn -= 1;
+            } else {
+                y = a(m, nn - 1, nn - 1);
+                w = a(m, nn, nn - 1) * a(m, nn - 1, nn);
+                if l == nn - 1 {
+                    p = 0.5 * (y - x);
+                    q = p * p + w;
+                    z = q.abs().sqrt();
+                    x += t;
+                    if q >= 0.0 {
+                        z = p + z.copysign(p);
+                        wr[nn - 2] = x + z;
+                        wr[nn - 1] = if z != 0.0 { x - w / z } else { x + z };
+                        wi[nn - 2] = 0.0;
+                        wi[nn - 1] = 0.0;
+                    } else {
+                        wr[nn - 2] = x + p;
+                        wr[nn - 1] = x + p;
+                        wi[nn - 2] = -z;
+                        wi[nn - 1] = z;
+                    }
+                    nn = nn.saturating_sub(2);
+                } else {
+                    if its == 30 {
+                        return false;
+                    }
+                    if its == 10 || its == 20 {
+                        t += x;
+                        for i in 1..=nn {
+                            *m.get_mut(i - 1, i - 1) -= x;
+                        }
+                        let s = a(m, nn, nn - 1).abs() + a(m, nn - 1, nn - 2).abs();
+                        x = 0.75 * s;
+                        y = x;
+                        w = -0.4375 * s * s;
+                    }
+                    its += 1;
+                    let mut mm = nn - 2;
+                    loop {
+                        z = a(m, mm, mm);
+                        r = x - z;
+                        let s = y - z;
+                        p = (r * s - w) / a(m, mm + 1, mm) + a(m, mm, mm + 1);
+                        q = a(m, mm + 1, mm + 1) - z - r - s;
+                        r = a(m, mm + 2, mm + 1);
+                        let s = p.abs() + q.abs() + r.abs();
+                        p /= s;
+                        q /= s;
+                        r /= s;
+                        if mm == l {
+                            break;
+                        }
+                        let u = a(m, mm, mm - 1).abs() * (q.abs() + r.abs());
+                        let v = p.abs()
+                            * (a(m, mm - 1, mm - 1).abs() + z.abs() + a(m, mm + 1, mm + 1).abs());
+                        if u + v == v {
+                            break;
+                        }
+                        mm -= 1;
+                    }
+                    for i in (mm + 2)..=nn {
+                        m.set(i - 1, i - 3, 0.0);
+                        if i != mm + 2 {
+                            m.set(i - 1, i - 4, 0.0);
+                        }
+                    }
+                    let mut k = mm;
+                    while k < nn {
+                        if k != mm {
+                            p = a(m, k, k - 1);
+                            q = a(m, k + 1, k - 1);
+                            r = 0.0;
+                            if k != nn - 1 {
+                                r = a(m, k + 2, k - 1);
+                            }
+                            x = p.abs() + q.abs() + r.abs();
+                            if x != 0.0 {
+                                p /= x;
+                                q /= x;
+                                r /= x;
+                            }
+                        }
+                        let s = (p * p + q * q + r * r).sqrt().copysign(p);
+                        if s != 0.0 {
+                            if k == mm {
+                                if l != mm {
+                                    let v = -a(m, k, k - 1);
+                                    m.set(k - 1, k - 2, v);
+                                }
+                            } else {
+                                m.set(k - 1, k - 2, -s * x);
+                            }
+                            p += s;
+                            x = p / s;
+                            y = q / s;
+                            z = r / s;
+                            q /= p;
+                            r /= p;
+                            for j in k..=nn {
+                                let mut pp = a(m, k, j) + q * a(m, k + 1, j);
+                                if k != nn - 1 {
+                                    pp += r * a(m, k + 2, j);
+                                    *m.get_mut(k + 1, j - 1) -= pp * z;
+                                }
+                                *m.get_mut(k, j - 1) -= pp * y;
+                                *m.get_mut(k - 1, j - 1) -= pp * x;
+                            }
+                            let mmin = if nn < k + 3 { nn } else { k + 3 };
+                            for i in l..=mmin {
+                                let mut pp = x * a(m, i, k) + y * a(m, i, k + 1);
+                                if k != nn - 1 {
+                                    pp += z * a(m, i, k + 2);
+                                    *m.get_mut(i - 1, k + 1) -= pp * r;
+                                }
+                                *m.get_mut(i - 1, k) -= pp * q;
+                                *m.get_mut(i - 1, k - 1) -= pp;
+                            }
+                        }
+                        k += 1;
+                    }
+                }
+            }
+            if nn < 2 || l >= nn.saturating_sub(1) {
+                break;
+            }
+        }
+    }
+    true
+}
+
+/// Eigenvalues of a general small matrix (copied), written into `out[..n]`.
+pub(crate) fn eigenvalues(m: &Mat, out: &mut [C64]) -> bool {
+    let n = m.n;
+    let mut w = *m;
+    balance(&mut w);
+    hessenberg(&mut w);
+    let mut wr = [0.0; MAX];
+    let mut wi = [0.0; MAX];
+    if !hqr(&mut w, &mut wr[..n], &mut wi[..n]) {
+        return false;
+    }
+    for k in 0..n {
+        out[k] = C64::new(wr[k], wi[k]);
+    }
+    true
+}
+
+/// Zeros of the SISO system `(A, b, c, d)` with relative degree `r` (`r = 0` iff `d != 0`)
+/// and leading Markov parameter `lead` (`d` or `c A^(r-1) b`). Writes `n - r` zeros into
+/// `out`; returns `false` if the QR iteration fails.
+pub(crate) fn siso_zeros(
+    a: &Mat,
+    b: &[f64],
+    c: &[f64],
+    r: usize,
+    lead: f64,
+    out: &mut [C64],
+) -> bool {
+    let n = a.n;
+    let nz = n - r;
+    if nz == 0 {
+        return true;
+    }
+    // rows R_k = c A^k, k = 0..=r
+    let mut rows = [[0.0; MAX]; MAX + 1];
+    rows[0][..n].copy_from_slice(&c[..n]);
+    for k in 1..=r {
+        for j in 0..n {
+            let mut s = 0.0;
+            for i in 0..n {
+                s += rows[k - 1][i] * a.at(i, j);
+            }
+            rows[k][j] = s;
+        }
+    }
+    // A_z = A - b (c A^r) / lead
+    let mut az = *a;
+    for i in 0..n {
+        let f = b[i] / lead;
+        if f != 0.0 {
+            for j in 0..n {
+                *az.get_mut(i, j) -= f * rows[r][j];
+            }
+        }
+    }
+    if r == 0 {
+        return eigenvalues(&az, out);
+    }
+    // Householder QR of R^T (n x r): Q = H_0 ... H_(r-1); null space = Q[:, r..n]
+    let mut q = Mat::zeros(n);
+    for i in 0..n {
+        q.set(i, i, 1.0);
+    }
+    let mut rt = [[0.0; MAX]; MAX]; // rt[k] = column k of R^T = row k of R, being reduced
+    for k in 0..r {
+        rt[k][..n].copy_from_slice(&rows[k][..n]);
+    }
+    for k in 0..r {
+        // Householder vector v on entries k..n of column k
+        let norm = rt[k][k..n].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm == 0.0 {
+            continue;
+        }
+        let alpha = -norm.copysign(rt[k][k]);
+        let mut v = [0.0; MAX];
+        v[k..n].copy_from_slice(&rt[k][k..n]);
+        v[k] -= alpha;
+        let vn2: f64 = v[k..n].iter().map(|x| x * x).sum();
+        if vn2 == 0.0 {
+            continue;
+        }
+        // apply H = I - 2 v v^T / (v^T v) to the remaining columns of R^T
+        for col in rt.iter_mut().take(r).skip(k) {
+            let d: f64 = (k..n).map(|i| v[i] * col[i]).sum::<f64>() * 2.0 / vn2;
+            for i in k..n {
+                col[i] -= d * v[i];
+            }
+        }
+        // Q <- Q H
+        for i in 0..n {
+            let d: f64 = (k..n).map(|j| q.at(i, j) * v[j]).sum::<f64>() * 2.0 / vn2;
+            for j in k..n {
+                *q.get_mut(i, j) -= d * v[j];
+            }
+        }
+    }
+    // Z = N^T A_z N with N = Q[:, r..n]
+    let mut t = [[0.0; MAX]; MAX]; // t = A_z N (n x nz)
+    for i in 0..n {
+        for jj in 0..nz {
+            let mut s = 0.0;
+            for k in 0..n {
+                s += az.at(i, k) * q.at(k, r + jj);
+            }
+            t[i][jj] = s;
+        }
+    }
+    let mut zmat = Mat::zeros(nz);
+    for ii in 0..nz {
+        for jj in 0..nz {
+            let mut s = 0.0;
+            for k in 0..n {
+                s += q.at(k, r + ii) * t[k][jj];
+            }
+            zmat.set(ii, jj, s);
+        }
+    }
+    eigenvalues(&zmat, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// The QR kernel and faer agree on random matrices of every size (two implementations).
+    #[test]
+    fn regress_kernel_matches_faer() {
+        let mut seed = 7u64;
+        for n in 1..=MAX {
+            for _ in 0..5 {
+                let mut m = Mat::zeros(n);
+                let scale = 10f64.powf(3.0 * lcg(&mut seed));
+                for i in 0..n {
+                    for j in 0..n {
+                        m.set(i, j, lcg(&mut seed) * if i == 0 { scale } else { 1.0 });
+                    }
+                }
+                let mut ours = vec![C64::new(0.0, 0.0); n];
+                assert!(eigenvalues(&m, &mut ours));
+                let d = DMatrix::from_fn(n, n, |i, j| m.at(i, j));
+                let theirs = crate::linalg::eigenvalues(&d).unwrap();
+                let big = theirs.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                for z in &theirs {
+                    let best = ours
+                        .iter()
+                        .map(|w| (w - z).norm())
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        best <= 1e-9 * (1.0 + big),
+                        "n {n}: {z} missing, nearest {best:e}"
+                    );
+                }
+            }
+        }
+    }
+}
