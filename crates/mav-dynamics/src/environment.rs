@@ -1,0 +1,382 @@
+//! Atmosphere and wind: constant density (the thesis), the ISA troposphere, constant wind, the
+//! 1-cos discrete gust, and Dryden turbulence (MIL-F-8785C), seeded and reproducible.
+//!
+//! ```text
+//! ISA troposphere (0..11 km): T = 288.15 - 0.0065 h,  p = 101325 (T/288.15)^(g/(L R)),  rho = p/(R T)
+//! 1-cos gust:   w(t) = A/2 [1 - cos(2 pi (t - t0)/d)],  t0 <= t <= t0 + d
+//! Dryden (MIL-F-8785C, one-sided PSDs over omega, unit white-noise input):
+//!   H_u = s_u sqrt(2 L_u/(pi V)) / (1 + L_u s/V)
+//!   H_v = s_v sqrt(L_v/(pi V)) (1 + sqrt(3) L_v s/V) / (1 + L_v s/V)^2      (H_w likewise)
+//!   H_p = s_w sqrt(0.8/V) (pi/(4 b))^(1/6) / (L_w^(1/3) (1 + 4 b s/(pi V)))
+//!   H_q = (s/V) / (1 + 4 b s/(pi V)) H_w,    H_r = -(s/V) / (1 + 3 b s/(pi V)) H_v
+//! low altitude (h in ft):  L_w = h, L_u = L_v = h/(0.177 + 0.000823 h)^1.2,
+//!                          s_w = 0.1 W20, s_u = s_v = s_w/(0.177 + 0.000823 h)^0.4
+//! ```
+//! Turbulence is generated once, on a time grid, at construction (frozen along the flight
+//! path: Taylor's hypothesis at the nominal airspeed), then interpolated: the wind is a pure
+//! function of time, identical at every integrator stage and from run to run for a seed.
+
+use crate::DynamicsError;
+use crate::frames::{Body, Ned, Vec3};
+use crate::rng::Rng;
+
+/// Air density as a function of altitude.
+pub trait Atmosphere {
+    /// Density, kg/m^3, at `altitude_m` above mean sea level.
+    fn density_kgpm3(&self, altitude_m: f64) -> f64;
+}
+
+impl<A: Atmosphere + ?Sized> Atmosphere for &A {
+    fn density_kgpm3(&self, altitude_m: f64) -> f64 {
+        (**self).density_kgpm3(altitude_m)
+    }
+}
+
+/// Constant density (the thesis: 1.225 kg/m^3; the variation is below 2 %, ch.3 sec.2.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstantDensity {
+    density_kgpm3: f64,
+}
+
+impl ConstantDensity {
+    /// Sea-level standard density, 1.225 kg/m^3 (thesis ch.3 sec.2.1).
+    pub const SEA_LEVEL: ConstantDensity = ConstantDensity {
+        density_kgpm3: 1.225,
+    };
+
+    /// A constant density.
+    ///
+    /// # Errors
+    /// A density that is not positive and finite.
+    pub fn new(density_kgpm3: f64) -> Result<Self, DynamicsError> {
+        if density_kgpm3.is_finite() && density_kgpm3 > 0.0 {
+            Ok(ConstantDensity { density_kgpm3 })
+        } else {
+            Err(DynamicsError::BadParameter {
+                name: "density_kgpm3",
+                value: density_kgpm3,
+            })
+        }
+    }
+}
+
+impl Atmosphere for ConstantDensity {
+    fn density_kgpm3(&self, _altitude_m: f64) -> f64 {
+        self.density_kgpm3
+    }
+}
+
+/// The International Standard Atmosphere troposphere (0 to 11 km; altitudes outside are
+/// clamped to that layer).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Isa;
+
+impl Isa {
+    /// Temperature, K, at an altitude (clamped to 0..11 km).
+    pub fn temperature_k(altitude_m: f64) -> f64 {
+        288.15 - 0.0065 * altitude_m.clamp(0.0, 11_000.0)
+    }
+    /// Pressure, Pa.
+    pub fn pressure_pa(altitude_m: f64) -> f64 {
+        const G0: f64 = 9.80665;
+        const R: f64 = 287.052_87;
+        101_325.0 * (Self::temperature_k(altitude_m) / 288.15).powf(G0 / (0.0065 * R))
+    }
+}
+
+impl Atmosphere for Isa {
+    fn density_kgpm3(&self, altitude_m: f64) -> f64 {
+        Self::pressure_pa(altitude_m) / (287.052_87 * Self::temperature_k(altitude_m))
+    }
+}
+
+/// The wind at one time and place.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WindSample {
+    /// Mean wind (air velocity over ground), NED, m/s.
+    pub mean_ned: Vec3<Ned>,
+    /// Turbulence velocity in body axes (approximately: along the flight path), m/s.
+    pub gust_body: Vec3<Body>,
+    /// Turbulence angular rates (p_g, q_g, r_g), rad/s.
+    pub gust_rates_body: Vec3<Body>,
+}
+
+impl core::ops::Add for WindSample {
+    type Output = WindSample;
+    fn add(self, o: WindSample) -> WindSample {
+        WindSample {
+            mean_ned: self.mean_ned + o.mean_ned,
+            gust_body: self.gust_body + o.gust_body,
+            gust_rates_body: self.gust_rates_body + o.gust_rates_body,
+        }
+    }
+}
+
+/// A wind field: the air's motion as a function of time and position.
+pub trait WindField {
+    /// The wind at time `t_s` and NED position `position`.
+    fn sample(&self, t_s: f64, position: &Vec3<Ned>) -> WindSample;
+}
+
+impl<W: WindField + ?Sized> WindField for &W {
+    fn sample(&self, t_s: f64, position: &Vec3<Ned>) -> WindSample {
+        (**self).sample(t_s, position)
+    }
+}
+
+/// Still air.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Calm;
+
+impl WindField for Calm {
+    fn sample(&self, _t_s: f64, _position: &Vec3<Ned>) -> WindSample {
+        WindSample::default()
+    }
+}
+
+/// A constant wind, NED (the thesis's 2, 3.5, 2.75 m/s along X, Y, Z, Fig 4.16).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ConstantWind {
+    /// Air velocity over ground, NED, m/s (a positive down component is a downdraft).
+    pub velocity_ned: Vec3<Ned>,
+}
+
+impl WindField for ConstantWind {
+    fn sample(&self, _t_s: f64, _position: &Vec3<Ned>) -> WindSample {
+        WindSample {
+            mean_ned: self.velocity_ned,
+            ..Default::default()
+        }
+    }
+}
+
+/// A 1-cos discrete gust in time, NED.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscreteGust {
+    start_s: f64,
+    duration_s: f64,
+    amplitude_ned: Vec3<Ned>,
+}
+
+impl DiscreteGust {
+    /// A gust that starts at `start_s`, lasts `duration_s` and peaks at `amplitude_ned`.
+    ///
+    /// # Errors
+    /// A non-finite start or amplitude, or a duration that is not positive and finite.
+    pub fn new(
+        start_s: f64,
+        duration_s: f64,
+        amplitude_ned: Vec3<Ned>,
+    ) -> Result<Self, DynamicsError> {
+        if !(duration_s.is_finite() && duration_s > 0.0) {
+            return Err(DynamicsError::BadParameter {
+                name: "gust duration_s",
+                value: duration_s,
+            });
+        }
+        if !start_s.is_finite() {
+            return Err(DynamicsError::BadParameter {
+                name: "gust start_s",
+                value: start_s,
+            });
+        }
+        if !amplitude_ned.vector().iter().all(|v| v.is_finite()) {
+            return Err(DynamicsError::BadParameter {
+                name: "gust amplitude",
+                value: amplitude_ned.norm(),
+            });
+        }
+        Ok(DiscreteGust {
+            start_s,
+            duration_s,
+            amplitude_ned,
+        })
+    }
+}
+
+impl WindField for DiscreteGust {
+    fn sample(&self, t_s: f64, _position: &Vec3<Ned>) -> WindSample {
+        let x = (t_s - self.start_s) / self.duration_s;
+        let k = if (0.0..=1.0).contains(&x) {
+            0.5 * (1.0 - (2.0 * core::f64::consts::PI * x).cos())
+        } else {
+            0.0
+        };
+        WindSample {
+            mean_ned: self.amplitude_ned * k,
+            ..Default::default()
+        }
+    }
+}
+
+/// Dryden turbulence intensities and scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrydenParameters {
+    /// RMS of u_g, v_g, w_g, m/s.
+    pub sigma_mps: [f64; 3],
+    /// Scale lengths L_u, L_v, L_w, m.
+    pub length_m: [f64; 3],
+    /// Nominal airspeed V, m/s (frozen turbulence).
+    pub airspeed_mps: f64,
+    /// Wing span b, m (for the rotary terms).
+    pub span_m: f64,
+}
+
+impl DrydenParameters {
+    /// MIL-F-8785C low-altitude model (below 1000 ft) at `altitude_m`, with the wind speed at
+    /// 20 ft `w20_mps` (light turbulence: 15 kt = 7.72 m/s).
+    pub fn low_altitude(altitude_m: f64, w20_mps: f64, airspeed_mps: f64, span_m: f64) -> Self {
+        let h_ft = (altitude_m / 0.3048).clamp(10.0, 1000.0);
+        let k = 0.177 + 0.000823 * h_ft;
+        let l_uv = h_ft / k.powf(1.2) * 0.3048;
+        let sigma_w = 0.1 * w20_mps;
+        let sigma_uv = sigma_w / k.powf(0.4);
+        DrydenParameters {
+            sigma_mps: [sigma_uv, sigma_uv, sigma_w],
+            length_m: [l_uv, l_uv, h_ft * 0.3048],
+            airspeed_mps,
+            span_m,
+        }
+    }
+}
+
+/// Dryden turbulence, generated at construction on a time grid and interpolated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dryden {
+    dt_s: f64,
+    /// Rows of [u, v, w, p, q, r].
+    samples: Vec<[f64; 6]>,
+}
+
+impl Dryden {
+    /// Generates `duration_s` of turbulence at `sample_dt_s` from `seed` (same seed, same
+    /// turbulence). After `duration_s` the last sample is held.
+    ///
+    /// # Errors
+    /// Non-positive or non-finite parameters, step or duration.
+    pub fn new(
+        params: DrydenParameters,
+        duration_s: f64,
+        sample_dt_s: f64,
+        seed: u64,
+    ) -> Result<Self, DynamicsError> {
+        let DrydenParameters {
+            sigma_mps,
+            length_m,
+            airspeed_mps: v,
+            span_m: b,
+        } = params;
+        for (name, value) in [
+            ("dryden sigma_u", sigma_mps[0]),
+            ("dryden sigma_v", sigma_mps[1]),
+            ("dryden sigma_w", sigma_mps[2]),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(DynamicsError::BadParameter { name, value });
+            }
+        }
+        for (name, value) in [
+            ("dryden L_u", length_m[0]),
+            ("dryden L_v", length_m[1]),
+            ("dryden L_w", length_m[2]),
+            ("dryden airspeed_mps", v),
+            ("dryden span_m", b),
+            ("dryden duration_s", duration_s),
+            ("dryden sample_dt_s", sample_dt_s),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(DynamicsError::BadParameter { name, value });
+            }
+        }
+        let dt = sample_dt_s;
+        let n = (duration_s / dt).ceil() as usize + 1;
+        let mut rng = Rng::seed(seed);
+        // Unit white noise of one-sided PSD 1 over omega: variance pi/dt per held sample.
+        let noise_sd = (core::f64::consts::PI / dt).sqrt();
+        let [lu, lv, lw] = length_m;
+        let [su, sv, sw] = sigma_mps;
+        let lag = |tau: f64| (-dt / tau).exp();
+        // u: exact AR(1) of the first-order Dryden form (stationary variance su^2).
+        let au = lag(lu / v);
+        let mut u = su * rng.normal();
+        // v, w: two cascaded lags of tau = L/V and the lead (1 + sqrt(3) tau s).
+        let (tv, tw) = (lv / v, lw / v);
+        let (av, aw) = (lag(tv), lag(tw));
+        let kv = sv * (lv / (core::f64::consts::PI * v)).sqrt();
+        let kw = sw * (lw / (core::f64::consts::PI * v)).sqrt();
+        let (mut v1, mut v2, mut w1, mut w2) = (0.0, 0.0, 0.0, 0.0);
+        // Rotary terms.
+        let tp = 4.0 * b / (core::f64::consts::PI * v);
+        let kp = sw * (0.8 / v).sqrt() * (core::f64::consts::PI / (4.0 * b)).powf(1.0 / 6.0)
+            / lw.powf(1.0 / 3.0);
+        let (ap, aq, ar) = (lag(tp), lag(tp), lag(3.0 * b / (core::f64::consts::PI * v)));
+        let tr = 3.0 * b / (core::f64::consts::PI * v);
+        let (mut p, mut qf, mut rf) = (0.0, 0.0, 0.0);
+        let mut samples = Vec::with_capacity(n);
+        // Warm the filters up over five of the longest time constants so the series starts
+        // stationary.
+        let warm = (5.0 * tv.max(tw).max(tp) / dt).ceil() as usize;
+        for k in 0..(warm + n) {
+            let (ev, ew, ep) = (
+                noise_sd * rng.normal(),
+                noise_sd * rng.normal(),
+                noise_sd * rng.normal(),
+            );
+            u = au * u + su * (1.0 - au * au).sqrt() * rng.normal();
+            v1 = av * v1 + (1.0 - av) * ev;
+            v2 = av * v2 + (1.0 - av) * v1;
+            let vg = kv * (v2 + 3f64.sqrt() * (v1 - v2));
+            w1 = aw * w1 + (1.0 - aw) * ew;
+            w2 = aw * w2 + (1.0 - aw) * w1;
+            let wg = kw * (w2 + 3f64.sqrt() * (w1 - w2));
+            p = ap * p + (1.0 - ap) * kp * ep;
+            // q_g = (s/V)/(1 + tp s) w_g: the lag state's derivative, over V.
+            let q_prev = qf;
+            qf = aq * qf + (1.0 - aq) * wg;
+            let qg = (wg - q_prev) / (tp * v);
+            let r_prev = rf;
+            rf = ar * rf + (1.0 - ar) * vg;
+            let rg = -(vg - r_prev) / (tr * v);
+            if k >= warm {
+                samples.push([u, vg, wg, p, qg, rg]);
+            }
+        }
+        Ok(Dryden { dt_s: dt, samples })
+    }
+
+    /// The generated series: rows of [u, v, w, p, q, r] at the sample step.
+    pub fn samples(&self) -> &[[f64; 6]] {
+        &self.samples
+    }
+
+    /// The sample step, s.
+    pub fn sample_dt_s(&self) -> f64 {
+        self.dt_s
+    }
+}
+
+impl WindField for Dryden {
+    fn sample(&self, t_s: f64, _position: &Vec3<Ned>) -> WindSample {
+        let last = self.samples.len() - 1;
+        let x = (t_s / self.dt_s).max(0.0);
+        let k = (x.floor() as usize).min(last);
+        let (a, b) = (self.samples[k], self.samples[(k + 1).min(last)]);
+        let f = if k < last { x - k as f64 } else { 0.0 };
+        let g = |i: usize| a[i] + f * (b[i] - a[i]);
+        WindSample {
+            mean_ned: Vec3::zeros(),
+            gust_body: Vec3::new(g(0), g(1), g(2)),
+            gust_rates_body: Vec3::new(g(3), g(4), g(5)),
+        }
+    }
+}
+
+/// Two wind fields added together (mean wind plus turbulence, say).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sum<A, B>(pub A, pub B);
+
+impl<A: WindField, B: WindField> WindField for Sum<A, B> {
+    fn sample(&self, t_s: f64, position: &Vec3<Ned>) -> WindSample {
+        self.0.sample(t_s, position) + self.1.sample(t_s, position)
+    }
+}

@@ -1,0 +1,369 @@
+//! The simulation driver: fixed-step physics, a discrete controller at a lower rate with a
+//! zero-order hold, a thrust lag, stop conditions, a recorder and a CSV writer.
+//!
+//! ```text
+//! every control period (e.g. 10 ms):  controls = controller(t, state, outputs)   (held)
+//! every physics step (e.g. 1 ms):     thrust += (T_cmd - thrust)(1 - exp(-dt/tau))  (exact lag)
+//!                                     x = integrator.step(aircraft, t, x, controls, dt)
+//!                                     renormalise the quaternion (option); check finiteness
+//! ```
+
+use std::io::Write;
+
+use mav_aero::AeroModel;
+
+use crate::DynamicsError;
+use crate::aircraft::{Aircraft, Controls, Outputs};
+use crate::environment::{Atmosphere, WindField};
+use crate::integrate::Integrator;
+use crate::state::{AirRelative, State, StateVector};
+
+/// What the controller decides at each control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Command {
+    /// Hold these controls until the next control period.
+    Hold(Controls),
+    /// End the run (the controller's own stop condition, a mode schedule that is done).
+    Stop,
+}
+
+/// A discrete controller called at the control rate.
+pub trait Controller {
+    /// The controls for the next control period, from the time, state and outputs.
+    fn command(&mut self, t_s: f64, state: &State, outputs: &Outputs) -> Command;
+}
+
+impl<F: FnMut(f64, &State, &Outputs) -> Command> Controller for F {
+    fn command(&mut self, t_s: f64, state: &State, outputs: &Outputs) -> Command {
+        self(t_s, state, outputs)
+    }
+}
+
+/// The propulsion model: commanded thrust with an optional first-order lag and limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Propulsion {
+    /// Time constant of the thrust response, s (`None`: thrust follows the command at once).
+    pub time_constant_s: Option<f64>,
+    /// Smallest thrust, N.
+    pub min_thrust_n: f64,
+    /// Largest thrust, N.
+    pub max_thrust_n: f64,
+}
+
+impl Default for Propulsion {
+    fn default() -> Self {
+        Propulsion {
+            time_constant_s: None,
+            min_thrust_n: 0.0,
+            max_thrust_n: f64::INFINITY,
+        }
+    }
+}
+
+/// Options of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimOptions {
+    /// Physics step, s.
+    pub physics_dt_s: f64,
+    /// Control period, s (a whole multiple of the physics step).
+    pub control_dt_s: f64,
+    /// End time, s.
+    pub duration_s: f64,
+    /// The integrator.
+    pub integrator: Integrator,
+    /// Renormalise the attitude quaternion after every step.
+    pub renormalize_quaternion: bool,
+    /// Stop when the altitude falls below this, m (`None`: no ground).
+    pub ground_altitude_m: Option<f64>,
+    /// Record every n-th control period (1: all).
+    pub record_every: usize,
+    /// Propulsion model.
+    pub propulsion: Propulsion,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            physics_dt_s: 0.001,
+            control_dt_s: 0.01,
+            duration_s: 10.0,
+            integrator: Integrator::Rk4,
+            renormalize_quaternion: true,
+            ground_altitude_m: Some(0.0),
+            record_every: 1,
+            propulsion: Propulsion::default(),
+        }
+    }
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// The end time was reached.
+    Time,
+    /// The altitude fell below the ground.
+    GroundContact,
+    /// The controller said stop.
+    Controller,
+}
+
+/// One recorded instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t_s: f64,
+    /// State.
+    pub state: State,
+    /// Controls applied from this instant (thrust: the actual, lagged thrust).
+    pub controls: Controls,
+    /// Air-relative quantities.
+    pub air: AirRelative,
+}
+
+/// A time history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// The samples in time order.
+    pub samples: Vec<Sample>,
+    /// Why the run ended.
+    pub stop: StopReason,
+    /// The final state.
+    pub final_state: State,
+    /// The final time, s.
+    pub final_time_s: f64,
+}
+
+impl Recording {
+    /// Writes the history as CSV (header line, then one row per sample).
+    ///
+    /// # Errors
+    /// [`DynamicsError::Io`] when the writer fails.
+    pub fn write_csv<W: Write>(&self, mut w: W) -> Result<(), DynamicsError> {
+        let io = |e: std::io::Error| DynamicsError::Io {
+            message: e.to_string(),
+        };
+        writeln!(
+            w,
+            "t_s,north_m,east_m,altitude_m,u_mps,v_mps,w_mps,roll_rad,pitch_rad,yaw_rad,p_radps,q_radps,r_radps,\
+             airspeed_mps,alpha_rad,beta_rad,thrust_n,delta_ht_rad,delta_vt_rad,delta_s_rad"
+        )
+        .map_err(io)?;
+        for s in &self.samples {
+            let x = &s.state;
+            let e = x.euler();
+            let c = &s.controls;
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                s.t_s,
+                x.position_ned.north(),
+                x.position_ned.east(),
+                x.altitude_m(),
+                x.velocity_body.x(),
+                x.velocity_body.y(),
+                x.velocity_body.z(),
+                e.roll_rad,
+                e.pitch_rad,
+                e.yaw_rad,
+                x.rates_body.x(),
+                x.rates_body.y(),
+                x.rates_body.z(),
+                s.air.airspeed_mps,
+                s.air.alpha_rad,
+                s.air.beta_rad,
+                c.thrust_n,
+                c.surfaces.delta_ht_rad,
+                c.surfaces.delta_vt_rad,
+                c.surfaces.delta_s_rad
+            )
+            .map_err(io)?;
+        }
+        Ok(())
+    }
+}
+
+fn check_finite(t_s: f64, x: &StateVector) -> Result<(), DynamicsError> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(DynamicsError::NonFiniteState {
+            time_s: t_s,
+            field: State::FIELD_NAMES[i],
+            value: x[i],
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Checks the options: positive finite steps and duration, a control period that is a whole
+/// multiple of the physics step, sane propulsion limits.
+///
+/// # Errors
+/// [`DynamicsError::BadStep`], [`DynamicsError::RateMismatch`], [`DynamicsError::BadParameter`].
+pub fn validate_options(o: &SimOptions) -> Result<usize, DynamicsError> {
+    for dt in [o.physics_dt_s, o.control_dt_s] {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(DynamicsError::BadStep { dt_s: dt });
+        }
+    }
+    if !(o.duration_s.is_finite() && o.duration_s >= 0.0) {
+        return Err(DynamicsError::BadParameter {
+            name: "duration_s",
+            value: o.duration_s,
+        });
+    }
+    let ratio = o.control_dt_s / o.physics_dt_s;
+    let n = ratio.round();
+    if n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
+        return Err(DynamicsError::RateMismatch {
+            physics_dt_s: o.physics_dt_s,
+            control_dt_s: o.control_dt_s,
+        });
+    }
+    if let Some(tau) = o.propulsion.time_constant_s {
+        if !(tau.is_finite() && tau > 0.0) {
+            return Err(DynamicsError::BadParameter {
+                name: "propulsion time_constant_s",
+                value: tau,
+            });
+        }
+    }
+    if o.propulsion.min_thrust_n.is_nan()
+        || o.propulsion.max_thrust_n.is_nan()
+        || o.propulsion.min_thrust_n > o.propulsion.max_thrust_n
+    {
+        return Err(DynamicsError::BadParameter {
+            name: "propulsion min_thrust_n",
+            value: o.propulsion.min_thrust_n,
+        });
+    }
+    Ok(n as usize)
+}
+
+/// Runs a simulation from `initial` at t = 0 until `options.duration_s`, the ground, or the
+/// controller's stop.
+///
+/// # Errors
+/// Bad options, a non-finite state (naming the time and the field), or the model's errors.
+pub fn simulate<A, W, E, C>(
+    aircraft: &Aircraft<A, W, E>,
+    initial: &State,
+    controller: &mut C,
+    options: &SimOptions,
+) -> Result<Recording, DynamicsError>
+where
+    A: AeroModel,
+    W: WindField,
+    E: Atmosphere,
+    C: Controller + ?Sized,
+{
+    let substeps = validate_options(options)?;
+    let dt = options.physics_dt_s;
+    let mut x = initial.to_vector();
+    check_finite(0.0, &x)?;
+    let n_control = (options.duration_s / options.control_dt_s - 1e-9)
+        .ceil()
+        .max(0.0) as usize;
+    let every = options.record_every.max(1);
+    let mut samples = Vec::with_capacity(n_control / every + 2);
+    let mut thrust: Option<f64> = None;
+    let lag = options
+        .propulsion
+        .time_constant_s
+        .map(|tau| 1.0 - (-dt / tau).exp());
+    let mut stop = StopReason::Time;
+    let mut t = 0.0;
+    let mut k = 0usize;
+    loop {
+        let state = State::from_vector(&x);
+        let mut probe = Controls {
+            thrust_n: thrust.unwrap_or(0.0),
+            ..Default::default()
+        };
+        let outputs = match aircraft.evaluate(t, &x, &probe) {
+            Ok((_, o)) => o,
+            Err(e) => return Err(e),
+        };
+        if let Some(ground) = options.ground_altitude_m {
+            if state.altitude_m() < ground && k > 0 {
+                stop = StopReason::GroundContact;
+            }
+        }
+        if k >= n_control && stop == StopReason::Time {
+            samples.push(Sample {
+                t_s: t,
+                state,
+                controls: probe,
+                air: outputs.air,
+            });
+            break;
+        }
+        if stop != StopReason::Time {
+            samples.push(Sample {
+                t_s: t,
+                state,
+                controls: probe,
+                air: outputs.air,
+            });
+            break;
+        }
+        let commanded = match controller.command(t, &state, &outputs) {
+            Command::Hold(c) => c,
+            Command::Stop => {
+                stop = StopReason::Controller;
+                samples.push(Sample {
+                    t_s: t,
+                    state,
+                    controls: probe,
+                    air: outputs.air,
+                });
+                break;
+            }
+        };
+        let p = &options.propulsion;
+        let target = commanded.thrust_n.clamp(p.min_thrust_n, p.max_thrust_n);
+        let mut current = match (thrust, lag) {
+            (Some(t0), Some(_)) => t0,
+            _ => target,
+        };
+        probe = Controls {
+            surfaces: commanded.surfaces,
+            thrust_n: current,
+        };
+        if k % every == 0 {
+            samples.push(Sample {
+                t_s: t,
+                state,
+                controls: probe,
+                air: outputs.air,
+            });
+        }
+        for j in 0..substeps {
+            if let Some(a) = lag {
+                current += (target - current) * a;
+            }
+            let u = Controls {
+                surfaces: commanded.surfaces,
+                thrust_n: current,
+            };
+            let ts = t + j as f64 * dt;
+            x = options.integrator.step(aircraft, ts, &x, &u, dt)?;
+            if options.renormalize_quaternion {
+                let n = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();
+                if n > 0.0 {
+                    for i in 6..10 {
+                        x[i] /= n;
+                    }
+                }
+            }
+            check_finite(ts + dt, &x)?;
+        }
+        thrust = Some(current);
+        k += 1;
+        t = k as f64 * options.control_dt_s;
+    }
+    Ok(Recording {
+        final_state: State::from_vector(&x),
+        final_time_s: t,
+        samples,
+        stop,
+    })
+}
