@@ -170,3 +170,99 @@ pub fn lateral_model(
     let states = ["beta", "p", "r", "phi", "psi"];
     sys.with_labels(&states, &["delta_vt", "delta_s"], &states)
 }
+
+fn check_shape(sys: &StateSpace, n_min: usize, m: usize, what: &'static str) -> Result<()> {
+    let n = sys.n_states();
+    if n < n_min || sys.n_inputs() != m {
+        return Err(crate::LinearError::DimensionMismatch {
+            name: what,
+            rows: n,
+            cols: sys.n_inputs(),
+            expected_rows: n_min,
+            expected_cols: m,
+        });
+    }
+    Ok(())
+}
+
+/// The inverse of [`longitudinal_model`]: reads the body-axis derivatives back from the
+/// `u, w, q, theta` rows and the first input column of a longitudinal system (for example a
+/// numerical linearisation of a nonlinear model, reduced to these states), given the
+/// reference condition it was built about.
+///
+/// # Errors
+/// [`crate::LinearError::DimensionMismatch`] for fewer than 4 states or no input,
+/// [`crate::LinearError::NonFinite`] / [`crate::LinearError::InvalidParameter`] for a bad
+/// reference condition.
+pub fn longitudinal_derivatives(
+    sys: &StateSpace,
+    r: &ReferenceCondition,
+) -> Result<Axes<Body, LongitudinalDerivatives>> {
+    r.check()?;
+    check_shape(sys, 4, 1, "longitudinal system (states x inputs)")?;
+    let a = sys.a();
+    let b = sys.b();
+    Ok(Axes::new(LongitudinalDerivatives {
+        x_u: a[(lon::U, lon::U)],
+        x_w: a[(lon::U, lon::W)],
+        x_q: a[(lon::U, lon::Q)] + r.w_e_mps,
+        x_delta_ht: b[(lon::U, 0)],
+        z_u: a[(lon::W, lon::U)],
+        z_w: a[(lon::W, lon::W)],
+        z_q: a[(lon::W, lon::Q)] - r.u_e_mps,
+        z_delta_ht: b[(lon::W, 0)],
+        m_u: a[(lon::Q, lon::U)],
+        m_w: a[(lon::Q, lon::W)],
+        m_q: a[(lon::Q, lon::Q)],
+        m_delta_ht: b[(lon::Q, 0)],
+    }))
+}
+
+/// The inverse of [`lateral_model`]: reads the body-axis derivatives back from the
+/// `beta, p, r` rows and the two input columns (`delta_VT`, `delta_S`) of a lateral system,
+/// undoing the `V beta'` scaling and the `I_xz` mass matrix.
+///
+/// # Errors
+/// As [`longitudinal_derivatives`] (needs at least 3 states and exactly 2 inputs).
+pub fn lateral_derivatives(
+    sys: &StateSpace,
+    r: &ReferenceCondition,
+) -> Result<Axes<Body, LateralDerivatives>> {
+    r.check()?;
+    check_shape(sys, 3, 2, "lateral system (states x inputs)")?;
+    let a = sys.a();
+    let b = sys.b();
+    let v = r.airspeed_mps;
+    let (kx, kz) = (r.ixz_over_ixx, r.ixz_over_izz);
+    // [L; N] = [[1, -kx], [-kz, 1]] [p'; r']
+    let col = |k: usize| -> (f64, f64) {
+        let (pd, rd) = if k < 3 {
+            (a[(lat::P, k)], a[(lat::R, k)])
+        } else {
+            (b[(lat::P, k - 3)], b[(lat::R, k - 3)])
+        };
+        (pd - kx * rd, rd - kz * pd)
+    };
+    let (l_beta, n_beta) = col(lat::BETA);
+    let (l_p, n_p) = col(lat::P);
+    let (l_r, n_r) = col(lat::R);
+    let (l_delta_vt, n_delta_vt) = col(3 + lat::DELTA_VT);
+    let (l_delta_s, n_delta_s) = col(3 + lat::DELTA_S);
+    Ok(Axes::new(LateralDerivatives {
+        y_beta: a[(lat::BETA, lat::BETA)] * v,
+        y_p: a[(lat::BETA, lat::P)] * v - r.w_e_mps,
+        y_r: a[(lat::BETA, lat::R)] * v + r.u_e_mps,
+        y_delta_vt: b[(lat::BETA, lat::DELTA_VT)] * v,
+        y_delta_s: b[(lat::BETA, lat::DELTA_S)] * v,
+        l_beta,
+        l_p,
+        l_r,
+        l_delta_vt,
+        l_delta_s,
+        n_beta,
+        n_p,
+        n_r,
+        n_delta_vt,
+        n_delta_s,
+    }))
+}

@@ -121,3 +121,64 @@ proptest! {
         prop_assert!((tf.eval(s) - g).norm() <= 1e-8 * (1.0 + g.norm()), "{} vs {g}", tf.eval(s));
     }
 }
+
+fn lat_derivs() -> impl Strategy<Value = mav_linear::LateralDerivatives> {
+    prop::array::uniform15(-10.0f64..10.0).prop_map(|v| mav_linear::LateralDerivatives {
+        y_beta: v[0] * 3.0,
+        y_p: v[1] * 0.1,
+        y_r: v[2] * 0.1,
+        y_delta_vt: v[3],
+        y_delta_s: v[4] * 0.1,
+        l_beta: v[5] * 3.0,
+        l_p: v[6] * 2.0,
+        l_r: v[7],
+        l_delta_vt: v[8],
+        l_delta_s: v[9] * 20.0,
+        n_beta: v[10],
+        n_p: v[11] * 0.1,
+        n_r: v[12],
+        n_delta_vt: v[13] * 20.0,
+        n_delta_s: v[14],
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// derivatives -> state space -> derivatives is the identity (longitudinal and lateral,
+    /// with a product of inertia), so a numerical Jacobian can be compared derivative by
+    /// derivative.
+    #[test]
+    fn model_derivative_round_trip(d in derivs(), l in lat_derivs(), alpha in -0.4f64..0.4, ixz in -0.5f64..0.5) {
+        use mav_linear::models::{LateralOptions, lateral_derivatives, lateral_model, longitudinal_derivatives};
+        let r = ReferenceCondition::level(15.0, alpha, 9.81).unwrap().with_inertia(1.0, 1.3, ixz).unwrap();
+        let sys = longitudinal_model(&Axes::new(d), &r, LongitudinalOptions { altitude: true }).unwrap();
+        let back = *longitudinal_derivatives(&sys, &r).unwrap().get();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+        prop_assert!(close(back.x_q, d.x_q) && close(back.z_q, d.z_q) && close(back.m_u, d.m_u) && close(back.x_u, d.x_u));
+        prop_assert!(close(back.z_delta_ht, d.z_delta_ht) && close(back.m_delta_ht, d.m_delta_ht));
+        let sys = lateral_model(&Axes::new(l), &r, LateralOptions::default()).unwrap();
+        let b = *lateral_derivatives(&sys, &r).unwrap().get();
+        for (x, y) in [(b.y_beta, l.y_beta), (b.y_p, l.y_p), (b.y_r, l.y_r), (b.y_delta_vt, l.y_delta_vt),
+                       (b.y_delta_s, l.y_delta_s), (b.l_beta, l.l_beta), (b.l_p, l.l_p), (b.l_r, l.l_r),
+                       (b.l_delta_vt, l.l_delta_vt), (b.l_delta_s, l.l_delta_s), (b.n_beta, l.n_beta),
+                       (b.n_p, l.n_p), (b.n_r, l.n_r), (b.n_delta_vt, l.n_delta_vt), (b.n_delta_s, l.n_delta_s)] {
+            prop_assert!((x - y).abs() <= 1e-11 * (1.0 + y.abs()), "{x} vs {y}");
+        }
+    }
+
+    /// Eigenvectors are checked by their residual |A v - lambda v| (faer).
+    #[test]
+    fn eigenvector_residuals(seed in prop::array::uniform25(-1.0f64..1.0)) {
+        let n = 5;
+        let a = DMatrix::from_fn(n, n, |i, j| seed[i * n + j] * 3.0);
+        let sys = StateSpace::new(a.clone(), DMatrix::zeros(n, 1), DMatrix::zeros(1, n), DMatrix::zeros(1, 1)).unwrap();
+        let e = sys.eigen().unwrap();
+        let ac = a.map(|x| C64::new(x, 0.0));
+        for k in 0..n {
+            let v = e.vectors.column(k).into_owned();
+            let res = (&ac * &v - v.clone() * e.values[k]).norm();
+            prop_assert!(res <= 1e-12 * n as f64 * (1.0 + a.norm()), "residual {res:e}");
+        }
+    }
+}
