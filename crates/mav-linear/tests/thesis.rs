@@ -482,3 +482,53 @@ fn val_thesis_corrected_m_u_modes() {
     assert_rel("ph re", ph.re, -0.2502, 5e-4);
     assert_rel("ph im", ph.im, 0.8092, 2e-4);
 }
+
+#[test]
+fn val_thesis_tables_4_5_4_6_this_mav_row() {
+    // Tables 4.5/4.6, "this MAV" (2 decimals): omega_sp 10.75, zeta_sp 0.38, omega_ph 0.56,
+    // zeta_ph 0.31, omega_dr 3.66, zeta_dr 0.74, T_s 4.44, T_r 0.07. Tolerance: half a unit of
+    // the last printed digit (0.005 abs), except T_s (1 %: our 4.448 vs 4.44, c.1 item 6)
+    let lm = longitudinal_modes(&lon(false)).unwrap();
+    let am = lateral_modes(&lat()).unwrap();
+    let sp = lm.get(ModeKind::ShortPeriod).unwrap();
+    let ph = lm.get(ModeKind::Phugoid).unwrap();
+    let dr = am.get(ModeKind::DutchRoll).unwrap();
+    for (name, got, want) in [
+        ("omega_sp", sp.natural_frequency(), 10.75),
+        ("zeta_sp", sp.damping_ratio(), 0.38),
+        ("omega_ph", ph.natural_frequency(), 0.56),
+        ("zeta_ph", ph.damping_ratio(), 0.31),
+        ("omega_dr", dr.natural_frequency(), 3.66),
+        ("zeta_dr", dr.damping_ratio(), 0.74),
+        ("T_r", am.get(ModeKind::Roll).unwrap().time_constant(), 0.07),
+    ] {
+        assert_abs(name, got, want, 0.005);
+    }
+    assert_rel(
+        "T_s",
+        am.get(ModeKind::Spiral).unwrap().time_constant(),
+        4.44,
+        0.01,
+    );
+    // the crate's copy of the tables carries the same row
+    let row = thesis::peer_mavs()[0];
+    assert_eq!(
+        (row.omega_sp, row.zeta_dr, row.t_spiral),
+        (10.75, 0.74, 4.44)
+    );
+}
+
+#[test]
+fn regress_flying_qualities_of_the_thesis_mav() {
+    // own output: with Table 4.2/4.3 every Class I criterion is Level 1 in all categories
+    // (zeta_sp 0.378 >= 0.35, zeta_ph 0.31 >= 0.04, Dutch roll 0.74 / 3.66 rad/s, T_R 0.067 s,
+    // stable spiral)
+    use mav_linear::quality::{Category, Level, mil_f_8785c_class_i};
+    let lm = longitudinal_modes(&lon(false)).unwrap();
+    let am = lateral_modes(&lat()).unwrap();
+    for cat in [Category::A, Category::B, Category::C] {
+        let q = mil_f_8785c_class_i(Some(&lm), Some(&am), cat);
+        assert_eq!(q.criteria.len(), 7);
+        assert_eq!(q.overall(), Some(Level::One));
+    }
+}
