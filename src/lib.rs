@@ -3,6 +3,7 @@
 
 // facade-reexports (one line per crate; keep this comment as an anchor)
 pub use mav_aero as aero;
+pub use mav_control as control;
 pub use mav_dynamics as dynamics;
 pub use mav_estimation as estimation;
 pub use mav_hal_landmark10 as hal_landmark10;

@@ -1,0 +1,441 @@
+//! The autopilot: the thesis's loops around a trim point.
+//!
+//! ```text
+//! delta_HT = delta_HT,trim + (altitude PD  or  pitch PID)      (never both: ConflictingLoops)
+//! delta_VT = delta_VT,trim + heading PID        (wrapped error)
+//! delta_S  = delta_S,trim  + bank PID
+//! T        = T_trim        + airspeed PID       (beyond the thesis; K > 0, N per m/s)
+//! ```
+//! Every channel is clamped into its total limits; the loop's own output limits are those
+//! limits shifted by the trim, so the anti-windup acts on the real saturation. An inactive
+//! loop contributes 0 (the channel sits at trim).
+
+use crate::core::{Controller, Limits, Reset, SampleTime};
+use crate::error::{ControlError, Result};
+use crate::pid::{Pid, PidGains, PidOptions};
+use crate::thesis;
+
+/// Surface deflection commands, rad (same field names as `mav_aero::Surfaces`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfaceCommand {
+    /// Horizontal tail, rad.
+    pub delta_ht_rad: f64,
+    /// Vertical tail, rad.
+    pub delta_vt_rad: f64,
+    /// Stators (asymmetric deflection), rad.
+    pub delta_s_rad: f64,
+}
+
+/// The open-loop inputs of a trim point: thrust and surfaces (e.g. from `mav-trim` or
+/// Table 3.1).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrimInputs {
+    /// Thrust, N.
+    pub thrust_n: f64,
+    /// Surface deflections, rad.
+    pub surfaces: SurfaceCommand,
+}
+
+/// Autopilot output: trim plus loop increments, clamped.
+pub type Commands = TrimInputs;
+
+/// Which loops run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LoopSet {
+    /// Altitude via delta_HT.
+    pub altitude: bool,
+    /// Pitch via delta_HT.
+    pub pitch: bool,
+    /// Heading (or course) via delta_VT.
+    pub heading: bool,
+    /// Bank via delta_S.
+    pub bank: bool,
+    /// Airspeed via thrust.
+    pub airspeed: bool,
+}
+
+impl LoopSet {
+    /// No loop: open-loop trim inputs.
+    pub const NONE: Self = Self {
+        altitude: false,
+        pitch: false,
+        heading: false,
+        bank: false,
+        airspeed: false,
+    };
+}
+
+/// Loop references (only those of active loops are read).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct References {
+    /// Altitude, m (positive up).
+    pub altitude_m: f64,
+    /// Pitch angle, rad.
+    pub pitch_rad: f64,
+    /// Heading (or course), rad.
+    pub heading_rad: f64,
+    /// Bank angle, rad.
+    pub bank_rad: f64,
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+}
+
+/// Measurements fed back (only those of active loops are read). Same fields as
+/// [`References`].
+pub type Measurements = References;
+
+/// The five loops.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AutopilotLoops {
+    /// Altitude loop (output: delta_HT increment).
+    pub altitude: Pid,
+    /// Pitch loop (output: delta_HT increment).
+    pub pitch: Pid,
+    /// Heading loop (output: delta_VT increment).
+    pub heading: Pid,
+    /// Bank loop (output: delta_S increment).
+    pub bank: Pid,
+    /// Airspeed loop (output: thrust increment, N).
+    pub airspeed: Pid,
+}
+
+/// Starting gains of the airspeed-on-thrust loop (not in the thesis): `kp = 0.3 N per m/s`,
+/// `ki = 0.05 N per m`, about the vehicle's own drag slope `m |X_u| = 0.46 * 0.56`.
+/// Untuned; design your own for demanding wind cases.
+pub const AIRSPEED_GAINS: PidGains = PidGains {
+    kp: 0.3,
+    ki: 0.05,
+    kd: 0.0,
+};
+
+impl AutopilotLoops {
+    /// The thesis loops ([`thesis`] module) plus the airspeed loop with [`AIRSPEED_GAINS`].
+    #[must_use]
+    pub fn thesis() -> Self {
+        Self {
+            altitude: thesis::altitude_loop(),
+            pitch: thesis::pitch_loop(),
+            heading: thesis::heading_loop(),
+            bank: thesis::bank_loop(),
+            airspeed: Pid::from_valid(AIRSPEED_GAINS, PidOptions::default()),
+        }
+    }
+}
+
+impl Default for AutopilotLoops {
+    fn default() -> Self {
+        Self::thesis()
+    }
+}
+
+/// Total limits per channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChannelLimits {
+    /// delta_HT, rad.
+    pub delta_ht: Limits,
+    /// delta_VT, rad.
+    pub delta_vt: Limits,
+    /// delta_S, rad.
+    pub delta_s: Limits,
+    /// Thrust, N.
+    pub thrust: Limits,
+}
+
+impl Default for ChannelLimits {
+    /// ±0.349 rad (20 deg, the range of the CFD tables A.3) on every surface; thrust 0-5 N
+    /// (a placeholder: the thesis gives no motor limit).
+    fn default() -> Self {
+        let s = Limits::from_valid(-0.349, 0.349);
+        Self {
+            delta_ht: s,
+            delta_vt: s,
+            delta_s: s,
+            thrust: Limits::from_valid(0.0, 5.0),
+        }
+    }
+}
+
+/// How newly enabled loops start when the mode changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Transfer {
+    /// Loops with integral action start bumplessly ([`Pid::engage`] with the previous channel
+    /// command minus the new trim); loops without it (the altitude PD) start from zero state,
+    /// because a PD has no integrator to absorb the difference and a bias would stay as a
+    /// permanent offset.
+    #[default]
+    Bumpless,
+    /// Every new loop starts bumplessly, PD included (its bias stays).
+    BumplessAll,
+    /// Every new loop starts from zero state (the output may jump).
+    Reset,
+}
+
+/// The autopilot; see the [module docs](self).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Autopilot {
+    loops: AutopilotLoops,
+    limits: ChannelLimits,
+    trim: TrimInputs,
+    active: LoopSet,
+    pending: LoopSet,
+    transfer: Transfer,
+    last: Commands,
+}
+
+impl Autopilot {
+    /// An autopilot around `trim` with `active` loops (started from zero state).
+    ///
+    /// # Errors
+    /// [`ControlError::ConflictingLoops`] if altitude and pitch are both active,
+    /// [`ControlError::NonFinite`] for a non-finite trim value.
+    pub fn new(
+        loops: AutopilotLoops,
+        limits: ChannelLimits,
+        trim: TrimInputs,
+        active: LoopSet,
+    ) -> Result<Self> {
+        let mut ap = Self {
+            loops,
+            limits,
+            trim: TrimInputs::default(),
+            active: LoopSet::NONE,
+            pending: LoopSet::NONE,
+            transfer: Transfer::Reset,
+            last: trim,
+        };
+        ap.set_mode(trim, active, Transfer::Reset)?;
+        ap.last = ap.open_loop();
+        Ok(ap)
+    }
+
+    /// The thesis loops with default limits.
+    ///
+    /// # Errors
+    /// As [`Autopilot::new`].
+    pub fn thesis(trim: TrimInputs, active: LoopSet) -> Result<Self> {
+        Self::new(
+            AutopilotLoops::thesis(),
+            ChannelLimits::default(),
+            trim,
+            active,
+        )
+    }
+
+    /// Switch trim and active loops. Loops that stay active keep their state (the trim change
+    /// passes straight through, as a feed-forward); newly active loops start as `transfer`
+    /// says at the next [`update`](Self::update).
+    ///
+    /// # Errors
+    /// [`ControlError::ConflictingLoops`] (mode index 0) if altitude and pitch are both
+    /// active, [`ControlError::NonFinite`] for a non-finite trim value. Nothing changes then.
+    pub fn set_mode(
+        &mut self,
+        trim: TrimInputs,
+        active: LoopSet,
+        transfer: Transfer,
+    ) -> Result<()> {
+        check_mode(&trim, &active, 0)?;
+        let was = self.active;
+        // Newly active, or still waiting for its first update after an earlier switch.
+        let p = self.pending;
+        self.pending = LoopSet {
+            altitude: active.altitude && (!was.altitude || p.altitude),
+            pitch: active.pitch && (!was.pitch || p.pitch),
+            heading: active.heading && (!was.heading || p.heading),
+            bank: active.bank && (!was.bank || p.bank),
+            airspeed: active.airspeed && (!was.airspeed || p.airspeed),
+        };
+        self.trim = trim;
+        self.active = active;
+        self.transfer = transfer;
+        let l = &mut self.loops;
+        let s = trim.surfaces;
+        l.altitude
+            .set_output_limits(Some(self.limits.delta_ht.shifted(-s.delta_ht_rad)));
+        l.pitch
+            .set_output_limits(Some(self.limits.delta_ht.shifted(-s.delta_ht_rad)));
+        l.heading
+            .set_output_limits(Some(self.limits.delta_vt.shifted(-s.delta_vt_rad)));
+        l.bank
+            .set_output_limits(Some(self.limits.delta_s.shifted(-s.delta_s_rad)));
+        l.airspeed
+            .set_output_limits(Some(self.limits.thrust.shifted(-trim.thrust_n)));
+        Ok(())
+    }
+
+    /// One control update: commands for `references` and `measurements`.
+    pub fn update(
+        &mut self,
+        dt: SampleTime,
+        references: &References,
+        measurements: &Measurements,
+    ) -> Commands {
+        let (r, y, t, last) = (references, measurements, self.trim, self.last);
+        let ts = t.surfaces;
+        let ls = last.surfaces;
+        let transfer = self.transfer;
+        let p = self.pending;
+        let l = &mut self.loops;
+        let ht = if self.active.altitude {
+            run(
+                &mut l.altitude,
+                p.altitude,
+                transfer,
+                dt,
+                r.altitude_m,
+                y.altitude_m,
+                ls.delta_ht_rad - ts.delta_ht_rad,
+            )
+        } else if self.active.pitch {
+            run(
+                &mut l.pitch,
+                p.pitch,
+                transfer,
+                dt,
+                r.pitch_rad,
+                y.pitch_rad,
+                ls.delta_ht_rad - ts.delta_ht_rad,
+            )
+        } else {
+            0.0
+        };
+        let vt = if self.active.heading {
+            run(
+                &mut l.heading,
+                p.heading,
+                transfer,
+                dt,
+                r.heading_rad,
+                y.heading_rad,
+                ls.delta_vt_rad - ts.delta_vt_rad,
+            )
+        } else {
+            0.0
+        };
+        let st = if self.active.bank {
+            run(
+                &mut l.bank,
+                p.bank,
+                transfer,
+                dt,
+                r.bank_rad,
+                y.bank_rad,
+                ls.delta_s_rad - ts.delta_s_rad,
+            )
+        } else {
+            0.0
+        };
+        let th = if self.active.airspeed {
+            run(
+                &mut l.airspeed,
+                p.airspeed,
+                transfer,
+                dt,
+                r.airspeed_mps,
+                y.airspeed_mps,
+                last.thrust_n - t.thrust_n,
+            )
+        } else {
+            0.0
+        };
+        self.pending = LoopSet::NONE;
+        let lim = self.limits;
+        self.last = Commands {
+            thrust_n: lim.thrust.clamp(t.thrust_n + th),
+            surfaces: SurfaceCommand {
+                delta_ht_rad: lim.delta_ht.clamp(ts.delta_ht_rad + ht),
+                delta_vt_rad: lim.delta_vt.clamp(ts.delta_vt_rad + vt),
+                delta_s_rad: lim.delta_s.clamp(ts.delta_s_rad + st),
+            },
+        };
+        self.last
+    }
+
+    /// The commands with every loop output at zero (trim clamped into the limits).
+    #[must_use]
+    pub fn open_loop(&self) -> Commands {
+        let (t, lim) = (self.trim, self.limits);
+        Commands {
+            thrust_n: lim.thrust.clamp(t.thrust_n),
+            surfaces: SurfaceCommand {
+                delta_ht_rad: lim.delta_ht.clamp(t.surfaces.delta_ht_rad),
+                delta_vt_rad: lim.delta_vt.clamp(t.surfaces.delta_vt_rad),
+                delta_s_rad: lim.delta_s.clamp(t.surfaces.delta_s_rad),
+            },
+        }
+    }
+
+    /// The last commands (the trim before the first update).
+    #[must_use]
+    pub fn last_commands(&self) -> Commands {
+        self.last
+    }
+
+    /// The current trim.
+    #[must_use]
+    pub fn trim(&self) -> TrimInputs {
+        self.trim
+    }
+
+    /// The active loops.
+    #[must_use]
+    pub fn active(&self) -> LoopSet {
+        self.active
+    }
+
+    /// The loops (gains, integrator states).
+    #[must_use]
+    pub fn loops(&self) -> &AutopilotLoops {
+        &self.loops
+    }
+
+    /// The channel limits.
+    #[must_use]
+    pub fn limits(&self) -> ChannelLimits {
+        self.limits
+    }
+}
+
+impl Reset for Autopilot {
+    /// Every loop back to zero state, commands back to trim.
+    fn reset(&mut self) {
+        let l = &mut self.loops;
+        l.altitude.reset();
+        l.pitch.reset();
+        l.heading.reset();
+        l.bank.reset();
+        l.airspeed.reset();
+        self.pending = LoopSet::NONE;
+        self.last = self.open_loop();
+    }
+}
+
+fn run(
+    pid: &mut Pid,
+    newly: bool,
+    transfer: Transfer,
+    dt: SampleTime,
+    r: f64,
+    y: f64,
+    previous: f64,
+) -> f64 {
+    if newly {
+        match transfer {
+            Transfer::Bumpless if pid.gains().ki != 0.0 => pid.engage(r, y, previous),
+            Transfer::BumplessAll => pid.engage(r, y, previous),
+            _ => pid.reset(),
+        }
+    }
+    pid.update(dt, r, y)
+}
+
+pub(crate) fn check_mode(trim: &TrimInputs, active: &LoopSet, mode_index: usize) -> Result<()> {
+    if active.altitude && active.pitch {
+        return Err(ControlError::ConflictingLoops { mode_index });
+    }
+    crate::error::finite("trim thrust", trim.thrust_n)?;
+    crate::error::finite("trim delta_ht", trim.surfaces.delta_ht_rad)?;
+    crate::error::finite("trim delta_vt", trim.surfaces.delta_vt_rad)?;
+    crate::error::finite("trim delta_s", trim.surfaces.delta_s_rad)?;
+    Ok(())
+}

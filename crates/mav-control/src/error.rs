@@ -1,0 +1,113 @@
+//! The crate's error type.
+
+/// Everything that can go wrong when configuring a controller, an actuator or a schedule.
+///
+/// Each variant carries the offending numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ControlError {
+    /// A gain, limit or time constant is NaN or infinite.
+    #[error("{name} must be finite, got {value}")]
+    NonFinite {
+        /// Which parameter.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A sample time that is not strictly positive (or not finite).
+    #[error("sample time must be finite and > 0 s, got {dt_s} s")]
+    InvalidSampleTime {
+        /// The value given, s.
+        dt_s: f64,
+    },
+    /// Lower limit above the upper one.
+    #[error("{name}: lower limit {lo} is above upper limit {hi}")]
+    InvertedLimits {
+        /// Which limit pair.
+        name: &'static str,
+        /// Lower limit given.
+        lo: f64,
+        /// Upper limit given.
+        hi: f64,
+    },
+    /// A time constant (derivative filter, servo, tracking) below zero.
+    #[error("{name} must be >= 0 s, got {value} s")]
+    NegativeTimeConstant {
+        /// Which time constant.
+        name: &'static str,
+        /// The value given, s.
+        value: f64,
+    },
+    /// A parameter that must be strictly positive (rate limit, tracking time, filter ratio N).
+    #[error("{name} must be > 0, got {value}")]
+    NotPositive {
+        /// Which parameter.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The derivative filter was given as `N` (T_f = T_d / N) but T_d = kd / kp is not defined
+    /// or negative.
+    #[error("derivative filter ratio needs kd/kp >= 0 with kp != 0, got kp = {kp}, kd = {kd}")]
+    FilterRatioUndefined {
+        /// Proportional gain.
+        kp: f64,
+        /// Derivative gain.
+        kd: f64,
+    },
+    /// Both loops that drive the horizontal tail (altitude and pitch) were switched on together.
+    #[error(
+        "altitude and pitch loops both drive delta_ht: enable at most one (mode index {mode_index})"
+    )]
+    ConflictingLoops {
+        /// Index of the offending mode in the schedule (0 for a direct `Autopilot` call).
+        mode_index: usize,
+    },
+    /// A schedule with no modes.
+    #[error("a schedule needs at least one mode")]
+    EmptySchedule,
+    /// A transition points at a mode that is not in the schedule, or a mode appears twice.
+    #[error("schedule mode {mode_index}: {reason}")]
+    BadSchedule {
+        /// Index of the offending mode.
+        mode_index: usize,
+        /// What is wrong.
+        reason: &'static str,
+    },
+}
+
+/// Short for `Result<T, ControlError>`.
+pub type Result<T> = core::result::Result<T, ControlError>;
+
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ControlError::NonFinite { name, value })
+    }
+}
+
+pub(crate) fn time_constant(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value < 0.0 {
+        return Err(ControlError::NegativeTimeConstant { name, value });
+    }
+    Ok(value)
+}
+
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value <= 0.0 {
+        return Err(ControlError::NotPositive { name, value });
+    }
+    Ok(value)
+}
+
+/// Finite and `>= 0` (tolerances).
+pub(crate) fn time_constant_like(name: &'static str, value: f64) -> Result<()> {
+    finite(name, value)?;
+    if value < 0.0 {
+        return Err(ControlError::NotPositive { name, value });
+    }
+    Ok(())
+}

@@ -1,0 +1,22 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+
+pub mod actuator;
+pub mod autopilot;
+pub mod core;
+pub mod displacement;
+pub mod error;
+pub mod pid;
+pub mod scheduler;
+pub mod thesis;
+
+pub use crate::actuator::{Actuator, ActuatorOptions, THESIS_SERVO_TIME_CONSTANT_S};
+pub use crate::autopilot::{
+    Autopilot, AutopilotLoops, ChannelLimits, Commands, LoopSet, Measurements, References,
+    SurfaceCommand, Transfer, TrimInputs,
+};
+pub use crate::core::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
+pub use crate::displacement::DisplacementAutopilot;
+pub use crate::error::{ControlError, Result};
+pub use crate::pid::{AntiWindup, DerivativeFilter, ErrorKind, Pid, PidGains, PidOptions};
+pub use crate::scheduler::{Condition, Mode, Scheduler, Step, Transition};

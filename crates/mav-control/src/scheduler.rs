@@ -1,0 +1,363 @@
+//! Flight-mode scheduler, generic over the caller's mode set (ch.4 sec.8 switches trim inputs
+//! and active loops per flight mode).
+//!
+//! ```text
+//! each update, at time t in mode m (entered at t_m with altitude h_m):
+//!   1. the first transition of m whose condition holds switches to its target mode
+//!      (one switch per update): trim and loops change, newly active loops start as the
+//!      target mode's `transfer` says (bumpless by default)
+//!   2. altitude reference: h_ref, or with a ramp rate r: h_m + sign(h_ref − h_m) min(r (t − t_m), |h_ref − h_m|)
+//!   3. autopilot update (trim + loop increments)
+//! ```
+
+use crate::autopilot::{
+    Autopilot, Commands, LoopSet, Measurements, References, Transfer, TrimInputs, check_mode,
+};
+use crate::core::{SampleTime, wrap_angle};
+use crate::error::{ControlError, Result, finite};
+
+/// When to leave a mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Condition {
+    /// After this long in the mode, s.
+    TimeInMode {
+        /// Duration, s.
+        seconds: f64,
+    },
+    /// At this scheduler time (since the first update), s.
+    AtTime {
+        /// Time, s.
+        t_s: f64,
+    },
+    /// Altitude at or above this value, m.
+    AltitudeAbove {
+        /// Threshold, m.
+        altitude_m: f64,
+    },
+    /// Altitude at or below this value, m.
+    AltitudeBelow {
+        /// Threshold, m.
+        altitude_m: f64,
+    },
+    /// Altitude within `tolerance_m` of `altitude_m`.
+    AltitudeWithin {
+        /// Target, m.
+        altitude_m: f64,
+        /// Half-width, m.
+        tolerance_m: f64,
+    },
+    /// Heading within `tolerance_rad` of `heading_rad` (wrapped difference).
+    HeadingWithin {
+        /// Target, rad.
+        heading_rad: f64,
+        /// Half-width, rad.
+        tolerance_rad: f64,
+    },
+    /// Heading changed by at least `angle_rad` (unwrapped, either direction) since the mode
+    /// was entered: `pi` is a half circle, `6 pi` three circles.
+    TurnedThrough {
+        /// Accumulated heading change, rad.
+        angle_rad: f64,
+    },
+}
+
+impl Condition {
+    fn validate(&self) -> Result<()> {
+        match *self {
+            Self::TimeInMode { seconds } => finite("transition time in mode", seconds).map(|_| ()),
+            Self::AtTime { t_s } => finite("transition time", t_s).map(|_| ()),
+            Self::AltitudeAbove { altitude_m } | Self::AltitudeBelow { altitude_m } => {
+                finite("transition altitude", altitude_m).map(|_| ())
+            }
+            Self::AltitudeWithin {
+                altitude_m,
+                tolerance_m,
+            } => {
+                finite("transition altitude", altitude_m)?;
+                crate::error::time_constant_like("altitude tolerance", tolerance_m)
+            }
+            Self::HeadingWithin {
+                heading_rad,
+                tolerance_rad,
+            } => {
+                finite("transition heading", heading_rad)?;
+                crate::error::time_constant_like("heading tolerance", tolerance_rad)
+            }
+            Self::TurnedThrough { angle_rad } => finite("turn angle", angle_rad).map(|_| ()),
+        }
+    }
+}
+
+/// A transition: when `condition` holds, go to `next`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transition<M> {
+    /// Condition.
+    pub condition: Condition,
+    /// Target mode.
+    pub next: M,
+}
+
+/// One flight mode: trim, loops, references, exits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode<M> {
+    /// The caller's name for the mode.
+    pub id: M,
+    /// Open-loop inputs (thrust and surfaces) of this mode's trim point.
+    pub trim: TrimInputs,
+    /// Loops running in this mode.
+    pub loops: LoopSet,
+    /// References (only those of active loops matter).
+    pub references: References,
+    /// Altitude reference ramp, m/s (`None`: step to `references.altitude_m`).
+    pub altitude_rate_mps: Option<f64>,
+    /// How loops switched on by entering this mode start.
+    pub transfer: Transfer,
+    /// Exits, checked in order.
+    pub transitions: Vec<Transition<M>>,
+}
+
+impl<M> Mode<M> {
+    /// A mode with no loops, zero references, no ramp, bumpless transfer and no exits.
+    pub fn new(id: M, trim: TrimInputs) -> Self {
+        Self {
+            id,
+            trim,
+            loops: LoopSet::NONE,
+            references: References::default(),
+            altitude_rate_mps: None,
+            transfer: Transfer::Bumpless,
+            transitions: Vec::new(),
+        }
+    }
+
+    /// Builder: active loops.
+    #[must_use]
+    pub fn with_loops(mut self, loops: LoopSet) -> Self {
+        self.loops = loops;
+        self
+    }
+
+    /// Builder: references.
+    #[must_use]
+    pub fn with_references(mut self, references: References) -> Self {
+        self.references = references;
+        self
+    }
+
+    /// Builder: altitude ramp rate, m/s.
+    #[must_use]
+    pub fn with_altitude_rate(mut self, rate_mps: f64) -> Self {
+        self.altitude_rate_mps = Some(rate_mps);
+        self
+    }
+
+    /// Builder: transfer on entry.
+    #[must_use]
+    pub fn with_transfer(mut self, transfer: Transfer) -> Self {
+        self.transfer = transfer;
+        self
+    }
+
+    /// Builder: add an exit.
+    #[must_use]
+    pub fn then(mut self, condition: Condition, next: M) -> Self {
+        self.transitions.push(Transition { condition, next });
+        self
+    }
+}
+
+/// What one scheduler update produced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step<M> {
+    /// The mode the commands belong to.
+    pub mode: M,
+    /// `Some((from, to))` if the mode changed in this update.
+    pub switched: Option<(M, M)>,
+    /// The references used (after the altitude ramp).
+    pub references: References,
+    /// Thrust and surface commands.
+    pub commands: Commands,
+}
+
+/// The scheduler; see the [module docs](self).
+#[derive(Debug, Clone)]
+pub struct Scheduler<M> {
+    modes: Vec<Mode<M>>,
+    exits: Vec<Vec<(Condition, usize)>>,
+    current: usize,
+    autopilot: Autopilot,
+    t_s: f64,
+    t_entry_s: f64,
+    entry_altitude_m: f64,
+    turned_rad: f64,
+    last_heading_rad: f64,
+    started: bool,
+}
+
+impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
+    /// A scheduler over `modes` that starts in `initial`, driving `autopilot` (its loops,
+    /// gains and limits are kept; its trim and active loops are replaced by the mode's).
+    ///
+    /// # Errors
+    /// [`ControlError::EmptySchedule`]; [`ControlError::BadSchedule`] for a duplicate mode, a
+    /// transition to an unknown mode, an unknown `initial` mode, or a ramp rate that is not
+    /// finite and positive; [`ControlError::ConflictingLoops`] for a mode with altitude and
+    /// pitch both on; [`ControlError::NonFinite`] for non-finite trims, references or
+    /// thresholds.
+    pub fn new(mut autopilot: Autopilot, modes: Vec<Mode<M>>, initial: M) -> Result<Self> {
+        if modes.is_empty() {
+            return Err(ControlError::EmptySchedule);
+        }
+        let index = |id: M| modes.iter().position(|m| m.id == id);
+        let mut exits = Vec::with_capacity(modes.len());
+        for (i, m) in modes.iter().enumerate() {
+            if index(m.id) != Some(i) {
+                return Err(ControlError::BadSchedule {
+                    mode_index: i,
+                    reason: "duplicate mode id",
+                });
+            }
+            check_mode(&m.trim, &m.loops, i)?;
+            let r = &m.references;
+            for (name, v) in [
+                ("reference altitude", r.altitude_m),
+                ("reference pitch", r.pitch_rad),
+                ("reference heading", r.heading_rad),
+                ("reference bank", r.bank_rad),
+                ("reference airspeed", r.airspeed_mps),
+            ] {
+                finite(name, v)?;
+            }
+            if let Some(rate) = m.altitude_rate_mps {
+                if !(rate.is_finite() && rate > 0.0) {
+                    return Err(ControlError::BadSchedule {
+                        mode_index: i,
+                        reason: "altitude ramp rate must be finite and > 0",
+                    });
+                }
+            }
+            let mut e = Vec::with_capacity(m.transitions.len());
+            for t in &m.transitions {
+                t.condition.validate()?;
+                let j = index(t.next).ok_or(ControlError::BadSchedule {
+                    mode_index: i,
+                    reason: "transition to a mode not in the schedule",
+                })?;
+                e.push((t.condition, j));
+            }
+            exits.push(e);
+        }
+        let current = index(initial).ok_or(ControlError::BadSchedule {
+            mode_index: 0,
+            reason: "initial mode not in the schedule",
+        })?;
+        let m = &modes[current];
+        autopilot.set_mode(m.trim, m.loops, Transfer::Reset)?;
+        Ok(Self {
+            modes,
+            exits,
+            current,
+            autopilot,
+            t_s: 0.0,
+            t_entry_s: 0.0,
+            entry_altitude_m: 0.0,
+            turned_rad: 0.0,
+            last_heading_rad: 0.0,
+            started: false,
+        })
+    }
+
+    /// The current mode.
+    #[must_use]
+    pub fn mode(&self) -> M {
+        self.modes[self.current].id
+    }
+
+    /// Time since the first update, s.
+    #[must_use]
+    pub fn time_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// Time spent in the current mode, s.
+    #[must_use]
+    pub fn time_in_mode_s(&self) -> f64 {
+        self.t_s - self.t_entry_s
+    }
+
+    /// Heading change accumulated in the current mode, rad (unwrapped, signed).
+    #[must_use]
+    pub fn turned_rad(&self) -> f64 {
+        self.turned_rad
+    }
+
+    /// The autopilot (loop states, last commands).
+    #[must_use]
+    pub fn autopilot(&self) -> &Autopilot {
+        &self.autopilot
+    }
+
+    fn enter(&mut self, index: usize, y: &Measurements) {
+        self.current = index;
+        self.t_entry_s = self.t_s;
+        self.entry_altitude_m = y.altitude_m;
+        self.turned_rad = 0.0;
+        self.last_heading_rad = y.heading_rad;
+    }
+
+    fn holds(&self, c: &Condition, y: &Measurements) -> bool {
+        match *c {
+            Condition::TimeInMode { seconds } => self.time_in_mode_s() >= seconds,
+            Condition::AtTime { t_s } => self.t_s >= t_s,
+            Condition::AltitudeAbove { altitude_m } => y.altitude_m >= altitude_m,
+            Condition::AltitudeBelow { altitude_m } => y.altitude_m <= altitude_m,
+            Condition::AltitudeWithin {
+                altitude_m,
+                tolerance_m,
+            } => (y.altitude_m - altitude_m).abs() <= tolerance_m,
+            Condition::HeadingWithin {
+                heading_rad,
+                tolerance_rad,
+            } => wrap_angle(y.heading_rad - heading_rad).abs() <= tolerance_rad,
+            Condition::TurnedThrough { angle_rad } => self.turned_rad.abs() >= angle_rad,
+        }
+    }
+
+    /// One update at sample time `dt` with `measurements` (altitude positive up, angles in
+    /// rad); the time advances by `dt` after the update. Allocates nothing.
+    pub fn update(&mut self, dt: SampleTime, measurements: &Measurements) -> Step<M> {
+        let y = measurements;
+        if !self.started {
+            self.started = true;
+            self.enter(self.current, y);
+        } else {
+            self.turned_rad += wrap_angle(y.heading_rad - self.last_heading_rad);
+            self.last_heading_rad = y.heading_rad;
+        }
+        let mut switched = None;
+        let from = self.current;
+        if let Some(&(_, to)) = self.exits[from].iter().find(|(c, _)| self.holds(c, y)) {
+            self.enter(to, y);
+            let m = &self.modes[to];
+            // Validated in `new`: cannot fail.
+            let _ = self.autopilot.set_mode(m.trim, m.loops, m.transfer);
+            switched = Some((self.modes[from].id, m.id));
+        }
+        let m = &self.modes[self.current];
+        let mut r = m.references;
+        if let Some(rate) = m.altitude_rate_mps {
+            let span = r.altitude_m - self.entry_altitude_m;
+            r.altitude_m = self.entry_altitude_m
+                + span.signum() * (rate * self.time_in_mode_s()).min(span.abs());
+        }
+        let commands = self.autopilot.update(dt, &r, y);
+        self.t_s += dt.seconds();
+        Step {
+            mode: m.id,
+            switched,
+            references: r,
+            commands,
+        }
+    }
+}
