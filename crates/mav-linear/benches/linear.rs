@@ -24,6 +24,19 @@ fn bench(c: &mut Criterion) {
             black_box((e, tfs))
         })
     });
+    c.bench_function("lateral: eigenvalues + eigenvectors (faer)", |b| {
+        b.iter(|| black_box(black_box(&lat).eigen().unwrap()))
+    });
+    c.bench_function("lateral: all 10 TFs", |b| {
+        b.iter(|| black_box(black_box(&lat).transfer_functions().unwrap()))
+    });
+    c.bench_function("lateral: model from derivatives", |b| {
+        b.iter(|| {
+            black_box(
+                lateral_model(black_box(&lat_d), black_box(&r), LateralOptions::default()).unwrap(),
+            )
+        })
+    });
     c.bench_function("lateral: modes (eigen + identification)", |b| {
         b.iter(|| black_box(lateral_modes(black_box(&lat)).unwrap()))
     });

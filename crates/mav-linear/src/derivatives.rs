@@ -18,6 +18,16 @@
 //! The axes are types: a stability-axis table cannot be passed where a body-axis one is
 //! expected.
 //!
+//! ```
+//! use mav_linear::{Axes, Stability, LongitudinalDerivatives, MuConvention, ReferenceCondition};
+//! use mav_linear::models::{longitudinal_model, LongitudinalOptions};
+//! let d: Axes<Stability, LongitudinalDerivatives> = Axes::new(LongitudinalDerivatives::default());
+//! let r = ReferenceCondition::level(15.0, 0.1677, 9.81).unwrap();
+//! // rotate to body axes first: this compiles
+//! let b = d.to_body(0.1677, MuConvention::Corrected).unwrap();
+//! let _ = longitudinal_model(&b, &r, LongitudinalOptions::default());
+//! ```
+//!
 //! ```compile_fail
 //! use mav_linear::{Axes, Stability, LongitudinalDerivatives, ReferenceCondition};
 //! use mav_linear::models::{longitudinal_model, LongitudinalOptions};
