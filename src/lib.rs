@@ -9,3 +9,4 @@ pub use mav_estimation as estimation;
 pub use mav_hal_landmark10 as hal_landmark10;
 pub use mav_hal_pololu as hal_pololu;
 pub use mav_linear as linear;
+pub use mav_trim as trim;

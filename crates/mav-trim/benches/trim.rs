@@ -1,0 +1,24 @@
+//! `cargo bench -p mav-trim`: the level trim of the thesis MAV (goal <= 100 us).
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mav_aero::thesis::thesis_mav;
+use mav_dynamics::Aircraft;
+use mav_dynamics::environment::{Calm, ConstantDensity};
+use mav_trim::{Condition, TrimOptions, trim};
+
+fn bench(c: &mut Criterion) {
+    let v = thesis_mav();
+    let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let o = TrimOptions::default();
+    c.bench_function("trim/level 15 m/s", |b| {
+        b.iter(|| trim(&ac, black_box(&Condition::level(15.0, 100.0)), &o))
+    });
+    c.bench_function("trim/turn 0.2 rad/s", |b| {
+        b.iter(|| trim(&ac, black_box(&Condition::turn(15.0, 100.0, 0.2)), &o))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

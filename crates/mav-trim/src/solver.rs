@@ -1,0 +1,457 @@
+//! The general trim: Newton's method with a backtracking line search on the full nonlinear
+//! 6-DOF model (thesis eqs 3.23-3.28 = eqs 3.17-3.22 with every derivative zero).
+//!
+//! ```text
+//! unknowns  z = [T, alpha, beta, d_HT, d_VT, d_S, phi, theta]
+//! state     V_body = V [ca cb, sb, sa cb] (+ wind),  attitude (phi, theta, psi = 0),
+//!           rates  = psi_dot [-sin theta, sin phi cos theta, cos phi cos theta]   (steady turn)
+//! residual  r = [u', v', w', p', q', r', v_down + climb_rate, lateral constraint]
+//! Newton    J dz = -r (J by forward differences), z += s dz, s halved until |r| decreases
+//! ```
+
+use mav_aero::{AeroModel, Surfaces};
+use mav_dynamics::environment::Atmosphere;
+use mav_dynamics::frames::{Euler321, Rot, Vec3};
+use mav_dynamics::{Aircraft, Controls, DynamicsError, State};
+use nalgebra::{SMatrix, SVector};
+
+use mav_dynamics::environment::Calm;
+
+/// Names of the unknowns, in order.
+pub const UNKNOWN_NAMES: [&str; 8] = [
+    "thrust_n",
+    "alpha_rad",
+    "beta_rad",
+    "delta_ht_rad",
+    "delta_vt_rad",
+    "delta_s_rad",
+    "bank_rad",
+    "pitch_rad",
+];
+
+/// Names of the residual equations, in order.
+pub const RESIDUAL_NAMES: [&str; 8] = [
+    "u_dot",
+    "v_dot",
+    "w_dot",
+    "p_dot",
+    "q_dot",
+    "r_dot",
+    "climb_rate",
+    "lateral_constraint",
+];
+
+/// The flight condition to trim for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Condition {
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Climb rate (up positive), m/s.
+    pub climb_rate_mps: f64,
+    /// Turn rate (right positive), rad/s.
+    pub turn_rate_radps: f64,
+}
+
+impl Condition {
+    /// Straight and level flight.
+    pub fn level(airspeed_mps: f64, altitude_m: f64) -> Self {
+        Condition {
+            airspeed_mps,
+            altitude_m,
+            climb_rate_mps: 0.0,
+            turn_rate_radps: 0.0,
+        }
+    }
+    /// A straight climb.
+    pub fn climb(airspeed_mps: f64, altitude_m: f64, climb_rate_mps: f64) -> Self {
+        Condition {
+            climb_rate_mps,
+            ..Self::level(airspeed_mps, altitude_m)
+        }
+    }
+    /// A level turn.
+    pub fn turn(airspeed_mps: f64, altitude_m: f64, turn_rate_radps: f64) -> Self {
+        Condition {
+            turn_rate_radps,
+            ..Self::level(airspeed_mps, altitude_m)
+        }
+    }
+    /// A climb given by the flight-path angle gamma (climb rate V sin gamma).
+    pub fn with_flight_path(airspeed_mps: f64, altitude_m: f64, gamma_rad: f64) -> Self {
+        Self::climb(airspeed_mps, altitude_m, airspeed_mps * gamma_rad.sin())
+    }
+}
+
+/// The eighth equation that closes the lateral problem.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum LateralConstraint {
+    /// Zero sideslip (a coordinated turn).
+    #[default]
+    ZeroSideslip,
+    /// A given bank angle, rad (the thesis fixed 0.3 rad for its turn, eq 3.47).
+    Bank(f64),
+}
+
+/// Limits of the controls.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimLimits {
+    /// Thrust range, N.
+    pub thrust_n: [f64; 2],
+    /// Horizontal-tail range, rad.
+    pub delta_ht_rad: [f64; 2],
+    /// Vertical-tail range, rad.
+    pub delta_vt_rad: [f64; 2],
+    /// Stator range, rad.
+    pub delta_s_rad: [f64; 2],
+}
+
+impl Default for TrimLimits {
+    /// The thesis MAV: the CFD range of the surfaces (App. A, +-20 deg tails, 0-10 deg stators)
+    /// and 0-6 N of thrust (assumed; the motor cannot hover the real MAV, thesis ch.6).
+    fn default() -> Self {
+        TrimLimits {
+            thrust_n: [0.0, 6.0],
+            delta_ht_rad: [-0.349066, 0.349066],
+            delta_vt_rad: [-0.349066, 0.349066],
+            delta_s_rad: [0.0, 0.174533],
+        }
+    }
+}
+
+/// Options of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimOptions {
+    /// Converged when the residual norm is below this.
+    pub tolerance: f64,
+    /// Most Newton iterations.
+    pub max_iterations: usize,
+    /// Control limits.
+    pub limits: TrimLimits,
+    /// The closing lateral equation.
+    pub lateral: LateralConstraint,
+    /// Initial guess `[T, alpha, beta, d_HT, d_VT, d_S, phi, theta]`.
+    pub initial_guess: [f64; 8],
+    /// Relative finite-difference step of the Jacobian.
+    pub jacobian_step: f64,
+    /// Refuse results whose aerodynamics lie outside the model's envelope.
+    pub require_envelope: bool,
+}
+
+impl Default for TrimOptions {
+    fn default() -> Self {
+        TrimOptions {
+            tolerance: 1e-10,
+            max_iterations: 50,
+            limits: TrimLimits::default(),
+            lateral: LateralConstraint::ZeroSideslip,
+            initial_guess: [2.0, 0.15, 0.0, -0.05, 0.0, 0.09, 0.0, 0.15],
+            jacobian_step: 1e-7,
+            require_envelope: true,
+        }
+    }
+}
+
+/// How a trim went.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimReport {
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Model evaluations.
+    pub evaluations: usize,
+    /// Final residual norm.
+    pub residual_norm: f64,
+    /// Final residuals, in the order of [`RESIDUAL_NAMES`].
+    pub residuals: [f64; 8],
+}
+
+/// A trimmed flight condition: a state that `mav-dynamics` starts from directly, its
+/// controls, and the report.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimPoint {
+    /// The condition asked for.
+    pub condition: Condition,
+    /// The state (at the origin, heading north).
+    pub state: State,
+    /// The controls.
+    pub controls: Controls,
+    /// Angle of attack, rad.
+    pub alpha_rad: f64,
+    /// Sideslip, rad.
+    pub beta_rad: f64,
+    /// Bank, rad.
+    pub bank_rad: f64,
+    /// Pitch, rad.
+    pub pitch_rad: f64,
+    /// The solver's report.
+    pub report: TrimReport,
+}
+
+/// Why a trim failed. Every variant carries the numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrimError {
+    /// The condition itself is not meaningful.
+    #[error("invalid condition: {name} = {value}")]
+    InvalidCondition {
+        /// Which field.
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// Newton did not converge.
+    #[error(
+        "trim did not converge in {iterations} iterations: residual {residual} > tolerance {tolerance} (worst: {worst} = {worst_value})"
+    )]
+    NotConverged {
+        /// Iterations taken.
+        iterations: usize,
+        /// Final residual norm.
+        residual: f64,
+        /// The tolerance.
+        tolerance: f64,
+        /// The worst equation.
+        worst: &'static str,
+        /// Its residual.
+        worst_value: f64,
+    },
+    /// The trim exists only with a control beyond its limit.
+    #[error("infeasible: {control} would have to be {required}, beyond its limit {limit}")]
+    Infeasible {
+        /// Which control.
+        control: &'static str,
+        /// The value the trim needs.
+        required: f64,
+        /// The limit it exceeds.
+        limit: f64,
+    },
+    /// The Jacobian is singular.
+    #[error("singular Jacobian at iteration {iteration}")]
+    SingularJacobian {
+        /// Iteration.
+        iteration: usize,
+    },
+    /// The trim lies outside the aerodynamic model's envelope.
+    #[error(
+        "trim outside the aerodynamic envelope ({inputs}): alpha = {alpha_rad}, beta = {beta_rad}"
+    )]
+    OutsideEnvelope {
+        /// Names of the inputs outside.
+        inputs: String,
+        /// Angle of attack, rad.
+        alpha_rad: f64,
+        /// Sideslip, rad.
+        beta_rad: f64,
+    },
+    /// The model failed to evaluate.
+    #[error("model: {0}")]
+    Model(#[from] DynamicsError),
+}
+
+type Z = SVector<f64, 8>;
+
+fn build(c: &Condition, z: &Z) -> (State, Controls) {
+    let (t, a, b, dht, dvt, ds, phi, theta) = (z[0], z[1], z[2], z[3], z[4], z[5], z[6], z[7]);
+    let v = c.airspeed_mps;
+    let w = c.turn_rate_radps;
+    let state = State {
+        position_ned: Vec3::new(0.0, 0.0, -c.altitude_m),
+        velocity_body: Vec3::new(v * a.cos() * b.cos(), v * b.sin(), v * a.sin() * b.cos()),
+        attitude: Rot::from_euler(Euler321 {
+            roll_rad: phi,
+            pitch_rad: theta,
+            yaw_rad: 0.0,
+        }),
+        rates_body: Vec3::new(
+            -w * theta.sin(),
+            w * phi.sin() * theta.cos(),
+            w * phi.cos() * theta.cos(),
+        ),
+    };
+    let controls = Controls {
+        surfaces: Surfaces {
+            delta_ht_rad: dht,
+            delta_vt_rad: dvt,
+            delta_s_rad: ds,
+        },
+        thrust_n: t,
+    };
+    (state, controls)
+}
+
+fn residual<A: AeroModel, E: Atmosphere>(
+    ac: &Aircraft<A, Calm, E>,
+    c: &Condition,
+    lateral: LateralConstraint,
+    z: &Z,
+) -> Result<Z, TrimError> {
+    let (state, controls) = build(c, z);
+    let out = ac.outputs(0.0, &state, &controls)?;
+    let a = out.accelerations;
+    let v_down = state.velocity_ned().down();
+    let closing = match lateral {
+        LateralConstraint::ZeroSideslip => z[2],
+        LateralConstraint::Bank(phi) => z[6] - phi,
+    };
+    Ok(Z::from_column_slice(&[
+        a[0],
+        a[1],
+        a[2],
+        a[3],
+        a[4],
+        a[5],
+        v_down + c.climb_rate_mps,
+        closing,
+    ]))
+}
+
+/// Trims the aircraft (in still air) for a condition.
+///
+/// # Errors
+/// An invalid condition, no convergence (with iterations and residual), a control beyond
+/// its limit, a singular Jacobian, a result outside the aerodynamic envelope.
+pub fn trim<A: AeroModel, E: Atmosphere>(
+    aircraft: &Aircraft<A, Calm, E>,
+    condition: &Condition,
+    options: &TrimOptions,
+) -> Result<TrimPoint, TrimError> {
+    for (name, value) in [
+        ("airspeed_mps", condition.airspeed_mps),
+        ("altitude_m", condition.altitude_m),
+        ("climb_rate_mps", condition.climb_rate_mps),
+        ("turn_rate_radps", condition.turn_rate_radps),
+    ] {
+        if !value.is_finite() {
+            return Err(TrimError::InvalidCondition { name, value });
+        }
+    }
+    if condition.airspeed_mps <= 0.0 {
+        return Err(TrimError::InvalidCondition {
+            name: "airspeed_mps",
+            value: condition.airspeed_mps,
+        });
+    }
+    if condition.climb_rate_mps.abs() >= condition.airspeed_mps {
+        return Err(TrimError::InvalidCondition {
+            name: "climb_rate_mps",
+            value: condition.climb_rate_mps,
+        });
+    }
+    let lateral = options.lateral;
+    let mut z = Z::from_column_slice(&options.initial_guess);
+    // Start from the kinematics: theta = alpha + gamma.
+    z[7] = z[1] + (condition.climb_rate_mps / condition.airspeed_mps).asin();
+    if let LateralConstraint::Bank(phi) = lateral {
+        z[6] = phi;
+    } else {
+        z[6] = (condition.turn_rate_radps * condition.airspeed_mps
+            / mav_dynamics::THESIS_GRAVITY_MPS2)
+            .atan();
+    }
+    let mut r = residual(aircraft, condition, lateral, &z)?;
+    let mut norm = r.norm();
+    let mut evaluations = 1;
+    let mut iterations = 0;
+    while norm > options.tolerance && iterations < options.max_iterations {
+        iterations += 1;
+        let mut jac = SMatrix::<f64, 8, 8>::zeros();
+        for j in 0..8 {
+            let h = options.jacobian_step * (1.0 + z[j].abs());
+            let mut zp = z;
+            zp[j] += h;
+            let rp = residual(aircraft, condition, lateral, &zp)?;
+            jac.set_column(j, &((rp - r) / h));
+        }
+        evaluations += 8;
+        let dz = jac.lu().solve(&(-r)).ok_or(TrimError::SingularJacobian {
+            iteration: iterations,
+        })?;
+        if !dz.iter().all(|v| v.is_finite()) {
+            return Err(TrimError::SingularJacobian {
+                iteration: iterations,
+            });
+        }
+        let mut step = 1.0;
+        loop {
+            let mut zn = z + dz * step;
+            // Keep the angles physical while searching.
+            zn[1] = zn[1].clamp(-1.5, 1.5);
+            zn[2] = zn[2].clamp(-1.5, 1.5);
+            zn[6] = zn[6].clamp(-1.5, 1.5);
+            zn[7] = zn[7].clamp(-1.5, 1.5);
+            let rn = residual(aircraft, condition, lateral, &zn)?;
+            evaluations += 1;
+            if rn.norm() < norm || step < 1e-4 {
+                z = zn;
+                r = rn;
+                norm = rn.norm();
+                break;
+            }
+            step *= 0.5;
+        }
+    }
+    let report = TrimReport {
+        iterations,
+        evaluations,
+        residual_norm: norm,
+        residuals: r.into(),
+    };
+    if norm.is_nan() || norm > options.tolerance {
+        let (k, v) = r.iter().enumerate().fold((0, 0.0f64), |best, (k, v)| {
+            if v.abs() > best.1.abs() {
+                (k, *v)
+            } else {
+                best
+            }
+        });
+        return Err(TrimError::NotConverged {
+            iterations,
+            residual: norm,
+            tolerance: options.tolerance,
+            worst: RESIDUAL_NAMES[k],
+            worst_value: v,
+        });
+    }
+    let l = &options.limits;
+    for (k, range) in [
+        (0usize, l.thrust_n),
+        (3, l.delta_ht_rad),
+        (4, l.delta_vt_rad),
+        (5, l.delta_s_rad),
+    ] {
+        if z[k] < range[0] {
+            return Err(TrimError::Infeasible {
+                control: UNKNOWN_NAMES[k],
+                required: z[k],
+                limit: range[0],
+            });
+        }
+        if z[k] > range[1] {
+            return Err(TrimError::Infeasible {
+                control: UNKNOWN_NAMES[k],
+                required: z[k],
+                limit: range[1],
+            });
+        }
+    }
+    let (state, controls) = build(condition, &z);
+    let out = aircraft.outputs(0.0, &state, &controls)?;
+    if options.require_envelope && !out.aero.envelope.is_inside() {
+        return Err(TrimError::OutsideEnvelope {
+            inputs: out.aero.envelope.names().collect::<Vec<_>>().join(", "),
+            alpha_rad: z[1],
+            beta_rad: z[2],
+        });
+    }
+    Ok(TrimPoint {
+        condition: *condition,
+        state,
+        controls,
+        alpha_rad: z[1],
+        beta_rad: z[2],
+        bank_rad: z[6],
+        pitch_rad: z[7],
+        report,
+    })
+}

@@ -1,0 +1,78 @@
+//! Level, climb and turn trims of the thesis MAV beside the thesis's values (Table 3.1, eq 3.48).
+//!
+//! `cargo run --release --example trim_table`
+
+use mav::aero::thesis::thesis_mav;
+use mav::dynamics::Aircraft;
+use mav::dynamics::environment::{Calm, ConstantDensity};
+use mav::trim::{Condition, FixedPointOptions, TrimOptions, TrimPoint, thesis_fixed_point, trim};
+
+fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
+    let s = &p.controls.surfaces;
+    let ours = [
+        p.controls.thrust_n,
+        p.alpha_rad,
+        p.beta_rad,
+        s.delta_ht_rad,
+        s.delta_vt_rad,
+        s.delta_s_rad,
+        p.bank_rad,
+        p.pitch_rad,
+    ];
+    println!(
+        "\n{name}  ({} iterations, residual {:.1e})",
+        p.report.iterations, p.report.residual_norm
+    );
+    println!("  {:<10} {:>10} {:>10} {:>9}", "", "thesis", "ours", "diff");
+    for (k, label) in [
+        "T [N]", "alpha", "beta", "d_HT", "d_VT", "d_S", "bank", "theta",
+    ]
+    .iter()
+    .enumerate()
+    {
+        if thesis[k].is_nan() {
+            println!("  {label:<10} {:>10} {:>10.5}", "-", ours[k]);
+        } else {
+            println!(
+                "  {label:<10} {:>10.4} {:>10.5} {:>+9.5}",
+                thesis[k],
+                ours[k],
+                ours[k] - thesis[k]
+            );
+        }
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mav = thesis_mav();
+    let ac = Aircraft::new(mav.aero, mav.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let o = TrimOptions::default();
+    let nan = f64::NAN;
+    // thesis Table 3.1 (altitude hold, climb) and eq 3.48 (turn; not reproducible, see docs)
+    show(
+        "level, 15 m/s",
+        &trim(&ac, &Condition::level(15.0, 100.0), &o)?,
+        [2.1941, 0.1677, 0.0, -0.052, 0.0, 0.0904, 0.0, 0.1677],
+    );
+    show(
+        "climb 1 m/s",
+        &trim(&ac, &Condition::climb(15.0, 100.0, 1.0), &o)?,
+        [2.5663, 0.1653, 0.0, -0.0486, 0.0, 0.1001, 0.0, 0.232],
+    );
+    show(
+        "turn 0.2 rad/s (eq 3.48)",
+        &trim(&ac, &Condition::turn(15.0, 100.0, 0.2), &o)?,
+        [2.3946, 0.1836, -0.0055, -0.0544, -0.0002, 0.0956, 0.3, nan],
+    );
+    for start in [5.0, 1.0] {
+        let r = thesis_fixed_point(&FixedPointOptions {
+            initial_thrust_n: start,
+            ..Default::default()
+        })?;
+        println!(
+            "\nthesis fixed point (Fig 3.5) from {start} N: T = {:.5} N in {} iterations (thesis: 2.1941 in ~15)",
+            r.thrust_n, r.iterations
+        );
+    }
+    Ok(())
+}
