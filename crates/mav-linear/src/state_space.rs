@@ -235,6 +235,32 @@ impl StateSpace {
         })
     }
 
+    /// The subsystem on the named states, inputs and outputs (rows and columns of A, B, C,
+    /// D picked by label, in the order given). Use it to cut the decoupled longitudinal or
+    /// lateral model out of a full linearisation; couplings to the dropped states are lost.
+    ///
+    /// # Errors
+    /// [`LinearError::UnknownLabel`] for a label that does not exist.
+    pub fn select(&self, states: &[&str], inputs: &[&str], outputs: &[&str]) -> Result<StateSpace> {
+        let si = states
+            .iter()
+            .map(|l| self.state_index(l))
+            .collect::<Result<Vec<_>>>()?;
+        let ii = inputs
+            .iter()
+            .map(|l| self.input_index(l))
+            .collect::<Result<Vec<_>>>()?;
+        let oi = outputs
+            .iter()
+            .map(|l| self.output_index(l))
+            .collect::<Result<Vec<_>>>()?;
+        let a = DMatrix::from_fn(si.len(), si.len(), |i, j| self.a[(si[i], si[j])]);
+        let b = DMatrix::from_fn(si.len(), ii.len(), |i, j| self.b[(si[i], ii[j])]);
+        let c = DMatrix::from_fn(oi.len(), si.len(), |i, j| self.c[(oi[i], si[j])]);
+        let d = DMatrix::from_fn(oi.len(), ii.len(), |i, j| self.d[(oi[i], ii[j])]);
+        StateSpace::new(a, b, c, d)?.with_labels(states, inputs, outputs)
+    }
+
     /// Poles: eigenvalues of `A`, sorted by the crate rule (ascending modulus, then real part,
     /// positive imaginary part first), conjugate pairs made exactly symmetric.
     ///

@@ -279,3 +279,41 @@ fn analytic_large_system_uses_qz_path() {
         );
     }
 }
+
+#[test]
+fn analytic_select_recovers_a_decoupled_block() {
+    // block-diagonal 9-state model: longitudinal (4) + lateral (5) from the thesis tables;
+    // selecting the lateral labels gives back exactly the lateral model
+    use mav_linear::models::{
+        LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model,
+    };
+    use mav_linear::{MuConvention, thesis};
+    let r = thesis::reference_condition();
+    let lon = longitudinal_model(
+        &thesis::table_4_2(MuConvention::AsPrinted),
+        &r,
+        LongitudinalOptions::default(),
+    )
+    .unwrap();
+    let lat = lateral_model(&thesis::table_4_3(), &r, LateralOptions::default()).unwrap();
+    let mut a = DMatrix::zeros(9, 9);
+    a.view_mut((0, 0), (4, 4)).copy_from(lon.a());
+    a.view_mut((4, 4), (5, 5)).copy_from(lat.a());
+    let mut b = DMatrix::zeros(9, 3);
+    b.view_mut((0, 0), (4, 1)).copy_from(lon.b());
+    b.view_mut((4, 1), (5, 2)).copy_from(lat.b());
+    let labels = ["u", "w", "q", "theta", "beta", "p", "r", "phi", "psi"];
+    let full = StateSpace::new(a, b, DMatrix::identity(9, 9), DMatrix::zeros(9, 3))
+        .unwrap()
+        .with_labels(&labels, &["delta_ht", "delta_vt", "delta_s"], &labels)
+        .unwrap();
+    let states = ["beta", "p", "r", "phi", "psi"];
+    let sub = full
+        .select(&states, &["delta_vt", "delta_s"], &states)
+        .unwrap();
+    assert_eq!(sub, lat);
+    assert!(matches!(
+        full.select(&["v"], &[], &[]),
+        Err(LinearError::UnknownLabel { .. })
+    ));
+}
