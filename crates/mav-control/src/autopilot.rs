@@ -389,6 +389,12 @@ impl Autopilot {
         &self.loops
     }
 
+    /// The loops, mutable (retune with [`Pid::set_gains`], e.g. the larger altitude P gain of
+    /// thesis sec.8.1 (ii)).
+    pub fn loops_mut(&mut self) -> &mut AutopilotLoops {
+        &mut self.loops
+    }
+
     /// The channel limits.
     #[must_use]
     pub fn limits(&self) -> ChannelLimits {

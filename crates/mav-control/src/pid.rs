@@ -192,6 +192,19 @@ impl Pid {
         self.last_output
     }
 
+    /// Replace the gains, keeping the state (the integrator is in output units, so the output
+    /// does not jump from the integral term). The derivative filter time constant is resolved
+    /// again for the new gains.
+    ///
+    /// # Errors
+    /// As [`Pid::new`]; on error nothing changes.
+    pub fn set_gains(&mut self, gains: PidGains) -> Result<()> {
+        let fresh = Self::new(gains, self.options)?;
+        self.gains = gains;
+        self.tf_s = fresh.tf_s;
+        Ok(())
+    }
+
     /// Replace the output limits (for instance when the trim the output is added to changes).
     pub fn set_output_limits(&mut self, limits: Option<Limits>) {
         self.options.output_limits = limits;

@@ -298,6 +298,11 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         &self.autopilot
     }
 
+    /// The autopilot, mutable (to retune loops between runs or mid-flight).
+    pub fn autopilot_mut(&mut self) -> &mut Autopilot {
+        &mut self.autopilot
+    }
+
     fn enter(&mut self, index: usize, y: &Measurements) {
         self.current = index;
         self.t_entry_s = self.t_s;

@@ -262,3 +262,24 @@ fn bad_schedules_are_rejected() {
         })
     ));
 }
+
+#[test]
+fn bad_gain_updates_are_rejected_and_leave_the_loop_unchanged() {
+    let mut pid = mav_control::thesis::altitude_loop();
+    let before = pid.clone();
+    assert_eq!(
+        pid.set_gains(PidGains {
+            kp: f64::NAN,
+            ..pid.gains()
+        })
+        .map_err(|e| matches!(e, ControlError::NonFinite { name: "kp", .. })),
+        Err(true)
+    );
+    assert_eq!(pid, before);
+    pid.set_gains(PidGains {
+        kp: -0.008,
+        ..pid.gains()
+    })
+    .unwrap();
+    assert_eq!(pid.gains().kp, -0.008);
+}
