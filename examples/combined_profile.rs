@@ -1,0 +1,73 @@
+//! The thesis's combined profile (ch.4 §8.4, Figs 4.25-4.26): climb 100 -> 150 m at 1 m/s,
+//! cruise, a half-circle turn, and back towards the start, on the nonlinear 6-DOF model with
+//! the thesis's Table 4.7 loops. Writes a CSV time history into target/mav-out/combined_profile/.
+//!
+//! `cargo run --release --example combined_profile`
+
+use std::fs;
+use std::time::Instant;
+
+use mav::dynamics::sim::SimOptions;
+use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+
+fn main() -> Result<(), mav::flights::FlightError> {
+    let aircraft = thesis_aircraft();
+    let trims = profile_trims(&aircraft, 100.0)?;
+    let mut start = trims.climb.state;
+    start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
+    let modes = combined_schedule(&trims, 150.0, 30.0, 60.0);
+    let options = SimOptions {
+        duration_s: 400.0,
+        ..Default::default()
+    };
+    let t0 = Instant::now();
+    let flight = fly(
+        &aircraft,
+        &start,
+        modes,
+        ProfileMode::Climb,
+        Some(ProfileMode::Done),
+        &options,
+    )?;
+    let elapsed = t0.elapsed();
+    let rec = &flight.recording;
+
+    println!(
+        "combined profile (thesis ch.4 sec.8.4): {:.1} s of flight in {:.1} ms ({:.0}x real time)",
+        rec.final_time_s,
+        elapsed.as_secs_f64() * 1e3,
+        rec.final_time_s / elapsed.as_secs_f64()
+    );
+    let mut last = None;
+    for (s, m) in rec.samples.iter().zip(&flight.modes) {
+        if last != Some(*m) {
+            let e = s.state.euler();
+            println!(
+                "  t = {:6.1} s  {:<7?} h = {:7.2} m  V = {:5.2} m/s  heading = {:7.2} deg  bank = {:6.2} deg  N = {:8.1} E = {:7.1}",
+                s.t_s,
+                m,
+                s.state.altitude_m(),
+                s.air.airspeed_mps,
+                e.yaw_rad.to_degrees(),
+                e.roll_rad.to_degrees(),
+                s.state.position_ned.north(),
+                s.state.position_ned.east()
+            );
+            last = Some(*m);
+        }
+    }
+    let f = rec.final_state;
+    println!(
+        "  end: h = {:.2} m, heading = {:.1} deg, position N {:.1} E {:.1}, stop: {:?}",
+        f.altitude_m(),
+        f.euler().yaw_rad.to_degrees(),
+        f.position_ned.north(),
+        f.position_ned.east(),
+        rec.stop
+    );
+    let dir = std::path::Path::new("target/mav-out/combined_profile");
+    fs::create_dir_all(dir)?;
+    rec.write_csv(fs::File::create(dir.join("history.csv"))?)?;
+    println!("  wrote {}", dir.join("history.csv").display());
+    Ok(())
+}

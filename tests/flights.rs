@@ -1,0 +1,147 @@
+//! Integration tests of the thesis flights (ch.4 §8) on the nonlinear 6-DOF model: they
+//! assert, not just run. Thesis claims: Figs 4.22-4.26 and sec.8.3-8.4 (75 m, 0.185 rad/s,
+//! 34 s a circle; the combined profile climbs, cruises, turns back).
+
+use mav::control::{Condition as Exit, LoopSet, Mode, References};
+use mav::dynamics::frames::Vec3;
+use mav::dynamics::sim::SimOptions;
+use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+
+fn wrap(a: f64) -> f64 {
+    (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+}
+
+/// Combined profile: completes every mode; heading reversed within 10 deg after the half
+/// turn; altitude within 1 m of the commanded value in each cruise segment (after a 5 s
+/// transient following the mode switch).
+#[test]
+fn combined_profile_completes_and_holds() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let mut start = trims.climb.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let options = SimOptions {
+        duration_s: 400.0,
+        ..Default::default()
+    };
+    let f = fly(
+        &ac,
+        &start,
+        combined_schedule(&trims, 150.0, 30.0, 60.0),
+        ProfileMode::Climb,
+        Some(ProfileMode::Done),
+        &options,
+    )
+    .unwrap();
+    let rec = &f.recording;
+    for m in [
+        ProfileMode::Climb,
+        ProfileMode::Cruise,
+        ProfileMode::Turn,
+        ProfileMode::Return,
+    ] {
+        assert!(f.modes.contains(&m), "mode {m:?} never flown");
+    }
+    assert_eq!(
+        rec.stop,
+        mav::dynamics::sim::StopReason::Controller,
+        "profile did not finish"
+    );
+    let entered = |m: ProfileMode| rec.samples[f.modes.iter().position(|x| *x == m).unwrap()].t_s;
+    for (seg, heading) in [
+        (ProfileMode::Cruise, 0.0),
+        (ProfileMode::Return, std::f64::consts::PI),
+    ] {
+        let t0 = entered(seg);
+        for (s, m) in rec.samples.iter().zip(&f.modes) {
+            if *m == seg && s.t_s > t0 + 5.0 {
+                assert!(
+                    (s.state.altitude_m() - 150.0).abs() < 1.0,
+                    "{seg:?} t {}: h {}",
+                    s.t_s,
+                    s.state.altitude_m()
+                );
+            }
+            if *m == seg && seg == ProfileMode::Return && s.t_s > t0 + 20.0 {
+                let e = wrap(s.state.euler().yaw_rad - heading).abs();
+                assert!(
+                    e < 10f64.to_radians(),
+                    "heading error {} deg at t {}",
+                    e.to_degrees(),
+                    s.t_s
+                );
+            }
+        }
+    }
+    // The climb reaches 150 m at about 1 m/s: 50 s (+-3 s for the ramp and capture).
+    let climb_time = entered(ProfileMode::Cruise);
+    assert!((climb_time - 50.0).abs() < 3.0, "climb took {climb_time} s");
+}
+
+/// Turn without wind (thesis sec.8.3, Fig 4.22: 75 m, 0.185 rad/s, 34 s a circle): radius
+/// 75 m within 5 %, turn rate within 0.175-0.21 rad/s, successive circles within 2 m.
+#[test]
+fn turning_flight_three_circles() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let t = &trims.turn;
+    let inputs = mav::control::TrimInputs {
+        thrust_n: t.controls.thrust_n,
+        surfaces: mav::control::SurfaceCommand {
+            delta_ht_rad: t.controls.surfaces.delta_ht_rad,
+            delta_vt_rad: t.controls.surfaces.delta_vt_rad,
+            delta_s_rad: t.controls.surfaces.delta_s_rad,
+        },
+    };
+    let modes = vec![
+        Mode::new(0u8, inputs)
+            .with_loops(LoopSet {
+                altitude: true,
+                bank: true,
+                ..LoopSet::NONE
+            })
+            .with_references(References {
+                altitude_m: 100.0,
+                bank_rad: t.bank_rad,
+                ..Default::default()
+            })
+            .then(
+                Exit::TurnedThrough {
+                    angle_rad: 6.0 * std::f64::consts::PI,
+                },
+                1u8,
+            ),
+        Mode::new(1u8, inputs),
+    ];
+    let options = SimOptions {
+        duration_s: 200.0,
+        ..Default::default()
+    };
+    let f = fly(&ac, &t.state, modes, 0u8, Some(1u8), &options).unwrap();
+    let s = &f.recording.samples;
+    let period = s.last().unwrap().t_s / 3.0;
+    let rate = 2.0 * std::f64::consts::PI / period;
+    assert!((0.175..=0.21).contains(&rate), "turn rate {rate}");
+    // Centre: the mean position over the three whole circles; radius: mean distance to it.
+    let n = s.len() as f64;
+    let (cn, ce) = s.iter().fold((0.0, 0.0), |a, x| {
+        (
+            a.0 + x.state.position_ned.north() / n,
+            a.1 + x.state.position_ned.east() / n,
+        )
+    });
+    let r = s
+        .iter()
+        .map(|x| (x.state.position_ned.north() - cn).hypot(x.state.position_ned.east() - ce))
+        .sum::<f64>()
+        / n;
+    assert!((r / 75.0 - 1.0).abs() < 0.05, "radius {r}");
+    // Successive circles: the position one period later is within 2 m.
+    let k = (period / 0.01).round() as usize;
+    for i in (0..s.len() - k).step_by(50) {
+        let (a, b) = (&s[i].state.position_ned, &s[i + k].state.position_ned);
+        let d = (a.north() - b.north()).hypot(a.east() - b.east());
+        assert!(d < 2.0, "circles differ by {d} m at t {}", s[i].t_s);
+    }
+    println!("turn: radius {r:.2} m, rate {rate:.4} rad/s, period {period:.2} s");
+}
