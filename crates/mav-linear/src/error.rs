@@ -102,6 +102,14 @@ pub enum LinearError {
         /// Why.
         reason: &'static str,
     },
+    /// The nonlinear model refused an evaluation during a linearisation.
+    #[cfg(feature = "nonlinear")]
+    #[error("nonlinear model: {0}")]
+    Model(#[from] mav_dynamics::DynamicsError),
+    /// The aerodynamic model refused an evaluation or a curve lookup.
+    #[cfg(feature = "nonlinear")]
+    #[error("aerodynamic model: {0}")]
+    Aero(#[from] mav_aero::AeroError),
 }
 
 /// Result alias of the crate.

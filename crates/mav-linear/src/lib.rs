@@ -1,12 +1,16 @@
 #![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 
+#[cfg(feature = "nonlinear")]
+pub mod aero_derivatives;
 pub mod derivatives;
 mod error;
 pub mod formulas;
 mod linalg;
 pub mod models;
 pub mod modes;
+#[cfg(feature = "nonlinear")]
+pub mod nonlinear;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod quality;

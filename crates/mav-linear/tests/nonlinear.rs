@@ -1,0 +1,489 @@
+//! The numerical linearisation of the nonlinear 6-DOF model (`mav-dynamics`) about `mav-trim`
+//! trim points against the thesis's analytic derivatives fed from the same aero model
+//! (`mav_linear::aero_derivatives`, `TailFactor::Consistent`).
+//!
+//! What the thesis's formulas neglect, and our model has (each is computed here from the
+//! model's pieces and added to the formula before the tight comparison; its size at the
+//! thesis level trim is in docs/validation.md):
+//!
+//! 1. duct-flow dependence on the velocity: the formulas scale the tail/stator forces with
+//!    `N_d qbar` (so `dq_t/du_s = 2 q_t / V`, `dq_t/dw_s = 0`, and `M_u = 0` by Table 4.1);
+//!    the model has `q_t = rho (u_b + v_i)^2 / 2` (`V cos alpha + sqrt(T/(rho A))`, eq 3.14),
+//!    so `dq_t/du_s = rho V_exit cos alpha_e`, `dq_t/dw_s = -rho V_exit sin alpha_e`.
+//!    Affects X_u, Z_u, M_u, X_w, Z_w, M_w.
+//! 2. tail forces rotating with the wind: X_w and Z_w use the total C_L, C_D (tail included)
+//!    as if the tail force turned with alpha; in the model it is fixed in body axes (the duct
+//!    flow is along body x), so only the wing-body lift and drag rotate. Affects X_w, Z_w.
+//! 3. drag rotation with sideslip: `Y_beta = C_y,beta qS/m` omits the `-C_D,WB qS/m` of the
+//!    wind-axis drag turned by beta. Affects Y_beta.
+//!
+//! Zero in both (nothing to exclude): Y_p (the VT sees only `r l_VT / V`, eq 4.28), the
+//! alpha-dot and beta-dot terms (the model is quasi-steady), L_dVT, N_dS, Y_dS.
+//! The thrust column and the couplings between the decoupled sets are outside the formulas.
+#![cfg(feature = "nonlinear")]
+
+use mav_aero::ComponentBuildUp;
+use mav_aero::thesis::thesis_mav;
+use mav_dynamics::Aircraft;
+use mav_dynamics::environment::{Calm, ConstantDensity};
+use mav_linear::aero_derivatives::{TailFactor, derivative_inputs_at_trim};
+use mav_linear::models::{LongitudinalOptions, longitudinal_model};
+use mav_linear::nonlinear::{Linearization, LinearizeOptions, full, linearize, linearize_trim};
+use mav_linear::{
+    Axes, LateralDerivatives, LongitudinalDerivatives, ModeKind, MuConvention, longitudinal_modes,
+    thesis,
+};
+use mav_trim::{Condition, TrimOptions, TrimPoint, trim};
+use proptest::prelude::*;
+
+type Craft = Aircraft<ComponentBuildUp, Calm, ConstantDensity>;
+
+fn aircraft() -> Craft {
+    let v = thesis_mav();
+    Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL)
+}
+
+fn trimmed(ac: &Craft, v: f64, climb: f64) -> TrimPoint {
+    trim(
+        ac,
+        &Condition::climb(v, 100.0, climb),
+        &TrimOptions::default(),
+    )
+    .unwrap()
+}
+
+/// Numerical (body -> stability) and analytic (stability) longitudinal derivatives, and the
+/// analytic ones with the neglected terms 1 and 2 added.
+struct Lon {
+    numerical: LongitudinalDerivatives,
+    formula: LongitudinalDerivatives,
+    corrected: LongitudinalDerivatives,
+}
+
+/// Numerical and analytic lateral derivatives (body axes), and the analytic ones with term 3.
+struct Lat {
+    numerical: LateralDerivatives,
+    formula: LateralDerivatives,
+    corrected: LateralDerivatives,
+}
+
+fn compare(ac: &Craft, p: &TrimPoint) -> (Lon, Lat, Linearization) {
+    let lin = linearize_trim(ac, p, &LinearizeOptions::default()).unwrap();
+    let alpha = p.alpha_rad;
+    let numerical = *lin
+        .longitudinal_derivatives()
+        .unwrap()
+        .to_stability(alpha)
+        .unwrap()
+        .get();
+    let di = derivative_inputs_at_trim(ac, p, TailFactor::Consistent).unwrap();
+    let formula = *di.longitudinal().unwrap().get();
+    // the model's pieces (module docs)
+    let spec = ac.aero().spec();
+    let out = ac.outputs(0.0, &p.state, &p.controls).unwrap();
+    let (v, rho) = (out.air.airspeed_mps, out.density_kgpm3);
+    let duct = ac.aero().duct_flow(v, alpha, rho, p.controls.thrust_n);
+    let (s, c) = alpha.sin_cos();
+    let nd = di.tail_factor;
+    let qbar = di.qbar_pa;
+    let (area, span) = (di.wing_area_m2, di.span_m);
+    let (m, iyy) = (di.mass_kg, di.iyy_kgm2);
+    let dcl = nd * (di.cl_ht * c - di.tail_stator_drag * s);
+    let dcd = nd * (di.tail_stator_drag * c + di.cl_ht * s);
+    let (fx, fz) = (-dcd * area / nd, -dcl * area / nd); // tail force per unit q_t, stability axes
+    let cm_ht = spec
+        .horizontal_tail
+        .moment
+        .as_ref()
+        .unwrap()
+        .eval(p.controls.surfaces.delta_ht_rad)
+        .unwrap()
+        .value;
+    let mt = cm_ht * area * span; // HT pitching moment per unit q_t at q = 0
+    let du = rho * duct.exit_mps * c - 2.0 * duct.dynamic_pressure_pa / v;
+    let dw = -rho * duct.exit_mps * s;
+    let k = qbar * area / (m * v);
+    let corrected = LongitudinalDerivatives {
+        x_u: formula.x_u + fx * du / m,
+        z_u: formula.z_u + fz * du / m,
+        m_u: formula.m_u + mt * du / iyy,
+        x_w: formula.x_w + fx * dw / m - dcl * k,
+        z_w: formula.z_w + fz * dw / m + dcd * k,
+        m_w: formula.m_w + mt * dw / iyy,
+        ..formula
+    };
+    let lat_num = *lin.lateral_derivatives().unwrap().get();
+    let lat_f = *di.lateral().unwrap().get();
+    let lat_c = LateralDerivatives {
+        y_beta: lat_f.y_beta - di.cd_wb * qbar * area / m,
+        ..lat_f
+    };
+    (
+        Lon {
+            numerical,
+            formula,
+            corrected,
+        },
+        Lat {
+            numerical: lat_num,
+            formula: lat_f,
+            corrected: lat_c,
+        },
+        lin,
+    )
+}
+
+fn lon_terms(d: &LongitudinalDerivatives) -> [(&'static str, f64); 12] {
+    [
+        ("X_u", d.x_u),
+        ("X_w", d.x_w),
+        ("X_q", d.x_q),
+        ("X_dHT", d.x_delta_ht),
+        ("Z_u", d.z_u),
+        ("Z_w", d.z_w),
+        ("Z_q", d.z_q),
+        ("Z_dHT", d.z_delta_ht),
+        ("M_u", d.m_u),
+        ("M_w", d.m_w),
+        ("M_q", d.m_q),
+        ("M_dHT", d.m_delta_ht),
+    ]
+}
+
+fn lat_terms(d: &LateralDerivatives) -> [(&'static str, f64); 15] {
+    [
+        ("Y_beta", d.y_beta),
+        ("Y_p", d.y_p),
+        ("Y_r", d.y_r),
+        ("Y_dVT", d.y_delta_vt),
+        ("Y_dS", d.y_delta_s),
+        ("L_beta", d.l_beta),
+        ("L_p", d.l_p),
+        ("L_r", d.l_r),
+        ("L_dVT", d.l_delta_vt),
+        ("L_dS", d.l_delta_s),
+        ("N_beta", d.n_beta),
+        ("N_p", d.n_p),
+        ("N_r", d.n_r),
+        ("N_dVT", d.n_delta_vt),
+        ("N_dS", d.n_delta_s),
+    ]
+}
+
+/// Agreement of the numerical Jacobian (central differences, eps^(1/3) steps: about 1e-9
+/// absolute, 2e-10 relative measured at the thesis trim) and the formulas with the named
+/// terms: relative 1e-8 of the entry plus 1e-7 absolute (for the zero entries Y_p, Y_dS,
+/// L_dVT, N_dS, read back through `a V - W_e`).
+const TIGHT_REL: f64 = 1e-8;
+const TIGHT_ABS: f64 = 1e-7;
+
+fn check_all(
+    num: &[(&'static str, f64)],
+    ana: &[(&'static str, f64)],
+) -> std::result::Result<(), String> {
+    for ((n, x), (_, y)) in num.iter().zip(ana) {
+        let err = (x - y).abs();
+        if err > TIGHT_REL * y.abs() + TIGHT_ABS {
+            return Err(format!(
+                "{n}: numerical {x} vs analytic {y} (err {err:.2e})"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// At the thesis level trim (15 m/s, Table 3.1), every derivative of the numerical
+/// linearisation equals the formula plus its named neglected term; the raw formula differs
+/// only in the derivatives of those terms. Prints the table of docs/validation.md.
+#[test]
+fn analytic_numerical_jacobian_equals_formulas_plus_named_terms_at_thesis_trim() {
+    let ac = aircraft();
+    let p = trimmed(&ac, 15.0, 0.0);
+    let (lon, lat, _) = compare(&ac, &p);
+    let (n, f, c) = (
+        lon_terms(&lon.numerical),
+        lon_terms(&lon.formula),
+        lon_terms(&lon.corrected),
+    );
+    println!(
+        "{:<8} {:>12} {:>12} {:>10} {:>10}",
+        "lon (s)", "numerical", "formula", "rel.err", "corr.err"
+    );
+    for k in 0..12 {
+        let (name, x) = n[k];
+        let rel = (x - f[k].1).abs() / x.abs().max(1e-12);
+        let cor = (x - c[k].1).abs() / x.abs().max(1e-12);
+        println!(
+            "{name:<8} {x:>12.5} {:>12.5} {rel:>10.2e} {cor:>10.2e}",
+            f[k].1
+        );
+    }
+    let (ln, lf, lc) = (
+        lat_terms(&lat.numerical),
+        lat_terms(&lat.formula),
+        lat_terms(&lat.corrected),
+    );
+    for k in 0..15 {
+        let (name, x) = ln[k];
+        let rel = (x - lf[k].1).abs() / x.abs().max(1e-12);
+        let cor = (x - lc[k].1).abs() / x.abs().max(1e-12);
+        println!(
+            "{name:<8} {x:>12.5} {:>12.5} {rel:>10.2e} {cor:>10.2e}",
+            lf[k].1
+        );
+    }
+    check_all(&n, &c).unwrap();
+    check_all(&ln, &lc).unwrap();
+    // the terms the formulas do not neglect agree without any correction
+    let untouched = |name: &str| !matches!(name, "X_u" | "Z_u" | "M_u" | "X_w" | "Z_w" | "M_w");
+    let keep = |v: &[(&'static str, f64)]| -> Vec<(&'static str, f64)> {
+        v.iter().copied().filter(|(n, _)| untouched(n)).collect()
+    };
+    check_all(&keep(&n), &keep(&f)).unwrap();
+    let keep_lat = |v: &[(&'static str, f64)]| -> Vec<(&'static str, f64)> {
+        v.iter().copied().filter(|(n, _)| *n != "Y_beta").collect()
+    };
+    check_all(&keep_lat(&ln), &keep_lat(&lf)).unwrap();
+    // and the named terms are not negligible: each changes its derivative by > 1 %
+    for name in ["X_u", "Z_u", "X_w", "Z_w", "M_w"] {
+        let k = n.iter().position(|(m, _)| *m == name).unwrap();
+        assert!(
+            (n[k].1 - f[k].1).abs() > 0.01 * n[k].1.abs(),
+            "{name}: the neglected term is below 1 %"
+        );
+    }
+    assert!(lon.numerical.m_u.abs() > 0.1, "M_u {}", lon.numerical.m_u);
+}
+
+/// Exact kinematic entries of the full linearisation at a level trim (closed forms):
+/// `u' = ... - g cos(Theta) theta`, `w' = ... - g sin(Theta) theta`, `theta' = q`,
+/// `phi' = p + tan(Theta) r`, `psi' = r / cos(Theta)`, `h' = sin(Theta) u - cos(Theta) w +
+/// (u cos Theta + w sin Theta) theta`, `north' = cos(Theta) u + sin(Theta) w`.
+#[test]
+fn analytic_kinematic_rows_of_the_full_linearisation() {
+    let ac = aircraft();
+    let p = trimmed(&ac, 15.0, 0.0);
+    let lin = linearize_trim(&ac, &p, &LinearizeOptions::default()).unwrap();
+    let a = lin.system.a();
+    let th = p.pitch_rad;
+    let (st, ct) = th.sin_cos();
+    let (ue, we) = (lin.reference.u_e_mps, lin.reference.w_e_mps);
+    let g = 9.81;
+    use full::*;
+    for (i, j, want) in [
+        (U, THETA, -g * ct),
+        (W, THETA, -g * st),
+        (THETA, Q, 1.0),
+        (THETA, R, 0.0),
+        (PHI, P, 1.0),
+        (PHI, R, st / ct),
+        (PSI, R, 1.0 / ct),
+        (H, U, st),
+        (H, W, -ct),
+        (H, THETA, ue * ct + we * st),
+        (NORTH, U, ct),
+        (NORTH, W, st),
+        (EAST, PSI, ue * ct + we * st),
+        (U, NORTH, 0.0),
+        (Q, PSI, 0.0),
+    ] {
+        let got = a[(i, j)];
+        assert!(
+            (got - want).abs() <= 1e-8 * (1.0 + want.abs()),
+            "A[{}, {}] = {got}, closed form {want}",
+            STATES[i],
+            STATES[j]
+        );
+    }
+    // at a trim the residual is the trim's (1e-10) and h' = 0
+    assert!(
+        lin.residual.iter().take(9).all(|r| r.abs() < 1e-9),
+        "{:?}",
+        lin.residual
+    );
+    assert_eq!(lin.evaluations, 33);
+}
+
+/// The longitudinal eigenvalues of our model (numerical linearisation, and the analytic
+/// Consistent derivatives) beside the thesis-table model (Table 4.2, M_u as printed; eq 4.42).
+/// They are not equal: ours uses n^2 = 2.218 where the thesis tables used N_d = 1.52361
+/// (reference c.1 item 2) and keeps the terms the formulas neglect. What must hold: the same
+/// modes exist, the short period is stable and faster with the larger tail factor, and the
+/// analytic Consistent model with the named terms added has the numerical model's poles.
+#[test]
+fn analytic_longitudinal_eigenvalues_ours_vs_thesis_tables() {
+    let ac = aircraft();
+    let p = trimmed(&ac, 15.0, 0.0);
+    let (lon, _, lin) = compare(&ac, &p);
+    let ours =
+        longitudinal_modes(&lin.longitudinal(LongitudinalOptions::default()).unwrap()).unwrap();
+    let r = lin.reference;
+    let corrected = Axes::new(lon.corrected)
+        .to_body(p.alpha_rad, MuConvention::Corrected)
+        .unwrap();
+    let formula = Axes::new(lon.formula)
+        .to_body(p.alpha_rad, MuConvention::Corrected)
+        .unwrap();
+    let mc = longitudinal_modes(
+        &longitudinal_model(&corrected, &r, LongitudinalOptions::default()).unwrap(),
+    )
+    .unwrap();
+    let mf = longitudinal_modes(
+        &longitudinal_model(&formula, &r, LongitudinalOptions::default()).unwrap(),
+    )
+    .unwrap();
+    let th = longitudinal_modes(
+        &longitudinal_model(
+            &thesis::table_4_2(MuConvention::AsPrinted),
+            &thesis::reference_condition(),
+            LongitudinalOptions::default(),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    for (name, m) in [
+        ("thesis Table 4.2", &th),
+        ("analytic Consistent", &mf),
+        ("analytic + terms", &mc),
+        ("numerical", &ours),
+    ] {
+        let sp = m.get(ModeKind::ShortPeriod).unwrap();
+        let ph = m.get(ModeKind::Phugoid).unwrap();
+        println!(
+            "{name:<20} SP {:.4} +- {:.4}i (zeta {:.3}, wn {:.3})  PH {:.4} +- {:.4}i (zeta {:.3}, wn {:.3})",
+            sp.eigenvalue.re,
+            sp.eigenvalue.im,
+            sp.damping_ratio(),
+            sp.natural_frequency(),
+            ph.eigenvalue.re,
+            ph.eigenvalue.im,
+            ph.damping_ratio(),
+            ph.natural_frequency()
+        );
+    }
+    let (sp, ph) = (
+        ours.get(ModeKind::ShortPeriod).unwrap(),
+        ours.get(ModeKind::Phugoid).unwrap(),
+    );
+    let (sp_t, _) = (
+        th.get(ModeKind::ShortPeriod).unwrap(),
+        th.get(ModeKind::Phugoid).unwrap(),
+    );
+    assert!(sp.eigenvalue.re < 0.0 && sp.natural_frequency() > sp_t.natural_frequency());
+    assert!(ph.eigenvalue.im > 0.0, "phugoid oscillatory");
+    for k in [ModeKind::ShortPeriod, ModeKind::Phugoid] {
+        let (a, b) = (
+            mc.get(k).unwrap().eigenvalue,
+            ours.get(k).unwrap().eigenvalue,
+        );
+        assert!((a - b).norm() <= 1e-5 * b.norm(), "{k:?}: {a} vs {b}");
+    }
+}
+
+/// `TailFactor::ThesisTables` from our aero model at our 15 m/s level trim against the printed
+/// App. C1.1 / Table 4.3: the derivatives that depend only on N_d, the geometry, mass and the
+/// wing-body fits come out within one unit of the last printed digit (C1.1) or 1 % (Table 4.3,
+/// reference c.2). The others differ because the thesis evaluated them at another point
+/// (delta_HT -0.0496 vs our -0.0520, D_t 0.0677 vs 0.0570, C_n,beta 0.00805 vs the cubic's
+/// 0.0153; reference c.1 items 3, 7); they are printed, not asserted.
+#[test]
+fn val_thesis_tables_option_from_our_aero_model() {
+    let ac = aircraft();
+    let p = trimmed(&ac, 15.0, 0.0);
+    let di = derivative_inputs_at_trim(&ac, &p, TailFactor::ThesisTables).unwrap();
+    assert_eq!(di.tail_factor, 1.52361);
+    let lon = *di.longitudinal().unwrap().get();
+    let lat = *di.lateral().unwrap().get();
+    let c1 = thesis::c1_1().into_inner();
+    let t43 = thesis::table_4_3().into_inner();
+    // App. C1.1 (stability axes): one unit in the last printed digit; M_d printed with 7
+    // figures set by N_d (6 figures) and I_yy: 1e-5 relative (as tests/thesis.rs)
+    for (n, got, want, unit) in [
+        ("M_w", lon.m_w, c1.m_w, 1e-4),
+        ("M_q", lon.m_q, c1.m_q, 1e-3),
+        ("M_dHT", lon.m_delta_ht, c1.m_delta_ht, 1e-5 * 254.3564),
+    ] {
+        println!("{n:<8} ours {got:>12.5} thesis {want:>12.5}");
+        assert!((got - want).abs() <= unit, "{n}: {got} vs {want}");
+    }
+    for (n, got, want) in [
+        ("Y_r", lat.y_r, t43.y_r),
+        ("Y_dVT", lat.y_delta_vt, t43.y_delta_vt),
+        ("L_p", lat.l_p, t43.l_p),
+        ("L_r", lat.l_r, t43.l_r),
+        ("L_dS", lat.l_delta_s, t43.l_delta_s),
+        ("N_p", lat.n_p, t43.n_p),
+        ("N_r", lat.n_r, t43.n_r),
+        ("N_dVT", lat.n_delta_vt, t43.n_delta_vt),
+    ] {
+        println!("{n:<8} ours {got:>12.5} thesis {want:>12.5}");
+        assert!(
+            (got - want).abs() <= 0.01 * want.abs(),
+            "{n}: {got} vs {want}"
+        );
+    }
+    for (n, got, want) in [
+        ("X_u", lon.x_u, c1.x_u),
+        ("Z_u", lon.z_u, c1.z_u),
+        ("X_w", lon.x_w, c1.x_w),
+        ("X_q", lon.x_q, c1.x_q),
+        ("Z_w", lon.z_w, c1.z_w),
+        ("Z_q", lon.z_q, c1.z_q),
+        ("X_dHT", lon.x_delta_ht, c1.x_delta_ht),
+        ("Z_dHT", lon.z_delta_ht, c1.z_delta_ht),
+        ("Y_beta", lat.y_beta, t43.y_beta),
+        ("L_beta", lat.l_beta, t43.l_beta),
+        ("N_beta", lat.n_beta, t43.n_beta),
+    ] {
+        println!("{n:<8} ours {got:>12.5} thesis {want:>12.5}  (other point, not asserted)");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// At random trims (12-20 m/s, climb -1..1 m/s) the numerical Jacobian of the nonlinear
+    /// model and the analytic derivatives (Consistent) with the named neglected terms agree
+    /// within 1e-8 relative + 1e-7 absolute, derivative by derivative.
+    #[test]
+    fn numerical_jacobian_matches_analytic_derivatives(v in 12.0f64..20.0, climb in -1.0f64..1.0) {
+        let ac = aircraft();
+        let p = trimmed(&ac, v, climb);
+        let (lon, lat, _) = compare(&ac, &p);
+        check_all(&lon_terms(&lon.numerical), &lon_terms(&lon.corrected)).map_err(TestCaseError::fail)?;
+        check_all(&lat_terms(&lat.numerical), &lat_terms(&lat.corrected)).map_err(TestCaseError::fail)?;
+    }
+
+    /// With a constant duct factor (every aerodynamic force then proportional to the density
+    /// at a fixed velocity), the derivatives read from the numerical linearisation at a fixed
+    /// state scale as qbar (density), force derivatives as 1/m and moment derivatives as 1/I
+    /// (I scaled on every axis), exactly up to the finite-difference error.
+    #[test]
+    fn numerical_derivatives_scale_with_qbar_mass_and_inertia(k in 0.5f64..2.0) {
+        use mav_aero::{DuctFlowLaw, Inertia, MassProperties};
+        let veh = thesis_mav();
+        let aero = veh.aero.clone().with_duct_law(DuctFlowLaw::ConstantFactor { factor: 2.2 }).unwrap();
+        let base = Aircraft::new(aero.clone(), veh.mass, Calm, ConstantDensity::SEA_LEVEL);
+        let p = trimmed(&base, 15.0, 0.0);
+        let (m0, i0) = (veh.mass.mass_kg(), *veh.mass.inertia());
+        let dense = Aircraft::new(aero.clone(), veh.mass, Calm, ConstantDensity::new(1.225 * k).unwrap());
+        let heavy = Aircraft::new(aero.clone(), MassProperties::new(m0 * k, i0).unwrap(), Calm, ConstantDensity::SEA_LEVEL);
+        let i_k = Inertia::new(i0.ixx() * k, i0.iyy() * k, i0.izz() * k, i0.ixz() * k).unwrap();
+        let stiff = Aircraft::new(aero, MassProperties::new(m0, i_k).unwrap(), Calm, ConstantDensity::SEA_LEVEL);
+        let o = LinearizeOptions::default();
+        let d = |a: &Craft| {
+            let l = linearize(a, &p.state, &p.controls, &o).unwrap();
+            (*l.longitudinal_derivatives().unwrap().get(), *l.lateral_derivatives().unwrap().get())
+        };
+        let (lon0, lat0) = d(&base);
+        let force = |n: &str| n.starts_with('X') || n.starts_with('Z') || n.starts_with('Y');
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs() + 1e-7;
+        for (a, (scale_f, scale_m)) in [(&dense, (k, k)), (&heavy, (1.0 / k, 1.0)), (&stiff, (1.0, 1.0 / k))] {
+            let (lon1, lat1) = d(a);
+            for ((n, x), (_, y)) in lon_terms(&lon1).iter().zip(lon_terms(&lon0)).chain(lat_terms(&lat1).iter().zip(lat_terms(&lat0))) {
+                let s = if force(n) { scale_f } else { scale_m };
+                prop_assert!(close(*x, y * s), "{n}: {x} vs {} (k = {k})", y * s);
+            }
+        }
+    }
+}
