@@ -405,6 +405,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         phc.damping_ratio()
     );
 
+    our_model_modes(&lm, &am)?;
+
     // ---------------------------------------------------------------- plots
     let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/mav-out/linear_analysis");
     std::fs::create_dir_all(&out)?;
@@ -482,6 +484,114 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     std::fs::write(out.join("step_open_loop.svg"), open.to_svg())?;
     println!("\nSVG plots written to {}", out.display());
+    Ok(())
+}
+
+/// Our model beside the thesis's tables: the numerical linearisation of our nonlinear 6-DOF
+/// model (`mav_linear::nonlinear`) and the thesis's formulas fed from our aero model with the
+/// consistent tail factor n^2 (`mav_linear::aero_derivatives`), both at our 15 m/s level trim.
+fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Error>> {
+    use mav::aero::thesis::thesis_mav;
+    use mav::dynamics::Aircraft;
+    use mav::dynamics::environment::{Calm, ConstantDensity};
+    use mav::linear::aero_derivatives::{TailFactor, derivative_inputs_at_trim};
+    use mav::linear::nonlinear::{LinearizeOptions, linearize_trim};
+    use mav::trim::{Condition, TrimOptions, trim};
+
+    let v = thesis_mav();
+    let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let p = trim(&ac, &Condition::level(15.0, 100.0), &TrimOptions::default())?;
+    let lin = linearize_trim(&ac, &p, &LinearizeOptions::default())?;
+    let num_lon = longitudinal_modes(&lin.longitudinal(LongitudinalOptions::default())?)?;
+    let num_lat = lateral_modes(&lin.lateral()?)?;
+    let di = derivative_inputs_at_trim(&ac, &p, TailFactor::Consistent)?;
+    let lon_b = di
+        .longitudinal()?
+        .to_body(p.alpha_rad, MuConvention::Corrected)?;
+    let ana_lon = longitudinal_modes(&longitudinal_model(
+        &lon_b,
+        &lin.reference,
+        LongitudinalOptions::default(),
+    )?)?;
+    let ana_lat = lateral_modes(&lateral_model(
+        &di.lateral()?,
+        &lin.reference,
+        LateralOptions {
+            exact_kinematics: true,
+        },
+    )?)?;
+    println!(
+        "\nOur model at our 15 m/s level trim (alpha {:.4}, d_HT {:.4}, n^2 = {:.4}) beside the \
+         thesis tables (Table 4.2 M_u as printed, Table 4.3, N_d = 1.52361)",
+        p.alpha_rad, p.controls.surfaces.delta_ht_rad, di.tail_factor
+    );
+    println!(
+        "  {:<22} {:>11} {:>11} {:>11} {:>10}",
+        "quantity", "thesis", "ours num.", "ours anal.", "num/thesis"
+    );
+    let r = |name: &str, t: f64, n: f64, a: f64| {
+        println!(
+            "  {name:<22} {t:>11.4} {n:>11.4} {a:>11.4} {:>+9.1}%",
+            100.0 * (n - t) / t.abs()
+        );
+    };
+    for (k, label, th, num, ana) in [
+        (
+            ModeKind::ShortPeriod,
+            "short period",
+            lm,
+            &num_lon,
+            &ana_lon,
+        ),
+        (ModeKind::Phugoid, "phugoid", lm, &num_lon, &ana_lon),
+        (ModeKind::DutchRoll, "Dutch roll", am, &num_lat, &ana_lat),
+    ] {
+        let (t, n, a) = (mode(th, k), mode(num, k), mode(ana, k));
+        r(
+            &format!("{label} re"),
+            t.eigenvalue.re,
+            n.eigenvalue.re,
+            a.eigenvalue.re,
+        );
+        r(
+            &format!("{label} im"),
+            t.eigenvalue.im,
+            n.eigenvalue.im,
+            a.eigenvalue.im,
+        );
+        r(
+            &format!("{label} zeta"),
+            t.damping_ratio(),
+            n.damping_ratio(),
+            a.damping_ratio(),
+        );
+        r(
+            &format!("{label} wn [rad/s]"),
+            t.natural_frequency(),
+            n.natural_frequency(),
+            a.natural_frequency(),
+        );
+    }
+    for (k, label) in [(ModeKind::Roll, "roll"), (ModeKind::Spiral, "spiral")] {
+        let (t, n, a) = (mode(am, k), mode(&num_lat, k), mode(&ana_lat, k));
+        r(
+            &format!("{label} pole"),
+            t.eigenvalue.re,
+            n.eigenvalue.re,
+            a.eigenvalue.re,
+        );
+        r(
+            &format!("{label} T [s]"),
+            t.time_constant(),
+            n.time_constant(),
+            a.time_constant(),
+        );
+    }
+    println!(
+        "  (ours num. = central-difference Jacobian of the 6-DOF model; ours anal. = eqs \
+         4.21-4.36 with n^2, which neglect the duct-flow\n   dependence on u and alpha, the \
+         body-fixed tail force and the drag rotation with beta: docs/validation.md)"
+    );
     Ok(())
 }
 
