@@ -16,8 +16,11 @@ fn main() -> Result<(), mav::flights::FlightError> {
     let mut start = trims.climb.state;
     start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
     let modes = combined_schedule(&trims, 150.0, 30.0, 60.0);
+    // RK4 physics at the 100 Hz control rate: tests/physics_rate.rs shows it gives the 1 kHz
+    // trajectory within 1 cm on this profile.
     let options = SimOptions {
         duration_s: 400.0,
+        physics_dt_s: 0.01,
         ..Default::default()
     };
     let t0 = Instant::now();

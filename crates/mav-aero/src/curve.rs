@@ -160,15 +160,28 @@ impl Polynomial {
     }
 
     /// Value and derivative at `x` (Horner), without any range handling.
-    #[inline]
+    #[inline(always)]
     pub fn value_and_slope(&self, x: f64) -> (f64, f64) {
-        let mut value = 0.0;
-        let mut slope = 0.0;
-        for &a in self.coefficients.iter().rev() {
-            slope = slope * x + value;
-            value = value * x + a;
+        // The low degrees of aerodynamic fits are unrolled (the hot path of the aero model);
+        // every arm is the same Horner recurrence as the general loop.
+        match *self.coefficients.as_slice() {
+            [a0] => (a0, 0.0),
+            [a0, a1] => (a0 + a1 * x, a1),
+            [a0, a1, a2] => (a0 + x * (a1 + x * a2), a1 + 2.0 * a2 * x),
+            [a0, a1, a2, a3] => (
+                a0 + x * (a1 + x * (a2 + x * a3)),
+                a1 + x * (2.0 * a2 + 3.0 * a3 * x),
+            ),
+            _ => {
+                let mut value = 0.0;
+                let mut slope = 0.0;
+                for &a in self.coefficients.iter().rev() {
+                    slope = slope * x + value;
+                    value = value * x + a;
+                }
+                (value, slope)
+            }
         }
-        (value, slope)
     }
 }
 
@@ -253,7 +266,7 @@ impl Table1D {
     }
 
     /// Linear interpolation, and linear extrapolation beyond the ends.
-    #[inline]
+    #[inline(always)]
     fn value_and_slope(&self, x: f64) -> (f64, f64) {
         let n = self.x.len();
         // Segment k spans [x[k], x[k+1]]; binary search keeps long tables cheap.
@@ -299,6 +312,7 @@ impl Curve {
     }
 
     /// The validity range `[lo, hi]`.
+    #[inline(always)]
     pub fn range(&self) -> [f64; 2] {
         match self {
             Curve::Polynomial(p) => p.range,
@@ -307,6 +321,7 @@ impl Curve {
     }
 
     /// The out-of-range policy.
+    #[inline(always)]
     pub fn out_of_range(&self) -> OutOfRange {
         match self {
             Curve::Polynomial(p) => p.out_of_range,
@@ -339,7 +354,7 @@ impl Curve {
     ///
     /// # Errors
     /// [`RangeError`] when `x` is outside the range and the policy is [`OutOfRange::Error`].
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
         let [lo, hi] = self.range();
         let in_range = (lo..=hi).contains(&x);
@@ -434,6 +449,24 @@ mod tests {
         // 1 + 2x + 3x^2 at x = 2: value 17, slope 2 + 6x = 14.
         let p = Polynomial::new(vec![1.0, 2.0, 3.0], [0.0, 1.0], OutOfRange::Extrapolate).unwrap();
         assert_eq!(p.value_and_slope(2.0), (17.0, 14.0));
+    }
+
+    proptest::proptest! {
+        /// The unrolled low degrees and the general Horner loop agree with the power sums
+        /// `sum a_k x^k` and `sum k a_k x^(k-1)` for every degree up to 6.
+        #[test]
+        fn analytic_polynomial_matches_power_sum(
+            a in proptest::collection::vec(-10.0f64..10.0, 1..8),
+            x in -2.0f64..2.0,
+        ) {
+            let p = Polynomial::new(a.clone(), [-2.0, 2.0], OutOfRange::Error).unwrap();
+            let (v, s) = p.value_and_slope(x);
+            let v_ref: f64 = a.iter().enumerate().map(|(k, c)| c * x.powi(k as i32)).sum();
+            let s_ref: f64 = a.iter().enumerate().skip(1).map(|(k, c)| k as f64 * c * x.powi(k as i32 - 1)).sum();
+            let scale: f64 = a.iter().map(|c| c.abs()).sum::<f64>() * 64.0;
+            proptest::prop_assert!((v - v_ref).abs() <= 1e-13 * scale, "value {v} vs {v_ref}");
+            proptest::prop_assert!((s - s_ref).abs() <= 1e-13 * scale * 8.0, "slope {s} vs {s_ref}");
+        }
     }
 
     #[test]

@@ -382,7 +382,7 @@ fn outside(r: [f64; 2], x: f64) -> bool {
     x < r[0] || x > r[1]
 }
 
-#[inline]
+#[inline(always)]
 fn eval(curve: &Curve, x: f64, quantity: &'static str) -> Result<CurveValue, AeroError> {
     curve.eval(x).map_err(|e: RangeError| e.named(quantity))
 }
@@ -647,7 +647,7 @@ impl ComponentBuildUp {
 }
 
 /// Force along the surface normal, drag, and moment of a duct surface (see the module docs).
-#[inline]
+#[inline(always)]
 fn surface(
     s: &DuctSurface,
     deflection: f64,

@@ -1,0 +1,47 @@
+//! `cargo bench -p mav --bench flights`: the thesis's combined profile (ch.4 §8.4) flown on
+//! the nonlinear 6-DOF model with the Table 4.7 loops at 100 Hz, physics by RK4 at 100 Hz
+//! (the production rate, shown by `tests/physics_rate.rs` to give the 1 kHz trajectory within
+//! 1 cm) and at 1 kHz. Goal (issue 8): <= 50 ms for the profile, i.e. >= 4000x real time.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mav::dynamics::frames::Vec3;
+use mav::dynamics::sim::SimOptions;
+use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+
+fn bench(c: &mut Criterion) {
+    let aircraft = thesis_aircraft();
+    let trims = profile_trims(&aircraft, 100.0).expect("thesis trims");
+    let mut start = trims.climb.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let mut group = c.benchmark_group("flights");
+    group.sample_size(10);
+    for (name, physics_dt_s) in [
+        ("combined profile, physics 100 Hz", 0.01),
+        ("combined profile, physics 1 kHz", 0.001),
+    ] {
+        let options = SimOptions {
+            duration_s: 400.0,
+            physics_dt_s,
+            ..Default::default()
+        };
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                fly(
+                    &aircraft,
+                    black_box(&start),
+                    combined_schedule(&trims, 150.0, 30.0, 60.0),
+                    ProfileMode::Climb,
+                    Some(ProfileMode::Done),
+                    &options,
+                )
+                .expect("profile flies")
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
