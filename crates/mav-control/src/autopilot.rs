@@ -5,7 +5,13 @@
 //! delta_VT = delta_VT,trim + heading PID        (wrapped error)
 //! delta_S  = delta_S,trim  + bank PID
 //! T        = T_trim        + airspeed PID       (beyond the thesis; K > 0, N per m/s)
+//! delta_S += k_TS (T − T_trim)                  (beyond the thesis: motor-torque cross-feed,
+//!                                                off by default, k_TS = 0)
 //! ```
+//! The cross-feed moves the stators with the thrust the airspeed loop adds, as the trims do
+//! between level flight and climb (thesis Table 3.1: 0.0904 rad at 2.1941 N, 0.1001 rad at
+//! 2.5663 N, i.e. k_TS = 0.026 rad/N), so the motor reaction torque `k_Q T` stays balanced
+//! without waiting for the bank loop.
 //! Every channel is clamped into its total limits; the loop's own output limits are those
 //! limits shifted by the trim, so the anti-windup acts on the real saturation. An inactive
 //! loop contributes 0 (the channel sits at trim).
@@ -180,6 +186,7 @@ pub struct Autopilot {
     pending: LoopSet,
     transfer: Transfer,
     last: Commands,
+    thrust_to_stator_rad_per_n: f64,
 }
 
 impl Autopilot {
@@ -202,6 +209,7 @@ impl Autopilot {
             pending: LoopSet::NONE,
             transfer: Transfer::Reset,
             last: trim,
+            thrust_to_stator_rad_per_n: 0.0,
         };
         ap.set_mode(trim, active, Transfer::Reset)?;
         ap.last = ap.open_loop();
@@ -320,7 +328,9 @@ impl Autopilot {
                 dt,
                 r.bank_rad,
                 y.bank_rad,
-                ls.delta_s_rad - ts.delta_s_rad,
+                ls.delta_s_rad
+                    - ts.delta_s_rad
+                    - self.thrust_to_stator_rad_per_n * (last.thrust_n - t.thrust_n),
             )
         } else {
             0.0
@@ -340,12 +350,14 @@ impl Autopilot {
         };
         self.pending = LoopSet::NONE;
         let lim = self.limits;
+        let thrust_n = lim.thrust.clamp(t.thrust_n + th);
+        let cross = self.thrust_to_stator_rad_per_n * (thrust_n - t.thrust_n);
         self.last = Commands {
-            thrust_n: lim.thrust.clamp(t.thrust_n + th),
+            thrust_n,
             surfaces: SurfaceCommand {
                 delta_ht_rad: lim.delta_ht.clamp(ts.delta_ht_rad + ht),
                 delta_vt_rad: lim.delta_vt.clamp(ts.delta_vt_rad + vt),
-                delta_s_rad: lim.delta_s.clamp(ts.delta_s_rad + st),
+                delta_s_rad: lim.delta_s.clamp(ts.delta_s_rad + st + cross),
             },
         };
         self.last
@@ -399,6 +411,22 @@ impl Autopilot {
     #[must_use]
     pub fn limits(&self) -> ChannelLimits {
         self.limits
+    }
+
+    /// Sets the motor-torque cross-feed `k_TS`, rad of delta_S per N of thrust above the trim
+    /// thrust (see the [module docs](self); 0 switches it off).
+    ///
+    /// # Errors
+    /// [`ControlError::NonFinite`] for a non-finite gain; nothing changes then.
+    pub fn set_thrust_to_stator(&mut self, rad_per_n: f64) -> Result<()> {
+        self.thrust_to_stator_rad_per_n = crate::error::finite("thrust-to-stator gain", rad_per_n)?;
+        Ok(())
+    }
+
+    /// The motor-torque cross-feed gain, rad per N.
+    #[must_use]
+    pub fn thrust_to_stator(&self) -> f64 {
+        self.thrust_to_stator_rad_per_n
     }
 }
 

@@ -63,6 +63,18 @@ pub enum ControlError {
         /// Index of the offending mode in the schedule (0 for a direct `Autopilot` call).
         mode_index: usize,
     },
+    /// A parameter outside its valid interval.
+    #[error("{name} must lie in ({lo}, {hi}], got {value}")]
+    OutOfRange {
+        /// Which parameter.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// Lower bound (excluded).
+        lo: f64,
+        /// Upper bound (included).
+        hi: f64,
+    },
     /// A schedule with no modes.
     #[error("a schedule needs at least one mode")]
     EmptySchedule,

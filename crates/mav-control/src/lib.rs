@@ -6,6 +6,7 @@ pub mod autopilot;
 pub mod core;
 pub mod displacement;
 pub mod error;
+pub mod guidance;
 pub mod pid;
 pub mod scheduler;
 pub mod thesis;
@@ -18,5 +19,6 @@ pub use crate::autopilot::{
 pub use crate::core::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;
 pub use crate::error::{ControlError, Result};
+pub use crate::guidance::{CourseHold, Track, TrackGuidance, TrackGuidanceOptions};
 pub use crate::pid::{AntiWindup, DerivativeFilter, ErrorKind, Pid, PidGains, PidOptions};
 pub use crate::scheduler::{Condition, Mode, Scheduler, Step, Transition};

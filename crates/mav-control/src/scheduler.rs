@@ -7,7 +7,8 @@
 //!      (one switch per update): trim and loops change, newly active loops start as the
 //!      target mode's `transfer` says (bumpless by default)
 //!   2. altitude reference: h_ref, or with a ramp rate r: h_m + sign(h_ref − h_m) min(r (t − t_m), |h_ref − h_m|)
-//!   3. autopilot update (trim + loop increments)
+//!   3. optional outer loop (`update_with`): the caller may replace the references
+//!   4. autopilot update (trim + loop increments)
 //! ```
 
 use crate::autopilot::{
@@ -332,6 +333,19 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
     /// One update at sample time `dt` with `measurements` (altitude positive up, angles in
     /// rad); the time advances by `dt` after the update. Allocates nothing.
     pub fn update(&mut self, dt: SampleTime, measurements: &Measurements) -> Step<M> {
+        self.update_with(dt, measurements, |_, _| {})
+    }
+
+    /// As [`update`](Self::update), with an outer loop: `guide(mode, references)` may change
+    /// the references after the mode switch and the altitude ramp, before the autopilot
+    /// runs (a track-guidance course command in place of the mode's fixed heading, say).
+    /// Allocates nothing.
+    pub fn update_with<F: FnOnce(M, &mut References)>(
+        &mut self,
+        dt: SampleTime,
+        measurements: &Measurements,
+        guide: F,
+    ) -> Step<M> {
         let y = measurements;
         if !self.started {
             self.started = true;
@@ -356,6 +370,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
             r.altitude_m = self.entry_altitude_m
                 + span.signum() * (rate * self.time_in_mode_s()).min(span.abs());
         }
+        guide(m.id, &mut r);
         let commands = self.autopilot.update(dt, &r, y);
         self.t_s += dt.seconds();
         Step {
