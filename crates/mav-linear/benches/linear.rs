@@ -68,6 +68,37 @@ fn bench(c: &mut Criterion) {
     c.bench_function("root locus + critical gains (pitch loop, TF 4.56)", |b| {
         b.iter(|| black_box(root_locus(black_box(&l), &RootLocusOptions::default()).unwrap()))
     });
+    #[cfg(feature = "nonlinear")]
+    nonlinear(c);
+}
+
+/// Numerical linearisation of the 6-DOF model at the thesis level trim (33 model
+/// evaluations), alone and with the lateral cut, its eigen decomposition and all its TFs.
+#[cfg(feature = "nonlinear")]
+fn nonlinear(c: &mut Criterion) {
+    use mav_aero::thesis::thesis_mav;
+    use mav_dynamics::Aircraft;
+    use mav_dynamics::environment::{Calm, ConstantDensity};
+    use mav_linear::nonlinear::{LinearizeOptions, linearize_trim};
+    use mav_trim::{Condition, TrimOptions, trim};
+    let v = thesis_mav();
+    let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let p = trim(&ac, &Condition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
+    let o = LinearizeOptions::default();
+    c.bench_function(
+        "nonlinear: linearise 6-DOF at trim (12 states, 4 inputs)",
+        |b| b.iter(|| black_box(linearize_trim(black_box(&ac), black_box(&p), &o).unwrap())),
+    );
+    c.bench_function(
+        "nonlinear: linearise + lateral cut + eigen + all 10 TFs",
+        |b| {
+            b.iter(|| {
+                let lin = linearize_trim(black_box(&ac), black_box(&p), &o).unwrap();
+                let lat = lin.lateral().unwrap();
+                black_box((lat.eigen().unwrap(), lat.transfer_functions().unwrap()))
+            })
+        },
+    );
 }
 
 criterion_group!(benches, bench);
