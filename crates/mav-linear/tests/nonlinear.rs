@@ -487,3 +487,91 @@ proptest! {
         }
     }
 }
+
+/// Bad input gives errors that carry the numbers, never a panic.
+#[test]
+fn analytic_errors_of_the_linearisation_and_the_model_derivatives() {
+    use mav_aero::{AeroInput, AirData, Curve, OutOfRange};
+    use mav_dynamics::State;
+    use mav_dynamics::frames::{Euler321, Rot};
+    use mav_linear::LinearError;
+    use mav_linear::aero_derivatives::derivative_inputs;
+    let ac = aircraft();
+    let p = trimmed(&ac, 15.0, 0.0);
+    let bad = LinearizeOptions {
+        step_factor: 0.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        linearize(&ac, &p.state, &p.controls, &bad),
+        Err(LinearError::InvalidParameter { name: "step_factor", value, .. }) if value == 0.0
+    ));
+    let vertical = State {
+        attitude: Rot::from_euler(Euler321 {
+            roll_rad: 0.0,
+            pitch_rad: std::f64::consts::FRAC_PI_2,
+            yaw_rad: 0.0,
+        }),
+        ..p.state
+    };
+    assert!(matches!(
+        linearize(&ac, &vertical, &p.controls, &LinearizeOptions::default()),
+        Err(LinearError::InvalidParameter { name: "theta", .. })
+    ));
+    let mut nan = p.controls;
+    nan.thrust_n = f64::NAN;
+    assert!(matches!(
+        linearize(&ac, &p.state, &nan, &LinearizeOptions::default()),
+        Err(LinearError::NonFinite { row: 12, .. })
+    ));
+    // the model derivatives: zero airspeed, a VT slope unlike the HT's, a curve that refuses
+    let veh = thesis_mav();
+    let point = AeroInput {
+        air: AirData {
+            airspeed_mps: 15.0,
+            alpha_rad: 0.1677,
+            beta_rad: 0.0,
+            density_kgpm3: 1.225,
+            ..Default::default()
+        },
+        surfaces: p.controls.surfaces,
+        thrust_n: p.controls.thrust_n,
+    };
+    let still = AeroInput {
+        air: AirData {
+            airspeed_mps: 0.0,
+            ..point.air
+        },
+        ..point
+    };
+    assert!(matches!(
+        derivative_inputs(&veh.aero, &veh.mass, &still, TailFactor::Consistent),
+        Err(LinearError::InvalidParameter { name: "airspeed_mps", value, .. }) if value == 0.0
+    ));
+    let mut spec = veh.aero.spec().clone();
+    spec.vertical_tail.lift =
+        Curve::polynomial(&[0.0, 0.3], [-0.35, 0.35], OutOfRange::Extrapolate).unwrap();
+    let odd = ComponentBuildUp::new(spec).unwrap();
+    assert!(matches!(
+        derivative_inputs(&odd, &veh.mass, &point, TailFactor::Consistent),
+        Err(LinearError::InvalidParameter { value, .. }) if value == 0.3
+    ));
+    let mut spec = veh.aero.spec().clone();
+    spec.wing_body.lift = spec
+        .wing_body
+        .lift
+        .clone()
+        .with_out_of_range(OutOfRange::Error);
+    let strict = ComponentBuildUp::new(spec).unwrap();
+    let steep = AeroInput {
+        air: AirData {
+            alpha_rad: 0.5,
+            ..point.air
+        },
+        ..point
+    };
+    assert!(matches!(
+        derivative_inputs(&strict, &veh.mass, &steep, TailFactor::Consistent),
+        Err(LinearError::Aero(_))
+    ));
+}
