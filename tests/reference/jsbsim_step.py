@@ -10,8 +10,10 @@ in batches, from Python: `fdm.run()` is one integration step of the whole model 
 propulsion, ground reactions, atmosphere, its default integrators). The per-call Python
 overhead (measured on a no-op C call) is reported so it can be subtracted.
 """
+import os
 import statistics
 import sys
+import tempfile
 import time
 
 import jsbsim
@@ -21,7 +23,9 @@ REPEATS = 7
 
 
 def make():
-    fdm = jsbsim.FGFDMExec(None)  # the bundled aircraft/engine/systems data
+    # The bundled c172x writes a CSV log into the working directory: keep it out of the repo.
+    os.chdir(tempfile.mkdtemp(prefix="jsbsim-"))
+    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())  # the bundled aircraft data
     fdm.set_debug_level(0)
     fdm.load_model("c172x")
     fdm["ic/h-sl-ft"] = 3000.0
