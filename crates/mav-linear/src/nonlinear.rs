@@ -31,7 +31,10 @@
 //! approximations: `h' = sin(Theta_e) u - cos(Theta_e) w + V theta` at level flight
 //! (the thesis: `V theta - w`), `phi' = p + tan(Theta_e) r`, `psi' = r / cos(Theta_e)` (the
 //! thesis: `p` and `r`). [`crate::models::longitudinal_derivatives`] and
-//! [`crate::models::lateral_derivatives`] read named derivatives back from them.
+//! [`crate::models::lateral_derivatives`] read named derivatives back from them; that
+//! read-back assumes straight flight (zero body rates at the operating point): in a turn the
+//! `w x v` and gyroscopic terms also enter the velocity and rate columns. The full 12-state
+//! system is exact in any case.
 
 use mav_aero::AeroModel;
 use mav_dynamics::environment::{Atmosphere, WindField};
