@@ -4,14 +4,22 @@
 //!
 //! Sensors are unity feedback (thesis ch.4 §8): altitude, Euler angles and airspeed of the
 //! true state. The controller runs at 100 Hz (zero-order hold), physics at 1 kHz (RK4).
+//!
+//! Beyond the thesis ([`Laws::beyond_thesis`]): an airspeed-on-thrust loop in every mode
+//! ([`with_airspeed_hold`]) and, in place of the heading hold, a course hold with track
+//! guidance ([`Lateral::Track`]). Wind frame and sign: NED, the velocity of the air over the
+//! ground; the thesis's "2, 3.5, 2.75 m/s along X, Y, Z" (Fig 4.16) is [`THESIS_WIND_NED`]:
+//! 2 m/s towards north (a tailwind on the northbound legs), 3.5 m/s towards east (a crosswind
+//! from the left) and 2.75 m/s down (a downdraft).
 
 use mav_aero::thesis::thesis_mav;
-use mav_aero::{ComponentBuildUp, Surfaces};
+use mav_aero::{AeroModel, ComponentBuildUp, Surfaces};
 use mav_control::{
-    Autopilot, Condition as Exit, LoopSet, Measurements, Mode, References, SampleTime, Scheduler,
-    SurfaceCommand, TrimInputs,
+    Autopilot, Condition as Exit, CourseHold, LoopSet, Measurements, Mode, PidGains, References,
+    Reset, SampleTime, Scheduler, SurfaceCommand, Track, TrackGuidance, TrimInputs,
 };
 use mav_dynamics::environment::{Calm, ConstantDensity, WindField};
+use mav_dynamics::frames::{Ned, Vec3};
 use mav_dynamics::sim::{Command, Recording, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Controls, Outputs, State};
 use mav_trim::{Condition, TrimOptions, TrimPoint, trim};
@@ -158,39 +166,238 @@ pub fn combined_schedule(
     ]
 }
 
-/// A flight's time history with the mode of every recorded sample.
+/// The thesis's constant wind (Fig 4.16: "2, 3.5, 2.75 m/s along X, Y, Z", |w| = 4.88 m/s),
+/// read as NED air velocity over ground: 2 m/s north, 3.5 m/s east, 2.75 m/s down (a
+/// downdraft). The sign is our choice; the thesis does not state its axes.
+pub const THESIS_WIND_NED: [f64; 3] = [2.0, 3.5, 2.75];
+
+/// Altitude gains beyond the thesis: Table 4.7's PD plus an integral term, which removes the
+/// steady offset a PD leaves when the elevator must leave its trim (a climb through a
+/// downdraft needs another delta_HT).
+pub const BEYOND_ALTITUDE_GAINS: PidGains = PidGains {
+    kp: -0.004,
+    ki: -0.0004,
+    kd: -0.005,
+};
+
+/// Motor-torque cross-feed of the beyond-thesis laws: the stator change per newton of thrust
+/// between the level and climb trims of thesis Table 3.1, (0.1001 − 0.0904)/(2.5663 − 2.1941)
+/// = 0.0261 rad/N.
+pub const THRUST_TO_STATOR_RAD_PER_N: f64 = (0.1001 - 0.0904) / (2.5663 - 2.1941);
+
+/// How the heading (vertical-tail) loop is used.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Lateral {
+    /// The thesis: the loop holds the yaw angle (heading).
+    Heading,
+    /// Beyond the thesis: the mode's heading reference is read as a course over ground,
+    /// held by adding the filtered crab angle to the heading loop's reference
+    /// ([`CourseHold`]).
+    Course(CourseHold),
+    /// Beyond the thesis: course hold with track guidance ([`TrackGuidance`]). In every mode
+    /// with the heading loop on, the aircraft holds the track along the mode's heading
+    /// reference through the point where it entered the mode; a mode that keeps the previous
+    /// mode's course keeps its track.
+    Track(TrackGuidance, CourseHold),
+}
+
+/// The control laws of a flight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Laws {
+    /// Heading, course or track hold.
+    pub lateral: Lateral,
+    /// Airspeed-on-thrust loop in every mode at this airspeed, m/s (`None`: thrust at trim,
+    /// the thesis).
+    pub airspeed_hold_mps: Option<f64>,
+    /// Altitude-loop gains in place of Table 4.7's (`None`: the thesis PD).
+    pub altitude_gains: Option<PidGains>,
+    /// Airspeed-loop gains in place of [`mav_control::autopilot::AIRSPEED_GAINS`].
+    pub airspeed_gains: Option<PidGains>,
+    /// Motor-torque cross-feed, rad of delta_S per N of thrust above trim
+    /// ([`mav_control::Autopilot::set_thrust_to_stator`]); 0 for none.
+    pub thrust_to_stator_rad_per_n: f64,
+}
+
+impl Laws {
+    /// The thesis's set-up: heading hold, thrust fixed at each mode's trim value.
+    pub const THESIS: Self = Self {
+        lateral: Lateral::Heading,
+        airspeed_hold_mps: None,
+        altitude_gains: None,
+        airspeed_gains: None,
+        thrust_to_stator_rad_per_n: 0.0,
+    };
+
+    /// Beyond the thesis: airspeed on thrust at 15 m/s, course hold with track guidance
+    /// (default lookahead 100 m).
+    #[must_use]
+    pub fn beyond_thesis() -> Self {
+        Self {
+            lateral: Lateral::Track(TrackGuidance::default(), CourseHold::default()),
+            airspeed_hold_mps: Some(15.0),
+            altitude_gains: Some(BEYOND_ALTITUDE_GAINS),
+            airspeed_gains: None,
+            thrust_to_stator_rad_per_n: THRUST_TO_STATOR_RAD_PER_N,
+        }
+    }
+
+    /// Applies [`Laws::airspeed_hold_mps`] to a schedule (see [`with_airspeed_hold`]).
+    #[must_use]
+    pub fn apply<M>(&self, modes: Vec<Mode<M>>) -> Vec<Mode<M>> {
+        match self.airspeed_hold_mps {
+            Some(v) => with_airspeed_hold(modes, v),
+            None => modes,
+        }
+    }
+}
+
+/// Switches the airspeed-on-thrust loop on in every mode, with reference `airspeed_mps`
+/// (beyond the thesis: the mode's trim thrust becomes a feed-forward).
+#[must_use]
+pub fn with_airspeed_hold<M>(modes: Vec<Mode<M>>, airspeed_mps: f64) -> Vec<Mode<M>> {
+    modes
+        .into_iter()
+        .map(|mut m| {
+            m.loops.airspeed = true;
+            m.references.airspeed_mps = airspeed_mps;
+            m
+        })
+        .collect()
+}
+
+/// The trim `state` moved into a constant wind: same attitude and air-relative velocity, the
+/// ground velocity shifted by the wind (so the flight starts trimmed in the air mass).
+#[must_use]
+pub fn trimmed_in_wind(state: &State, wind_ned: Vec3<Ned>) -> State {
+    let mut s = *state;
+    s.velocity_body = state.velocity_body + state.attitude.inverse() * wind_ned;
+    s
+}
+
+/// A flight's time history with the mode, references and cross-track error of every
+/// recorded sample.
 #[derive(Debug, Clone)]
 pub struct Flight<M> {
     /// The 6-DOF time history.
     pub recording: Recording,
     /// The mode at each recorded sample.
     pub modes: Vec<M>,
+    /// The references the autopilot used at each recorded sample (after the altitude ramp
+    /// and the track guidance).
+    pub references: Vec<References>,
+    /// Distance right of the mode's track at each recorded sample, m (NaN in modes without
+    /// the heading loop). The track is the line along the mode's heading reference through
+    /// the point where the aircraft entered the mode (kept from the previous mode if the
+    /// course is the same), whatever [`Lateral`] is used.
+    pub cross_track_m: Vec<f64>,
 }
 
-/// Flies a mode schedule from a trim point on an aircraft in any wind.
+/// Flies a mode schedule with the thesis's laws ([`Laws::THESIS`]); see [`fly_with`].
 ///
 /// # Errors
 /// Bad schedules, bad options, a diverging state.
-pub fn fly<W: WindField, M: Copy + PartialEq + core::fmt::Debug>(
-    aircraft: &Aircraft<ComponentBuildUp, W, ConstantDensity>,
+pub fn fly<A: AeroModel, W: WindField, M: Copy + PartialEq + core::fmt::Debug>(
+    aircraft: &Aircraft<A, W, ConstantDensity>,
     start: &State,
     modes: Vec<Mode<M>>,
     first: M,
     last: Option<M>,
     options: &SimOptions,
 ) -> Result<Flight<M>, FlightError> {
+    fly_with(aircraft, start, modes, first, last, options, &Laws::THESIS)
+}
+
+/// Flies a mode schedule from `start` on an aircraft in any wind with the control `laws`
+/// (airspeed hold added to every mode, gains, lateral guidance), until the mode `last` (if
+/// any) or the end of `options.duration_s`.
+///
+/// # Errors
+/// Bad schedules, bad options, a diverging state.
+pub fn fly_with<A: AeroModel, W: WindField, M: Copy + PartialEq + core::fmt::Debug>(
+    aircraft: &Aircraft<A, W, ConstantDensity>,
+    start: &State,
+    modes: Vec<Mode<M>>,
+    first: M,
+    last: Option<M>,
+    options: &SimOptions,
+    laws: &Laws,
+) -> Result<Flight<M>, FlightError> {
+    let modes = laws.apply(modes);
     let first_trim = modes
         .iter()
         .find(|m| m.id == first)
         .map(|m| m.trim)
         .unwrap_or_default();
+    let heading_on: Vec<(M, bool)> = modes.iter().map(|m| (m.id, m.loops.heading)).collect();
     let autopilot = Autopilot::thesis(first_trim, LoopSet::NONE)?;
     let mut scheduler = Scheduler::new(autopilot, modes, first)?;
+    scheduler
+        .autopilot_mut()
+        .set_thrust_to_stator(laws.thrust_to_stator_rad_per_n)?;
+    let loops = scheduler.autopilot_mut().loops_mut();
+    if let Some(g) = laws.altitude_gains {
+        loops.altitude.set_gains(g)?;
+    }
+    if let Some(g) = laws.airspeed_gains {
+        loops.airspeed.set_gains(g)?;
+    }
     let dt = SampleTime::new(options.control_dt_s)?;
-    let mut mode_log = Vec::new();
+    let every = options.record_every.max(1);
+    let n_log = (options.duration_s / options.control_dt_s).ceil() as usize / every + 2;
+    let mut mode_log = Vec::with_capacity(n_log);
+    let mut ref_log = Vec::with_capacity(n_log);
+    let mut xt_log = Vec::with_capacity(n_log);
+    let mut track: Option<(M, Track)> = None;
+    let mut k = 0usize;
+    let mut lateral = laws.lateral;
     let mut controller = |_t: f64, state: &State, outputs: &Outputs| {
-        let step = scheduler.update(dt, &measure(state, outputs));
-        mode_log.push(step.mode);
+        let y = measure(state, outputs);
+        let p = state.position_ned;
+        let course = state.ground_track_rad();
+        let mut xt = f64::NAN;
+        let step = scheduler.update_with(dt, &y, |mode, r| {
+            let on = heading_on.iter().any(|&(id, h)| id == mode && h);
+            if !on {
+                // Re-prime the crab filter when the heading loop comes back (after a turn
+                // the crab angle has another sign).
+                track = None;
+                match &mut lateral {
+                    Lateral::Heading => {}
+                    Lateral::Course(hold) | Lateral::Track(_, hold) => hold.reset(),
+                }
+                return;
+            }
+            let keep = matches!(track, Some((_, t)) if
+                (mav_control::wrap_angle(t.course_rad() - r.heading_rad)).abs() < 1e-9);
+            if !keep {
+                track = Track::new(p.north(), p.east(), r.heading_rad)
+                    .ok()
+                    .map(|t| (mode, t));
+            }
+            if let Some((_, t)) = track {
+                xt = t.cross_track_m(p.north(), p.east());
+            }
+            match &mut lateral {
+                Lateral::Heading => {}
+                Lateral::Course(hold) => {
+                    r.heading_rad =
+                        hold.heading_reference(dt, r.heading_rad, y.heading_rad, course);
+                }
+                Lateral::Track(guide, hold) => {
+                    let chi = match track {
+                        Some((_, t)) => guide.course_command(&t, p.north(), p.east()),
+                        None => r.heading_rad,
+                    };
+                    r.heading_rad = hold.heading_reference(dt, chi, y.heading_rad, course);
+                }
+            }
+        });
+        if k % every == 0 {
+            mode_log.push(step.mode);
+            ref_log.push(step.references);
+            xt_log.push(xt);
+        }
+        k += 1;
         if Some(step.mode) == last {
             return Command::Stop;
         }
@@ -205,11 +412,155 @@ pub fn fly<W: WindField, M: Copy + PartialEq + core::fmt::Debug>(
         })
     };
     let recording = simulate(aircraft, start, &mut controller, options)?;
-    let every = options.record_every.max(1);
-    let mut modes: Vec<M> = mode_log.iter().step_by(every).copied().collect();
-    modes.truncate(recording.samples.len());
-    while modes.len() < recording.samples.len() {
-        modes.push(*mode_log.last().unwrap_or(&first));
+    let n = recording.samples.len();
+    let last_mode = *mode_log.last().unwrap_or(&first);
+    let last_ref = ref_log.last().copied().unwrap_or_default();
+    let last_xt = xt_log.last().copied().unwrap_or(f64::NAN);
+    pad(&mut mode_log, n, last_mode);
+    pad(&mut ref_log, n, last_ref);
+    pad(&mut xt_log, n, last_xt);
+    Ok(Flight {
+        recording,
+        modes: mode_log,
+        references: ref_log,
+        cross_track_m: xt_log,
+    })
+}
+
+/// `v` cut or padded with `fill` to `n` entries.
+fn pad<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
+    v.truncate(n);
+    v.resize(n, fill);
+}
+
+/// Modes of the altitude-hold flights (ch.4 sec.8.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HoldMode {
+    /// Hold the initial altitude.
+    Hold,
+    /// Hold the stepped altitude.
+    Stepped,
+}
+
+/// Altitude hold at `altitude_m` from the level trim with `loops` (the altitude loop is
+/// switched on), heading north; with `step = Some((t_s, altitude_m))` the commanded altitude
+/// steps at `t_s` (Figs 4.14-4.15).
+#[must_use]
+pub fn hold_schedule(
+    level: &TrimPoint,
+    altitude_m: f64,
+    loops: LoopSet,
+    step: Option<(f64, f64)>,
+) -> Vec<Mode<HoldMode>> {
+    let loops = LoopSet {
+        altitude: true,
+        ..loops
+    };
+    let at = |h| References {
+        altitude_m: h,
+        ..Default::default()
+    };
+    let hold = Mode::new(HoldMode::Hold, inputs(level))
+        .with_loops(loops)
+        .with_references(at(altitude_m));
+    match step {
+        None => vec![hold],
+        Some((t_s, h)) => vec![
+            hold.then(Exit::AtTime { t_s }, HoldMode::Stepped),
+            Mode::new(HoldMode::Stepped, inputs(level))
+                .with_loops(loops)
+                .with_references(at(h)),
+        ],
     }
-    Ok(Flight { recording, modes })
+}
+
+/// Modes of the climb flight (ch.4 sec.8.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClimbMode {
+    /// Level at the start altitude.
+    Level,
+    /// Climb at the climb trim, the altitude reference ramping at the climb rate.
+    Climb,
+    /// Level at the top.
+    Top,
+}
+
+/// The climb of sec.8.2: `level_s` level at `from_m`, a climb at `rate_mps` on the climb trim
+/// to `to_m`, level at the top; altitude, heading (north) and bank (zero) loops on throughout.
+#[must_use]
+pub fn climb_schedule(
+    t: &ProfileTrims,
+    from_m: f64,
+    to_m: f64,
+    rate_mps: f64,
+    level_s: f64,
+) -> Vec<Mode<ClimbMode>> {
+    let hold = LoopSet {
+        altitude: true,
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let at = |h| References {
+        altitude_m: h,
+        ..Default::default()
+    };
+    vec![
+        Mode::new(ClimbMode::Level, inputs(&t.level))
+            .with_loops(hold)
+            .with_references(at(from_m))
+            .then(Exit::TimeInMode { seconds: level_s }, ClimbMode::Climb),
+        Mode::new(ClimbMode::Climb, inputs(&t.climb))
+            .with_loops(hold)
+            .with_references(at(to_m))
+            .with_altitude_rate(rate_mps)
+            .then(
+                Exit::AltitudeAbove {
+                    altitude_m: to_m - 0.05,
+                },
+                ClimbMode::Top,
+            ),
+        Mode::new(ClimbMode::Top, inputs(&t.level))
+            .with_loops(hold)
+            .with_references(at(to_m)),
+    ]
+}
+
+/// Modes of the turning flight (ch.4 sec.8.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TurnMode {
+    /// Circling at the turn trim.
+    Circling,
+    /// The circles are complete.
+    Done,
+}
+
+/// `circles` circles at the turn trim (eq 3.48 / our trim), altitude and bank loops on, the
+/// bank reference at the trim bank.
+#[must_use]
+pub fn turn_schedule(turn: &TrimPoint, altitude_m: f64, circles: f64) -> Vec<Mode<TurnMode>> {
+    let loops = LoopSet {
+        altitude: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let refs = References {
+        altitude_m,
+        bank_rad: turn.bank_rad,
+        ..Default::default()
+    };
+    vec![
+        Mode::new(TurnMode::Circling, inputs(turn))
+            .with_loops(loops)
+            .with_references(refs)
+            .then(
+                Exit::TurnedThrough {
+                    angle_rad: circles * core::f64::consts::TAU,
+                },
+                TurnMode::Done,
+            ),
+        Mode::new(TurnMode::Done, inputs(turn))
+            .with_loops(loops)
+            .with_references(refs),
+    ]
 }

@@ -12,3 +12,5 @@ pub use mav_linear as linear;
 pub use mav_trim as trim;
 
 pub mod flights;
+pub mod monte_carlo;
+pub mod report;

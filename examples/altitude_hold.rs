@@ -1,0 +1,366 @@
+//! Altitude hold on the nonlinear 6-DOF model (thesis ch.4 sec.8.1, Figs 4.13-4.19):
+//! (i) no wind, altitude loop only; (ii) a 10 m step in the commanded altitude, nonlinear
+//! against the linear model (Table 4.7 PD and a larger P); (iii) the wind 2, 3.5, 2.75 m/s
+//! along X, Y, Z (NED: north, east, down = a downdraft) without and with heading control in
+//! the thesis set-up (thrust fixed at trim), and with the laws beyond the thesis (airspeed on
+//! thrust, course hold with track guidance, altitude PID).
+//!
+//! Writes CSV and SVG into target/mav-out/altitude_hold/.
+//! `cargo run --release --example altitude_hold`
+
+use mav::control::{LoopSet, PidGains};
+use mav::dynamics::environment::ConstantWind;
+use mav::dynamics::frames::Vec3;
+use mav::dynamics::sim::SimOptions;
+use mav::flights::{
+    FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, profile_trims,
+    thesis_aircraft, trimmed_in_wind,
+};
+use mav::linear::C64;
+use mav::linear::TransferFunction;
+use mav::linear::root_locus::{closed_loop, thesis_loop};
+use mav::linear::thesis::printed;
+use mav::report::{Run, claim_row, metrics, out_dir, settling_time_s, write_group};
+
+fn main() -> Result<(), FlightError> {
+    let dir = out_dir("altitude_hold");
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0)?;
+    let mut start = trims.level.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let opts = SimOptions {
+        duration_s: 100.0,
+        ..Default::default()
+    };
+    let alt_only = LoopSet::NONE;
+    let lateral = LoopSet {
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    println!(
+        "Altitude hold (thesis ch.4 sec.8.1), 15 m/s at 100 m, trim thrust {:.4} N",
+        trims.level.controls.thrust_n
+    );
+    println!("{}", claim_row("", "thesis", "ours"));
+
+    // (i) no wind, altitude controller only (Fig 4.13).
+    let calm = fly_with(
+        &ac,
+        &start,
+        hold_schedule(&trims.level, 100.0, alt_only, None),
+        HoldMode::Hold,
+        None,
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let m = metrics(&calm, 0.0);
+    println!(
+        "{}",
+        claim_row(
+            "(i) no wind: max |h - 100 m| over 100 s",
+            "holds (needed 2.46 N)",
+            &format!(
+                "{:.3} m at {:.4} N",
+                m.max_altitude_error_m, m.thrust_range_n.1
+            )
+        )
+    );
+    write_group(
+        &dir,
+        "no_wind",
+        "Altitude hold, no wind (Fig 4.13)",
+        &[Run {
+            name: "table_4_7",
+            flight: &calm,
+        }],
+    )?;
+
+    // (ii) 1 m step at t = 5 s (Figs 4.14-4.15): Table 4.7 PD, a P gain twice as large, and
+    // the linear model (TF 4.62, servo 10/(s+10), the same PD with derivative on measurement).
+    let step_m = 1.0;
+    let t_step = 5.0;
+    let sched = || {
+        hold_schedule(
+            &trims.level,
+            100.0,
+            alt_only,
+            Some((t_step, 100.0 + step_m)),
+        )
+    };
+    let step_opts = SimOptions {
+        duration_s: 60.0,
+        ..opts
+    };
+    let nl = fly_with(
+        &ac,
+        &start,
+        sched(),
+        HoldMode::Hold,
+        None,
+        &step_opts,
+        &Laws::THESIS,
+    )?;
+    let big_p = Laws {
+        altitude_gains: Some(PidGains {
+            kp: -0.008,
+            ki: 0.0,
+            kd: -0.005,
+        }),
+        ..Laws::THESIS
+    };
+    let nl_p = fly_with(
+        &ac,
+        &start,
+        sched(),
+        HoldMode::Hold,
+        None,
+        &step_opts,
+        &big_p,
+    )?;
+    let g = TransferFunction::from_coefficients(&printed::EQ_4_62_NUM, &printed::EQ_4_62_DEN)?;
+    let pd = TransferFunction::new(0.05, vec![C64::new(-0.8, 0.0)], vec![])?; // 0.04 + 0.05 s
+    let pre = TransferFunction::new(0.8, vec![], vec![C64::new(-0.8, 0.0)])?; // d on measurement
+    let lin_tf = closed_loop(&thesis_loop(&g).series(&pd), 1.0)?.series(&pre);
+    let n = 5501;
+    let lin = lin_tf.to_state_space()?.step(0, 55.0, n)?;
+    let lin_pts: Vec<(f64, f64)> = (0..n)
+        .map(|k| {
+            (
+                t_step + 55.0 * k as f64 / (n - 1) as f64,
+                100.0 + step_m * lin.y[0][k],
+            )
+        })
+        .collect();
+    let after = |f: &mav::flights::Flight<HoldMode>| -> Vec<(f64, f64)> {
+        f.recording
+            .samples
+            .iter()
+            .filter(|s| s.t_s >= t_step)
+            .map(|s| (s.t_s, s.state.altitude_m()))
+            .collect()
+    };
+    let band = 0.02 * step_m;
+    let (ts_lin, ts_nl, ts_p) = (
+        settling_time_s(&lin_pts, 100.0 + step_m, band),
+        settling_time_s(&after(&nl), 100.0 + step_m, band),
+        settling_time_s(&after(&nl_p), 100.0 + step_m, band),
+    );
+    println!(
+        "{}",
+        claim_row(
+            "(ii) 1 m step, 2 % settling: linear / nonlinear",
+            "nonlinear ~2x linear",
+            &format!("{ts_lin:.1} s / {ts_nl:.1} s ({:.2}x)", ts_nl / ts_lin)
+        )
+    );
+    println!(
+        "{}",
+        claim_row(
+            "     nonlinear with P doubled (-0.008)",
+            "larger P matches linear",
+            &format!("{ts_p:.1} s ({:.2}x linear)", ts_p / ts_lin)
+        )
+    );
+    let vmin = nl
+        .recording
+        .samples
+        .iter()
+        .map(|s| s.air.airspeed_mps)
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "{}",
+        claim_row(
+            "     airspeed during the step (Table 4.7)",
+            "drops",
+            &format!("min {vmin:.2} m/s")
+        )
+    );
+    write_group(
+        &dir,
+        "step",
+        "Altitude step 1 m (Figs 4.14-4.15)",
+        &[
+            Run {
+                name: "table_4_7",
+                flight: &nl,
+            },
+            Run {
+                name: "p_doubled",
+                flight: &nl_p,
+            },
+        ],
+    )?;
+    let mut p = mav::linear::plot::Plot::new(
+        "Altitude step 1 m: linear vs nonlinear (Figs 4.14-4.15)",
+        "t [s]",
+        "h [m]",
+    );
+    p = p.line(
+        "linear TF 4.62",
+        "#2ca02c",
+        lin_pts.iter().step_by(5).copied().collect(),
+    );
+    p = p.line(
+        "nonlinear, Table 4.7",
+        "#1f77b4",
+        after(&nl).into_iter().step_by(5).collect(),
+    );
+    p = p.line(
+        "nonlinear, P doubled",
+        "#d62728",
+        after(&nl_p).into_iter().step_by(5).collect(),
+    );
+    std::fs::write(dir.join("step_linear_vs_nonlinear.svg"), p.to_svg())?;
+
+    // A 5 m step: with thrust fixed the elevator trades airspeed for height until the MAV
+    // stalls; with airspeed on thrust it climbs.
+    let big = || hold_schedule(&trims.level, 100.0, alt_only, Some((t_step, 105.0)));
+    for (what, laws) in [
+        ("     5 m step, thesis set-up (thrust fixed)", Laws::THESIS),
+        (
+            "     5 m step, airspeed on thrust + PID",
+            Laws::beyond_thesis(),
+        ),
+    ] {
+        let f = fly_with(&ac, &start, big(), HoldMode::Hold, None, &step_opts, &laws)?;
+        let m = metrics(&f, t_step);
+        println!(
+            "{}",
+            claim_row(
+                what,
+                "-",
+                &format!(
+                    "{:?} at {:.0} s, V min {:.2} m/s, alpha max {:.2} rad, end h {:.1} m",
+                    f.recording.stop,
+                    m.duration_s,
+                    m.airspeed_range_mps.0,
+                    m.alpha_range_rad.1,
+                    m.final_altitude_m
+                )
+            )
+        );
+    }
+
+    // (iii) wind (Figs 4.16-4.19).
+    let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
+    let acw = ac.clone().with_wind(ConstantWind { velocity_ned: w });
+    let s0 = trimmed_in_wind(&start, w);
+    let no_heading = fly_with(
+        &acw,
+        &s0,
+        hold_schedule(&trims.level, 100.0, alt_only, None),
+        HoldMode::Hold,
+        None,
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let heading = fly_with(
+        &acw,
+        &s0,
+        hold_schedule(&trims.level, 100.0, lateral, None),
+        HoldMode::Hold,
+        None,
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let beyond = fly_with(
+        &acw,
+        &s0,
+        hold_schedule(&trims.level, 100.0, lateral, None),
+        HoldMode::Hold,
+        None,
+        &opts,
+        &Laws::beyond_thesis(),
+    )?;
+    // The thesis set-up in the horizontal wind alone (no downdraft): the heading drift.
+    let wh = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], 0.0);
+    let ach = ac.clone().with_wind(ConstantWind { velocity_ned: wh });
+    let horiz = fly_with(
+        &ach,
+        &trimmed_in_wind(&start, wh),
+        hold_schedule(&trims.level, 100.0, lateral, None),
+        HoldMode::Hold,
+        None,
+        &opts,
+        &Laws::THESIS,
+    )?;
+    println!(
+        "  wind NED (2, 3.5, 2.75) m/s = 2 north, 3.5 east, 2.75 down (downdraft), |w| = 4.88 m/s"
+    );
+    for (what, thesis, f) in [
+        (
+            "(iii) thesis set-up, altitude loop only",
+            "drifts off heading",
+            &no_heading,
+        ),
+        (
+            "      thesis set-up, heading control",
+            "Y within 10 m / 1500 m",
+            &heading,
+        ),
+        ("      thesis set-up, horizontal wind only", "-", &horiz),
+        ("      beyond thesis (airspeed, track, PID)", "-", &beyond),
+    ] {
+        let m = metrics(f, 20.0);
+        let e = f.recording.final_state.position_ned;
+        let h_min = f
+            .recording
+            .samples
+            .iter()
+            .map(|s| s.state.altitude_m())
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "{}",
+            claim_row(
+                what,
+                thesis,
+                &format!(
+                    "{:?} at {:.0} s: h min {:.1} m, |h-100| after 20 s {:.2} m, V {:.1}-{:.1} m/s, end N {:.0} E {:.0} m",
+                    f.recording.stop,
+                    m.duration_s,
+                    h_min,
+                    if m.duration_s > 20.0 {
+                        m.max_altitude_error_m
+                    } else {
+                        f64::NAN
+                    },
+                    m.airspeed_range_mps.0,
+                    m.airspeed_range_mps.1,
+                    e.north(),
+                    e.east()
+                )
+            )
+        );
+    }
+    write_group(
+        &dir,
+        "wind",
+        "Altitude hold in wind (2, 3.5, 2.75) m/s (Figs 4.16-4.19)",
+        &[
+            Run {
+                name: "thesis_no_heading",
+                flight: &no_heading,
+            },
+            Run {
+                name: "thesis_heading",
+                flight: &heading,
+            },
+            Run {
+                name: "beyond_thesis",
+                flight: &beyond,
+            },
+        ],
+    )?;
+    write_group(
+        &dir,
+        "wind_horizontal",
+        "Heading hold in the horizontal wind (2, 3.5, 0) m/s",
+        &[Run {
+            name: "thesis_heading",
+            flight: &horiz,
+        }],
+    )?;
+    println!("  wrote CSV and SVG into {}", dir.display());
+    Ok(())
+}

@@ -1,0 +1,146 @@
+//! Climb on the nonlinear 6-DOF model (thesis ch.4 sec.8.2, Figs 4.20-4.21): 100 -> 150 m at
+//! 1 m/s on the climb trim of Table 3.1, heading and bank loops on (the bank loop holds zero
+//! bank against the motor torque, which changes with thrust), in calm air, in the horizontal
+//! part of the thesis wind, and in the full wind 2, 3.5, 2.75 m/s (NED: north, east, down) with
+//! the thesis set-up and with the laws beyond the thesis.
+//!
+//! Writes CSV and SVG into target/mav-out/climb/.
+//! `cargo run --release --example climb`
+
+use mav::dynamics::environment::ConstantWind;
+use mav::dynamics::frames::Vec3;
+use mav::dynamics::sim::SimOptions;
+use mav::flights::{
+    ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with, profile_trims,
+    thesis_aircraft, trimmed_in_wind,
+};
+use mav::report::{Run, claim_row, metrics, out_dir, write_group};
+
+fn main() -> Result<(), FlightError> {
+    let dir = out_dir("climb");
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0)?;
+    let mut start = trims.level.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let level_s = 40.0;
+    let opts = SimOptions {
+        duration_s: level_s + 50.0 + 40.0,
+        ..Default::default()
+    };
+    let sched = || climb_schedule(&trims, 100.0, 150.0, 1.0, level_s);
+    println!(
+        "Climb (thesis ch.4 sec.8.2): 100 -> 150 m at 1 m/s from t = {level_s} s; climb trim T {:.4} N, delta_S {:.4} rad (level {:.4} N, {:.4} rad)",
+        trims.climb.controls.thrust_n,
+        trims.climb.controls.surfaces.delta_s_rad,
+        trims.level.controls.thrust_n,
+        trims.level.controls.surfaces.delta_s_rad
+    );
+    println!("{}", claim_row("", "thesis", "ours"));
+    let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
+    let wh = Vec3::new(w.north(), w.east(), 0.0);
+    let calm = fly_with(
+        &ac,
+        &start,
+        sched(),
+        ClimbMode::Level,
+        None,
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let ach = ac.clone().with_wind(ConstantWind { velocity_ned: wh });
+    let horiz = fly_with(
+        &ach,
+        &trimmed_in_wind(&start, wh),
+        sched(),
+        ClimbMode::Level,
+        None,
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let acw = ac.clone().with_wind(ConstantWind { velocity_ned: w });
+    let s0 = trimmed_in_wind(&start, w);
+    let thesis_wind = fly_with(
+        &acw,
+        &s0,
+        sched(),
+        ClimbMode::Level,
+        None,
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let beyond = fly_with(
+        &acw,
+        &s0,
+        sched(),
+        ClimbMode::Level,
+        None,
+        &opts,
+        &Laws::beyond_thesis(),
+    )?;
+    let report = |what: &str, thesis: &str, f: &Flight<ClimbMode>| {
+        let s = &f.recording.samples;
+        let top = f
+            .modes
+            .iter()
+            .position(|m| *m == ClimbMode::Top)
+            .map_or(f64::NAN, |i| s[i].t_s);
+        let bank_after = |t0: f64| {
+            s.iter()
+                .filter(|x| x.t_s >= t0)
+                .map(|x| x.state.euler().roll_rad.abs())
+                .fold(0.0, f64::max)
+        };
+        let m = metrics(f, 0.0);
+        println!(
+            "{}",
+            claim_row(
+                what,
+                thesis,
+                &format!(
+                    "{:?} at {:.0} s: 150 m at t {:.1} s, end h {:.2} m, |bank| max {:.3} rad ({:.3} after 20 s), max cross-track {:.1} m, end E {:.0} m",
+                    f.recording.stop,
+                    m.duration_s,
+                    top,
+                    m.final_altitude_m,
+                    m.max_bank_rad,
+                    bank_after(20.0),
+                    m.max_cross_track_m,
+                    f.recording.final_state.position_ned.east()
+                )
+            )
+        );
+    };
+    report("calm air, thesis set-up", "reaches 150 m", &calm);
+    report("horizontal wind (2, 3.5, 0), thesis set-up", "-", &horiz);
+    report(
+        "full wind, thesis set-up (thrust at trim)",
+        "reaches 150 m in wind",
+        &thesis_wind,
+    );
+    report("full wind, beyond thesis", "-", &beyond);
+    write_group(
+        &dir,
+        "climb",
+        "Climb 100 -> 150 m at 1 m/s (Figs 4.20-4.21)",
+        &[
+            Run {
+                name: "calm_thesis",
+                flight: &calm,
+            },
+            Run {
+                name: "horizontal_wind_thesis",
+                flight: &horiz,
+            },
+            Run {
+                name: "full_wind_thesis",
+                flight: &thesis_wind,
+            },
+            Run {
+                name: "full_wind_beyond",
+                flight: &beyond,
+            },
+        ],
+    )?;
+    println!("  wrote CSV and SVG into {}", dir.display());
+    Ok(())
+}

@@ -1,0 +1,179 @@
+//! Turning flight on the nonlinear 6-DOF model (thesis ch.4 sec.8.3, Figs 4.22-4.24): three
+//! circles at the turn trim (0.2 rad/s at 15 m/s, eq 3.46), altitude and bank loops on, in
+//! calm air and in the wind 2, 3.5, 2.75 m/s (NED: north, east, down).
+//!
+//! Writes CSV and SVG into target/mav-out/turning_flight/.
+//! `cargo run --release --example turning_flight`
+
+use mav::dynamics::environment::ConstantWind;
+use mav::dynamics::frames::Vec3;
+use mav::dynamics::sim::SimOptions;
+use mav::flights::{
+    FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, profile_trims, thesis_aircraft,
+    trimmed_in_wind, turn_schedule,
+};
+use mav::report::{Run, claim_row, metrics, out_dir, turn_figures, write_group};
+
+fn main() -> Result<(), FlightError> {
+    let dir = out_dir("turning_flight");
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0)?;
+    let t = &trims.turn;
+    let mut start = t.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let opts = SimOptions {
+        duration_s: 200.0,
+        ..Default::default()
+    };
+    println!(
+        "Turning flight (thesis ch.4 sec.8.3): turn trim T {:.4} N, bank {:.4} rad, alpha {:.4} rad",
+        t.controls.thrust_n, t.bank_rad, t.alpha_rad
+    );
+    println!("{}", claim_row("", "thesis", "ours"));
+    let sched = || turn_schedule(t, 100.0, 3.0);
+    let calm = fly_with(
+        &ac,
+        &start,
+        sched(),
+        TurnMode::Circling,
+        Some(TurnMode::Done),
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let f = turn_figures(&calm, 0.0, 0.0);
+    let m = metrics(&calm, 0.0);
+    println!(
+        "{}",
+        claim_row(
+            "calm: radius",
+            "about 75 m (eq 3.46: 75 m)",
+            &format!("{:.2} m", f.radius_m)
+        )
+    );
+    println!(
+        "{}",
+        claim_row(
+            "calm: turn rate",
+            "0.185 rad/s (trim 0.2)",
+            &format!("{:.4} rad/s", f.rate_radps)
+        )
+    );
+    println!(
+        "{}",
+        claim_row(
+            "calm: time per circle",
+            "34 s",
+            &format!("{:.2} s", f.period_s)
+        )
+    );
+    println!(
+        "{}",
+        claim_row(
+            "calm: successive circles",
+            "nearly identical",
+            &format!("within {:.2} m", f.circle_gap_m)
+        )
+    );
+    println!(
+        "{}",
+        claim_row(
+            "calm: max |h - 100 m|",
+            "-",
+            &format!("{:.3} m", m.max_altitude_error_m)
+        )
+    );
+
+    let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
+    let acw = ac.clone().with_wind(ConstantWind { velocity_ned: w });
+    let s0 = trimmed_in_wind(&start, w);
+    let thesis_wind = fly_with(
+        &acw,
+        &s0,
+        sched(),
+        TurnMode::Circling,
+        Some(TurnMode::Done),
+        &opts,
+        &Laws::THESIS,
+    )?;
+    let beyond = fly_with(
+        &acw,
+        &s0,
+        sched(),
+        TurnMode::Circling,
+        Some(TurnMode::Done),
+        &opts,
+        &Laws::beyond_thesis(),
+    )?;
+    let wh = Vec3::new(w.north(), w.east(), 0.0);
+    let ach = ac.clone().with_wind(ConstantWind { velocity_ned: wh });
+    let horiz = fly_with(
+        &ach,
+        &trimmed_in_wind(&start, wh),
+        sched(),
+        TurnMode::Circling,
+        Some(TurnMode::Done),
+        &opts,
+        &Laws::THESIS,
+    )?;
+    for (what, fl) in [
+        ("horizontal wind (2, 3.5, 0), thesis set-up", &horiz),
+        ("wind, thesis set-up (thrust fixed)", &thesis_wind),
+        ("wind, airspeed on thrust + PID", &beyond),
+    ] {
+        let m = metrics(fl, 20.0);
+        let e = fl.recording.final_state.position_ned;
+        let fig = turn_figures(fl, w.north(), w.east());
+        println!(
+            "{}",
+            claim_row(
+                what,
+                "circular pattern",
+                &format!(
+                    "{:?} at {:.0} s, h min {:.1} m; in the air mass: radius {:.1} m, {:.3} rad/s; |h-100| after 20 s {:.2} m; end N {:.0} E {:.0} m",
+                    fl.recording.stop,
+                    m.duration_s,
+                    fl.recording
+                        .samples
+                        .iter()
+                        .map(|s| s.state.altitude_m())
+                        .fold(f64::INFINITY, f64::min),
+                    fig.radius_m,
+                    fig.rate_radps,
+                    m.max_altitude_error_m,
+                    e.north(),
+                    e.east()
+                )
+            )
+        );
+    }
+    write_group(
+        &dir,
+        "calm",
+        "Turning flight, calm air (Fig 4.22)",
+        &[Run {
+            name: "three_circles",
+            flight: &calm,
+        }],
+    )?;
+    write_group(
+        &dir,
+        "wind",
+        "Turning flight in wind (2, 3.5, 2.75) m/s (Figs 4.23-4.24)",
+        &[
+            Run {
+                name: "thesis_setup_horizontal_wind",
+                flight: &horiz,
+            },
+            Run {
+                name: "thesis_setup",
+                flight: &thesis_wind,
+            },
+            Run {
+                name: "beyond_thesis",
+                flight: &beyond,
+            },
+        ],
+    )?;
+    println!("  wrote CSV and SVG into {}", dir.display());
+    Ok(())
+}

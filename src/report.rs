@@ -1,0 +1,433 @@
+//! Output of the flight examples: CSV time histories, SVG plots that correspond to the
+//! thesis figures (altitude, alpha, beta, bank, ground track, airspeed, thrust), metrics, and
+//! histograms. One piece of code for every example; the SVGs come from the dependency-free
+//! writer of `mav-linear` (`mav_linear::plot`).
+//!
+//! Metric definitions (all over the recorded samples):
+//!
+//! ```text
+//! altitude error   max |h − h_ref| for t ≥ t_settle (h_ref after the scheduler's ramp)
+//! bank             max |phi| over the whole flight
+//! cross-track      max |d| over the whole flight, d = distance right of the mode's track
+//!                  (see `Flight::cross_track_m`); samples without a track are skipped
+//! ```
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use mav_linear::plot::Plot;
+
+use crate::flights::Flight;
+
+/// Colours of successive runs in a plot.
+pub const PALETTE: [&str; 6] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+];
+
+/// At most this many points per series in an SVG (keeps a plot below ~60 kB).
+pub const MAX_PLOT_POINTS: usize = 1200;
+
+/// Summary numbers of one flight (see the [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    /// Flight time, s.
+    pub duration_s: f64,
+    /// Largest |h − h_ref| after the settling time, m.
+    pub max_altitude_error_m: f64,
+    /// |h − h_ref| at the end, m.
+    pub final_altitude_error_m: f64,
+    /// Final altitude, m.
+    pub final_altitude_m: f64,
+    /// Largest |bank|, rad.
+    pub max_bank_rad: f64,
+    /// Largest |cross-track|, m (NaN without a track).
+    pub max_cross_track_m: f64,
+    /// Cross-track distance at the end, m (NaN without a track).
+    pub final_cross_track_m: f64,
+    /// Distance flown over the ground (north-east plane), m.
+    pub ground_distance_m: f64,
+    /// Smallest and largest airspeed, m/s.
+    pub airspeed_range_mps: (f64, f64),
+    /// Smallest and largest alpha, rad.
+    pub alpha_range_rad: (f64, f64),
+    /// Smallest and largest applied thrust, N.
+    pub thrust_range_n: (f64, f64),
+}
+
+fn range(it: impl Iterator<Item = f64>) -> (f64, f64) {
+    it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    })
+}
+
+/// The metrics of a flight, the altitude error counted from `settle_s` on.
+#[must_use]
+pub fn metrics<M>(flight: &Flight<M>, settle_s: f64) -> Metrics {
+    let s = &flight.recording.samples;
+    let alt_err = |i: usize| (s[i].state.altitude_m() - flight.references[i].altitude_m).abs();
+    let max_altitude_error_m = (0..s.len())
+        .filter(|&i| s[i].t_s >= settle_s)
+        .map(alt_err)
+        .fold(0.0, f64::max);
+    let mut xt = flight
+        .cross_track_m
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite());
+    let max_cross_track_m = xt.clone().map(f64::abs).fold(f64::NAN, f64::max);
+    let final_cross_track_m = xt.next_back().unwrap_or(f64::NAN);
+    let ground_distance_m = s
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0].state.position_ned, w[1].state.position_ned);
+            (b.north() - a.north()).hypot(b.east() - a.east())
+        })
+        .sum();
+    let last = s.len().saturating_sub(1);
+    Metrics {
+        duration_s: flight.recording.final_time_s,
+        max_altitude_error_m,
+        final_altitude_error_m: if s.is_empty() {
+            f64::NAN
+        } else {
+            alt_err(last)
+        },
+        final_altitude_m: flight.recording.final_state.altitude_m(),
+        max_bank_rad: s
+            .iter()
+            .map(|x| x.state.euler().roll_rad.abs())
+            .fold(0.0, f64::max),
+        max_cross_track_m,
+        final_cross_track_m,
+        ground_distance_m,
+        airspeed_range_mps: range(s.iter().map(|x| x.air.airspeed_mps)),
+        alpha_range_rad: range(s.iter().map(|x| x.air.alpha_rad)),
+        thrust_range_n: range(s.iter().map(|x| x.controls.thrust_n)),
+    }
+}
+
+/// A named flight of one plot group.
+#[derive(Debug, Clone, Copy)]
+pub struct Run<'a, M> {
+    /// File-name stem of its CSV and its legend text (letters, digits, `_`, `-`).
+    pub name: &'a str,
+    /// The flight.
+    pub flight: &'a Flight<M>,
+}
+
+/// Writes a flight as CSV: time, mode, position, altitude and its reference, air data,
+/// Euler angles, course, cross-track distance, thrust and surfaces.
+///
+/// # Errors
+/// The writer's.
+pub fn write_csv<M: core::fmt::Debug, W: std::io::Write>(
+    flight: &Flight<M>,
+    w: W,
+) -> std::io::Result<()> {
+    let mut w = std::io::BufWriter::new(w);
+    writeln!(
+        w,
+        "t_s,mode,north_m,east_m,altitude_m,altitude_ref_m,airspeed_mps,alpha_rad,beta_rad,\
+         roll_rad,pitch_rad,yaw_rad,course_rad,heading_ref_rad,cross_track_m,thrust_n,\
+         delta_ht_rad,delta_vt_rad,delta_s_rad"
+    )?;
+    for ((s, m), (r, xt)) in flight
+        .recording
+        .samples
+        .iter()
+        .zip(&flight.modes)
+        .zip(flight.references.iter().zip(&flight.cross_track_m))
+    {
+        let x = &s.state;
+        let e = x.euler();
+        let c = &s.controls;
+        writeln!(
+            w,
+            "{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            s.t_s,
+            m,
+            x.position_ned.north(),
+            x.position_ned.east(),
+            x.altitude_m(),
+            r.altitude_m,
+            s.air.airspeed_mps,
+            s.air.alpha_rad,
+            s.air.beta_rad,
+            e.roll_rad,
+            e.pitch_rad,
+            e.yaw_rad,
+            x.ground_track_rad(),
+            r.heading_rad,
+            xt,
+            c.thrust_n,
+            c.surfaces.delta_ht_rad,
+            c.surfaces.delta_vt_rad,
+            c.surfaces.delta_s_rad
+        )?;
+    }
+    w.flush()
+}
+
+fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let step = points.len().div_ceil(MAX_PLOT_POINTS).max(1);
+    let last = points.last().copied();
+    let mut out: Vec<(f64, f64)> = points.into_iter().step_by(step).collect();
+    if let (Some(l), Some(o)) = (last, out.last()) {
+        if *o != l {
+            out.push(l);
+        }
+    }
+    out
+}
+
+/// The quantities plotted against time: file suffix, title, axis label, value of a sample.
+type Channel<M> = (
+    &'static str,
+    &'static str,
+    &'static str,
+    fn(&Flight<M>, usize) -> f64,
+);
+
+fn channels<M>() -> [Channel<M>; 6] {
+    [
+        ("altitude", "Altitude", "h [m]", |f, i| {
+            f.recording.samples[i].state.altitude_m()
+        }),
+        ("alpha", "Angle of attack", "alpha [deg]", |f, i| {
+            f.recording.samples[i].air.alpha_rad.to_degrees()
+        }),
+        ("beta", "Sideslip", "beta [deg]", |f, i| {
+            f.recording.samples[i].air.beta_rad.to_degrees()
+        }),
+        ("bank", "Bank angle", "phi [deg]", |f, i| {
+            f.recording.samples[i].state.euler().roll_rad.to_degrees()
+        }),
+        ("airspeed", "Airspeed", "V [m/s]", |f, i| {
+            f.recording.samples[i].air.airspeed_mps
+        }),
+        ("thrust", "Thrust", "T [N]", |f, i| {
+            f.recording.samples[i].controls.thrust_n
+        }),
+    ]
+}
+
+/// Writes one CSV per run (`<prefix>_<name>.csv`) and the comparison plots
+/// `<prefix>_{altitude,alpha,beta,bank,airspeed,thrust,track}.svg` into `dir` (created if
+/// needed); `title` heads every plot. Returns the files written.
+///
+/// # Errors
+/// File-system errors.
+pub fn write_group<M: core::fmt::Debug>(
+    dir: &Path,
+    prefix: &str,
+    title: &str,
+    runs: &[Run<'_, M>],
+) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let mut files = Vec::new();
+    for r in runs {
+        let p = dir.join(format!("{prefix}_{}.csv", r.name));
+        write_csv(r.flight, std::fs::File::create(&p)?)?;
+        files.push(p);
+    }
+    for (suffix, what, y_label, value) in channels::<M>() {
+        let mut plot = Plot::new(&format!("{title}: {what}"), "t [s]", y_label);
+        for (k, r) in runs.iter().enumerate() {
+            let f = r.flight;
+            let pts = (0..f.recording.samples.len())
+                .map(|i| (f.recording.samples[i].t_s, value(f, i)))
+                .collect();
+            plot = plot.line(r.name, PALETTE[k % PALETTE.len()], decimate(pts));
+        }
+        if suffix == "altitude" {
+            // The reference of the first run, dashed in grey.
+            if let Some(r) = runs.first() {
+                let f = r.flight;
+                let pts = (0..f.recording.samples.len())
+                    .map(|i| (f.recording.samples[i].t_s, f.references[i].altitude_m))
+                    .collect();
+                plot = plot.line("reference", "#999999", decimate(pts));
+            }
+        }
+        let p = dir.join(format!("{prefix}_{suffix}.svg"));
+        std::fs::write(&p, plot.to_svg())?;
+        files.push(p);
+    }
+    let mut plot = Plot::new(&format!("{title}: ground track"), "east [m]", "north [m]");
+    for (k, r) in runs.iter().enumerate() {
+        let pts = r
+            .flight
+            .recording
+            .samples
+            .iter()
+            .map(|s| (s.state.position_ned.east(), s.state.position_ned.north()))
+            .collect();
+        plot = plot.line(r.name, PALETTE[k % PALETTE.len()], decimate(pts));
+    }
+    let p = dir.join(format!("{prefix}_track.svg"));
+    std::fs::write(&p, plot.to_svg())?;
+    files.push(p);
+    Ok(files)
+}
+
+/// A histogram of `values` (non-finite ones skipped) in `bins` equal bins, as SVG.
+#[must_use]
+pub fn histogram_svg(title: &str, x_label: &str, values: &[f64], bins: usize) -> String {
+    let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    let bins = bins.max(1);
+    let (lo, hi) = range(v.iter().copied());
+    let (lo, hi) = if v.is_empty() {
+        (0.0, 1.0)
+    } else if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 0.5, hi + 0.5)
+    };
+    let w = (hi - lo) / bins as f64;
+    let mut count = vec![0usize; bins];
+    for x in &v {
+        let b = (((x - lo) / w) as usize).min(bins - 1);
+        count[b] += 1;
+    }
+    // Outline of the bars.
+    let mut pts = vec![(lo, 0.0)];
+    for (b, &c) in count.iter().enumerate() {
+        let (a, z) = (lo + b as f64 * w, lo + (b + 1) as f64 * w);
+        pts.push((a, c as f64));
+        pts.push((z, c as f64));
+    }
+    pts.push((hi, 0.0));
+    let mut p =
+        Plot::new(title, x_label, "runs").line(&format!("{} runs", v.len()), PALETTE[0], pts);
+    p.y_range = Some((0.0, count.iter().copied().max().unwrap_or(1) as f64 * 1.1));
+    p.to_svg()
+}
+
+/// Quantiles of `values` (non-finite ones skipped): `(min, p50, p95, max)`.
+#[must_use]
+pub fn quantiles(values: &[f64]) -> (f64, f64, f64, f64) {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN, f64::NAN, f64::NAN);
+    }
+    v.sort_by(f64::total_cmp);
+    let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+    (v[0], q(0.5), q(0.95), v[v.len() - 1])
+}
+
+/// One line of a "thesis claim vs ours" table, aligned for the terminal.
+#[must_use]
+pub fn claim_row(what: &str, thesis: &str, ours: &str) -> String {
+    let mut s = String::new();
+    let _ = write!(s, "  {what:<48} {thesis:<26} {ours}");
+    s
+}
+
+/// The output directory of an example: `target/mav-out/<example>/` under the facade's root.
+#[must_use]
+pub fn out_dir(example: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target/mav-out")
+        .join(example)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn analytic_quantiles_and_histogram() {
+        let v: Vec<f64> = (0..=100).map(f64::from).collect();
+        assert_eq!(quantiles(&v), (0.0, 50.0, 95.0, 100.0));
+        let svg = histogram_svg("h", "x", &v, 10);
+        assert!(svg.starts_with("<svg") && svg.contains("101 runs"));
+        assert!(quantiles(&[f64::NAN]).0.is_nan());
+    }
+
+    #[test]
+    fn regress_decimate_keeps_ends() {
+        let pts: Vec<(f64, f64)> = (0..5001).map(|i| (f64::from(i), 0.0)).collect();
+        let d = decimate(pts);
+        assert!(d.len() <= MAX_PLOT_POINTS + 1);
+        assert_eq!(d.first().unwrap().0, 0.0);
+        assert_eq!(d.last().unwrap().0, 5000.0);
+    }
+}
+
+/// The last time `(t, y)` lies outside `target ± band` (the settling time counted from
+/// `points[0].0`; 0 if it never leaves the band).
+#[must_use]
+pub fn settling_time_s(points: &[(f64, f64)], target: f64, band: f64) -> f64 {
+    let t0 = points.first().map_or(0.0, |p| p.0);
+    points
+        .iter()
+        .rev()
+        .find(|p| (p.1 - target).abs() > band)
+        .map_or(0.0, |p| p.0 - t0)
+}
+
+/// Circle figures of a turning flight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnFigures {
+    /// Mean turn rate, rad/s (heading change over the flight time).
+    pub rate_radps: f64,
+    /// Time per circle, s.
+    pub period_s: f64,
+    /// Mean radius about the mean centre, m, in the frame moving with the horizontal wind.
+    pub radius_m: f64,
+    /// Largest gap between the position and the position one period later, m (in the frame
+    /// moving with the wind): how alike successive circles are.
+    pub circle_gap_m: f64,
+}
+
+/// The circle figures of a flight of whole circles, positions taken relative to the air mass
+/// moving at (`wind_north_mps`, `wind_east_mps`).
+#[must_use]
+pub fn turn_figures<M>(flight: &Flight<M>, wind_north_mps: f64, wind_east_mps: f64) -> TurnFigures {
+    let s = &flight.recording.samples;
+    let air = |i: usize| {
+        let p = s[i].state.position_ned;
+        (
+            p.north() - wind_north_mps * s[i].t_s,
+            p.east() - wind_east_mps * s[i].t_s,
+        )
+    };
+    let mut turned = 0.0;
+    for w in s.windows(2) {
+        turned += mav_control::wrap_angle(w[1].state.euler().yaw_rad - w[0].state.euler().yaw_rad);
+    }
+    let t = s.last().map_or(0.0, |x| x.t_s) - s.first().map_or(0.0, |x| x.t_s);
+    let rate_radps = turned.abs() / t;
+    let period_s = core::f64::consts::TAU / rate_radps;
+    let n = s.len() as f64;
+    let (cn, ce) = (0..s.len()).fold((0.0, 0.0), |a, i| {
+        let (pn, pe) = air(i);
+        (a.0 + pn / n, a.1 + pe / n)
+    });
+    let radius_m = (0..s.len())
+        .map(|i| {
+            let (pn, pe) = air(i);
+            (pn - cn).hypot(pe - ce)
+        })
+        .sum::<f64>()
+        / n;
+    let dt = if s.len() > 1 {
+        s[1].t_s - s[0].t_s
+    } else {
+        1.0
+    };
+    let k = (period_s / dt).round() as usize;
+    let circle_gap_m = (0..s.len().saturating_sub(k))
+        .map(|i| {
+            let (a, b) = (air(i), air(i + k));
+            (a.0 - b.0).hypot(a.1 - b.1)
+        })
+        .fold(0.0, f64::max);
+    TurnFigures {
+        rate_radps,
+        period_s,
+        radius_m,
+        circle_gap_m,
+    }
+}

@@ -1,0 +1,335 @@
+//! The thesis flights in wind (ch.4 sec.8.1-8.3, Figs 4.16-4.24) on the nonlinear 6-DOF model,
+//! with the two physical facts the thesis glosses over asserted openly, and the control laws
+//! beyond the thesis (airspeed on thrust, course hold with track guidance, altitude integral)
+//! that meet the thesis's claims in the full wind vector.
+//!
+//! Wind: NED air velocity over ground, `THESIS_WIND_NED` = (2, 3.5, 2.75) m/s (thesis Fig 4.16:
+//! "2, 3.5, 2.75 m/s along X, Y, Z"): 2 m/s north, 3.5 m/s east, 2.75 m/s down (a downdraft).
+//! The aircraft starts trimmed in still air, moved into the wind (`trimmed_in_wind`).
+
+use mav::control::LoopSet;
+use mav::dynamics::environment::ConstantWind;
+use mav::dynamics::frames::Vec3;
+use mav::dynamics::sim::{SimOptions, StopReason};
+use mav::flights::*;
+use mav::report::metrics;
+
+const MASS_KG: f64 = 0.4587; // reference (b): m = 0.45870 kg
+const G: f64 = 9.81; // thesis ch.3 sec.2.1
+const V: f64 = 15.0; // thesis Table 3.1 airspeed
+
+fn wind(w: [f64; 3]) -> Vec3<mav::dynamics::frames::Ned> {
+    Vec3::new(w[0], w[1], w[2])
+}
+
+fn level_start(trims: &ProfileTrims, w: [f64; 3]) -> mav::dynamics::State {
+    let mut s = trims.level.state;
+    s.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    trimmed_in_wind(&s, wind(w))
+}
+
+fn options(duration_s: f64) -> SimOptions {
+    SimOptions {
+        duration_s,
+        ..Default::default()
+    }
+}
+
+/// Fact (1): with thrust fixed at the trim value a 2.75 m/s downdraft cannot be held.
+/// Holding altitude means climbing 2.75 m/s through the air at 15 m/s, which needs
+/// `m g sin(gamma) = 0.4587 * 9.81 * 2.75/15 = 0.82 N` more thrust than level flight; the
+/// elevator alone trades airspeed for height until the MAV stalls and falls.
+#[test]
+fn fact_fixed_thrust_cannot_hold_a_downdraft() {
+    let extra = MASS_KG * G * (2.75 / V);
+    assert!((extra - 0.825).abs() < 0.01, "{extra}");
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let w = [0.0, 0.0, 2.75];
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let loops = LoopSet {
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let f = fly_with(
+        &acw,
+        &level_start(&trims, w),
+        hold_schedule(&trims.level, 100.0, loops, None),
+        HoldMode::Hold,
+        None,
+        &options(60.0),
+        &Laws::THESIS,
+    )
+    .unwrap();
+    let m = metrics(&f, 0.0);
+    eprintln!(
+        "fixed thrust in downdraft: {m:?} stop {:?}",
+        f.recording.stop
+    );
+    // Thrust never left the trim value.
+    assert!((m.thrust_range_n.1 - m.thrust_range_n.0).abs() < 1e-9);
+    // The airspeed collapses (below 60 % of the trim speed) and the altitude is lost by
+    // more than 10 m.
+    assert!(
+        m.airspeed_range_mps.0 < 0.6 * V,
+        "{:?}",
+        m.airspeed_range_mps
+    );
+    assert!(m.max_altitude_error_m > 10.0, "{}", m.max_altitude_error_m);
+    // The same with the airspeed loop on thrust holds it: thrust rises by about the 0.82 N.
+    let laws = Laws {
+        lateral: Lateral::Heading,
+        ..Laws::beyond_thesis()
+    };
+    let f = fly_with(
+        &acw,
+        &level_start(&trims, w),
+        hold_schedule(&trims.level, 100.0, loops, None),
+        HoldMode::Hold,
+        None,
+        &options(100.0),
+        &laws,
+    )
+    .unwrap();
+    let m = metrics(&f, 40.0);
+    let t_end = f.recording.samples.last().unwrap().controls.thrust_n;
+    eprintln!("airspeed on thrust in downdraft: {m:?}, final thrust {t_end}");
+    assert_eq!(f.recording.stop, StopReason::Time);
+    assert!(m.max_altitude_error_m < 1.0, "{}", m.max_altitude_error_m);
+    let dt = t_end - trims.level.controls.thrust_n;
+    assert!(
+        (dt / extra - 1.0).abs() < 0.25,
+        "extra thrust {dt} N vs {extra} N"
+    );
+}
+
+/// Fact (2): a pure heading hold in a 3.5 m/s crosswind drifts sideways with the wind:
+/// 350 m in the 100 s it takes to fly 1500 m through the air.
+#[test]
+fn fact_heading_hold_drifts_in_crosswind() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let w = [0.0, 3.5, 0.0];
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let loops = LoopSet {
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let f = fly_with(
+        &acw,
+        &level_start(&trims, w),
+        hold_schedule(&trims.level, 100.0, loops, None),
+        HoldMode::Hold,
+        None,
+        &options(100.0),
+        &Laws::THESIS,
+    )
+    .unwrap();
+    let m = metrics(&f, 0.0);
+    eprintln!("heading hold in crosswind: {m:?}");
+    // 1500 m through the air (north), 3.5 m/s x 100 s = 350 m east (2 %).
+    let end = f.recording.final_state.position_ned;
+    assert!(
+        (end.north() - 1500.0).abs() < 0.02 * 1500.0,
+        "{}",
+        end.north()
+    );
+    assert!((end.east() - 350.0).abs() < 0.02 * 350.0, "{}", end.east());
+    assert!((m.final_cross_track_m - 350.0).abs() < 0.02 * 350.0);
+}
+
+/// Beyond the thesis, in the full wind vector: airspeed on thrust, altitude PID, course hold
+/// with track guidance. |h - h_ref| < 1 m after the initial transient (20 s) and cross-track
+/// < 10 m over 1500 m (thesis Fig 4.19: "within 10 m over 1500 m").
+#[test]
+fn beyond_thesis_altitude_and_track_hold_in_full_wind() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let w = THESIS_WIND_NED;
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let loops = LoopSet {
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let f = fly_with(
+        &acw,
+        &level_start(&trims, w),
+        hold_schedule(&trims.level, 100.0, loops, None),
+        HoldMode::Hold,
+        None,
+        &options(100.0),
+        &Laws::beyond_thesis(),
+    )
+    .unwrap();
+    let m = metrics(&f, 20.0);
+    eprintln!("beyond thesis, full wind: {m:?}");
+    assert_eq!(f.recording.stop, StopReason::Time);
+    let end = f.recording.final_state.position_ned;
+    assert!(end.north() > 1500.0, "only {} m north", end.north());
+    assert!(m.max_altitude_error_m < 1.0, "{}", m.max_altitude_error_m);
+    assert!(m.max_cross_track_m < 10.0, "{}", m.max_cross_track_m);
+}
+
+/// Climb 100 -> 150 m at 1 m/s in the same wind set-up, beyond-thesis laws: reaches 150 +- 1 m
+/// and holds it; |bank| < 0.05 rad throughout the climb and its two mode switches (which
+/// change thrust, hence motor torque, and the stator trim together).
+#[test]
+fn beyond_thesis_climb_in_full_wind() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let w = THESIS_WIND_NED;
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let level_s = 40.0;
+    let f = fly_with(
+        &acw,
+        &level_start(&trims, w),
+        climb_schedule(&trims, 100.0, 150.0, 1.0, level_s),
+        ClimbMode::Level,
+        None,
+        &options(level_s + 50.0 + 40.0),
+        &Laws::beyond_thesis(),
+    )
+    .unwrap();
+    let s = &f.recording.samples;
+    let max_bank_after = |t0: f64| {
+        s.iter()
+            .filter(|x| x.t_s >= t0)
+            .map(|x| x.state.euler().roll_rad.abs())
+            .fold(0.0, f64::max)
+    };
+    let m = metrics(&f, 0.0);
+    let top = s[f.modes.iter().position(|m| *m == ClimbMode::Top).unwrap()].t_s;
+    eprintln!(
+        "climb: {m:?}; top at {top} s; bank in the wind onset {}, after 20 s {}",
+        m.max_bank_rad,
+        max_bank_after(20.0)
+    );
+    // The climb takes 50 s at 1 m/s (+-3 s for the capture).
+    assert!((top - level_s - 50.0).abs() < 3.0, "top reached at {top} s");
+    assert!(
+        (m.final_altitude_m - 150.0).abs() < 1.0,
+        "{}",
+        m.final_altitude_m
+    );
+    for x in s.iter().filter(|x| x.t_s > top + 10.0) {
+        assert!(
+            (x.state.altitude_m() - 150.0).abs() < 1.0,
+            "t {}: h {}",
+            x.t_s,
+            x.state.altitude_m()
+        );
+    }
+    // |bank| < 0.05 rad from the end of the wind-onset transient (the aircraft starts trimmed
+    // in still air: the airspeed loop adds 1.7 N within 5 s) through the climb and its two
+    // mode switches.
+    assert!(max_bank_after(20.0) < 0.05, "{}", max_bank_after(20.0));
+}
+
+/// Turning flight in the full wind (thesis Fig 4.23: "still a circular pattern"): three
+/// circles complete at the turn trim, the altitude held within 2 m after 20 s with the
+/// beyond-thesis laws; over the ground the circles drift with the horizontal wind, by
+/// |(2, 3.5)| m/s x one period each.
+#[test]
+fn turning_flight_in_wind_runs_and_drifts_with_the_wind() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let w = THESIS_WIND_NED;
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let mut start = trimmed_in_wind(&trims.turn.state, wind(w));
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let f = fly_with(
+        &acw,
+        &start,
+        turn_schedule(&trims.turn, 100.0, 3.0),
+        TurnMode::Circling,
+        Some(TurnMode::Done),
+        &options(200.0),
+        &Laws::beyond_thesis(),
+    )
+    .unwrap();
+    assert_eq!(
+        f.recording.stop,
+        StopReason::Controller,
+        "three circles not completed"
+    );
+    let m = metrics(&f, 20.0);
+    let s = &f.recording.samples;
+    let period = s.last().unwrap().t_s / 3.0;
+    eprintln!("turn in wind: {m:?}, period {period} s");
+    assert!(m.max_altitude_error_m < 2.0, "{}", m.max_altitude_error_m);
+    // The air-relative turn is unchanged: the period stays near the calm-air 2 pi / 0.2 s
+    // within 15 % (the course, not the heading, counts the circles).
+    assert!(
+        (period / (std::f64::consts::TAU / 0.2) - 1.0).abs() < 0.15,
+        "{period}"
+    );
+    // Drift of the circle centre over the three circles: |w_h| x 3 periods (15 %).
+    let drift = (w[0].hypot(w[1])) * 3.0 * period;
+    let (a, b) = (
+        s[0].state.position_ned,
+        f.recording.final_state.position_ned,
+    );
+    let d = (b.north() - a.north()).hypot(b.east() - a.east());
+    assert!(
+        (d / drift - 1.0).abs() < 0.15,
+        "moved {d} m, wind drift {drift} m"
+    );
+}
+
+/// The Monte Carlo flies its physics at 200 Hz (RK4) instead of 1 kHz: on the combined
+/// profile in the thesis wind with the beyond-thesis laws, the trajectory differs by less
+/// than 1 cm at every recorded sample (the controller still runs at 100 Hz).
+#[test]
+fn regress_physics_at_200_hz_matches_1_khz_within_1_cm() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let w = THESIS_WIND_NED;
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let mut start = trims.climb.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let start = trimmed_in_wind(&start, wind(w));
+    let run = |physics_dt_s: f64| {
+        fly_with(
+            &acw,
+            &start,
+            combined_schedule(&trims, 150.0, 30.0, 60.0),
+            ProfileMode::Climb,
+            Some(ProfileMode::Done),
+            &SimOptions {
+                duration_s: 400.0,
+                physics_dt_s,
+                record_every: 10,
+                ..Default::default()
+            },
+            &Laws::beyond_thesis(),
+        )
+        .unwrap()
+    };
+    let (fine, coarse) = (run(0.001), run(0.005));
+    assert_eq!(fine.recording.stop, StopReason::Controller);
+    assert_eq!(fine.recording.samples.len(), coarse.recording.samples.len());
+    let worst = fine
+        .recording
+        .samples
+        .iter()
+        .zip(&coarse.recording.samples)
+        .map(|(a, b)| (a.state.position_ned - b.state.position_ned).norm())
+        .fold(0.0, f64::max);
+    eprintln!("200 Hz vs 1 kHz: worst position gap {worst} m");
+    assert!(worst < 0.01, "{worst} m");
+}
