@@ -1,6 +1,7 @@
 //! The thesis's combined profile (ch.4 §8.4, Figs 4.25-4.26): climb 100 -> 150 m at 1 m/s,
 //! cruise, a half-circle turn, and back towards the start, on the nonlinear 6-DOF model with
-//! the thesis's Table 4.7 loops. Writes a CSV time history into target/mav-out/combined_profile/.
+//! the thesis's Table 4.7 loops. Writes a CSV time history and SVG plots into
+//! target/mav-out/combined_profile/.
 //!
 //! `cargo run --release --example combined_profile`
 
@@ -72,5 +73,15 @@ fn main() -> Result<(), mav::flights::FlightError> {
     fs::create_dir_all(dir)?;
     rec.write_csv(fs::File::create(dir.join("history.csv"))?)?;
     println!("  wrote {}", dir.join("history.csv").display());
+    mav::report::write_group(
+        dir,
+        "profile",
+        "Combined profile (Figs 4.25-4.26)",
+        &[mav::report::Run {
+            name: "table_4_7",
+            flight: &flight,
+        }],
+    )?;
+    println!("  wrote CSV and SVG plots (profile_*) into {}", dir.display());
     Ok(())
 }
