@@ -333,3 +333,60 @@ fn regress_physics_at_200_hz_matches_1_khz_within_1_cm() {
     eprintln!("200 Hz vs 1 kHz: worst position gap {worst} m");
     assert!(worst < 0.01, "{worst} m");
 }
+
+/// Track guidance with the crab-angle course hold settles for lookaheads of 50-400 m in the
+/// full thesis wind (max cross-track < 10 m, < 0.5 m at the end of 150 s); a shorter
+/// lookahead holds the track tighter. (Feeding the course itself to the heading loop, an
+/// earlier design, oscillated and diverged at 100 m.)
+#[test]
+fn regress_track_guidance_lookahead_in_crosswind() {
+    use mav::control::{CourseHold, TrackGuidance, TrackGuidanceOptions};
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let w = THESIS_WIND_NED;
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let loops = LoopSet {
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let mut result = Vec::new();
+    for l in [50.0, 100.0, 200.0, 400.0] {
+        let laws = Laws {
+            lateral: Lateral::Track(
+                TrackGuidance::new(TrackGuidanceOptions {
+                    lookahead_m: l,
+                    max_intercept_rad: 0.5,
+                })
+                .unwrap(),
+                CourseHold::default(),
+            ),
+            ..Laws::beyond_thesis()
+        };
+        let f = fly_with(
+            &acw,
+            &level_start(&trims, w),
+            hold_schedule(&trims.level, 100.0, loops, None),
+            HoldMode::Hold,
+            None,
+            &options(150.0),
+            &laws,
+        );
+        let m = f.as_ref().map(|f| metrics(f, 20.0));
+        eprintln!(
+            "lookahead {l} m: {:?}",
+            m.as_ref()
+                .map(|m| (m.max_cross_track_m, m.final_cross_track_m, m.max_bank_rad))
+        );
+        result.push(m.ok());
+    }
+    for (l, m) in [50.0, 100.0, 200.0, 400.0].iter().zip(&result) {
+        let m = m.unwrap_or_else(|| panic!("lookahead {l} m failed"));
+        assert!(
+            m.max_cross_track_m < 10.0 && m.final_cross_track_m.abs() < 0.5,
+            "lookahead {l} m: {m:?}"
+        );
+    }
+}

@@ -92,10 +92,11 @@ pub struct TrackGuidanceOptions {
 }
 
 impl Default for TrackGuidanceOptions {
-    /// `L = 400 m` (a 24 s decay at 17 m/s), `chi_max = 0.5 rad` (29 deg). The thesis MAV
-    /// turns by skidding (the bank loop holds zero bank), so its course follows the heading
-    /// slowly; on the thesis MAV with the Table 4.7 heading loop, `L = 100 m` oscillates and
-    /// diverges, 200 m and more settle (`tests/flights_wind.rs` in the facade).
+    /// `L = 400 m` (a 24 s decay at 17 m/s), `chi_max = 0.5 rad` (29 deg): conservative.
+    /// The thesis MAV turns by skidding (the bank loop holds zero bank), so its course follows
+    /// the heading slowly; with [`CourseHold`] and the Table 4.7 heading loop, 50-400 m all
+    /// settle in the thesis wind, the shorter ones with a smaller excursion (the facade's
+    /// `tests/flights_wind.rs`).
     fn default() -> Self {
         Self {
             lookahead_m: 400.0,
@@ -148,7 +149,6 @@ impl TrackGuidance {
         wrap_angle(track.course_rad - (d / self.options.lookahead_m).atan().clamp(-m, m))
     }
 }
-
 
 /// Course hold by crab-angle feed-forward; see the [module docs](self).
 #[derive(Debug, Clone, Copy, PartialEq)]
