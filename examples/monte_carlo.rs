@@ -5,6 +5,7 @@
 //! writes histograms and a CSV of every run into target/mav-out/monte_carlo/.
 //!
 //! `cargo run --release --example monte_carlo -- --runs 500 --seed 1`
+//! (`--airspeed-kp 0.6 --airspeed-ki 0.1` to try other airspeed-loop gains)
 //! Physics at 200 Hz RK4 (`--physics-hz 1000` for the 1 kHz of the other examples; the
 //! coarser step changes the trajectory by less than 1 cm, docs/flights.md).
 
@@ -32,11 +33,18 @@ fn main() -> Result<(), mav::flights::FlightError> {
     let runs = arg("--runs", 500.0)? as u64;
     let base = arg("--seed", 1.0)? as u64;
     let physics_hz = arg("--physics-hz", 200.0)?;
-    let setup = Setup::new(SimOptions {
+    let mut setup = Setup::new(SimOptions {
         duration_s: 400.0,
         physics_dt_s: 1.0 / physics_hz,
         ..Default::default()
     })?;
+    // Airspeed-loop gains (default: mav-control's AIRSPEED_GAINS, the ones of the wind tests).
+    let g = mav::control::autopilot::AIRSPEED_GAINS;
+    setup.laws.airspeed_gains = Some(mav::control::PidGains {
+        kp: arg("--airspeed-kp", g.kp)?,
+        ki: arg("--airspeed-ki", g.ki)?,
+        kd: 0.0,
+    });
     let done = AtomicUsize::new(0);
     let t0 = Instant::now();
     eprintln!(

@@ -153,7 +153,8 @@ pub struct Outcome {
     pub dispersion: Dispersion,
     /// Every mode flown and the profile finished.
     pub completed: bool,
-    /// Largest |h − h_ref| in the cruise segments (after the settling time), m.
+    /// Largest |h − h_ref| in the cruise segments (after the settling time), m (NaN if no
+    /// cruise segment was reached; the same for the next two).
     pub altitude_error_m: f64,
     /// Largest |bank| in the cruise segments (after the settling time), rad.
     pub bank_rad: f64,
@@ -176,6 +177,8 @@ pub struct Setup {
     pub options: SimOptions,
     /// Success criteria.
     pub criteria: SuccessCriteria,
+    /// Control laws ([`Laws::beyond_thesis`] by default).
+    pub laws: Laws,
 }
 
 impl Setup {
@@ -189,6 +192,7 @@ impl Setup {
             trims: crate::flights::profile_trims(&ac, 100.0)?,
             options,
             criteria: SuccessCriteria::default(),
+            laws: Laws::beyond_thesis(),
         })
     }
 
@@ -251,7 +255,7 @@ impl Setup {
             ProfileMode::Climb,
             Some(ProfileMode::Done),
             &self.options,
-            &Laws::beyond_thesis(),
+            &self.laws,
         ) {
             Ok(f) => f,
             Err(e) => return fail(d, e.to_string()),
@@ -260,6 +264,7 @@ impl Setup {
         let completed = rec.stop == StopReason::Controller;
         let c = self.criteria;
         let (mut alt, mut bank, mut xt) = (0.0f64, 0.0f64, 0.0f64);
+        let mut judged = 0usize;
         let mut entered = (ProfileMode::Climb, 0.0);
         for (k, s) in rec.samples.iter().enumerate() {
             let m = flight.modes[k];
@@ -268,12 +273,17 @@ impl Setup {
             }
             let cruise = matches!(m, ProfileMode::Cruise | ProfileMode::Return);
             if cruise && s.t_s >= entered.1 + c.settle_s {
+                judged += 1;
                 alt = alt.max((s.state.altitude_m() - flight.references[k].altitude_m).abs());
                 bank = bank.max(s.state.euler().roll_rad.abs());
                 if flight.cross_track_m[k].is_finite() {
                     xt = xt.max(flight.cross_track_m[k].abs());
                 }
             }
+        }
+        if judged == 0 {
+            // Never reached a cruise segment: no cruise figures.
+            (alt, bank, xt) = (f64::NAN, f64::NAN, f64::NAN);
         }
         Outcome {
             dispersion: d,
