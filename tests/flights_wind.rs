@@ -390,3 +390,59 @@ fn regress_track_guidance_lookahead_in_crosswind() {
         );
     }
 }
+
+/// Bad laws are errors carrying the values, before anything is flown.
+#[test]
+fn bad_laws_are_errors_with_the_values() {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let fly = |laws: Laws| {
+        fly_with(
+            &ac,
+            &level_start(&trims, [0.0; 3]),
+            hold_schedule(&trims.level, 100.0, LoopSet::NONE, None),
+            HoldMode::Hold,
+            None,
+            &options(1.0),
+            &laws,
+        )
+        .map(|_| ())
+        .unwrap_err()
+        .to_string()
+    };
+    let e = fly(Laws {
+        altitude_gains: Some(mav::control::PidGains {
+            kp: f64::NAN,
+            ki: 0.0,
+            kd: 0.0,
+        }),
+        ..Laws::beyond_thesis()
+    });
+    assert!(e.contains("kp") && e.contains("NaN"), "{e}");
+    let e = fly(Laws {
+        thrust_to_stator_rad_per_n: f64::INFINITY,
+        ..Laws::beyond_thesis()
+    });
+    assert!(e.contains("thrust-to-stator") && e.contains("inf"), "{e}");
+    let e = fly(Laws {
+        airspeed_hold_mps: Some(f64::NAN),
+        ..Laws::beyond_thesis()
+    });
+    assert!(e.contains("airspeed") && e.contains("NaN"), "{e}");
+    let e = fly_with(
+        &ac,
+        &level_start(&trims, [0.0; 3]),
+        hold_schedule(&trims.level, 100.0, LoopSet::NONE, None),
+        HoldMode::Hold,
+        None,
+        &SimOptions {
+            control_dt_s: -0.01,
+            ..options(1.0)
+        },
+        &Laws::THESIS,
+    )
+    .map(|_| ())
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("-0.01"), "{e}");
+}
