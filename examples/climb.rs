@@ -141,6 +141,26 @@ fn main() -> Result<(), FlightError> {
             },
         ],
     )?;
+    // The same without the run that falls, so the plots keep a readable scale.
+    write_group(
+        &dir,
+        "climb_flying",
+        "Climb 100 -> 150 m at 1 m/s, the runs that climb",
+        &[
+            Run {
+                name: "calm_thesis",
+                flight: &calm,
+            },
+            Run {
+                name: "horizontal_wind_thesis",
+                flight: &horiz,
+            },
+            Run {
+                name: "full_wind_beyond",
+                flight: &beyond,
+            },
+        ],
+    )?;
     println!("  wrote CSV and SVG into {}", dir.display());
     Ok(())
 }
