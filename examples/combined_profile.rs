@@ -82,6 +82,9 @@ fn main() -> Result<(), mav::flights::FlightError> {
             flight: &flight,
         }],
     )?;
-    println!("  wrote CSV and SVG plots (profile_*) into {}", dir.display());
+    println!(
+        "  wrote CSV and SVG plots (profile_*) into {}",
+        dir.display()
+    );
     Ok(())
 }
