@@ -12,7 +12,7 @@ use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
 use mav::flights::{
     ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with, profile_trims,
-    thesis_aircraft, trimmed_in_wind,
+    profile_trims_in_wind, thesis_aircraft, trimmed_in_wind,
 };
 use mav::report::{Run, claim_row, metrics, out_dir, write_group};
 
@@ -77,6 +77,20 @@ fn main() -> Result<(), FlightError> {
         &opts,
         &Laws::beyond_thesis(),
     )?;
+    // Beyond the thesis, trimmed in the wind: crabbed onto the course, climbing 2.75 m/s
+    // through the air to hold level over the ground (tests/flights_wind.rs asserts this one).
+    let wind_trims = profile_trims_in_wind(&ac, 100.0, w, 0.0)?;
+    let mut s1 = wind_trims.level.state;
+    s1.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let beyond_trimmed = fly_with(
+        &acw,
+        &s1,
+        climb_schedule(&wind_trims, 100.0, 150.0, 1.0, level_s),
+        ClimbMode::Level,
+        None,
+        &opts,
+        &Laws::beyond_thesis(),
+    )?;
     let report = |what: &str, thesis: &str, f: &Flight<ClimbMode>| {
         let s = &f.recording.samples;
         let top = f
@@ -118,6 +132,11 @@ fn main() -> Result<(), FlightError> {
         &thesis_wind,
     );
     report("full wind, beyond thesis", "-", &beyond);
+    report(
+        "full wind, beyond thesis, trimmed in the wind",
+        "|bank| < 0.05 rad throughout",
+        &beyond_trimmed,
+    );
     write_group(
         &dir,
         "climb",

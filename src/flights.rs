@@ -75,6 +75,76 @@ pub fn profile_trims(
     })
 }
 
+/// The profile's trims flown in a constant wind: each trim is solved for the air-relative
+/// climb rate that gives the intended rate over the ground (a downdraft `w_d` (NED down
+/// component, m/s) asks `w_d` more climb through the air); the straight trims are turned into
+/// the wind to fly `course_rad` over the ground ([`trimmed_in_wind_on_course`]). In calm air
+/// this is [`profile_trims`]. A turn in a horizontal wind has no steady state, so the turn
+/// trim only carries the vertical part (moved into the wind with [`trimmed_in_wind`]).
+///
+/// # Errors
+/// A trim that fails (a downdraft that needs more thrust or angle of attack than the
+/// aircraft has).
+pub fn profile_trims_in_wind(
+    aircraft: &Aircraft<ComponentBuildUp, Calm, ConstantDensity>,
+    altitude_m: f64,
+    wind_ned: Vec3<Ned>,
+    course_rad: f64,
+) -> Result<ProfileTrims, FlightError> {
+    let o = TrimOptions::default();
+    let w_d = wind_ned.down();
+    let straight = |climb_mps: f64| -> Result<TrimPoint, FlightError> {
+        let mut p = trim(aircraft, &Condition::climb(15.0, altitude_m, climb_mps), &o)?;
+        p.state = trimmed_in_wind_on_course(&p.state, wind_ned, course_rad)?;
+        Ok(p)
+    };
+    let mut turn = trim(
+        aircraft,
+        &Condition {
+            climb_rate_mps: w_d,
+            ..Condition::turn(15.0, altitude_m, 0.2)
+        },
+        &o,
+    )?;
+    turn.state = trimmed_in_wind(&turn.state, wind_ned);
+    Ok(ProfileTrims {
+        level: straight(w_d)?,
+        climb: straight(1.0 + w_d)?,
+        turn,
+    })
+}
+
+/// A straight-flight trim `state` (solved in still air) turned about the vertical and moved
+/// into a constant wind so that its ground track is `course_rad`: the air-relative track
+/// `chi_a` solves `V_h sin(chi_a - chi) = -w_perp`, with `V_h` the horizontal airspeed and
+/// `w_perp = -w_N sin(chi) + w_E cos(chi)` the wind across the course (the crab angle is
+/// `chi_a - chi`).
+///
+/// # Errors
+/// A crosswind at least as fast as the horizontal airspeed (no heading holds the course).
+pub fn trimmed_in_wind_on_course(
+    state: &State,
+    wind_ned: Vec3<Ned>,
+    course_rad: f64,
+) -> Result<State, FlightError> {
+    let v_air = state.attitude * state.velocity_body;
+    let (n, e) = (v_air.north(), v_air.east());
+    let v_h = n.hypot(e);
+    let w_perp = -wind_ned.north() * course_rad.sin() + wind_ned.east() * course_rad.cos();
+    if !(w_perp.abs() < v_h) {
+        return Err(format!(
+            "crosswind {w_perp} m/s is not below the horizontal airspeed {v_h} m/s"
+        )
+        .into());
+    }
+    let chi_a = course_rad + (-w_perp / v_h).asin();
+    let mut euler = state.euler();
+    euler.yaw_rad += chi_a - e.atan2(n);
+    let mut s = *state;
+    s.attitude = mav_dynamics::frames::Rot::from_euler(euler);
+    Ok(trimmed_in_wind(&s, wind_ned))
+}
+
 fn inputs(p: &TrimPoint) -> TrimInputs {
     let s = p.controls.surfaces;
     TrimInputs {

@@ -185,15 +185,18 @@ fn beyond_thesis_altitude_and_track_hold_in_full_wind() {
 #[test]
 fn beyond_thesis_climb_in_full_wind() {
     let ac = thesis_aircraft();
-    let trims = profile_trims(&ac, 100.0).unwrap();
     let w = THESIS_WIND_NED;
+    // Trimmed in the wind: level over the ground is a 2.75 m/s climb through the air.
+    let trims = profile_trims_in_wind(&ac, 100.0, wind(w), 0.0).unwrap();
     let acw = ac.clone().with_wind(ConstantWind {
         velocity_ned: wind(w),
     });
     let level_s = 40.0;
+    let mut start = trims.level.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
     let f = fly_with(
         &acw,
-        &level_start(&trims, w),
+        &start,
         climb_schedule(&trims, 100.0, 150.0, 1.0, level_s),
         ClimbMode::Level,
         None,
@@ -202,19 +205,9 @@ fn beyond_thesis_climb_in_full_wind() {
     )
     .unwrap();
     let s = &f.recording.samples;
-    let max_bank_after = |t0: f64| {
-        s.iter()
-            .filter(|x| x.t_s >= t0)
-            .map(|x| x.state.euler().roll_rad.abs())
-            .fold(0.0, f64::max)
-    };
     let m = metrics(&f, 0.0);
     let top = s[f.modes.iter().position(|m| *m == ClimbMode::Top).unwrap()].t_s;
-    eprintln!(
-        "climb: {m:?}; top at {top} s; bank in the wind onset {}, after 20 s {}",
-        m.max_bank_rad,
-        max_bank_after(20.0)
-    );
+    eprintln!("climb: {m:?}; top at {top} s");
     // The climb takes 50 s at 1 m/s (+-3 s for the capture).
     assert!((top - level_s - 50.0).abs() < 3.0, "top reached at {top} s");
     assert!(
@@ -230,10 +223,11 @@ fn beyond_thesis_climb_in_full_wind() {
             x.state.altitude_m()
         );
     }
-    // |bank| < 0.05 rad from the end of the wind-onset transient (the aircraft starts trimmed
-    // in still air: the airspeed loop adds 1.7 N within 5 s) through the climb and its two
-    // mode switches.
-    assert!(max_bank_after(20.0) < 0.05, "{}", max_bank_after(20.0));
+    // |bank| < 0.05 rad throughout (from t = 0): the aircraft starts trimmed in the wind
+    // (crabbed onto its course, climbing 2.75 m/s through the air) and keeps the bank through
+    // the climb and its two mode switches, which change thrust, motor torque and the stator
+    // trim together.
+    assert!(m.max_bank_rad < 0.05, "max bank {} rad", m.max_bank_rad);
 }
 
 /// Turning flight in the full wind (thesis Fig 4.23: "still a circular pattern"): three
