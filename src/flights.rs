@@ -131,7 +131,7 @@ pub fn trimmed_in_wind_on_course(
     let (n, e) = (v_air.north(), v_air.east());
     let v_h = n.hypot(e);
     let w_perp = -wind_ned.north() * course_rad.sin() + wind_ned.east() * course_rad.cos();
-    if !(w_perp.abs() < v_h) {
+    if !w_perp.is_finite() || !v_h.is_finite() || w_perp.abs() >= v_h {
         return Err(format!(
             "crosswind {w_perp} m/s is not below the horizontal airspeed {v_h} m/s"
         )
