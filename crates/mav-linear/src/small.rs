@@ -18,31 +18,42 @@ use crate::linalg::C64;
 /// Largest state dimension handled here (larger systems go through faer).
 pub(crate) const MAX: usize = 12;
 
-/// Row-major n x n matrix in a fixed buffer.
+/// Row stride of [`Mat`]: a power of two >= `MAX`, so that masked indices are provably in
+/// bounds and the kernels' inner loops carry no bounds checks.
+const STRIDE: usize = 16;
+const MASK: usize = STRIDE - 1;
+const _: () = assert!(MAX <= STRIDE && STRIDE.is_power_of_two());
+
+/// Row-major n x n matrix in a fixed buffer (callers keep `i, j < n <= MAX`).
 #[derive(Clone, Copy)]
 pub(crate) struct Mat {
     pub(crate) n: usize,
-    pub(crate) a: [f64; MAX * MAX],
+    a: [f64; STRIDE * STRIDE],
 }
 
 impl Mat {
     pub(crate) fn zeros(n: usize) -> Self {
         Self {
             n,
-            a: [0.0; MAX * MAX],
+            a: [0.0; STRIDE * STRIDE],
         }
     }
-    #[inline]
+    #[inline(always)]
+    fn index(i: usize, j: usize) -> usize {
+        debug_assert!(i < MAX && j < MAX);
+        (i & MASK) * STRIDE + (j & MASK)
+    }
+    #[inline(always)]
     pub(crate) fn at(&self, i: usize, j: usize) -> f64 {
-        self.a[i * MAX + j]
+        self.a[Self::index(i, j)]
     }
-    #[inline]
+    #[inline(always)]
     pub(crate) fn set(&mut self, i: usize, j: usize, v: f64) {
-        self.a[i * MAX + j] = v;
+        self.a[Self::index(i, j)] = v;
     }
-    #[inline]
+    #[inline(always)]
     fn get_mut(&mut self, i: usize, j: usize) -> &mut f64 {
-        &mut self.a[i * MAX + j]
+        &mut self.a[Self::index(i, j)]
     }
 }
 
