@@ -16,7 +16,7 @@ pub use curve::{
 pub use error::AeroError;
 pub use model::{
     AeroInput, AeroModel, AeroOutput, AeroSpec, AirData, Breakdown, ComponentBuildUp, DuctFlow,
-    DuctFlowLaw, DuctSurface, Envelope, EnvelopeFlags, Motor, ReferenceGeometry, Stators, Surfaces,
-    WingBody,
+    DuctFlowLaw, DuctSurface, Envelope, EnvelopeFlags, FlowAngles, Motor, ReferenceGeometry,
+    Stators, Surfaces, WingBody,
 };
 pub use vehicle::{Inertia, MassProperties, Vehicle};

@@ -301,6 +301,53 @@ pub struct AeroOutput {
     pub envelope: EnvelopeFlags,
 }
 
+/// Sines and cosines of the angle of attack and sideslip of an [`AirData`], for callers that
+/// have them without trigonometric calls: from the air-relative body velocity `(u, v, w)`,
+///
+/// ```text
+/// V_xz = sqrt(u^2 + w^2),  cos a = u / V_xz,  sin a = w / V_xz   (a = atan2(w, u))
+/// V = sqrt(u^2 + v^2 + w^2),  sin b = v / V,  cos b = V_xz / V   (b = asin(v / V))
+/// ```
+///
+/// (a 6-DOF model evaluates the aerodynamics four times per RK4 step, and two `sin_cos`
+/// calls are a fifth of it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlowAngles {
+    /// `(sin alpha, cos alpha)`.
+    pub alpha: (f64, f64),
+    /// `(sin beta, cos beta)`.
+    pub beta: (f64, f64),
+}
+
+impl FlowAngles {
+    /// From the angles themselves (two `sin_cos` calls).
+    #[inline]
+    pub fn from_angles(alpha_rad: f64, beta_rad: f64) -> Self {
+        FlowAngles {
+            alpha: alpha_rad.sin_cos(),
+            beta: beta_rad.sin_cos(),
+        }
+    }
+
+    /// From the air-relative body velocity, consistent with `alpha = atan2(w, u)` and
+    /// `beta = asin(v / V)` (`beta = 0` at zero airspeed). Where the velocity has no x-z
+    /// component the angles are not defined by it and `alpha_rad`, `beta_rad` are used.
+    #[inline]
+    pub fn from_body_velocity(u: f64, v: f64, w: f64, alpha_rad: f64, beta_rad: f64) -> Self {
+        let vxz2 = u * u + w * w;
+        if vxz2 > 0.0 && vxz2.is_finite() && v.is_finite() {
+            let vxz = vxz2.sqrt();
+            let speed = (vxz2 + v * v).sqrt();
+            FlowAngles {
+                alpha: (w / vxz, u / vxz),
+                beta: ((v / speed).clamp(-1.0, 1.0), vxz / speed),
+            }
+        } else {
+            Self::from_angles(alpha_rad, beta_rad)
+        }
+    }
+}
+
 /// An aerodynamic model: body-axis force and moment from air data, surfaces and thrust.
 pub trait AeroModel {
     /// Evaluates the model. Allocation-free for the models of this crate.
@@ -308,11 +355,37 @@ pub trait AeroModel {
     /// # Errors
     /// Non-finite inputs, or a curve with the `Error` policy evaluated outside its range.
     fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError>;
+
+    /// [`AeroModel::evaluate`] with the sines and cosines of `input.air.alpha_rad` and
+    /// `beta_rad` supplied by the caller (they must be those of the same angles, e.g.
+    /// [`FlowAngles::from_body_velocity`]). Models that use them skip their trigonometric
+    /// calls; the default ignores them.
+    ///
+    /// # Errors
+    /// As [`AeroModel::evaluate`].
+    #[inline]
+    fn evaluate_with_angles(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<AeroOutput, AeroError> {
+        let _ = angles;
+        self.evaluate(input)
+    }
 }
 
 impl<M: AeroModel + ?Sized> AeroModel for &M {
+    #[inline]
     fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError> {
         (**self).evaluate(input)
+    }
+    #[inline]
+    fn evaluate_with_angles(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<AeroOutput, AeroError> {
+        (**self).evaluate_with_angles(input, angles)
     }
 }
 
@@ -519,6 +592,23 @@ impl ComponentBuildUp {
     /// Non-finite inputs, negative airspeed or non-positive density, or a curve with the
     /// `Error` policy evaluated outside its range.
     pub fn breakdown(&self, input: &AeroInput) -> Result<Breakdown, AeroError> {
+        self.breakdown_with_angles(
+            input,
+            &FlowAngles::from_angles(input.air.alpha_rad, input.air.beta_rad),
+        )
+    }
+
+    /// [`ComponentBuildUp::breakdown`] with the sines and cosines of alpha and beta given
+    /// (see [`FlowAngles`]).
+    ///
+    /// # Errors
+    /// As [`ComponentBuildUp::breakdown`].
+    #[inline]
+    pub fn breakdown_with_angles(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<Breakdown, AeroError> {
         let AeroInput {
             air,
             surfaces: d,
@@ -561,8 +651,7 @@ impl ComponentBuildUp {
         let (area, span) = (s.geometry.wing_area_m2, s.geometry.span_m);
         let v = air.airspeed_mps;
         let (alpha, beta) = (air.alpha_rad, air.beta_rad);
-        let sca = alpha.sin_cos();
-        let scb = beta.sin_cos();
+        let (sca, scb) = (angles.alpha, angles.beta);
         let duct = self.duct_flow_cos(v, sca.1, air.density_kgpm3, thrust_n);
         let qs = duct.freestream_dynamic_pressure_pa * area;
         let qsb = qs * span;
@@ -671,10 +760,79 @@ fn surface(
 impl AeroModel for ComponentBuildUp {
     #[inline]
     fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError> {
-        let b = self.breakdown(input)?;
+        self.evaluate_with_angles(
+            input,
+            &FlowAngles::from_angles(input.air.alpha_rad, input.air.beta_rad),
+        )
+    }
+    #[inline]
+    fn evaluate_with_angles(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<AeroOutput, AeroError> {
+        let b = self.breakdown_with_angles(input, angles)?;
         Ok(AeroOutput {
             wrench: b.total(),
             envelope: b.envelope,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    proptest::proptest! {
+        /// The velocity-derived sines and cosines give the model of the angles themselves:
+        /// `evaluate_with_angles(from_body_velocity)` equals `evaluate` to rounding.
+        #[test]
+        fn analytic_flow_angles_from_velocity_match_the_angles(
+            u in -5.0f64..25.0, v in -5.0f64..5.0, w in -5.0f64..8.0,
+            p in -1.0f64..1.0, q in -1.0f64..1.0, r in -1.0f64..1.0,
+            thrust_n in 0.0f64..4.0,
+        ) {
+            let model = crate::thesis::thesis_mav().aero;
+            let speed = (u * u + v * v + w * w).sqrt();
+            proptest::prop_assume!(speed > 1e-3);
+            let (alpha, beta) = (w.atan2(u), (v / speed).asin());
+            let input = AeroInput {
+                air: AirData {
+                    airspeed_mps: speed,
+                    alpha_rad: alpha,
+                    beta_rad: beta,
+                    density_kgpm3: 1.225,
+                    p_radps: p,
+                    q_radps: q,
+                    r_radps: r,
+                },
+                surfaces: Surfaces { delta_ht_rad: -0.05, delta_vt_rad: 0.01, delta_s_rad: 0.09 },
+                thrust_n,
+            };
+            let fa = FlowAngles::from_body_velocity(u, v, w, alpha, beta);
+            let a = FlowAngles::from_angles(alpha, beta);
+            for (x, y) in [fa.alpha, fa.beta].iter().zip([a.alpha, a.beta]) {
+                proptest::prop_assert!((x.0 - y.0).abs() < 1e-14 && (x.1 - y.1).abs() < 1e-14);
+            }
+            let got = model.evaluate_with_angles(&input, &fa).unwrap().wrench;
+            let want = model.evaluate(&input).unwrap().wrench;
+            let scale = 1.0 + 0.5 * 1.225 * speed * speed;
+            for (x, y) in [
+                (got.force_n.x, want.force_n.x), (got.force_n.y, want.force_n.y),
+                (got.force_n.z, want.force_n.z), (got.moment_nm.x, want.moment_nm.x),
+                (got.moment_nm.y, want.moment_nm.y), (got.moment_nm.z, want.moment_nm.z),
+            ] {
+                proptest::prop_assert!((x - y).abs() <= 1e-12 * scale, "{x} vs {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn analytic_flow_angles_fall_back_without_an_xz_velocity() {
+        // Straight sideways: alpha = atan2(0, 0) = 0, beta = asin(1) = pi/2.
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        let f = FlowAngles::from_body_velocity(0.0, 3.0, 0.0, 0.0, half_pi);
+        assert_eq!(f, FlowAngles::from_angles(0.0, half_pi));
+        assert!((f.beta.0 - 1.0).abs() < 1e-15 && f.beta.1.abs() < 1e-15);
     }
 }

@@ -9,7 +9,7 @@
 //! thrust: T along body x
 //! ```
 
-use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, MassProperties, Surfaces};
+use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, FlowAngles, MassProperties, Surfaces};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 use crate::DynamicsError;
@@ -172,9 +172,12 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             surfaces: u.surfaces,
             thrust_n: u.thrust_n,
         };
+        // sin/cos of alpha and beta from the velocity components (no trigonometric calls).
+        let angles =
+            FlowAngles::from_body_velocity(v_rel.x, v_rel.y, v_rel.z, air.alpha_rad, air.beta_rad);
         let aero = self
             .aero
-            .evaluate(&input)
+            .evaluate_with_angles(&input, &angles)
             .map_err(|source| DynamicsError::Aero {
                 time_s: t_s,
                 source,
