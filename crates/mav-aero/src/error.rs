@@ -9,7 +9,8 @@ pub enum AeroError {
     /// A value that must be finite is NaN or infinite.
     #[error("{field} must be finite, got {value}")]
     NonFinite {
-        /// Dotted path of the field (`mass.mass_kg`, `aero.wing_body.cl.coefficients[1]`).
+        /// Dotted path of the field (`mass.mass_kg`, `mass.inertia.ixx_kgm2`,
+        /// `aero.wing_body.cl.coefficients[1]`).
         field: String,
         /// The value found.
         value: f64,
@@ -24,9 +25,11 @@ pub enum AeroError {
     },
     /// The inertia tensor is not positive definite (`Ixx Izz > Ixz^2` fails).
     #[error(
-        "inertia tensor is not positive definite: ixx = {ixx}, izz = {izz}, ixz = {ixz} (needs ixx*izz > ixz^2)"
+        "{field}: inertia tensor is not positive definite: ixx = {ixx}, izz = {izz}, ixz = {ixz} (needs ixx*izz > ixz^2)"
     )]
     InertiaNotPositiveDefinite {
+        /// Dotted path of the tensor (`mass.inertia`).
+        field: String,
         /// Ixx, kg m^2.
         ixx: f64,
         /// Izz, kg m^2.
@@ -37,9 +40,11 @@ pub enum AeroError {
     /// The principal moments of inertia break the triangle inequality (`I1 + I2 >= I3`),
     /// which no physical body can do.
     #[error(
-        "principal moments of inertia {principal:?} break the triangle inequality: {largest} > {sum_of_others}"
+        "{field}: principal moments of inertia {principal:?} break the triangle inequality: {largest} > {sum_of_others}"
     )]
     InertiaTriangleInequality {
+        /// Dotted path of the tensor (`mass.inertia`).
+        field: String,
         /// The three principal moments, kg m^2.
         principal: [f64; 3],
         /// The largest moment.

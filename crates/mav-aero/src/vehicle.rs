@@ -5,6 +5,10 @@ use serde::{Deserialize, Serialize};
 use crate::AeroError;
 use crate::model::ComponentBuildUp;
 
+/// Where the inertia tensor sits in a vehicle's TOML (`[mass.inertia]`); the prefix of the
+/// `field` of every inertia validation error.
+const INERTIA_FIELD: &str = "mass.inertia";
+
 /// The inertia tensor about the c.g. in body axes, with the product of inertia `Ixz`
 /// (`Ixz = integral x z dm`; the tensor is `[[Ixx, 0, -Ixz], [0, Iyy, 0], [-Ixz, 0, Izz]]`,
 /// the sign convention of thesis eqs 3.20-3.22). The body is symmetric about its x-z plane.
@@ -64,25 +68,26 @@ impl Inertia {
         ] {
             if !v.is_finite() {
                 return Err(AeroError::NonFinite {
-                    field: format!("inertia.{field}"),
+                    field: format!("{INERTIA_FIELD}.{field}"),
                     value: v,
                 });
             }
             if v <= 0.0 {
                 return Err(AeroError::NonPositive {
-                    field: format!("inertia.{field}"),
+                    field: format!("{INERTIA_FIELD}.{field}"),
                     value: v,
                 });
             }
         }
         if !ixz_kgm2.is_finite() {
             return Err(AeroError::NonFinite {
-                field: "inertia.ixz_kgm2".into(),
+                field: format!("{INERTIA_FIELD}.ixz_kgm2"),
                 value: ixz_kgm2,
             });
         }
         if ixx_kgm2 * izz_kgm2 <= ixz_kgm2 * ixz_kgm2 {
             return Err(AeroError::InertiaNotPositiveDefinite {
+                field: INERTIA_FIELD.into(),
                 ixx: ixx_kgm2,
                 izz: izz_kgm2,
                 ixz: ixz_kgm2,
@@ -100,6 +105,7 @@ impl Inertia {
         // A relative slack of 1e-12 accepts a flat plate (I3 = I1 + I2) despite rounding.
         if largest > sum_of_others * (1.0 + 1e-12) {
             return Err(AeroError::InertiaTriangleInequality {
+                field: INERTIA_FIELD.into(),
                 principal: p,
                 largest,
                 sum_of_others,
