@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Anchor for docs/performance.md: wall time of one JSBSim step of its bundled c172x.
+"""Anchors for docs/performance.md: wall time of one JSBSim step of its bundled c172x, and of
+its full trim.
 
 Run: pip install jsbsim==1.3.3 && python3 tests/reference/jsbsim_step.py
 Tool: JSBSim 1.3.3 (PyPI `jsbsim`), CPython 3.11. Not used by CI; the figure it prints is
@@ -28,6 +29,7 @@ def make():
     fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())  # the bundled aircraft data
     fdm.set_debug_level(0)
     fdm.load_model("c172x")
+    fdm.disable_output()  # the bundled c172x would log a CSV
     fdm["ic/h-sl-ft"] = 3000.0
     fdm["ic/vc-kts"] = 100.0
     fdm["ic/gamma-deg"] = 0.0
@@ -65,6 +67,16 @@ def main():
     print(f"python call overhead (get_sim_time): {overhead*1e6:.3f} us")
     print(f"altitude after run: {fdm['position/h-sl-ft']:.1f} ft, "
           f"vc {fdm['velocities/vc-kts']:.1f} kts")
+    # The anchor of mav-trim's bench: JSBSim's full (longitudinal + lateral) trim, timed from
+    # a fresh initial condition each time.
+    trims = []
+    for _ in range(REPEATS):
+        fdm.run_ic()
+        t0 = time.perf_counter()
+        fdm["simulation/do_simple_trim"] = 1
+        trims.append(time.perf_counter() - t0)
+    print(f"full trim: median {statistics.median(trims)*1e3:.2f} ms, "
+          f"min {min(trims)*1e3:.2f} ms over {REPEATS}")
 
 
 if __name__ == "__main__":
