@@ -1,7 +1,7 @@
 //! Trim validation against thesis Table 3.1 / eqs 3.38-3.48 and solver properties.
 
-use mav_aero::ComponentBuildUp;
 use mav_aero::thesis::thesis_mav;
+use mav_aero::{ComponentBuildUp, Curve};
 use mav_dynamics::environment::{Calm, ConstantDensity};
 use mav_dynamics::sim::{Command, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State, System};
@@ -10,6 +10,7 @@ use mav_trim::{
     trim,
 };
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 
 fn aircraft() -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
     let v = thesis_mav();
@@ -78,12 +79,58 @@ fn val_thesis_climb_trim() {
 /// d_S 0.0956 at psi_dot 0.2 rad/s) is known not to be reproducible (reference b, c.1 item 9).
 /// Asserted here only what physics requires: R = V/psi_dot = 75 m (eq 3.46), bank consistent
 /// with eq 3.45 within 2 %, residual below tolerance; ours and the thesis's are printed.
+/// The radius comes from the trimmed state, not from the condition: the horizontal ground
+/// speed over the heading rate `psi_dot = (q sin(phi) + r cos(phi)) / cos(theta)` of the
+/// trimmed attitude and body rates, and again from the track of the nonlinear model flown one
+/// full circle (2 pi / 0.2 s) from the trim without a controller.
 #[test]
 fn val_thesis_turn_trim_physics() {
+    let ac = aircraft();
     let c = Condition::turn(15.0, 100.0, 0.2);
-    let p = trim(&aircraft(), &c, &TrimOptions::default()).unwrap();
-    let radius = c.airspeed_mps / c.turn_rate_radps;
-    assert!((radius - 75.0).abs() < 1e-12);
+    let p = trim(&ac, &c, &TrimOptions::default()).unwrap();
+    let e = p.state.euler();
+    let w = p.state.rates_body;
+    let (q, r) = (w.right(), w.down());
+    let psi_dot = (q * e.roll_rad.sin() + r * e.roll_rad.cos()) / e.pitch_rad.cos();
+    let vn = p.state.velocity_ned();
+    let ground_speed = vn.north().hypot(vn.east());
+    let radius = ground_speed / psi_dot;
+    // eq 3.46: R = V / psi_dot = 15 / 0.2 = 75 m. The state's kinematics are exact; the only
+    // error is the climb-rate residual (below the solver's 1e-10), so 1e-6 m.
+    assert!(
+        (radius - 75.0).abs() < 1e-6,
+        "R = {radius} m, psi_dot {psi_dot}"
+    );
+    // The same from the flown track: the centre is the mean position over one circle, the
+    // radius the mean distance from it. Tolerance 1e-5 relative (the unforced model drifts
+    // slowly from the trim and RK4 at 1 ms; measured 2e-8).
+    let opts = SimOptions {
+        duration_s: 2.0 * std::f64::consts::PI / 0.2,
+        record_every: 1,
+        ..Default::default()
+    };
+    let rec = simulate(
+        &ac,
+        &p.state,
+        &mut |_: f64, _: &State, _: &Outputs| Command::Hold(p.controls),
+        &opts,
+    )
+    .unwrap();
+    let pts: Vec<(f64, f64)> = rec.samples[..rec.samples.len() - 1]
+        .iter()
+        .map(|s| (s.state.position_ned.north(), s.state.position_ned.east()))
+        .collect();
+    let n = pts.len() as f64;
+    let centre = pts
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+    let flown = pts
+        .iter()
+        .map(|p| (p.0 - centre.0).hypot(p.1 - centre.1))
+        .sum::<f64>()
+        / n;
+    assert!((flown / 75.0 - 1.0).abs() < 1e-5, "flown radius {flown} m");
+    println!("turn radius: from the state {radius:.9} m, flown {flown:.6} m");
     let bank_3_45 = (0.2f64 * 15.0 / 9.81).atan(); // 0.29678
     assert!(
         (p.bank_rad / bank_3_45 - 1.0).abs() < 0.02,
@@ -204,39 +251,24 @@ fn trim_holds_in_nonlinear_simulation() {
 fn bad_conditions_are_errors_with_numbers() {
     let ac = aircraft();
     let o = TrimOptions::default();
-    assert!(matches!(
-        trim(&ac, &Condition::level(0.0, 100.0), &o),
-        Err(TrimError::InvalidCondition {
+    assert_eq!(
+        trim(&ac, &Condition::level(0.0, 100.0), &o).unwrap_err(),
+        TrimError::InvalidCondition {
             name: "airspeed_mps",
-            ..
-        })
-    ));
+            value: 0.0
+        }
+    );
     assert!(matches!(
         trim(&ac, &Condition::level(f64::NAN, 100.0), &o),
-        Err(TrimError::InvalidCondition { .. })
+        Err(TrimError::InvalidCondition { name: "airspeed_mps", value }) if value.is_nan()
     ));
-    // Too slow for the fits: alpha beyond 20 deg.
-    let e = trim(&ac, &Condition::level(8.0, 100.0), &o).unwrap_err();
-    assert!(
-        matches!(
-            e,
-            TrimError::OutsideEnvelope { .. } | TrimError::Infeasible { .. }
-        ),
-        "{e}"
+    assert_eq!(
+        trim(&ac, &Condition::climb(15.0, 100.0, 15.0), &o).unwrap_err(),
+        TrimError::InvalidCondition {
+            name: "climb_rate_mps",
+            value: 15.0
+        }
     );
-    // A climb the motor cannot give (the default limit is 6 N).
-    let e = trim(&ac, &Condition::climb(15.0, 100.0, 14.5), &o).unwrap_err();
-    assert!(
-        matches!(
-            e,
-            TrimError::Infeasible { .. } | TrimError::OutsideEnvelope { .. }
-        ),
-        "{e}"
-    );
-    assert!(matches!(
-        trim(&ac, &Condition::climb(15.0, 100.0, 15.0), &o),
-        Err(TrimError::InvalidCondition { .. })
-    ));
     let e = trim(
         &ac,
         &Condition::level(15.0, 100.0),
@@ -246,15 +278,142 @@ fn bad_conditions_are_errors_with_numbers() {
         },
     )
     .unwrap_err();
+    let TrimError::NotConverged {
+        iterations,
+        residual,
+        tolerance,
+        ..
+    } = e
+    else {
+        panic!("expected NotConverged, got {e}");
+    };
     assert!(
-        matches!(e, TrimError::NotConverged { iterations: 1, .. }),
+        iterations == 1 && residual > tolerance && tolerance == 1e-10,
         "{e}"
     );
     assert!(e.to_string().contains("residual"));
 }
 
+/// Too slow for the fits: level flight at 10 m/s needs alpha = 0.3650 rad, beyond the 20 deg
+/// (0.349066 rad) of the CFD data (thesis App. A), with every control within its limits.
+/// The error carries alpha and beta; without the envelope check the same trim is returned.
+#[test]
+fn outside_envelope_carries_alpha() {
+    let ac = aircraft();
+    let c = Condition::level(10.0, 100.0);
+    let e = trim(&ac, &c, &TrimOptions::default()).unwrap_err();
+    let TrimError::OutsideEnvelope {
+        ref inputs,
+        alpha_rad,
+        beta_rad,
+    } = e
+    else {
+        panic!("expected OutsideEnvelope, got {e}");
+    };
+    assert_eq!(inputs, "alpha");
+    // regress: our own value (4 figures), and beyond the envelope's 0.349066.
+    assert!(
+        (alpha_rad - 0.3650).abs() < 1e-4 && alpha_rad > 0.349066,
+        "{e}"
+    );
+    assert!(beta_rad.abs() < 1e-12, "{e}");
+    let p = trim(
+        &ac,
+        &c,
+        &TrimOptions {
+            require_envelope: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(p.alpha_rad, alpha_rad);
+}
+
+/// A control beyond its limit: `Infeasible` names the control, the value the trim needs and
+/// the limit. Level at 8 m/s needs delta_S = 0.2369 rad against the 10 deg (0.174533 rad) of
+/// thesis Table A.4; a 14.5 m/s climb at 15 m/s needs 7.0785 N against the default 6 N. The
+/// required values are the trims found with the limits widened (regress, 4 figures).
+#[test]
+fn infeasible_names_control_required_and_limit() {
+    let ac = aircraft();
+    let wide = TrimOptions {
+        limits: mav_trim::TrimLimits {
+            thrust_n: [0.0, 100.0],
+            delta_s_rad: [-1.0, 1.0],
+            ..Default::default()
+        },
+        require_envelope: false,
+        ..Default::default()
+    };
+    for (c, control, required, limit) in [
+        (
+            Condition::level(8.0, 100.0),
+            "delta_s_rad",
+            0.2369,
+            0.174533,
+        ),
+        (Condition::climb(15.0, 100.0, 14.5), "thrust_n", 7.0785, 6.0),
+    ] {
+        let e = trim(&ac, &c, &TrimOptions::default()).unwrap_err();
+        let TrimError::Infeasible {
+            control: got_control,
+            required: got_required,
+            limit: got_limit,
+        } = e
+        else {
+            panic!("{c:?}: expected Infeasible, got {e}");
+        };
+        assert_eq!((got_control, got_limit), (control, limit), "{e}");
+        assert!((got_required - required).abs() < 1e-4, "{e}");
+        assert!(got_required > got_limit);
+        let p = trim(&ac, &c, &wide).unwrap();
+        let needed = if control == "thrust_n" {
+            p.controls.thrust_n
+        } else {
+            p.controls.surfaces.delta_s_rad
+        };
+        assert!((needed - got_required).abs() < 1e-9, "{c:?}: {needed}");
+    }
+}
+
+/// A vehicle whose vertical tail has no effect at all (zero side-force slope and a drag that
+/// does not depend on delta_VT) has a zero delta_VT column in the trim Jacobian: the lateral
+/// problem has no yaw control, and the first Newton step reports it.
+#[test]
+fn singular_jacobian_when_a_control_has_no_effect() {
+    let v = thesis_mav();
+    let mut spec = v.aero.spec().clone();
+    let range = spec.vertical_tail.lift.range();
+    let policy = spec.vertical_tail.lift.out_of_range();
+    spec.vertical_tail.lift = Curve::polynomial(&[0.0], range, policy).unwrap();
+    spec.vertical_tail.drag = Curve::polynomial(&[0.0087], range, policy).unwrap();
+    let ac = Aircraft::new(
+        ComponentBuildUp::new(spec).unwrap(),
+        v.mass,
+        Calm,
+        ConstantDensity::SEA_LEVEL,
+    );
+    let e = trim(&ac, &Condition::level(15.0, 100.0), &TrimOptions::default()).unwrap_err();
+    assert_eq!(e, TrimError::SingularJacobian { iteration: 1 });
+    assert_eq!(e.to_string(), "singular Jacobian at iteration 1");
+}
+
+/// Replays the committed `tests/trim.proptest-regressions` (and records new failures there).
+/// proptest's default looks for a `lib.rs` beside the test file's ancestors, which an
+/// integration test does not have.
+fn proptest_config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/trim.proptest-regressions"
+        )))),
+        ..ProptestConfig::default()
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(proptest_config(48))]
 
     /// Random conditions in V [12, 20] m/s, climb [-1, 2] m/s, turn rate [-0.3, 0.3] rad/s: the
     /// solver converges and the model's derivative at the result is below 1e-8.
