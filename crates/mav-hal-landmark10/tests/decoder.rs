@@ -6,6 +6,7 @@ use mav_hal_landmark10::{
     ByteOrder, Config, Decoder, Encoder, Error, Motion, Mounting, RawFrame, Sample,
 };
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 
 /// Start byte of the thesis (ch. 5 sec. 1.2), re-declared.
 const S: u8 = 0x3E;
@@ -309,8 +310,22 @@ fn numbered(c0: u8, mut v: Vec<RawFrame>) -> Vec<RawFrame> {
     v
 }
 
+/// Replays the committed `tests/decoder.proptest-regressions` (and records new failures
+/// there). proptest's default looks for a `lib.rs` among the test file's ancestors, which an
+/// integration test does not have.
+fn proptest_config() -> ProptestConfig {
+    ProptestConfig {
+        cases: 64,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/decoder.proptest-regressions"
+        )))),
+        ..ProptestConfig::default()
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config())]
 
     #[test]
     fn prop_encode_decode_round_trip_any_chunking(
