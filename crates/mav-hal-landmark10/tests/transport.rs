@@ -15,8 +15,8 @@ fn at_rest(t: f64) -> Motion {
     }
 }
 
-/// 10 s of 100 Hz frames (1000 frames) through a pty, none lost. The frames are written as
-/// fast as the pty accepts them (faster than real time) so the test takes well under 10 s.
+/// 10 s of 100 Hz frames (1000 frames) through a pty, none lost, paced in real time as the
+/// device sends them (the test takes 10 s of wall time, sleeping).
 #[test]
 fn regress_pty_ten_seconds_at_100_hz_none_lost() {
     const FRAMES: u64 = 1000; // 10 s × 100 Hz (thesis ch. 5 sec. 1.2)
@@ -26,16 +26,18 @@ fn regress_pty_ten_seconds_at_100_hz_none_lost() {
     let cfg = Config::default();
     let mut sim = SimulatedLm10::new(&cfg, at_rest).unwrap().with_counter(200);
     let writer = std::thread::spawn(move || {
-        // Uneven write sizes: 7 frames at a time minus a few bytes.
-        let mut pending = Vec::new();
-        for _ in 0..FRAMES {
-            pending.extend_from_slice(&sim.next_frame());
-            if pending.len() > 120 {
-                master.write_all(&pending[..121]).unwrap();
-                pending.drain(..121);
+        // Paced as the device sends: frame k leaves at k x 10 ms (100 Hz, 10 s of wall time),
+        // each frame split into two writes of uneven size so reads straddle frames.
+        let start = Instant::now();
+        for k in 0..FRAMES {
+            let due = start + Duration::from_millis(10 * k);
+            if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                std::thread::sleep(wait);
             }
+            let frame = sim.next_frame();
+            master.write_all(&frame[..7]).unwrap();
+            master.write_all(&frame[7..]).unwrap();
         }
-        master.write_all(&pending).unwrap();
         master.flush().unwrap();
         // Keep the master open until the reader has everything, then drop it (hang-up).
         std::thread::sleep(Duration::from_millis(300));
