@@ -111,11 +111,13 @@ fn val_thesis_eq_4_42_longitudinal_poles() {
 #[test]
 fn val_thesis_eq_4_44_longitudinal_modes() {
     // eq 4.44: zeta_sp 0.378, omega_sp 10.7521; zeta_ph 0.3117, omega_ph 0.5553
-    // tolerance 2e-4 relative (4 printed figures); zeta_sp is printed with 3 figures: 1.5e-3
+    // tolerance 2e-4 relative (reference c.2: "longitudinal poles 4.42, modes 4.44 ... 2e-4
+    // relative", reproduced to 1e-5), zeta_sp included although it is printed with 3 figures:
+    // ours 0.378054 is 1.4e-4 from 0.378, so the rounding of the printed value does not bite
     let m = longitudinal_modes(&lon(false)).unwrap();
     let sp = m.get(ModeKind::ShortPeriod).unwrap();
     let ph = m.get(ModeKind::Phugoid).unwrap();
-    assert_rel("zeta_sp", sp.damping_ratio(), 0.378, 1.5e-3);
+    assert_rel("zeta_sp", sp.damping_ratio(), 0.378, 2e-4);
     assert_rel("omega_sp", sp.natural_frequency(), 10.7521, 2e-4);
     assert_rel("zeta_ph", ph.damping_ratio(), 0.3117, 2e-4);
     assert_rel("omega_ph", ph.natural_frequency(), 0.5553, 2e-4);
