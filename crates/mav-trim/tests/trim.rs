@@ -137,6 +137,17 @@ fn val_thesis_turn_trim_physics() {
         "bank {} vs {bank_3_45}",
         p.bank_rad
     );
+    // Why ours is 1.5 % above eq 3.45: with zero sideslip and no side force, the body-y
+    // balance of a level turn, g sin(phi) cos(theta) = psi_dot V (cos(phi) cos(theta) cos(alpha)
+    // + sin(theta) sin(alpha)) with tan(theta) = tan(alpha) cos(phi), gives
+    // tan(phi) = psi_dot V / (g cos(alpha)) (0.30115 at our alpha). The small side force of the
+    // VT that balances the yaw moment leaves 3e-5 rad; tolerance 1e-4 rad.
+    let bank_coordinated = (0.2f64 * 15.0 / (9.81 * p.alpha_rad.cos())).atan();
+    assert!(
+        (p.bank_rad - bank_coordinated).abs() < 1e-4,
+        "bank {} vs {bank_coordinated}",
+        p.bank_rad
+    );
     assert!(p.report.residual_norm < 1e-10);
     println!(
         "turn trim: ours T {:.4} alpha {:.4} beta {:.4} dHT {:.4} dVT {:.5} dS {:.4} bank {:.4}; thesis 3.48: 2.3946 0.1836 -0.0055 -0.0544 -0.0002 0.0956 (0.3)",
