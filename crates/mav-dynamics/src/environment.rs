@@ -15,6 +15,10 @@
 //! Turbulence is generated once, on a time grid, at construction (frozen along the flight
 //! path: Taylor's hypothesis at the nominal airspeed), then interpolated: the wind is a pure
 //! function of time, identical at every integrator stage and from run to run for a seed.
+//! The filters run on an internal step of at most the shortest time constant / 50
+//! ([`DRYDEN_STEPS_PER_TAU`]) and are point-sampled at the requested step, so the RMS of
+//! every component (including the rate gusts, whose time constants 4b/(pi V), 3b/(pi V) are
+//! tens of ms for a small span) does not depend on the sample step.
 
 use crate::DynamicsError;
 use crate::frames::{Body, Ned, Vec3};
@@ -240,6 +244,9 @@ impl DrydenParameters {
     }
 }
 
+/// Internal filter steps per shortest Dryden time constant (see [`Dryden::new`]).
+pub const DRYDEN_STEPS_PER_TAU: f64 = 50.0;
+
 /// Dryden turbulence, generated at construction on a time grid and interpolated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dryden {
@@ -288,35 +295,45 @@ impl Dryden {
                 return Err(DynamicsError::BadParameter { name, value });
             }
         }
-        let dt = sample_dt_s;
-        let n = (duration_s / dt).ceil() as usize + 1;
+        let n = (duration_s / sample_dt_s).ceil() as usize + 1;
+        let [lu, lv, lw] = length_m;
+        let [su, sv, sw] = sigma_mps;
+        // Time constants of the forms: u, v, w lags L/V; the rotary lags 4b/(pi V), 3b/(pi V).
+        let (tu, tv, tw) = (lu / v, lv / v, lw / v);
+        let tp = 4.0 * b / (core::f64::consts::PI * v);
+        let tr = 3.0 * b / (core::f64::consts::PI * v);
+        // The filters run on an internal step of at most the shortest time constant over
+        // DRYDEN_STEPS_PER_TAU and the series is point-sampled every `sub` internal steps, so
+        // the output statistics do not depend on `sample_dt_s` (the rate outputs need it: at
+        // dt = tau/4 the q, r RMS would be ~15 % high).
+        let shortest = tu.min(tv).min(tw).min(tp).min(tr);
+        let sub = (sample_dt_s / (shortest / DRYDEN_STEPS_PER_TAU))
+            .ceil()
+            .max(1.0) as usize;
+        let dt = sample_dt_s / sub as f64;
         let mut rng = Rng::seed(seed);
         // Unit white noise of one-sided PSD 1 over omega: variance pi/dt per held sample.
         let noise_sd = (core::f64::consts::PI / dt).sqrt();
-        let [lu, lv, lw] = length_m;
-        let [su, sv, sw] = sigma_mps;
         let lag = |tau: f64| (-dt / tau).exp();
         // u: exact AR(1) of the first-order Dryden form (stationary variance su^2).
-        let au = lag(lu / v);
+        let au = lag(tu);
         let mut u = su * rng.normal();
         // v, w: two cascaded lags of tau = L/V and the lead (1 + sqrt(3) tau s).
-        let (tv, tw) = (lv / v, lw / v);
         let (av, aw) = (lag(tv), lag(tw));
         let kv = sv * (lv / (core::f64::consts::PI * v)).sqrt();
         let kw = sw * (lw / (core::f64::consts::PI * v)).sqrt();
         let (mut v1, mut v2, mut w1, mut w2) = (0.0, 0.0, 0.0, 0.0);
         // Rotary terms.
-        let tp = 4.0 * b / (core::f64::consts::PI * v);
         let kp = sw * (0.8 / v).sqrt() * (core::f64::consts::PI / (4.0 * b)).powf(1.0 / 6.0)
             / lw.powf(1.0 / 3.0);
-        let (ap, aq, ar) = (lag(tp), lag(tp), lag(3.0 * b / (core::f64::consts::PI * v)));
-        let tr = 3.0 * b / (core::f64::consts::PI * v);
+        let (ap, aq, ar) = (lag(tp), lag(tp), lag(tr));
         let (mut p, mut qf, mut rf) = (0.0, 0.0, 0.0);
         let mut samples = Vec::with_capacity(n);
         // Warm the filters up over five of the longest time constants so the series starts
         // stationary.
         let warm = (5.0 * tv.max(tw).max(tp) / dt).ceil() as usize;
-        for k in 0..(warm + n) {
+        let mut k = 0usize;
+        while samples.len() < n {
             let (ev, ew, ep) = (
                 noise_sd * rng.normal(),
                 noise_sd * rng.normal(),
@@ -337,11 +354,15 @@ impl Dryden {
             let r_prev = rf;
             rf = ar * rf + (1.0 - ar) * vg;
             let rg = -(vg - r_prev) / (tr * v);
-            if k >= warm {
+            if k >= warm && (k - warm) % sub == 0 {
                 samples.push([u, vg, wg, p, qg, rg]);
             }
+            k += 1;
         }
-        Ok(Dryden { dt_s: dt, samples })
+        Ok(Dryden {
+            dt_s: sample_dt_s,
+            samples,
+        })
     }
 
     /// The generated series: rows of [u, v, w, p, q, r] at the sample step.

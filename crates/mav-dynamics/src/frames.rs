@@ -8,6 +8,7 @@
 //! Wind:      x along the air-relative velocity
 //! Rot<From, To> * Vec3<From> -> Vec3<To>;   Rot<B, C> * Rot<A, B> -> Rot<A, C>
 //! Euler 3-2-1 (yaw psi, pitch theta, roll phi):  C_nb = Rz(psi) Ry(theta) Rx(phi)
+//! DCM -> quaternion: Rot::from_dcm (Shepperd, largest-diagonal branch; validated)
 //! ```
 //! Mixing frames does not compile:
 //!
@@ -30,6 +31,8 @@ use core::marker::PhantomData;
 use core::ops::{Add, AddAssign, Mul, Neg, Sub};
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+use crate::DynamicsError;
 
 /// A coordinate frame (a zero-sized marker type).
 pub trait Frame: Copy + Clone + fmt::Debug + PartialEq + 'static {
@@ -324,6 +327,92 @@ impl<A, B> Rot<A, B> {
     /// Angle of the rotation, rad, in [0, pi].
     pub fn angle(&self) -> f64 {
         self.q.angle()
+    }
+}
+
+/// Largest `max |C^T C - I|` that [`Rot::from_dcm`] accepts (rounding of a DCM computed in
+/// `f64` is ~1e-15; a DCM printed to 9 figures is ~1e-9).
+pub const DCM_ORTHONORMALITY_TOL: f64 = 1e-6;
+
+impl<A, B> Rot<A, B> {
+    /// The rotation of a direction-cosine matrix (`v_B = C v_A`), by Shepperd's method: of
+    /// `4w^2 = 1 + tr C`, `4x^2 = 1 + 2C_00 - tr C`, `4y^2 = 1 + 2C_11 - tr C`,
+    /// `4z^2 = 1 + 2C_22 - tr C` the largest is taken from the diagonal, and the other three
+    /// components from the off-diagonal sums and differences divided by it, so no component
+    /// is found by a square root of a small, cancelling number. Robust at every attitude,
+    /// including 180 deg rotations and +-90 deg pitch. The result is normalised (scalar part
+    /// made non-negative).
+    ///
+    /// ```text
+    /// w = (C_21 - C_12)/(4x)   and the like, from the largest of |w|, |x|, |y|, |z|
+    /// ```
+    ///
+    /// # Errors
+    /// [`DynamicsError::NonFiniteMatrix`] for a NaN or infinite entry,
+    /// [`DynamicsError::NotARotation`] when `max |C^T C - I|` exceeds
+    /// [`DCM_ORTHONORMALITY_TOL`] or `det C < 0` (a reflection).
+    pub fn from_dcm(c: &Matrix3<f64>) -> Result<Self, DynamicsError> {
+        for col in 0..3 {
+            for row in 0..3 {
+                let value = c[(row, col)];
+                if !value.is_finite() {
+                    return Err(DynamicsError::NonFiniteMatrix { row, col, value });
+                }
+            }
+        }
+        let orthonormality_error = (c.transpose() * c - Matrix3::identity()).abs().max();
+        let determinant = c.determinant();
+        if orthonormality_error > DCM_ORTHONORMALITY_TOL || determinant < 0.0 {
+            return Err(DynamicsError::NotARotation {
+                orthonormality_error,
+                tolerance: DCM_ORTHONORMALITY_TOL,
+                determinant,
+            });
+        }
+        let tr = c.trace();
+        let d = [tr, c[(0, 0)], c[(1, 1)], c[(2, 2)]];
+        let mut k = 0;
+        for i in 1..4 {
+            if d[i] > d[k] {
+                k = i;
+            }
+        }
+        // The largest of 4w^2 (= 1 + tr) and 4x^2, 4y^2, 4z^2 (= 1 + 2 C_ii - tr).
+        let (w, x, y, z) = if k == 0 {
+            let s = 2.0 * (1.0 + tr).sqrt(); // 4w
+            (
+                0.25 * s,
+                (c[(2, 1)] - c[(1, 2)]) / s,
+                (c[(0, 2)] - c[(2, 0)]) / s,
+                (c[(1, 0)] - c[(0, 1)]) / s,
+            )
+        } else if k == 1 {
+            let s = 2.0 * (1.0 + 2.0 * c[(0, 0)] - tr).sqrt(); // 4x
+            (
+                (c[(2, 1)] - c[(1, 2)]) / s,
+                0.25 * s,
+                (c[(0, 1)] + c[(1, 0)]) / s,
+                (c[(0, 2)] + c[(2, 0)]) / s,
+            )
+        } else if k == 2 {
+            let s = 2.0 * (1.0 + 2.0 * c[(1, 1)] - tr).sqrt(); // 4y
+            (
+                (c[(0, 2)] - c[(2, 0)]) / s,
+                (c[(0, 1)] + c[(1, 0)]) / s,
+                0.25 * s,
+                (c[(1, 2)] + c[(2, 1)]) / s,
+            )
+        } else {
+            let s = 2.0 * (1.0 + 2.0 * c[(2, 2)] - tr).sqrt(); // 4z
+            (
+                (c[(1, 0)] - c[(0, 1)]) / s,
+                (c[(0, 2)] + c[(2, 0)]) / s,
+                (c[(1, 2)] + c[(2, 1)]) / s,
+                0.25 * s,
+            )
+        };
+        let sign = if w < 0.0 { -1.0 } else { 1.0 };
+        Ok(Self::from_wxyz(sign * w, sign * x, sign * y, sign * z))
     }
 }
 

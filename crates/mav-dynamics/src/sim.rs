@@ -7,6 +7,9 @@
 //!                                     x = integrator.step(aircraft, t, x, controls, dt)
 //!                                     renormalise the quaternion (option); check finiteness
 //! ```
+//!
+//! Scheduled inputs: [`Schedule`] (piecewise-constant or piecewise-linear controls over
+//! time, e.g. [`Schedule::doublet`]) is a [`Controller`].
 
 use std::io::Write;
 
@@ -366,4 +369,190 @@ where
         samples,
         stop,
     })
+}
+
+/// How a [`Schedule`] fills in between its points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Interpolation {
+    /// Piecewise constant: the value of the last point at or before `t` (a point applies from
+    /// the first control tick at or after its time).
+    #[default]
+    Step,
+    /// Piecewise linear between neighbouring points; two points at the same time make a jump
+    /// (the later one applies from that instant).
+    Linear,
+}
+
+/// One control channel, for the ready-made manoeuvres of [`Schedule`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Channel {
+    /// Thrust, N.
+    Thrust,
+    /// Horizontal-tail deflection, rad.
+    DeltaHt,
+    /// Vertical-tail deflection, rad.
+    DeltaVt,
+    /// Stator deflection, rad.
+    DeltaS,
+}
+
+impl Channel {
+    fn add(self, c: &mut Controls, amount: f64) {
+        match self {
+            Channel::Thrust => c.thrust_n += amount,
+            Channel::DeltaHt => c.surfaces.delta_ht_rad += amount,
+            Channel::DeltaVt => c.surfaces.delta_vt_rad += amount,
+            Channel::DeltaS => c.surfaces.delta_s_rad += amount,
+        }
+    }
+}
+
+/// Scheduled inputs: [`Controls`] as a piecewise-constant or piecewise-linear function of time,
+/// usable as the driver's [`Controller`] (it never stops the run). Before the first point the
+/// first value holds, after the last the last value.
+///
+/// ```text
+/// Step:    u(t) = u_i            for t_i <= t < t_{i+1}
+/// Linear:  u(t) = u_i + (t - t_i)/(t_{i+1} - t_i) (u_{i+1} - u_i)
+/// ```
+///
+/// ```
+/// use mav_dynamics::Controls;
+/// use mav_dynamics::sim::{Channel, Schedule};
+/// let trim = Controls { thrust_n: 2.19422, ..Default::default() };
+/// // +0.05 rad on delta_HT from 1.0 s to 1.5 s, -0.05 rad to 2.0 s, then trim.
+/// let s = Schedule::doublet(trim, Channel::DeltaHt, 1.0, 0.5, 0.05)?;
+/// assert_eq!(s.at(1.2).surfaces.delta_ht_rad, 0.05);
+/// assert_eq!(s.at(1.7).surfaces.delta_ht_rad, -0.05);
+/// assert_eq!(s.at(2.5), trim);
+/// # Ok::<(), mav_dynamics::DynamicsError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    times_s: Vec<f64>,
+    controls: Vec<Controls>,
+    interpolation: Interpolation,
+}
+
+fn controls_values(c: &Controls) -> [f64; 4] {
+    [
+        c.thrust_n,
+        c.surfaces.delta_ht_rad,
+        c.surfaces.delta_vt_rad,
+        c.surfaces.delta_s_rad,
+    ]
+}
+
+impl Schedule {
+    /// A schedule of `(time_s, controls)` points.
+    ///
+    /// # Errors
+    /// [`DynamicsError::BadSchedule`] for no points, a non-finite time, a time earlier than
+    /// the one before it, or a non-finite control value (with the point's index and value).
+    pub fn new(
+        points: impl IntoIterator<Item = (f64, Controls)>,
+        interpolation: Interpolation,
+    ) -> Result<Self, DynamicsError> {
+        let (times_s, controls): (Vec<f64>, Vec<Controls>) = points.into_iter().unzip();
+        if times_s.is_empty() {
+            return Err(DynamicsError::BadSchedule {
+                index: 0,
+                reason: "a schedule needs at least one point",
+                time_s: f64::NAN,
+                value: f64::NAN,
+            });
+        }
+        for (index, (&t, c)) in times_s.iter().zip(&controls).enumerate() {
+            let bad = |reason, value| DynamicsError::BadSchedule {
+                index,
+                reason,
+                time_s: t,
+                value,
+            };
+            if !t.is_finite() {
+                return Err(bad("time is not finite", t));
+            }
+            if index > 0 && t < times_s[index - 1] {
+                return Err(bad("time is earlier than the point before", t));
+            }
+            if let Some(v) = controls_values(c).into_iter().find(|v| !v.is_finite()) {
+                return Err(bad("control value is not finite", v));
+            }
+        }
+        Ok(Schedule {
+            times_s,
+            controls,
+            interpolation,
+        })
+    }
+
+    /// A doublet on one channel about `trim`: `+amplitude` from `start_s` for `width_s`, then
+    /// `-amplitude` for `width_s`, then `trim` (piecewise constant).
+    ///
+    /// # Errors
+    /// [`DynamicsError::BadParameter`] for a width that is not positive and finite;
+    /// [`DynamicsError::BadSchedule`] for non-finite start, trim or amplitude.
+    pub fn doublet(
+        trim: Controls,
+        channel: Channel,
+        start_s: f64,
+        width_s: f64,
+        amplitude: f64,
+    ) -> Result<Self, DynamicsError> {
+        if !(width_s.is_finite() && width_s > 0.0) {
+            return Err(DynamicsError::BadParameter {
+                name: "doublet width_s",
+                value: width_s,
+            });
+        }
+        let mut up = trim;
+        channel.add(&mut up, amplitude);
+        let mut down = trim;
+        channel.add(&mut down, -amplitude);
+        Schedule::new(
+            [
+                (start_s, trim),
+                (start_s, up),
+                (start_s + width_s, down),
+                (start_s + 2.0 * width_s, trim),
+            ],
+            Interpolation::Step,
+        )
+    }
+
+    /// The controls at time `t_s` (no allocation: a binary search).
+    pub fn at(&self, t_s: f64) -> Controls {
+        // Number of points at or before t.
+        let i = self.times_s.partition_point(|&ti| ti <= t_s);
+        if i == 0 {
+            return self.controls[0];
+        }
+        if i == self.times_s.len() || self.interpolation == Interpolation::Step {
+            return self.controls[i - 1];
+        }
+        // t_{i-1} <= t < t_i, so the interval has positive length.
+        let (t0, t1) = (self.times_s[i - 1], self.times_s[i]);
+        let f = (t_s - t0) / (t1 - t0);
+        let (a, b) = (&self.controls[i - 1], &self.controls[i]);
+        let l = |x: f64, y: f64| x + f * (y - x);
+        Controls {
+            thrust_n: l(a.thrust_n, b.thrust_n),
+            surfaces: mav_aero::Surfaces {
+                delta_ht_rad: l(a.surfaces.delta_ht_rad, b.surfaces.delta_ht_rad),
+                delta_vt_rad: l(a.surfaces.delta_vt_rad, b.surfaces.delta_vt_rad),
+                delta_s_rad: l(a.surfaces.delta_s_rad, b.surfaces.delta_s_rad),
+            },
+        }
+    }
+
+    /// The points' times, s.
+    pub fn times_s(&self) -> &[f64] {
+        &self.times_s
+    }
+}
+
+impl Controller for Schedule {
+    fn command(&mut self, t_s: f64, _state: &State, _outputs: &Outputs) -> Command {
+        Command::Hold(self.at(t_s))
+    }
 }
