@@ -2,6 +2,9 @@
 //! the nonlinear 6-DOF model with the Table 4.7 loops at 100 Hz, physics by RK4 at 100 Hz
 //! (the production rate, shown by `tests/physics_rate.rs` to give the 1 kHz trajectory within
 //! 1 cm) and at 1 kHz. Goal (issue 8): <= 50 ms for the profile, i.e. >= 4000x real time.
+//! Also the Monte Carlo criterion (`mav::monte_carlo`, as `examples/monte_carlo.rs` flies it:
+//! physics 200 Hz, rayon over the cores): 20 runs (seeds 1-20), whose time x 25 estimates
+//! the 500 runs of the goal (<= 30 s on 2 cores).
 
 use std::hint::black_box;
 
@@ -9,6 +12,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
 use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav::monte_carlo::{Outcome, Setup};
+use rayon::prelude::*;
 
 fn bench(c: &mut Criterion) {
     let aircraft = thesis_aircraft();
@@ -40,6 +45,21 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    let setup = Setup::new(SimOptions {
+        duration_s: 400.0,
+        physics_dt_s: 0.005,
+        ..Default::default()
+    })
+    .expect("monte carlo set-up");
+    group.bench_function("monte carlo, 20 runs, physics 200 Hz", |b| {
+        b.iter(|| {
+            let out: Vec<Outcome> = (1..=20u64)
+                .into_par_iter()
+                .map(|seed| setup.run(black_box(seed)))
+                .collect();
+            out
+        })
+    });
     group.finish();
 }
 

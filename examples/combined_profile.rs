@@ -1,7 +1,8 @@
 //! The thesis's combined profile (ch.4 §8.4, Figs 4.25-4.26): climb 100 -> 150 m at 1 m/s,
 //! cruise, a half-circle turn, and back towards the start, on the nonlinear 6-DOF model with
-//! the thesis's Table 4.7 loops. Writes a CSV time history and SVG plots into
-//! target/mav-out/combined_profile/.
+//! the thesis's Table 4.7 loops. Prints the mode changes and a metric summary beside the
+//! thesis's claims (`mav::report::profile_figures`); writes a CSV time history and SVG plots
+//! into target/mav-out/combined_profile/ (`mav::report::out_dir`).
 //!
 //! `cargo run --release --example combined_profile`
 
@@ -10,6 +11,7 @@ use std::time::Instant;
 
 use mav::dynamics::sim::SimOptions;
 use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav::report::{claim_row, out_dir, profile_figures};
 
 fn main() -> Result<(), mav::flights::FlightError> {
     let aircraft = thesis_aircraft();
@@ -69,12 +71,52 @@ fn main() -> Result<(), mav::flights::FlightError> {
         f.position_ned.east(),
         rec.stop
     );
-    let dir = std::path::Path::new("target/mav-out/combined_profile");
-    fs::create_dir_all(dir)?;
+    let p = profile_figures(&flight);
+    println!("{}", claim_row("metric", "thesis (Figs 4.25-4.26)", "ours"));
+    for (k, leg) in ["cruise (north)", "return (south)"].iter().enumerate() {
+        println!(
+            "{}",
+            claim_row(
+                &format!("{leg}: max |h - h_ref| from entry"),
+                "altitude held (issue: < 1 m)",
+                &format!("{:.3} m", p.cruise_altitude_error_m[k])
+            )
+        );
+    }
+    println!(
+        "{}",
+        claim_row(
+            "heading reversal: error at return entry / end",
+            "reversed (issue: < 10 deg)",
+            &format!(
+                "{:.2} / {:.3} deg",
+                p.reversal_error_rad[0].to_degrees(),
+                p.reversal_error_rad[1].to_degrees()
+            )
+        )
+    );
+    println!(
+        "{}",
+        claim_row(
+            "half-turn radius (circle fit of the track)",
+            "75 m (sec.8.3 turn)",
+            &format!("{:.2} m", p.turn_radius_m)
+        )
+    );
+    println!(
+        "{}",
+        claim_row(
+            "duration",
+            "about 200 s (issue 8)",
+            &format!("{:.1} s", p.duration_s)
+        )
+    );
+    let dir = out_dir("combined_profile");
+    fs::create_dir_all(&dir)?;
     rec.write_csv(fs::File::create(dir.join("history.csv"))?)?;
     println!("  wrote {}", dir.join("history.csv").display());
     mav::report::write_group(
-        dir,
+        &dir,
         "profile",
         "Combined profile (Figs 4.25-4.26)",
         &[mav::report::Run {

@@ -74,7 +74,7 @@ fn main() -> Result<(), mav::flights::FlightError> {
         flown / elapsed
     );
     println!(
-        "  wind <= 5 m/s any direction, light Dryden (W20 7.72 m/s), +-10 % aero and inertia; beyond-thesis laws"
+        "  wind <= 5 m/s any direction, light Dryden (W20 7.72 m/s), +-10 % on 14 aero coefficient curves and 3 inertias; beyond-thesis laws"
     );
     println!(
         "  success (all modes, |h - h_ref| < {} m and cross-track < {} m in cruise after {} s): {ok}/{runs} = {:.1} %; completed {completed}/{runs}",

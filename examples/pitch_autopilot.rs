@@ -4,7 +4,8 @@
 //! K_a = 0.3, 1.5, 3 (Figs 4.5-4.6), the pitch PID (I 0.4, D 0.1, P chosen 1.5) and the
 //! altitude PD of Table 4.7 (Figs 4.11-4.12).
 //!
-//! Writes SVG into target/mav-out/pitch_autopilot/.
+//! Writes SVG plots and CSV time histories of the step responses (`pitch_steps.csv`,
+//! `altitude_steps.csv`) into target/mav-out/pitch_autopilot/.
 //! `cargo run --release --example pitch_autopilot`
 
 use mav::control::thesis::{ALTITUDE_GAINS, PITCH_GAINS};
@@ -14,7 +15,7 @@ use mav::linear::root_locus::{
 };
 use mav::linear::thesis::printed;
 use mav::linear::{C64, TransferFunction};
-use mav::report::{PALETTE, claim_row, out_dir, settling_time_s};
+use mav::report::{PALETTE, claim_row, out_dir, settling_time_s, write_series_csv};
 
 fn locus_plot(title: &str, l: &TransferFunction, rl: &RootLocus, range: (f64, f64, f64)) -> String {
     let mut p = Plot::new(title, "Re s", "Im s");
@@ -134,9 +135,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "t [s]",
         "theta / theta_ref",
     );
+    let mut pitch_csv: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for (i, ka) in [0.3, 1.5, 3.0].into_iter().enumerate() {
         let cl = closed_loop(&lp, ka)?;
         let y = step(&cl, 10.0)?;
+        pitch_csv.push((format!("theta_ka_{ka}"), y.clone()));
         let fin = y.last().map_or(f64::NAN, |v| v.1);
         let slow = closed_loop_poles(&lp, ka)?
             .iter()
@@ -171,13 +174,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &format!("{:.3}", y.last().map_or(f64::NAN, |v| v.1))
         )
     );
+    pitch_csv.push(("theta_pid".to_owned(), y.clone()));
     p = p.line("PID (P 1.5, I 0.4, D 0.1)", PALETTE[3], y);
     std::fs::write(dir.join("pitch_steps.svg"), p.to_svg())?;
+    let cols: Vec<(&str, &[(f64, f64)])> = pitch_csv
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.as_slice()))
+        .collect();
+    write_series_csv(&cols, std::fs::File::create(dir.join("pitch_steps.csv"))?)?;
 
     // Altitude: K_a = 0.04 (P only) and the Table 4.7 PD 0.04 + 0.05 s (Figs 4.11-4.12).
     let mut p = Plot::new("Altitude: unit step (Figs 4.11-4.12)", "t [s]", "h / h_ref");
     let y_p = step(&closed_loop(&lh, 0.04)?, 60.0)?;
-    p = p.line("K_a = 0.04", PALETTE[0], y_p);
+    p = p.line("K_a = 0.04", PALETTE[0], y_p.clone());
     let (kp, kd) = (-10.0 * ALTITUDE_GAINS.kp, -10.0 * ALTITUDE_GAINS.kd);
     let pd = TransferFunction::new(kd, vec![C64::new(-kp / kd, 0.0)], vec![])?;
     let cl = closed_loop(&thesis_loop(&g_h).series(&pd), 1.0)?;
@@ -196,9 +205,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             )
         )
     );
+    write_series_csv(
+        &[
+            ("h_ka_0.04", &y_p),
+            ("h_pd_derivative_on_error", &on_error),
+            ("h_pd_derivative_on_measurement", &on_meas),
+        ],
+        std::fs::File::create(dir.join("altitude_steps.csv"))?,
+    )?;
     p = p.line("PD, derivative on error", PALETTE[1], on_error);
     p = p.line("PD, derivative on measurement (ours)", PALETTE[2], on_meas);
     std::fs::write(dir.join("altitude_steps.svg"), p.to_svg())?;
-    println!("  wrote SVG into {}", dir.display());
+    println!(
+        "  wrote SVG and CSV (pitch_steps.csv, altitude_steps.csv) into {}",
+        dir.display()
+    );
     Ok(())
 }

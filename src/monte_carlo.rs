@@ -8,9 +8,12 @@
 //!                direction: up- and downdrafts included)
 //!   turbulence:  Dryden, MIL-F-8785C low altitude at 100 m, W20 = 7.72 m/s (15 kt, light),
 //!                V = 15 m/s, the vehicle's span; its own seed
-//!   aerodynamics: each component's force and moment (wing-body, HT, VT, stators) scaled by an
-//!                independent factor uniform in [0.9, 1.1] (8 factors); the motor torque k_Q T
-//!                is not an aerodynamic coefficient and stays
+//!   aerodynamics: each coefficient curve of the aero spec scaled by an independent factor
+//!                uniform in [0.9, 1.1] (14 factors, COEFFICIENTS): wing-body C_L, C_D, C_m,
+//!                C_y, C_l, C_n; each tail's lift, drag and own moment; stator drag and roll.
+//!                A polynomial's coefficients or a table's values are multiplied
+//!                (scaled_spec); the motor torque k_Q T is not an aerodynamic coefficient
+//!                and stays
 //!   inertias:    Ixx, Iyy, Izz each scaled by a factor in [0.9, 1.1]; a draw that breaks the
 //!                triangle inequality (Izz <= Ixx + Iyy is tight on the thesis MAV) is drawn
 //!                again
@@ -20,9 +23,7 @@
 //! and, in the cruise segments (10 s after entering them), keeps |h − h_ref| < 3 m and the
 //! cross-track distance < 20 m ([`SuccessCriteria`]).
 
-use mav_aero::{
-    AeroError, AeroInput, AeroModel, AeroOutput, ComponentBuildUp, Inertia, MassProperties, Wrench,
-};
+use mav_aero::{AeroError, AeroSpec, ComponentBuildUp, Curve, Inertia, MassProperties};
 use mav_dynamics::Aircraft;
 use mav_dynamics::environment::{ConstantDensity, ConstantWind, Dryden, DrydenParameters, Sum};
 use mav_dynamics::frames::Vec3;
@@ -34,33 +35,80 @@ use crate::flights::{
     trimmed_in_wind,
 };
 
-/// A component build-up with each component's force and moment scaled.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Perturbed {
-    /// The nominal model.
-    pub model: ComponentBuildUp,
-    /// Force factors: wing-body, horizontal tail, vertical tail, stators.
-    pub force: [f64; 4],
-    /// Moment factors, same order.
-    pub moment: [f64; 4],
+/// The dispersed aerodynamic coefficient curves, in the order of [`Dispersion::aero`].
+pub const COEFFICIENTS: [&str; N_COEFFICIENTS] = [
+    "wing_body.lift",
+    "wing_body.drag",
+    "wing_body.pitch",
+    "wing_body.side",
+    "wing_body.roll",
+    "wing_body.yaw",
+    "horizontal_tail.lift",
+    "horizontal_tail.drag",
+    "horizontal_tail.moment",
+    "vertical_tail.lift",
+    "vertical_tail.drag",
+    "vertical_tail.moment",
+    "stators.drag",
+    "stators.roll",
+];
+
+/// Number of dispersed coefficient curves.
+pub const N_COEFFICIENTS: usize = 14;
+
+/// `curve` times `factor` (a polynomial's coefficients or a table's values), through the
+/// public constructors: same range and out-of-range policy.
+///
+/// # Errors
+/// A non-finite factor (the constructors' check).
+pub fn scaled_curve(curve: &Curve, factor: f64) -> Result<Curve, AeroError> {
+    match curve {
+        Curve::Polynomial(p) => {
+            let c: Vec<f64> = p.coefficients().iter().map(|c| c * factor).collect();
+            Curve::polynomial(&c, curve.range(), curve.out_of_range())
+        }
+        Curve::Table(t) => {
+            let y: Vec<f64> = t.y().iter().map(|y| y * factor).collect();
+            Curve::table(t.x(), &y, curve.out_of_range())
+        }
+    }
 }
 
-impl AeroModel for Perturbed {
-    fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError> {
-        let b = self.model.breakdown(input)?;
-        let parts = [b.wing_body, b.horizontal_tail, b.vertical_tail, b.stators];
-        let mut w = b.motor;
-        for (i, p) in parts.iter().enumerate() {
-            w += Wrench {
-                force_n: p.force_n * self.force[i],
-                moment_nm: p.moment_nm * self.moment[i],
-            };
-        }
-        Ok(AeroOutput {
-            wrench: w,
-            envelope: b.envelope,
-        })
+/// The aero spec with each coefficient curve of [`COEFFICIENTS`] scaled by its factor (a
+/// surface without an own moment curve ignores its moment factor). The motor torque `k_Q T`
+/// is not an aerodynamic coefficient and stays; geometry, duct law and envelope stay.
+///
+/// # Errors
+/// A non-finite factor.
+pub fn scaled_spec(spec: &AeroSpec, f: &[f64; N_COEFFICIENTS]) -> Result<AeroSpec, AeroError> {
+    let mut s = spec.clone();
+    let wb = &mut s.wing_body;
+    for (c, k) in [
+        &mut wb.lift,
+        &mut wb.drag,
+        &mut wb.pitch,
+        &mut wb.side,
+        &mut wb.roll,
+        &mut wb.yaw,
+    ]
+    .into_iter()
+    .zip(&f[0..6])
+    {
+        *c = scaled_curve(c, *k)?;
     }
+    for (t, k) in [&mut s.horizontal_tail, &mut s.vertical_tail]
+        .into_iter()
+        .zip([&f[6..9], &f[9..12]])
+    {
+        t.lift = scaled_curve(&t.lift, k[0])?;
+        t.drag = scaled_curve(&t.drag, k[1])?;
+        if let Some(m) = &t.moment {
+            t.moment = Some(scaled_curve(m, k[2])?);
+        }
+    }
+    s.stators.drag = scaled_curve(&s.stators.drag, f[12])?;
+    s.stators.roll = scaled_curve(&s.stators.roll, f[13])?;
+    Ok(s)
 }
 
 /// The random draw of one run.
@@ -70,10 +118,8 @@ pub struct Dispersion {
     pub seed: u64,
     /// Constant wind, NED, m/s.
     pub wind_ned: [f64; 3],
-    /// Aerodynamic force factors (wing-body, HT, VT, stators).
-    pub force: [f64; 4],
-    /// Aerodynamic moment factors.
-    pub moment: [f64; 4],
+    /// Factors of the aerodynamic coefficient curves, in the order of [`COEFFICIENTS`].
+    pub aero: [f64; N_COEFFICIENTS],
     /// Inertia factors (Ixx, Iyy, Izz).
     pub inertia: [f64; 3],
 }
@@ -96,8 +142,7 @@ impl Dispersion {
         let speed = r.uniform_in(0.0, MAX_WIND_MPS);
         let wind_ned = [speed * d[0] / n, speed * d[1] / n, speed * d[2] / n];
         let mut f = || r.uniform_in(1.0 - SPREAD, 1.0 + SPREAD);
-        let force = [f(), f(), f(), f()];
-        let moment = [f(), f(), f(), f()];
+        let aero = core::array::from_fn(|_| f());
         let mut inertia = [f(), f(), f()];
         for _ in 0..64 {
             if Inertia::new(
@@ -115,8 +160,7 @@ impl Dispersion {
         Self {
             seed,
             wind_ned,
-            force,
-            moment,
+            aero,
             inertia,
         }
     }
@@ -234,10 +278,9 @@ impl Setup {
             Err(e) => return fail(d, e.to_string()),
         };
         let w = Vec3::new(d.wind_ned[0], d.wind_ned[1], d.wind_ned[2]);
-        let aero = Perturbed {
-            model: v.aero,
-            force: d.force,
-            moment: d.moment,
+        let aero = match scaled_spec(v.aero.spec(), &d.aero).and_then(ComponentBuildUp::new) {
+            Ok(a) => a,
+            Err(e) => return fail(d, e.to_string()),
         };
         let ac = Aircraft::new(
             aero,
@@ -311,7 +354,7 @@ mod tests {
             assert_eq!(a, Dispersion::draw(seed, i));
             let s = a.wind_ned.iter().map(|x| x * x).sum::<f64>().sqrt();
             assert!(s <= MAX_WIND_MPS + 1e-12);
-            for k in a.force.iter().chain(&a.moment).chain(&a.inertia) {
+            for k in a.aero.iter().chain(&a.inertia) {
                 assert!((1.0 - SPREAD..=1.0 + SPREAD).contains(k), "{k}");
             }
             assert!(
@@ -327,33 +370,53 @@ mod tests {
     }
 
     #[test]
-    fn analytic_unit_factors_reproduce_the_model() {
+    fn analytic_scaled_spec_scales_each_curve_alone() {
         let v = mav_aero::thesis::thesis_mav();
-        let p = Perturbed {
-            model: v.aero.clone(),
-            force: [1.0; 4],
-            moment: [1.0; 4],
+        let spec = v.aero.spec();
+        assert_eq!(&scaled_spec(spec, &[1.0; N_COEFFICIENTS]).unwrap(), spec);
+        // Factor 1.1 on one curve at a time: that curve's value is 1.1x the nominal at any
+        // argument in its range, every other curve is unchanged.
+        let curves = |s: &AeroSpec| -> Vec<Option<Curve>> {
+            let (wb, ht, vt) = (&s.wing_body, &s.horizontal_tail, &s.vertical_tail);
+            vec![
+                Some(wb.lift.clone()),
+                Some(wb.drag.clone()),
+                Some(wb.pitch.clone()),
+                Some(wb.side.clone()),
+                Some(wb.roll.clone()),
+                Some(wb.yaw.clone()),
+                Some(ht.lift.clone()),
+                Some(ht.drag.clone()),
+                ht.moment.clone(),
+                Some(vt.lift.clone()),
+                Some(vt.drag.clone()),
+                vt.moment.clone(),
+                Some(s.stators.drag.clone()),
+                Some(s.stators.roll.clone()),
+            ]
         };
-        let input = AeroInput {
-            air: mav_aero::AirData {
-                airspeed_mps: 15.0,
-                alpha_rad: 0.17,
-                beta_rad: 0.01,
-                density_kgpm3: 1.225,
-                p_radps: 0.01,
-                q_radps: 0.02,
-                r_radps: -0.01,
-            },
-            surfaces: mav_aero::Surfaces {
-                delta_ht_rad: -0.05,
-                delta_vt_rad: 0.01,
-                delta_s_rad: 0.09,
-            },
-            thrust_n: 2.2,
-        };
-        let a = p.evaluate(&input).unwrap().wrench;
-        let b = v.aero.evaluate(&input).unwrap().wrench;
-        assert!((a.force_n + b.force_n * -1.0).norm() < 1e-12);
-        assert!((a.moment_nm + b.moment_nm * -1.0).norm() < 1e-12);
+        let nominal = curves(spec);
+        for i in 0..N_COEFFICIENTS {
+            let mut f = [1.0; N_COEFFICIENTS];
+            f[i] = 1.1;
+            let scaled = curves(&scaled_spec(spec, &f).unwrap());
+            for (j, (a, b)) in nominal.iter().zip(&scaled).enumerate() {
+                let (Some(a), Some(b)) = (a, b) else {
+                    assert!(a.is_none() && b.is_none());
+                    continue;
+                };
+                let [lo, hi] = a.range();
+                for x in [lo, 0.3 * lo + 0.7 * hi, hi] {
+                    let (ya, yb) = (a.eval(x).unwrap().value, b.eval(x).unwrap().value);
+                    let k = if i == j { 1.1 } else { 1.0 };
+                    assert!(
+                        (yb - k * ya).abs() <= 1e-12 * ya.abs().max(1.0),
+                        "{} at {x}: {yb} vs {k} x {ya}",
+                        COEFFICIENTS[j]
+                    );
+                }
+            }
+        }
+        assert!(scaled_spec(spec, &[f64::NAN; N_COEFFICIENTS]).is_err());
     }
 }

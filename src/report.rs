@@ -431,3 +431,151 @@ pub fn turn_figures<M>(flight: &Flight<M>, wind_north_mps: f64, wind_east_mps: f
         circle_gap_m,
     }
 }
+
+/// Summary figures of the combined profile (`flights::combined_schedule`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileFigures {
+    /// Largest |h − h_ref| in the cruise leg and in the return leg, from their entry, m (NaN
+    /// for a leg not flown).
+    pub cruise_altitude_error_m: [f64; 2],
+    /// |heading − (entry heading + pi)| at the return-leg entry and at the end of the return
+    /// leg, rad (the reversal of the half turn; NaN without a return leg).
+    pub reversal_error_rad: [f64; 2],
+    /// Radius of the least-squares circle through the ground track of the turn, m (NaN
+    /// without three turn samples).
+    pub turn_radius_m: f64,
+    /// Flight time, s.
+    pub duration_s: f64,
+}
+
+/// Radius of the least-squares (Kasa) circle `x² + y² + D x + E y + F = 0` through `pts`.
+fn circle_radius(pts: &[(f64, f64)]) -> f64 {
+    if pts.len() < 3 {
+        return f64::NAN;
+    }
+    // Centred coordinates keep the normal equations well conditioned.
+    let n = pts.len() as f64;
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+    let mut m = [[0.0f64; 3]; 3];
+    let mut r = [0.0f64; 3];
+    for &(x, y) in pts {
+        let (x, y) = (x - mx, y - my);
+        let row = [x, y, 1.0];
+        let z = -(x * x + y * y);
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += row[i] * row[j];
+            }
+            r[i] += row[i] * z;
+        }
+    }
+    let det = |a: &[[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d0 = det(&m);
+    if d0 == 0.0 || !d0.is_finite() {
+        return f64::NAN;
+    }
+    let solve = |k: usize| {
+        let mut a = m;
+        for (i, row) in a.iter_mut().enumerate() {
+            row[k] = r[i];
+        }
+        det(&a) / d0
+    };
+    let (d, e, f) = (solve(0), solve(1), solve(2));
+    (d * d / 4.0 + e * e / 4.0 - f).sqrt()
+}
+
+/// The summary figures of a combined-profile flight.
+#[must_use]
+pub fn profile_figures(flight: &Flight<crate::flights::ProfileMode>) -> ProfileFigures {
+    use crate::flights::ProfileMode;
+    let s = &flight.recording.samples;
+    let in_mode = |m: ProfileMode| (0..s.len()).filter(move |&i| flight.modes[i] == m);
+    let leg_error = |m: ProfileMode| {
+        in_mode(m)
+            .map(|i| (s[i].state.altitude_m() - flight.references[i].altitude_m).abs())
+            .fold(f64::NAN, f64::max)
+    };
+    let turn: Vec<(f64, f64)> = in_mode(ProfileMode::Turn)
+        .map(|i| {
+            (
+                s[i].state.position_ned.north(),
+                s[i].state.position_ned.east(),
+            )
+        })
+        .collect();
+    let reversal_error_rad = match (
+        in_mode(ProfileMode::Turn).next(),
+        in_mode(ProfileMode::Return).next(),
+        in_mode(ProfileMode::Return).next_back(),
+    ) {
+        (Some(t0), Some(r0), Some(r1)) => {
+            let target = s[t0].state.euler().yaw_rad + core::f64::consts::PI;
+            let err = |i: usize| mav_control::wrap_angle(s[i].state.euler().yaw_rad - target).abs();
+            [err(r0), err(r1)]
+        }
+        _ => [f64::NAN; 2],
+    };
+    ProfileFigures {
+        cruise_altitude_error_m: [
+            leg_error(ProfileMode::Cruise),
+            leg_error(ProfileMode::Return),
+        ],
+        reversal_error_rad,
+        turn_radius_m: circle_radius(&turn),
+        duration_s: flight.recording.final_time_s,
+    }
+}
+
+#[cfg(test)]
+mod profile_tests {
+    use super::circle_radius;
+
+    #[test]
+    fn analytic_circle_fit_of_a_half_circle() {
+        let pts: Vec<(f64, f64)> = (0..=50)
+            .map(|k| {
+                let a = core::f64::consts::PI * f64::from(k) / 50.0;
+                (1000.0 + 75.0 * a.cos(), -300.0 + 75.0 * a.sin())
+            })
+            .collect();
+        assert!((circle_radius(&pts) - 75.0).abs() < 1e-9);
+        assert!(circle_radius(&pts[..2]).is_nan());
+    }
+}
+
+/// Writes series sampled on one time grid as CSV: a `t_s` column (from the first series) and
+/// one column per series, headed by its name. Series shorter than the first leave their cells
+/// empty.
+///
+/// # Errors
+/// The writer's.
+pub fn write_series_csv<W: std::io::Write>(
+    series: &[(&str, &[(f64, f64)])],
+    w: W,
+) -> std::io::Result<()> {
+    let mut w = std::io::BufWriter::new(w);
+    write!(w, "t_s")?;
+    for (name, _) in series {
+        write!(w, ",{name}")?;
+    }
+    writeln!(w)?;
+    let n = series.first().map_or(0, |s| s.1.len());
+    for k in 0..n {
+        write!(w, "{}", series[0].1[k].0)?;
+        for (_, s) in series {
+            match s.get(k) {
+                Some(p) => write!(w, ",{}", p.1)?,
+                None => write!(w, ",")?,
+            }
+        }
+        writeln!(w)?;
+    }
+    w.flush()
+}

@@ -11,9 +11,9 @@ fn wrap(a: f64) -> f64 {
     (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
 }
 
-/// Combined profile: completes every mode; heading reversed within 10 deg after the half
-/// turn; altitude within 1 m of the commanded value in each cruise segment (after a 5 s
-/// transient following the mode switch).
+/// Combined profile: completes every mode; heading reversed within 10 deg from the entry of
+/// the return leg (0.5 deg 10 s later); altitude within 1 m of the commanded value in each
+/// cruise segment from its entry on.
 #[test]
 fn combined_profile_completes_and_holds() {
     let ac = thesis_aircraft();
@@ -48,31 +48,43 @@ fn combined_profile_completes_and_holds() {
         "profile did not finish"
     );
     let entered = |m: ProfileMode| rec.samples[f.modes.iter().position(|x| *x == m).unwrap()].t_s;
-    for (seg, heading) in [
-        (ProfileMode::Cruise, 0.0),
-        (ProfileMode::Return, std::f64::consts::PI),
-    ] {
-        let t0 = entered(seg);
-        for (s, m) in rec.samples.iter().zip(&f.modes) {
-            if *m == seg && s.t_s > t0 + 5.0 {
-                assert!(
-                    (s.state.altitude_m() - 150.0).abs() < 1.0,
-                    "{seg:?} t {}: h {}",
-                    s.t_s,
-                    s.state.altitude_m()
-                );
-            }
-            if *m == seg && seg == ProfileMode::Return && s.t_s > t0 + 20.0 {
-                let e = wrap(s.state.euler().yaw_rad - heading).abs();
-                assert!(
-                    e < 10f64.to_radians(),
-                    "heading error {} deg at t {}",
-                    e.to_degrees(),
-                    s.t_s
-                );
-            }
-        }
+    let seg_max = |seg: ProfileMode, from_s: f64, v: &dyn Fn(&mav::dynamics::State) -> f64| {
+        rec.samples
+            .iter()
+            .zip(&f.modes)
+            .filter(|(s, m)| **m == seg && s.t_s >= from_s)
+            .map(|(s, _)| v(&s.state))
+            .fold(0.0, f64::max)
+    };
+    // Altitude: within 1 m of 150 m from the entry of each cruise leg on (no transient
+    // allowance needed: 0.47 m at most in the cruise, 0.15 m on the return).
+    for seg in [ProfileMode::Cruise, ProfileMode::Return] {
+        let err = seg_max(seg, entered(seg), &|x| (x.altitude_m() - 150.0).abs());
+        eprintln!("{seg:?}: max |h - 150| from entry {err} m");
+        assert!(err < 1.0, "{seg:?}: max |h - 150| {err} m");
     }
+    // Heading: the turn hands over at 180 - 5.73 deg (TurnedThrough pi - 0.1 rad; 174.35 deg
+    // at the return-leg entry), so within 10 deg of the reversal from the entry on, and
+    // within 0.5 deg 10 s later.
+    let t_ret = entered(ProfileMode::Return);
+    let head = |from: f64| {
+        seg_max(ProfileMode::Return, t_ret + from, &|x| {
+            wrap(x.euler().yaw_rad - std::f64::consts::PI)
+                .abs()
+                .to_degrees()
+        })
+    };
+    eprintln!(
+        "return: heading error from entry {} deg, after 10 s {} deg",
+        head(0.0),
+        head(10.0)
+    );
+    assert!(head(0.0) < 10.0, "heading error {} deg", head(0.0));
+    assert!(
+        head(10.0) < 0.5,
+        "heading error {} deg after 10 s",
+        head(10.0)
+    );
     // The climb reaches 150 m at about 1 m/s: 50 s (+-3 s for the ramp and capture).
     let climb_time = entered(ProfileMode::Cruise);
     assert!((climb_time - 50.0).abs() < 3.0, "climb took {climb_time} s");

@@ -5,7 +5,9 @@
 //!
 //! Wind: NED air velocity over ground, `THESIS_WIND_NED` = (2, 3.5, 2.75) m/s (thesis Fig 4.16:
 //! "2, 3.5, 2.75 m/s along X, Y, Z"): 2 m/s north, 3.5 m/s east, 2.75 m/s down (a downdraft).
-//! The aircraft starts trimmed in still air, moved into the wind (`trimmed_in_wind`).
+//! The aircraft starts trimmed in still air, moved into the wind (`trimmed_in_wind`), except
+//! in `beyond_thesis_climb_in_full_wind`, which starts from the trims solved in the wind
+//! (`profile_trims_in_wind`).
 
 use mav::control::LoopSet;
 use mav::dynamics::environment::ConstantWind;
@@ -36,13 +38,27 @@ fn options(duration_s: f64) -> SimOptions {
 }
 
 /// Fact (1): with thrust fixed at the trim value a 2.75 m/s downdraft cannot be held.
-/// Holding altitude means climbing 2.75 m/s through the air at 15 m/s, which needs
-/// `m g sin(gamma) = 0.4587 * 9.81 * 2.75/15 = 0.82 N` more thrust than level flight; the
-/// elevator alone trades airspeed for height until the MAV stalls and falls.
+/// Holding altitude means climbing 2.75 m/s through the air at 15 m/s. The extra thrust this
+/// needs comes from `mav-trim` (the climb trim at 2.75 m/s air-relative climb minus the level
+/// trim) and is checked against the closed form `m g sin(gamma)`, gamma = asin(2.75/15)
+/// (0.825 N); the elevator alone trades airspeed for height until the MAV stalls and falls.
 #[test]
 fn fact_fixed_thrust_cannot_hold_a_downdraft() {
-    let extra = MASS_KG * G * (2.75 / V);
-    assert!((extra - 0.825).abs() < 0.01, "{extra}");
+    use mav::trim::{Condition, TrimOptions, trim};
+    let closed_form = MASS_KG * G * (2.75 / V); // sin(gamma) = climb rate / airspeed
+    let ac0 = thesis_aircraft();
+    let o = TrimOptions::default();
+    let level = trim(&ac0, &Condition::level(V, 100.0), &o).unwrap();
+    let climb = trim(&ac0, &Condition::climb(V, 100.0, 2.75), &o).unwrap();
+    let extra = climb.controls.thrust_n - level.controls.thrust_n;
+    eprintln!("trim: extra thrust {extra} N, closed form {closed_form} N");
+    // The trim needs 1.00 N, 22 % more than the closed form, which ignores the drag of the
+    // tails and stators in the faster duct flow and the trim change with thrust. Bound: the
+    // closed form is a lower bound, and the trim is within 30 % of it.
+    assert!(
+        (1.0..1.3).contains(&(extra / closed_form)),
+        "trim {extra} N vs m g sin(gamma) {closed_form} N"
+    );
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let w = [0.0, 0.0, 2.75];
@@ -79,7 +95,8 @@ fn fact_fixed_thrust_cannot_hold_a_downdraft() {
         m.airspeed_range_mps
     );
     assert!(m.max_altitude_error_m > 10.0, "{}", m.max_altitude_error_m);
-    // The same with the airspeed loop on thrust holds it: thrust rises by about the 0.82 N.
+    // The same with the airspeed loop on thrust holds it: thrust rises by the trim's extra
+    // thrust (5 %: the loops settle onto the climb trim; the altitude integral is still moving).
     let laws = Laws {
         lateral: Lateral::Heading,
         ..Laws::beyond_thesis()
@@ -101,7 +118,7 @@ fn fact_fixed_thrust_cannot_hold_a_downdraft() {
     assert!(m.max_altitude_error_m < 1.0, "{}", m.max_altitude_error_m);
     let dt = t_end - trims.level.controls.thrust_n;
     assert!(
-        (dt / extra - 1.0).abs() < 0.25,
+        (dt / extra - 1.0).abs() < 0.05,
         "extra thrust {dt} N vs {extra} N"
     );
 }
@@ -177,6 +194,25 @@ fn beyond_thesis_altitude_and_track_hold_in_full_wind() {
     assert!(end.north() > 1500.0, "only {} m north", end.north());
     assert!(m.max_altitude_error_m < 1.0, "{}", m.max_altitude_error_m);
     assert!(m.max_cross_track_m < 10.0, "{}", m.max_cross_track_m);
+    // Independent of the flight code's cross-track value: the track is north through the
+    // start (east = 0), so the east position itself is the deviation.
+    let e0 = f.recording.samples[0].state.position_ned.east();
+    let dev = f
+        .recording
+        .samples
+        .iter()
+        .map(|x| (x.state.position_ned.east() - e0).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "east: start {e0}, end {}, max |east - east_0| {dev}",
+        end.east()
+    );
+    assert!(dev < 10.0, "max |east - east_0| {dev} m");
+    assert!(
+        (end.east() - e0).abs() < 0.5,
+        "east at the end {} m",
+        end.east()
+    );
 }
 
 /// Climb 100 -> 150 m at 1 m/s in the same wind set-up, beyond-thesis laws: reaches 150 +- 1 m
@@ -228,6 +264,54 @@ fn beyond_thesis_climb_in_full_wind() {
     // the climb and its two mode switches, which change thrust, motor torque and the stator
     // trim together.
     assert!(m.max_bank_rad < 0.05, "max bank {} rad", m.max_bank_rad);
+}
+
+/// Climb 100 -> 150 m at 1 m/s in the altitude-hold set-up: the still-air trims dropped into
+/// the full wind (`trimmed_in_wind`): neither the trims nor the loops know the wind. After the
+/// wind-onset transient (to t = 15 s) |bank| < 0.05 rad through the climb and both mode
+/// switches; 150 +- 1 m at the end.
+#[test]
+fn beyond_thesis_climb_from_still_air_trim_in_full_wind() {
+    let ac = thesis_aircraft();
+    let w = THESIS_WIND_NED;
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let acw = ac.clone().with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let level_s = 40.0;
+    let f = fly_with(
+        &acw,
+        &level_start(&trims, w),
+        climb_schedule(&trims, 100.0, 150.0, 1.0, level_s),
+        ClimbMode::Level,
+        None,
+        &options(level_s + 50.0 + 40.0),
+        &Laws::beyond_thesis(),
+    )
+    .unwrap();
+    let s = &f.recording.samples;
+    let top = s[f.modes.iter().position(|m| *m == ClimbMode::Top).unwrap()].t_s;
+    // The wind-onset transient (the downdraft and crosswind hit a still-air trim) banks the
+    // MAV up to 0.28 rad; |bank| is last above 0.05 rad at 13.3 s. From t = 15 s on (through
+    // the level leg, the climb from 40 s, and both mode switches) it stays below 0.05 rad.
+    let onset_s = 15.0;
+    let after = s
+        .iter()
+        .filter(|x| x.t_s >= onset_s)
+        .map(|x| x.state.euler().roll_rad.abs())
+        .fold(0.0, f64::max);
+    eprintln!("still-air trim in wind: top at {top} s, max |bank| after {onset_s} s {after} rad");
+    assert!(
+        top > level_s && (top - level_s - 50.0).abs() < 3.0,
+        "top at {top} s"
+    );
+    assert!(f.modes.contains(&ClimbMode::Climb));
+    assert!(
+        (f.recording.final_state.altitude_m() - 150.0).abs() < 1.0,
+        "{}",
+        f.recording.final_state.altitude_m()
+    );
+    assert!(after < 0.05, "max |bank| after {onset_s} s: {after} rad");
 }
 
 /// Turning flight in the full wind (thesis Fig 4.23: "still a circular pattern"): three
