@@ -312,52 +312,48 @@ impl Dryden {
             .max(1.0) as usize;
         let dt = sample_dt_s / sub as f64;
         let mut rng = Rng::seed(seed);
-        // Unit white noise of one-sided PSD 1 over omega: variance pi/dt per held sample.
-        let noise_sd = (core::f64::consts::PI / dt).sqrt();
-        let lag = |tau: f64| (-dt / tau).exp();
-        // u: exact AR(1) of the first-order Dryden form (stationary variance su^2).
-        let au = lag(tu);
-        let mut u = su * rng.normal();
-        // v, w: two cascaded lags of tau = L/V and the lead (1 + sqrt(3) tau s).
-        let (av, aw) = (lag(tv), lag(tw));
+        // Filter gains (independent of the step).
         let kv = sv * (lv / (core::f64::consts::PI * v)).sqrt();
         let kw = sw * (lw / (core::f64::consts::PI * v)).sqrt();
-        let (mut v1, mut v2, mut w1, mut w2) = (0.0, 0.0, 0.0, 0.0);
-        // Rotary terms.
         let kp = sw * (0.8 / v).sqrt() * (core::f64::consts::PI / (4.0 * b)).powf(1.0 / 6.0)
             / lw.powf(1.0 / 3.0);
-        let (ap, aq, ar) = (lag(tp), lag(tp), lag(tr));
-        let (mut p, mut qf, mut rf) = (0.0, 0.0, 0.0);
+        let mut f = DrydenFilters {
+            // u: exact AR(1) of the first-order Dryden form, started stationary.
+            u: su * rng.normal(),
+            ..DrydenFilters::default()
+        };
+        let gains = DrydenGains {
+            su,
+            kv,
+            kw,
+            kp,
+            tu,
+            tv,
+            tw,
+            tp,
+            tr,
+            v,
+        };
+        // Warm-up so the series starts stationary: the slow filters (tau = L/V, tens of s)
+        // over five of their time constants on a coarse step (tau/50 of the slowest-but-one
+        // scale, at most the sample step), then every filter over five of the rotary time
+        // constants on the fine step, which forgets the coarse step's rotary states (e^-5).
+        let slow_dt = sample_dt_s.min(tu.min(tv).min(tw) / DRYDEN_STEPS_PER_TAU);
+        let coarse = gains.at_step(slow_dt);
+        for _ in 0..(5.0 * tv.max(tw) / slow_dt).ceil() as usize {
+            f.step(&coarse, &mut rng);
+        }
+        let fine = gains.at_step(dt);
+        for _ in 0..(5.0 * tp.max(tr) / dt).ceil() as usize {
+            f.step(&fine, &mut rng);
+        }
         let mut samples = Vec::with_capacity(n);
-        // Warm the filters up over five of the longest time constants so the series starts
-        // stationary.
-        let warm = (5.0 * tv.max(tw).max(tp) / dt).ceil() as usize;
-        let mut k = 0usize;
         while samples.len() < n {
-            let (ev, ew, ep) = (
-                noise_sd * rng.normal(),
-                noise_sd * rng.normal(),
-                noise_sd * rng.normal(),
-            );
-            u = au * u + su * (1.0 - au * au).sqrt() * rng.normal();
-            v1 = av * v1 + (1.0 - av) * ev;
-            v2 = av * v2 + (1.0 - av) * v1;
-            let vg = kv * (v2 + 3f64.sqrt() * (v1 - v2));
-            w1 = aw * w1 + (1.0 - aw) * ew;
-            w2 = aw * w2 + (1.0 - aw) * w1;
-            let wg = kw * (w2 + 3f64.sqrt() * (w1 - w2));
-            p = ap * p + (1.0 - ap) * kp * ep;
-            // q_g = (s/V)/(1 + tp s) w_g: the lag state's derivative, over V.
-            let q_prev = qf;
-            qf = aq * qf + (1.0 - aq) * wg;
-            let qg = (wg - q_prev) / (tp * v);
-            let r_prev = rf;
-            rf = ar * rf + (1.0 - ar) * vg;
-            let rg = -(vg - r_prev) / (tr * v);
-            if k >= warm && (k - warm) % sub == 0 {
-                samples.push([u, vg, wg, p, qg, rg]);
+            let mut row = f.step(&fine, &mut rng);
+            for _ in 1..sub {
+                row = f.step(&fine, &mut rng);
             }
-            k += 1;
+            samples.push(row);
         }
         Ok(Dryden {
             dt_s: sample_dt_s,
@@ -373,6 +369,96 @@ impl Dryden {
     /// The sample step, s.
     pub fn sample_dt_s(&self) -> f64 {
         self.dt_s
+    }
+}
+
+/// Dryden filter gains and time constants (see [`Dryden::new`]).
+#[derive(Debug, Clone, Copy)]
+struct DrydenGains {
+    su: f64,
+    kv: f64,
+    kw: f64,
+    kp: f64,
+    tu: f64,
+    tv: f64,
+    tw: f64,
+    tp: f64,
+    tr: f64,
+    v: f64,
+}
+
+/// The discrete filter coefficients at one step.
+#[derive(Debug, Clone, Copy)]
+struct DrydenStep {
+    g: DrydenGains,
+    noise_sd: f64,
+    au: f64,
+    bu: f64,
+    av: f64,
+    aw: f64,
+    ap: f64,
+    aq: f64,
+    ar: f64,
+}
+
+impl DrydenGains {
+    fn at_step(&self, dt: f64) -> DrydenStep {
+        let lag = |tau: f64| (-dt / tau).exp();
+        let au = lag(self.tu);
+        DrydenStep {
+            g: *self,
+            // Unit white noise of one-sided PSD 1 over omega: variance pi/dt per held sample.
+            noise_sd: (core::f64::consts::PI / dt).sqrt(),
+            au,
+            bu: self.su * (1.0 - au * au).sqrt(),
+            av: lag(self.tv),
+            aw: lag(self.tw),
+            ap: lag(self.tp),
+            aq: lag(self.tp),
+            ar: lag(self.tr),
+        }
+    }
+}
+
+/// Filter states: u (AR(1)), v and w (two cascaded lags and a lead), p, and the lag states
+/// whose derivatives give q and r.
+#[derive(Debug, Clone, Copy, Default)]
+struct DrydenFilters {
+    u: f64,
+    v1: f64,
+    v2: f64,
+    w1: f64,
+    w2: f64,
+    p: f64,
+    qf: f64,
+    rf: f64,
+}
+
+impl DrydenFilters {
+    /// One step; returns [u, v, w, p, q, r].
+    #[inline]
+    fn step(&mut self, c: &DrydenStep, rng: &mut Rng) -> [f64; 6] {
+        let g = &c.g;
+        let (ev, ew) = rng.normal_pair();
+        let (ep, eu) = rng.normal_pair();
+        let (ev, ew, ep) = (c.noise_sd * ev, c.noise_sd * ew, c.noise_sd * ep);
+        self.u = c.au * self.u + c.bu * eu;
+        // v, w: two cascaded lags of tau = L/V and the lead (1 + sqrt(3) tau s).
+        self.v1 = c.av * self.v1 + (1.0 - c.av) * ev;
+        self.v2 = c.av * self.v2 + (1.0 - c.av) * self.v1;
+        let vg = g.kv * (self.v2 + 3f64.sqrt() * (self.v1 - self.v2));
+        self.w1 = c.aw * self.w1 + (1.0 - c.aw) * ew;
+        self.w2 = c.aw * self.w2 + (1.0 - c.aw) * self.w1;
+        let wg = g.kw * (self.w2 + 3f64.sqrt() * (self.w1 - self.w2));
+        self.p = c.ap * self.p + (1.0 - c.ap) * g.kp * ep;
+        // q_g = (s/V)/(1 + tp s) w_g: the lag state's derivative, over V.
+        let q_prev = self.qf;
+        self.qf = c.aq * self.qf + (1.0 - c.aq) * wg;
+        let qg = (wg - q_prev) / (g.tp * g.v);
+        let r_prev = self.rf;
+        self.rf = c.ar * self.rf + (1.0 - c.ar) * vg;
+        let rg = -(vg - r_prev) / (g.tr * g.v);
+        [self.u, vg, wg, self.p, qg, rg]
     }
 }
 

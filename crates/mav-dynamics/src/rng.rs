@@ -34,6 +34,15 @@ impl Rng {
         lo + (hi - lo) * self.uniform()
     }
 
+    /// Two independent standard normal deviates (both values of one Box-Muller draw).
+    pub fn normal_pair(&mut self) -> (f64, f64) {
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (2.0 * core::f64::consts::PI * u2).sin_cos();
+        (r * c, r * s)
+    }
+
     /// Standard normal deviate.
     pub fn normal(&mut self) -> f64 {
         let u1 = 1.0 - self.uniform(); // (0, 1]
