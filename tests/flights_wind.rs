@@ -30,6 +30,31 @@ fn level_start(trims: &ProfileTrims, w: [f64; 3]) -> mav::dynamics::State {
     trimmed_in_wind(&s, wind(w))
 }
 
+/// The altitude hold at 100 m (heading and bank loops on) from the still-air level trim moved
+/// into the constant wind `w`, flown for `duration_s` with `laws`.
+fn hold_in_wind(w: [f64; 3], duration_s: f64, laws: &Laws) -> Flight<HoldMode> {
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let acw = ac.with_wind(ConstantWind {
+        velocity_ned: wind(w),
+    });
+    let loops = LoopSet {
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    fly_with(
+        &acw,
+        &level_start(&trims, w),
+        hold_schedule(&trims.level, 100.0, loops, None),
+        HoldMode::Hold,
+        None,
+        &options(duration_s),
+        laws,
+    )
+    .unwrap()
+}
+
 fn options(duration_s: f64) -> SimOptions {
     SimOptions {
         duration_s,
@@ -59,27 +84,8 @@ fn fact_fixed_thrust_cannot_hold_a_downdraft() {
         (1.0..1.3).contains(&(extra / closed_form)),
         "trim {extra} N vs m g sin(gamma) {closed_form} N"
     );
-    let ac = thesis_aircraft();
-    let trims = profile_trims(&ac, 100.0).unwrap();
     let w = [0.0, 0.0, 2.75];
-    let acw = ac.clone().with_wind(ConstantWind {
-        velocity_ned: wind(w),
-    });
-    let loops = LoopSet {
-        heading: true,
-        bank: true,
-        ..LoopSet::NONE
-    };
-    let f = fly_with(
-        &acw,
-        &level_start(&trims, w),
-        hold_schedule(&trims.level, 100.0, loops, None),
-        HoldMode::Hold,
-        None,
-        &options(60.0),
-        &Laws::THESIS,
-    )
-    .unwrap();
+    let f = hold_in_wind(w, 60.0, &Laws::THESIS);
     let m = metrics(&f, 0.0);
     eprintln!(
         "fixed thrust in downdraft: {m:?} stop {:?}",
@@ -101,22 +107,13 @@ fn fact_fixed_thrust_cannot_hold_a_downdraft() {
         lateral: Lateral::Heading,
         ..Laws::beyond_thesis()
     };
-    let f = fly_with(
-        &acw,
-        &level_start(&trims, w),
-        hold_schedule(&trims.level, 100.0, loops, None),
-        HoldMode::Hold,
-        None,
-        &options(100.0),
-        &laws,
-    )
-    .unwrap();
+    let f = hold_in_wind(w, 100.0, &laws);
     let m = metrics(&f, 40.0);
     let t_end = f.recording.samples.last().unwrap().controls.thrust_n;
     eprintln!("airspeed on thrust in downdraft: {m:?}, final thrust {t_end}");
     assert_eq!(f.recording.stop, StopReason::Time);
     assert!(m.max_altitude_error_m < 1.0, "{}", m.max_altitude_error_m);
-    let dt = t_end - trims.level.controls.thrust_n;
+    let dt = t_end - level.controls.thrust_n;
     assert!(
         (dt / extra - 1.0).abs() < 0.05,
         "extra thrust {dt} N vs {extra} N"
@@ -127,27 +124,8 @@ fn fact_fixed_thrust_cannot_hold_a_downdraft() {
 /// 350 m in the 100 s it takes to fly 1500 m through the air.
 #[test]
 fn fact_heading_hold_drifts_in_crosswind() {
-    let ac = thesis_aircraft();
-    let trims = profile_trims(&ac, 100.0).unwrap();
     let w = [0.0, 3.5, 0.0];
-    let acw = ac.clone().with_wind(ConstantWind {
-        velocity_ned: wind(w),
-    });
-    let loops = LoopSet {
-        heading: true,
-        bank: true,
-        ..LoopSet::NONE
-    };
-    let f = fly_with(
-        &acw,
-        &level_start(&trims, w),
-        hold_schedule(&trims.level, 100.0, loops, None),
-        HoldMode::Hold,
-        None,
-        &options(100.0),
-        &Laws::THESIS,
-    )
-    .unwrap();
+    let f = hold_in_wind(w, 100.0, &Laws::THESIS);
     let m = metrics(&f, 0.0);
     eprintln!("heading hold in crosswind: {m:?}");
     // 1500 m through the air (north), 3.5 m/s x 100 s = 350 m east (2 %).
@@ -166,27 +144,8 @@ fn fact_heading_hold_drifts_in_crosswind() {
 /// < 10 m over 1500 m (thesis Fig 4.19: "within 10 m over 1500 m").
 #[test]
 fn beyond_thesis_altitude_and_track_hold_in_full_wind() {
-    let ac = thesis_aircraft();
-    let trims = profile_trims(&ac, 100.0).unwrap();
     let w = THESIS_WIND_NED;
-    let acw = ac.clone().with_wind(ConstantWind {
-        velocity_ned: wind(w),
-    });
-    let loops = LoopSet {
-        heading: true,
-        bank: true,
-        ..LoopSet::NONE
-    };
-    let f = fly_with(
-        &acw,
-        &level_start(&trims, w),
-        hold_schedule(&trims.level, 100.0, loops, None),
-        HoldMode::Hold,
-        None,
-        &options(100.0),
-        &Laws::beyond_thesis(),
-    )
-    .unwrap();
+    let f = hold_in_wind(w, 100.0, &Laws::beyond_thesis());
     let m = metrics(&f, 20.0);
     eprintln!("beyond thesis, full wind: {m:?}");
     assert_eq!(f.recording.stop, StopReason::Time);
