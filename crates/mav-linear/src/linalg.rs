@@ -104,12 +104,24 @@ pub(crate) fn poly_roots(coeffs: &[f64]) -> Result<Vec<C64>> {
     eigenvalues(&comp)
 }
 
+/// `|z|`: `sqrt(re^2 + im^2)` where that neither overflows nor underflows, `hypot` otherwise
+/// (the same value to rounding, at a fraction of the cost on the hot paths).
+#[inline]
+pub(crate) fn modulus(z: C64) -> f64 {
+    let s = z.re * z.re + z.im * z.im;
+    if s.is_finite() && s >= f64::MIN_POSITIVE {
+        s.sqrt()
+    } else {
+        z.norm()
+    }
+}
+
 /// Sorts roots by the crate's stated rule: ascending modulus, then ascending real part,
 /// then the member with positive imaginary part first.
 pub(crate) fn sort_roots(r: &mut [C64]) {
     r.sort_by(|a, b| {
-        a.norm()
-            .total_cmp(&b.norm())
+        modulus(*a)
+            .total_cmp(&modulus(*b))
             .then(a.re.total_cmp(&b.re))
             .then(b.im.total_cmp(&a.im))
     });
@@ -120,13 +132,20 @@ pub(crate) fn sort_roots(r: &mut [C64]) {
 /// and the pair is replaced by its mean.
 pub(crate) fn symmetrize(r: &mut [C64], tol: f64) {
     let n = r.len();
-    let mut used = vec![false; n];
+    let mut stack = [false; 32];
+    let mut heap = Vec::new();
+    let used: &mut [bool] = if n <= stack.len() {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, false);
+        &mut heap
+    };
     for i in 0..n {
         if used[i] {
             continue;
         }
         let z = r[i];
-        if z.im.abs() <= tol * (1.0 + z.norm()) {
+        if z.im.abs() <= tol * (1.0 + modulus(z)) {
             r[i] = C64::new(z.re, 0.0);
             used[i] = true;
             continue;
@@ -137,7 +156,7 @@ pub(crate) fn symmetrize(r: &mut [C64], tol: f64) {
             if used[j] || w.im * z.im >= 0.0 {
                 continue;
             }
-            let d = (w - z.conj()).norm();
+            let d = modulus(w - z.conj());
             if d < best_d {
                 best_d = d;
                 best = Some(j);

@@ -18,42 +18,31 @@ use crate::linalg::C64;
 /// Largest state dimension handled here (larger systems go through faer).
 pub(crate) const MAX: usize = 12;
 
-/// Row stride of [`Mat`]: a power of two >= `MAX`, so that masked indices are provably in
-/// bounds and the kernels' inner loops carry no bounds checks.
-const STRIDE: usize = 16;
-const MASK: usize = STRIDE - 1;
-const _: () = assert!(MAX <= STRIDE && STRIDE.is_power_of_two());
-
 /// Row-major n x n matrix in a fixed buffer (callers keep `i, j < n <= MAX`).
 #[derive(Clone, Copy)]
 pub(crate) struct Mat {
     pub(crate) n: usize,
-    a: [f64; STRIDE * STRIDE],
+    a: [[f64; MAX]; MAX],
 }
 
 impl Mat {
     pub(crate) fn zeros(n: usize) -> Self {
         Self {
             n,
-            a: [0.0; STRIDE * STRIDE],
+            a: [[0.0; MAX]; MAX],
         }
     }
     #[inline(always)]
-    fn index(i: usize, j: usize) -> usize {
-        debug_assert!(i < MAX && j < MAX);
-        (i & MASK) * STRIDE + (j & MASK)
-    }
-    #[inline(always)]
     pub(crate) fn at(&self, i: usize, j: usize) -> f64 {
-        self.a[Self::index(i, j)]
+        self.a[i][j]
     }
     #[inline(always)]
     pub(crate) fn set(&mut self, i: usize, j: usize, v: f64) {
-        self.a[Self::index(i, j)] = v;
+        self.a[i][j] = v;
     }
     #[inline(always)]
     fn get_mut(&mut self, i: usize, j: usize) -> &mut f64 {
-        &mut self.a[Self::index(i, j)]
+        &mut self.a[i][j]
     }
 }
 
@@ -314,10 +303,9 @@ fn hqr(m: &mut Mat, wr: &mut [f64], wi: &mut [f64]) -> bool {
     true
 }
 
-/// Eigenvalues of a general small matrix (copied), written into `out[..n]`.
-pub(crate) fn eigenvalues(m: &Mat, out: &mut [C64]) -> bool {
-    let n = m.n;
-    let mut w = *m;
+/// Eigenvalues of a general small matrix (consumed), written into `out[..n]`.
+pub(crate) fn eigenvalues(mut w: Mat, out: &mut [C64]) -> bool {
+    let n = w.n;
     balance(&mut w);
     hessenberg(&mut w);
     let mut wr = [0.0; MAX];
@@ -370,7 +358,7 @@ pub(crate) fn siso_zeros(
         }
     }
     if r == 0 {
-        return eigenvalues(&az, out);
+        return eigenvalues(az, out);
     }
     // Householder QR of R^T (n x r): Q = H_0 ... H_(r-1); null space = Q[:, r..n]
     let mut q = Mat::zeros(n);
@@ -431,7 +419,7 @@ pub(crate) fn siso_zeros(
             zmat.set(ii, jj, s);
         }
     }
-    eigenvalues(&zmat, out)
+    eigenvalues(zmat, out)
 }
 
 #[cfg(test)]
@@ -460,7 +448,7 @@ mod tests {
                     }
                 }
                 let mut ours = vec![C64::new(0.0, 0.0); n];
-                assert!(eigenvalues(&m, &mut ours));
+                assert!(eigenvalues(m, &mut ours));
                 let d = DMatrix::from_fn(n, n, |i, j| m.at(i, j));
                 let theirs = crate::linalg::eigenvalues(&d).unwrap();
                 let big = theirs.iter().map(|z| z.norm()).fold(0.0, f64::max);

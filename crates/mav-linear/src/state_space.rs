@@ -290,7 +290,7 @@ impl StateSpace {
         let n = self.n_states();
         if n <= small::MAX {
             let mut out = vec![C64::new(0.0, 0.0); n];
-            if small::eigenvalues(&self.small_a(), &mut out) {
+            if small::eigenvalues(self.small_a(), &mut out) {
                 return Ok(out);
             }
         }
