@@ -306,6 +306,37 @@ fn hqr(m: &mut Mat, wr: &mut [f64], wi: &mut [f64]) -> bool {
 /// Eigenvalues of a general small matrix (consumed), written into `out[..n]`.
 pub(crate) fn eigenvalues(mut w: Mat, out: &mut [C64]) -> bool {
     let n = w.n;
+    // 1x1 and 2x2 in closed form (the zero dynamics of most SISO pairs are this small):
+    // lambda = m +- sqrt(h^2 + b c), m = (a + d)/2, h = (a - d)/2, with the real pair
+    // computed as m + s and det / (m + s) to avoid cancellation.
+    if n == 1 {
+        out[0] = C64::new(w.at(0, 0), 0.0);
+        return true;
+    }
+    if n == 2 {
+        let (a, b, c, d) = (w.at(0, 0), w.at(0, 1), w.at(1, 0), w.at(1, 1));
+        let (m, h) = (0.5 * (a + d), 0.5 * (a - d));
+        let disc = h * h + b * c;
+        if !disc.is_finite() {
+            return false;
+        }
+        if disc >= 0.0 {
+            let big = m + disc.sqrt().copysign(m);
+            let det = a * d - b * c;
+            let small = if big != 0.0 {
+                det / big
+            } else {
+                m - disc.sqrt()
+            };
+            out[0] = C64::new(big, 0.0);
+            out[1] = C64::new(small, 0.0);
+        } else {
+            let im = (-disc).sqrt();
+            out[0] = C64::new(m, im);
+            out[1] = C64::new(m, -im);
+        }
+        return true;
+    }
     balance(&mut w);
     hessenberg(&mut w);
     let mut wr = [0.0; MAX];
