@@ -169,6 +169,15 @@ pub fn measure(state: &State, outputs: &Outputs) -> Measurements {
     }
 }
 
+/// The loops of the thesis's straight-flight modes (sec.8): altitude via delta_HT, heading via
+/// delta_VT and bank via delta_S.
+pub const ALTITUDE_HEADING_BANK: LoopSet = LoopSet {
+    altitude: true,
+    heading: true,
+    bank: true,
+    ..LoopSet::NONE
+};
+
 /// The combined profile's schedule: climb to `top_m`, cruise `cruise_s`, a half circle, and
 /// `return_s` back towards the start.
 pub fn combined_schedule(
@@ -177,12 +186,7 @@ pub fn combined_schedule(
     cruise_s: f64,
     return_s: f64,
 ) -> Vec<Mode<ProfileMode>> {
-    let hold = LoopSet {
-        altitude: true,
-        heading: true,
-        bank: true,
-        ..LoopSet::NONE
-    };
+    let hold = ALTITUDE_HEADING_BANK;
     let north = References {
         altitude_m: top_m,
         heading_rad: 0.0,
@@ -565,12 +569,7 @@ pub fn climb_schedule(
     rate_mps: f64,
     level_s: f64,
 ) -> Vec<Mode<ClimbMode>> {
-    let hold = LoopSet {
-        altitude: true,
-        heading: true,
-        bank: true,
-        ..LoopSet::NONE
-    };
+    let hold = ALTITUDE_HEADING_BANK;
     let at = |h| References {
         altitude_m: h,
         ..Default::default()

@@ -329,21 +329,23 @@ impl FlowAngles {
         }
     }
 
-    /// From the air-relative body velocity, consistent with `alpha = atan2(w, u)` and
-    /// `beta = asin(v / V)` (`beta = 0` at zero airspeed). Where the velocity has no x-z
-    /// component the angles are not defined by it and `alpha_rad`, `beta_rad` are used.
+    /// From the air-relative body velocity `[u, v, w]` and the air data computed from it
+    /// (`air.airspeed_mps = |v|`, `alpha = atan2(w, u)`, `beta = asin(v / V)`, 0 at zero
+    /// airspeed). Where the velocity has no x-z component the angles are not defined by it
+    /// and `air.alpha_rad`, `air.beta_rad` are used.
     #[inline]
-    pub fn from_body_velocity(u: f64, v: f64, w: f64, alpha_rad: f64, beta_rad: f64) -> Self {
+    pub fn from_body_velocity(velocity: [f64; 3], air: &AirData) -> Self {
+        let [u, v, w] = velocity;
         let vxz2 = u * u + w * w;
-        if vxz2 > 0.0 && vxz2.is_finite() && v.is_finite() {
+        let speed = air.airspeed_mps;
+        if vxz2 > 0.0 && vxz2.is_finite() && v.is_finite() && speed > 0.0 {
             let vxz = vxz2.sqrt();
-            let speed = (vxz2 + v * v).sqrt();
             FlowAngles {
                 alpha: (w / vxz, u / vxz),
-                beta: ((v / speed).clamp(-1.0, 1.0), vxz / speed),
+                beta: ((v / speed).clamp(-1.0, 1.0), (vxz / speed).min(1.0)),
             }
         } else {
-            Self::from_angles(alpha_rad, beta_rad)
+            Self::from_angles(air.alpha_rad, air.beta_rad)
         }
     }
 }
@@ -809,7 +811,7 @@ mod tests {
                 surfaces: Surfaces { delta_ht_rad: -0.05, delta_vt_rad: 0.01, delta_s_rad: 0.09 },
                 thrust_n,
             };
-            let fa = FlowAngles::from_body_velocity(u, v, w, alpha, beta);
+            let fa = FlowAngles::from_body_velocity([u, v, w], &input.air);
             let a = FlowAngles::from_angles(alpha, beta);
             for (x, y) in [fa.alpha, fa.beta].iter().zip([a.alpha, a.beta]) {
                 proptest::prop_assert!((x.0 - y.0).abs() < 1e-14 && (x.1 - y.1).abs() < 1e-14);
@@ -831,7 +833,16 @@ mod tests {
     fn analytic_flow_angles_fall_back_without_an_xz_velocity() {
         // Straight sideways: alpha = atan2(0, 0) = 0, beta = asin(1) = pi/2.
         let half_pi = core::f64::consts::FRAC_PI_2;
-        let f = FlowAngles::from_body_velocity(0.0, 3.0, 0.0, 0.0, half_pi);
+        let air = AirData {
+            airspeed_mps: 3.0,
+            alpha_rad: 0.0,
+            beta_rad: half_pi,
+            density_kgpm3: 1.225,
+            p_radps: 0.0,
+            q_radps: 0.0,
+            r_radps: 0.0,
+        };
+        let f = FlowAngles::from_body_velocity([0.0, 3.0, 0.0], &air);
         assert_eq!(f, FlowAngles::from_angles(0.0, half_pi));
         assert!((f.beta.0 - 1.0).abs() < 1e-15 && f.beta.1.abs() < 1e-15);
     }

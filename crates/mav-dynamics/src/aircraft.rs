@@ -173,8 +173,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             thrust_n: u.thrust_n,
         };
         // sin/cos of alpha and beta from the velocity components (no trigonometric calls).
-        let angles =
-            FlowAngles::from_body_velocity(v_rel.x, v_rel.y, v_rel.z, air.alpha_rad, air.beta_rad);
+        let angles = FlowAngles::from_body_velocity([v_rel.x, v_rel.y, v_rel.z], &input.air);
         let aero = self
             .aero
             .evaluate_with_angles(&input, &angles)
