@@ -356,25 +356,90 @@ impl Curve {
     /// [`RangeError`] when `x` is outside the range and the policy is [`OutOfRange::Error`].
     #[inline(always)]
     pub fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
-        let [lo, hi] = self.range();
-        let in_range = (lo..=hi).contains(&x);
-        let (arg, held) = if in_range {
-            (x, false)
-        } else {
-            match self.out_of_range() {
-                OutOfRange::Extrapolate => (x, false),
-                OutOfRange::Clamp => (x.clamp(lo, hi), true),
-                OutOfRange::Error => return Err(RangeError { x, lo, hi }),
-            }
-        };
-        let (value, slope) = match self {
+        apply_range(x, self.range(), self.out_of_range(), |arg| match self {
             Curve::Polynomial(p) => p.value_and_slope(arg),
             Curve::Table(t) => t.value_and_slope(arg),
+        })
+    }
+}
+
+/// The out-of-range policy around an evaluation `f(arg) = (value, slope)`.
+#[inline(always)]
+fn apply_range(
+    x: f64,
+    [lo, hi]: [f64; 2],
+    policy: OutOfRange,
+    f: impl FnOnce(f64) -> (f64, f64),
+) -> Result<CurveValue, RangeError> {
+    let in_range = x >= lo && x <= hi;
+    let (arg, held) = if in_range {
+        (x, false)
+    } else {
+        match policy {
+            OutOfRange::Extrapolate => (x, false),
+            OutOfRange::Clamp => (x.clamp(lo, hi), true),
+            OutOfRange::Error => return Err(RangeError { x, lo, hi }),
+        }
+    };
+    let (value, slope) = f(arg);
+    Ok(CurveValue {
+        value,
+        slope: if held { 0.0 } else { slope },
+        in_range,
+    })
+}
+
+/// A curve the aerodynamic model can evaluate: a [`Curve`], or one compiled for the hot path.
+pub(crate) trait Eval {
+    /// As [`Curve::eval`].
+    fn eval(&self, x: f64) -> Result<CurveValue, RangeError>;
+}
+
+impl Eval for &Curve {
+    #[inline(always)]
+    fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
+        Curve::eval(self, x)
+    }
+}
+
+/// A polynomial curve of degree at most 3 compiled for the hot path: the coefficients padded
+/// with zeros to a cubic (the padded Horner steps add exact zeros, so the value is the
+/// polynomial's to rounding), the slope's coefficients `[a1, 2 a2, 3 a3]` precomputed, the
+/// range and policy inline. No length dispatch, no indirection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Cubic {
+    value: [f64; 4],
+    slope: [f64; 3],
+    range: [f64; 2],
+    out_of_range: OutOfRange,
+}
+
+impl Cubic {
+    /// The compiled form of a polynomial of degree <= 3; `None` for other curves.
+    pub(crate) fn compile(curve: &Curve) -> Option<Self> {
+        let Curve::Polynomial(p) = curve else {
+            return None;
         };
-        Ok(CurveValue {
-            value,
-            slope: if held { 0.0 } else { slope },
-            in_range,
+        if p.coefficients.len() > 4 {
+            return None;
+        }
+        let mut a = [0.0; 4];
+        a[..p.coefficients.len()].copy_from_slice(&p.coefficients);
+        Some(Cubic {
+            value: a,
+            slope: [a[1], 2.0 * a[2], 3.0 * a[3]],
+            range: p.range,
+            out_of_range: p.out_of_range,
+        })
+    }
+}
+
+impl Eval for Cubic {
+    #[inline(always)]
+    fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
+        let ([a0, a1, a2, a3], [d0, d1, d2]) = (self.value, self.slope);
+        apply_range(x, self.range, self.out_of_range, |x| {
+            (a0 + x * (a1 + x * (a2 + x * a3)), d0 + x * (d1 + x * d2))
         })
     }
 }
@@ -467,6 +532,39 @@ mod tests {
             proptest::prop_assert!((v - v_ref).abs() <= 1e-13 * scale, "value {v} vs {v_ref}");
             proptest::prop_assert!((s - s_ref).abs() <= 1e-13 * scale * 8.0, "slope {s} vs {s_ref}");
         }
+    }
+
+    proptest::proptest! {
+        /// A compiled cubic is its polynomial, with the same range handling under each policy
+        /// (value to rounding, slope, in-range flag, the same error).
+        #[test]
+        fn compiled_cubic_is_the_curve(
+            a in proptest::collection::vec(-10.0f64..10.0, 1..5),
+            x in -3.0f64..3.0,
+            policy in proptest::sample::select(vec![
+                OutOfRange::Clamp, OutOfRange::Extrapolate, OutOfRange::Error,
+            ]),
+        ) {
+            let curve = Curve::polynomial(&a, [-1.0, 2.0], policy).unwrap();
+            let cubic = Cubic::compile(&curve).unwrap();
+            let scale: f64 = 1.0 + a.iter().map(|c| c.abs()).sum::<f64>() * 27.0;
+            match (Eval::eval(&cubic, x), curve.eval(x)) {
+                (Ok(c), Ok(r)) => {
+                    proptest::prop_assert!((c.value - r.value).abs() <= 1e-15 * scale);
+                    proptest::prop_assert!((c.slope - r.slope).abs() <= 1e-15 * scale);
+                    proptest::prop_assert_eq!(c.in_range, r.in_range);
+                }
+                (Err(c), Err(r)) => proptest::prop_assert_eq!(c, r),
+                (c, r) => proptest::prop_assert!(false, "compiled {:?}, curve {:?}", c, r),
+            }
+        }
+    }
+
+    #[test]
+    fn only_polynomials_up_to_cubics_compile() {
+        let quartic = Curve::polynomial(&[1.0; 5], [0.0, 1.0], OutOfRange::Clamp).unwrap();
+        let table = Curve::table(&[0.0, 1.0], &[0.0, 2.0], OutOfRange::Clamp).unwrap();
+        assert!(Cubic::compile(&quartic).is_none() && Cubic::compile(&table).is_none());
     }
 
     #[test]

@@ -5,6 +5,7 @@ mod curve;
 mod error;
 mod model;
 pub mod thesis;
+mod trig;
 mod vehicle;
 
 pub use axes::{
@@ -15,8 +16,8 @@ pub use curve::{
 };
 pub use error::AeroError;
 pub use model::{
-    AeroInput, AeroModel, AeroOutput, AeroSpec, AirData, Breakdown, ComponentBuildUp, DuctFlow,
-    DuctFlowLaw, DuctSurface, Envelope, EnvelopeFlags, FlowAngles, Motor, ReferenceGeometry,
-    Stators, Surfaces, WingBody,
+    AeroInput, AeroModel, AeroOutput, AeroSpec, AirAngles, AirData, Breakdown, ComponentBuildUp,
+    DuctFlow, DuctFlowLaw, DuctSurface, Envelope, EnvelopeFlags, FlowAngles, Motor,
+    ReferenceGeometry, Stators, Surfaces, WingBody,
 };
 pub use vehicle::{Inertia, MassProperties, Vehicle};

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::AeroError;
 use crate::axes::{BodyVector, Wrench, stability_to_body, wind_to_body};
-use crate::curve::{Curve, CurveValue, RangeError};
+use crate::curve::{Cubic, Curve, CurveValue, Eval, RangeError};
 
 /// Air-relative flight condition at the centre of gravity.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -301,16 +301,9 @@ pub struct AeroOutput {
     pub envelope: EnvelopeFlags,
 }
 
-/// Sines and cosines of the angle of attack and sideslip of an [`AirData`], for callers that
-/// have them without trigonometric calls: from the air-relative body velocity `(u, v, w)`,
-///
-/// ```text
-/// V_xz = sqrt(u^2 + w^2),  cos a = u / V_xz,  sin a = w / V_xz   (a = atan2(w, u))
-/// V = sqrt(u^2 + v^2 + w^2),  sin b = v / V,  cos b = V_xz / V   (b = asin(v / V))
-/// ```
-///
-/// (a 6-DOF model evaluates the aerodynamics four times per RK4 step, and two `sin_cos`
-/// calls are a fifth of it).
+/// Sines and cosines of the angle of attack and sideslip of an [`AirData`] (a 6-DOF model
+/// evaluates the aerodynamics four times per RK4 step, and two `sin_cos` calls were a fifth of
+/// it; [`AirAngles::from_body_velocity`] has them from the velocity without trigonometry).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlowAngles {
     /// `(sin alpha, cos alpha)`.
@@ -328,24 +321,56 @@ impl FlowAngles {
             beta: beta_rad.sin_cos(),
         }
     }
+}
 
-    /// From the air-relative body velocity `[u, v, w]` and the air data computed from it
-    /// (`air.airspeed_mps = |v|`, `alpha = atan2(w, u)`, `beta = asin(v / V)`, 0 at zero
-    /// airspeed). Where the velocity has no x-z component the angles are not defined by it
-    /// and `air.alpha_rad`, `air.beta_rad` are used.
+/// Airspeed, angle of attack and sideslip of an air-relative body velocity `(u, v, w)`, with
+/// their sines and cosines:
+///
+/// ```text
+/// V_xz = sqrt(u^2 + w^2),  V = sqrt(V_xz^2 + v^2)
+/// alpha = atan2(w, u),     sin a = w / V_xz,  cos a = u / V_xz
+/// beta = atan2(v, V_xz),   sin b = v / V,     cos b = V_xz / V    (= asin(v / V))
+/// ```
+///
+/// `atan2` is evaluated in straight-line arithmetic within two units in the last place of the
+/// platform's. At zero airspeed both angles are 0; where the velocity has no x-z component the
+/// sines and cosines come from the angles (alpha = atan2(0, 0), beta = +-pi/2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirAngles {
+    /// `V = |(u, v, w)|`, m/s.
+    pub airspeed_mps: f64,
+    /// Angle of attack, rad.
+    pub alpha_rad: f64,
+    /// Sideslip, rad.
+    pub beta_rad: f64,
+    /// Their sines and cosines.
+    pub flow: FlowAngles,
+}
+
+impl AirAngles {
+    /// From the air-relative body velocity `[u, v, w]`, m/s (see the type's docs).
     #[inline]
-    pub fn from_body_velocity(velocity: [f64; 3], air: &AirData) -> Self {
+    pub fn from_body_velocity(velocity: [f64; 3]) -> Self {
         let [u, v, w] = velocity;
         let vxz2 = u * u + w * w;
-        let speed = air.airspeed_mps;
-        if vxz2 > 0.0 && vxz2.is_finite() && v.is_finite() && speed > 0.0 {
-            let vxz = vxz2.sqrt();
+        let vxz = vxz2.sqrt();
+        let speed = (vxz2 + v * v).sqrt();
+        let alpha_rad = crate::trig::atan2(w, u);
+        let beta_rad = crate::trig::atan2(v, vxz);
+        let flow = if vxz > 0.0 && speed < f64::INFINITY {
+            let (inv_xz, inv_v) = (1.0 / vxz, 1.0 / speed);
             FlowAngles {
-                alpha: (w / vxz, u / vxz),
-                beta: ((v / speed).clamp(-1.0, 1.0), (vxz / speed).min(1.0)),
+                alpha: (w * inv_xz, u * inv_xz),
+                beta: ((v * inv_v).clamp(-1.0, 1.0), (vxz * inv_v).min(1.0)),
             }
         } else {
-            Self::from_angles(air.alpha_rad, air.beta_rad)
+            FlowAngles::from_angles(alpha_rad, beta_rad)
+        };
+        AirAngles {
+            airspeed_mps: speed,
+            alpha_rad,
+            beta_rad,
+            flow,
         }
     }
 }
@@ -360,7 +385,7 @@ pub trait AeroModel {
 
     /// [`AeroModel::evaluate`] with the sines and cosines of `input.air.alpha_rad` and
     /// `beta_rad` supplied by the caller (they must be those of the same angles, e.g.
-    /// [`FlowAngles::from_body_velocity`]). Models that use them skip their trigonometric
+    /// [`AirAngles::from_body_velocity`]). Models that use them skip their trigonometric
     /// calls; the default ignores them.
     ///
     /// # Errors
@@ -397,6 +422,69 @@ impl<M: AeroModel + ?Sized> AeroModel for &M {
 #[serde(try_from = "AeroSpec", into = "AeroSpec")]
 pub struct ComponentBuildUp {
     spec: AeroSpec,
+    /// The spec's curves compiled for the hot path, when every one is a polynomial of degree
+    /// <= 3 (the thesis's are); otherwise the spec's curves are evaluated as they are.
+    compiled: Option<CurveSet<Cubic>>,
+}
+
+/// The curves of a build-up by role: the spec's own (`&Curve`) or compiled ([`Cubic`]).
+#[derive(Debug, Clone, PartialEq)]
+struct CurveSet<C> {
+    /// Wing-body lift, drag, pitch (alpha); side, roll, yaw (beta).
+    wing_body: [C; 6],
+    horizontal_tail: SurfaceCurves<C>,
+    vertical_tail: SurfaceCurves<C>,
+    /// Stator drag and roll.
+    stators: [C; 2],
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct SurfaceCurves<C> {
+    lift: C,
+    drag: C,
+    moment: Option<C>,
+}
+
+impl<'a> CurveSet<&'a Curve> {
+    fn of(spec: &'a AeroSpec) -> Self {
+        let wb = &spec.wing_body;
+        let surface = |s: &'a DuctSurface| SurfaceCurves {
+            lift: &s.lift,
+            drag: &s.drag,
+            moment: s.moment.as_ref(),
+        };
+        CurveSet {
+            wing_body: [&wb.lift, &wb.drag, &wb.pitch, &wb.side, &wb.roll, &wb.yaw],
+            horizontal_tail: surface(&spec.horizontal_tail),
+            vertical_tail: surface(&spec.vertical_tail),
+            stators: [&spec.stators.drag, &spec.stators.roll],
+        }
+    }
+
+    /// Every curve compiled, or `None` if one cannot be.
+    fn compile(&self) -> Option<CurveSet<Cubic>> {
+        let all = |cs: &[&Curve]| {
+            cs.iter()
+                .map(|c| Cubic::compile(c))
+                .collect::<Option<Vec<_>>>()
+        };
+        let surface = |s: &SurfaceCurves<&Curve>| -> Option<SurfaceCurves<Cubic>> {
+            Some(SurfaceCurves {
+                lift: Cubic::compile(s.lift)?,
+                drag: Cubic::compile(s.drag)?,
+                moment: match s.moment {
+                    Some(m) => Some(Cubic::compile(m)?),
+                    None => None,
+                },
+            })
+        };
+        Some(CurveSet {
+            wing_body: all(&self.wing_body)?.try_into().ok()?,
+            horizontal_tail: surface(&self.horizontal_tail)?,
+            vertical_tail: surface(&self.vertical_tail)?,
+            stators: all(&self.stators)?.try_into().ok()?,
+        })
+    }
 }
 
 impl TryFrom<AeroSpec> for ComponentBuildUp {
@@ -458,7 +546,7 @@ fn outside(r: [f64; 2], x: f64) -> bool {
 }
 
 #[inline(always)]
-fn eval(curve: &Curve, x: f64, quantity: &'static str) -> Result<CurveValue, AeroError> {
+fn eval<C: Eval>(curve: &C, x: f64, quantity: &'static str) -> Result<CurveValue, AeroError> {
     curve.eval(x).map_err(|e: RangeError| e.named(quantity))
 }
 
@@ -518,7 +606,8 @@ impl ComponentBuildUp {
             "aero.motor.torque_per_thrust_m",
             spec.motor.torque_per_thrust_m,
         )?;
-        Ok(ComponentBuildUp { spec })
+        let compiled = CurveSet::of(&spec).compile();
+        Ok(ComponentBuildUp { spec, compiled })
     }
 
     /// The description this model was built from.
@@ -611,27 +700,58 @@ impl ComponentBuildUp {
         input: &AeroInput,
         angles: &FlowAngles,
     ) -> Result<Breakdown, AeroError> {
+        match &self.compiled {
+            Some(curves) => self.build_up(curves, input, angles),
+            None => self.build_up(&CurveSet::of(&self.spec), input, angles),
+        }
+    }
+
+    /// The build-up on a set of the spec's curves (as they are, or compiled).
+    #[inline(always)]
+    fn build_up<C: Eval>(
+        &self,
+        curves: &CurveSet<C>,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<Breakdown, AeroError> {
         let AeroInput {
             air,
             surfaces: d,
             thrust_n,
         } = *input;
-        for (quantity, value) in [
-            ("airspeed_mps", air.airspeed_mps),
-            ("alpha_rad", air.alpha_rad),
-            ("beta_rad", air.beta_rad),
-            ("density_kgpm3", air.density_kgpm3),
-            ("p_radps", air.p_radps),
-            ("q_radps", air.q_radps),
-            ("r_radps", air.r_radps),
-            ("delta_ht_rad", d.delta_ht_rad),
-            ("delta_vt_rad", d.delta_vt_rad),
-            ("delta_s_rad", d.delta_s_rad),
-            ("thrust_n", thrust_n),
-        ] {
-            if !value.is_finite() {
-                return Err(AeroError::NonFiniteInput { quantity, value });
-            }
+        let values = [
+            air.airspeed_mps,
+            air.alpha_rad,
+            air.beta_rad,
+            air.density_kgpm3,
+            air.p_radps,
+            air.q_radps,
+            air.r_radps,
+            d.delta_ht_rad,
+            d.delta_vt_rad,
+            d.delta_s_rad,
+            thrust_n,
+        ];
+        // One branch for all; the name is looked up only on failure.
+        if !values.iter().fold(true, |all, v| all & v.is_finite()) {
+            const NAMES: [&str; 11] = [
+                "airspeed_mps",
+                "alpha_rad",
+                "beta_rad",
+                "density_kgpm3",
+                "p_radps",
+                "q_radps",
+                "r_radps",
+                "delta_ht_rad",
+                "delta_vt_rad",
+                "delta_s_rad",
+                "thrust_n",
+            ];
+            let k = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            return Err(AeroError::NonFiniteInput {
+                quantity: NAMES[k],
+                value: values[k],
+            });
         }
         if air.airspeed_mps < 0.0 {
             return Err(AeroError::OutOfRange {
@@ -660,12 +780,13 @@ impl ComponentBuildUp {
 
         // Wing-body: forces in wind axes, moments in stability axes (eqs 3.1-3.3, 3.9-3.11).
         let wb = &s.wing_body;
-        let cl = eval(&wb.lift, alpha, "alpha")?;
-        let cd = eval(&wb.drag, alpha, "alpha")?;
-        let cm = eval(&wb.pitch, alpha, "alpha")?;
-        let cy = eval(&wb.side, beta, "beta")?;
-        let croll = eval(&wb.roll, beta, "beta")?;
-        let cn = eval(&wb.yaw, beta, "beta")?;
+        let [c_lift, c_drag, c_pitch, c_side, c_roll, c_yaw] = &curves.wing_body;
+        let cl = eval(c_lift, alpha, "alpha")?;
+        let cd = eval(c_drag, alpha, "alpha")?;
+        let cm = eval(c_pitch, alpha, "alpha")?;
+        let cy = eval(c_side, beta, "beta")?;
+        let croll = eval(c_roll, beta, "beta")?;
+        let cn = eval(c_yaw, beta, "beta")?;
         let force_wind = BodyVector::new(-cd.value * qs, cy.value * qs, -cl.value * qs);
         // Strip-theory roll and yaw damping in stability axes (App. B3, eqs B.50-B.55).
         let (sa, ca) = sca;
@@ -689,22 +810,36 @@ impl ComponentBuildUp {
         let v_rate = v.max(s.rate_min_airspeed_mps);
         let ht = &s.horizontal_tail;
         let a_h = d.delta_ht_rad + air.q_radps * ht.arm_m / v_rate;
-        let (ht_lift, ht_drag, ht_moment) =
-            surface(ht, d.delta_ht_rad, a_h, qt_s, span, "delta_ht")?;
+        let (ht_lift, ht_drag, ht_moment) = surface(
+            &curves.horizontal_tail,
+            ht.arm_m,
+            d.delta_ht_rad,
+            a_h,
+            qt_s,
+            span,
+            "delta_ht",
+        )?;
         let horizontal_tail = Wrench {
             force_n: BodyVector::new(-ht_drag, 0.0, -ht_lift),
             moment_nm: BodyVector::new(0.0, ht_moment, 0.0),
         };
         let vt = &s.vertical_tail;
         let a_v = d.delta_vt_rad + air.r_radps * vt.arm_m / v_rate;
-        let (vt_side, vt_drag, vt_moment) =
-            surface(vt, d.delta_vt_rad, a_v, qt_s, span, "delta_vt")?;
+        let (vt_side, vt_drag, vt_moment) = surface(
+            &curves.vertical_tail,
+            vt.arm_m,
+            d.delta_vt_rad,
+            a_v,
+            qt_s,
+            span,
+            "delta_vt",
+        )?;
         let vertical_tail = Wrench {
             force_n: BodyVector::new(-vt_drag, vt_side, 0.0),
             moment_nm: BodyVector::new(0.0, 0.0, vt_moment),
         };
-        let st_drag = eval(&s.stators.drag, d.delta_s_rad, "delta_s")?;
-        let st_roll = eval(&s.stators.roll, d.delta_s_rad, "delta_s")?;
+        let st_drag = eval(&curves.stators[0], d.delta_s_rad, "delta_s")?;
+        let st_roll = eval(&curves.stators[1], d.delta_s_rad, "delta_s")?;
         let stators = Wrench {
             force_n: BodyVector::new(-st_drag.value * qt_s, 0.0, 0.0),
             moment_nm: BodyVector::new(st_roll.value * qt_s * span, 0.0, 0.0),
@@ -739,8 +874,9 @@ impl ComponentBuildUp {
 
 /// Force along the surface normal, drag, and moment of a duct surface (see the module docs).
 #[inline(always)]
-fn surface(
-    s: &DuctSurface,
+fn surface<C: Eval>(
+    s: &SurfaceCurves<C>,
+    arm_m: f64,
     deflection: f64,
     incidence: f64,
     qt_s: f64,
@@ -752,9 +888,9 @@ fn surface(
     let moment = match &s.moment {
         Some(cm) => {
             let static_lift = eval(&s.lift, deflection, quantity)?.value * qt_s;
-            eval(cm, deflection, quantity)?.value * qt_s * span - s.arm_m * (lift - static_lift)
+            eval(cm, deflection, quantity)?.value * qt_s * span - arm_m * (lift - static_lift)
         }
-        None => -s.arm_m * lift,
+        None => -arm_m * lift,
     };
     Ok((lift, drag, moment))
 }
@@ -786,7 +922,8 @@ mod tests {
     use super::*;
 
     proptest::proptest! {
-        /// The velocity-derived sines and cosines give the model of the angles themselves:
+        /// The velocity-derived angles are the platform's `atan2(w, u)`, `asin(v / V)`, and
+        /// their sines and cosines give the model of the angles themselves:
         /// `evaluate_with_angles(from_body_velocity)` equals `evaluate` to rounding.
         #[test]
         fn analytic_flow_angles_from_velocity_match_the_angles(
@@ -811,7 +948,14 @@ mod tests {
                 surfaces: Surfaces { delta_ht_rad: -0.05, delta_vt_rad: 0.01, delta_s_rad: 0.09 },
                 thrust_n,
             };
-            let fa = FlowAngles::from_body_velocity([u, v, w], &input.air);
+            let angles = AirAngles::from_body_velocity([u, v, w]);
+            proptest::prop_assert!((angles.airspeed_mps - speed).abs() <= 4e-16 * speed);
+            // Two ulp of atan2; asin(v / V) amplifies the rounding of v / V by 1 / cos(beta).
+            proptest::prop_assert!((angles.alpha_rad - alpha).abs() <= 2e-15);
+            proptest::prop_assert!(
+                (angles.beta_rad - beta).abs() <= 2e-15 + 1e-15 / beta.cos().max(1e-8)
+            );
+            let fa = angles.flow;
             let a = FlowAngles::from_angles(alpha, beta);
             for (x, y) in [fa.alpha, fa.beta].iter().zip([a.alpha, a.beta]) {
                 proptest::prop_assert!((x.0 - y.0).abs() < 1e-14 && (x.1 - y.1).abs() < 1e-14);
@@ -829,21 +973,65 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        /// The compiled curves give the model of the spec's curves: the thesis model with and
+        /// without compilation agree to rounding on every component, inside the envelope and
+        /// beyond it.
+        #[test]
+        fn compiled_model_is_the_spec_model(
+            speed in 0.0f64..30.0, alpha in -0.6f64..1.6, beta in -0.5f64..0.5,
+            p in -2.0f64..2.0, q in -2.0f64..2.0, r in -2.0f64..2.0,
+            dht in -0.5f64..0.5, dvt in -0.5f64..0.5, ds in -0.3f64..0.3, thrust_n in 0.0f64..6.0,
+        ) {
+            let compiled = crate::thesis::thesis_mav().aero;
+            proptest::prop_assert!(compiled.compiled.is_some());
+            let general = ComponentBuildUp { spec: compiled.spec.clone(), compiled: None };
+            let input = AeroInput {
+                air: AirData {
+                    airspeed_mps: speed, alpha_rad: alpha, beta_rad: beta, density_kgpm3: 1.225,
+                    p_radps: p, q_radps: q, r_radps: r,
+                },
+                surfaces: Surfaces { delta_ht_rad: dht, delta_vt_rad: dvt, delta_s_rad: ds },
+                thrust_n,
+            };
+            let (got, want) = (compiled.breakdown(&input).unwrap(), general.breakdown(&input).unwrap());
+            proptest::prop_assert_eq!(got.envelope, want.envelope);
+            let scale = 1.0 + 0.5 * 1.225 * (speed + 10.0).powi(2);
+            for (g, w) in [
+                (got.wing_body, want.wing_body), (got.horizontal_tail, want.horizontal_tail),
+                (got.vertical_tail, want.vertical_tail), (got.stators, want.stators),
+                (got.motor, want.motor),
+            ] {
+                for (x, y) in [
+                    (g.force_n.x, w.force_n.x), (g.force_n.y, w.force_n.y),
+                    (g.force_n.z, w.force_n.z), (g.moment_nm.x, w.moment_nm.x),
+                    (g.moment_nm.y, w.moment_nm.y), (g.moment_nm.z, w.moment_nm.z),
+                ] {
+                    proptest::prop_assert!((x - y).abs() <= 1e-13 * scale, "{} vs {}", x, y);
+                }
+            }
+        }
+    }
+
     #[test]
     fn analytic_flow_angles_fall_back_without_an_xz_velocity() {
         // Straight sideways: alpha = atan2(0, 0) = 0, beta = asin(1) = pi/2.
         let half_pi = core::f64::consts::FRAC_PI_2;
-        let air = AirData {
-            airspeed_mps: 3.0,
-            alpha_rad: 0.0,
-            beta_rad: half_pi,
-            density_kgpm3: 1.225,
-            p_radps: 0.0,
-            q_radps: 0.0,
-            r_radps: 0.0,
-        };
-        let f = FlowAngles::from_body_velocity([0.0, 3.0, 0.0], &air);
-        assert_eq!(f, FlowAngles::from_angles(0.0, half_pi));
-        assert!((f.beta.0 - 1.0).abs() < 1e-15 && f.beta.1.abs() < 1e-15);
+        let a = AirAngles::from_body_velocity([0.0, 3.0, 0.0]);
+        assert_eq!(
+            (a.airspeed_mps, a.alpha_rad, a.beta_rad),
+            (3.0, 0.0, half_pi)
+        );
+        assert_eq!(a.flow, FlowAngles::from_angles(0.0, half_pi));
+        assert!((a.flow.beta.0 - 1.0).abs() < 1e-15 && a.flow.beta.1.abs() < 1e-15);
+        // At rest every angle is 0; a non-finite velocity gives non-finite angles.
+        let rest = AirAngles::from_body_velocity([0.0, 0.0, 0.0]);
+        assert_eq!(
+            (rest.airspeed_mps, rest.alpha_rad, rest.beta_rad),
+            (0.0, 0.0, 0.0)
+        );
+        assert_eq!(rest.flow, FlowAngles::from_angles(0.0, 0.0));
+        let nan = AirAngles::from_body_velocity([f64::NAN, 0.0, 1.0]);
+        assert!(nan.airspeed_mps.is_nan() && nan.alpha_rad.is_nan() && nan.flow.alpha.0.is_nan());
     }
 }

@@ -9,7 +9,7 @@
 //! thrust: T along body x
 //! ```
 
-use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, FlowAngles, MassProperties, Surfaces};
+use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, MassProperties, Surfaces};
 use nalgebra::{Matrix3, SVector, Vector3};
 
 use crate::DynamicsError;
@@ -157,7 +157,8 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
         let wind = self.wind.sample(t_s, &position);
         let v_rel = v - c_nb.tr_mul(wind.mean_ned.vector()) - wind.gust_body.vector();
         let w_rel = w - wind.gust_rates_body.vector();
-        let air = AirRelative::from_velocity(Vec3::<Body>::from_vector(v_rel));
+        // alpha, beta and their sines and cosines from the velocity (no trigonometric calls).
+        let (air, angles) = AirRelative::with_flow_angles(Vec3::<Body>::from_vector(v_rel));
         let density = self.atmosphere.density_kgpm3(-x[2]);
         let input = AeroInput {
             air: AirData {
@@ -172,8 +173,6 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             surfaces: u.surfaces,
             thrust_n: u.thrust_n,
         };
-        // sin/cos of alpha and beta from the velocity components (no trigonometric calls).
-        let angles = FlowAngles::from_body_velocity([v_rel.x, v_rel.y, v_rel.z], &input.air);
         let aero = self
             .aero
             .evaluate_with_angles(&input, &angles)

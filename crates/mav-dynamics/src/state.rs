@@ -7,6 +7,7 @@
 //!       10..13  rates_body     [p, q, r], rad/s
 //! ```
 
+use mav_aero::{AirAngles, FlowAngles};
 use nalgebra::SVector;
 
 use crate::frames::{Body, Euler321, Ned, Rot, Vec3};
@@ -118,7 +119,7 @@ pub struct AirRelative {
     pub airspeed_mps: f64,
     /// Angle of attack atan2(w_r, u_r), rad.
     pub alpha_rad: f64,
-    /// Sideslip asin(v_r / V), rad (0 at zero airspeed).
+    /// Sideslip asin(v_r / V) = atan2(v_r, sqrt(u_r^2 + w_r^2)), rad (0 at zero airspeed).
     pub beta_rad: f64,
     /// Air-relative velocity in body axes, m/s.
     pub velocity_body: Vec3<Body>,
@@ -127,18 +128,20 @@ pub struct AirRelative {
 impl AirRelative {
     /// From the air-relative body velocity.
     pub fn from_velocity(v: Vec3<Body>) -> Self {
-        let airspeed = v.norm();
-        let alpha = v.z().atan2(v.x());
-        let beta = if airspeed > 0.0 {
-            (v.y() / airspeed).clamp(-1.0, 1.0).asin()
-        } else {
-            0.0
-        };
-        AirRelative {
-            airspeed_mps: airspeed,
-            alpha_rad: alpha,
-            beta_rad: beta,
+        Self::with_flow_angles(v).0
+    }
+
+    /// From the air-relative body velocity, with the sines and cosines of alpha and beta
+    /// (see [`AirAngles::from_body_velocity`]).
+    #[inline]
+    pub fn with_flow_angles(v: Vec3<Body>) -> (Self, FlowAngles) {
+        let a = AirAngles::from_body_velocity([v.x(), v.y(), v.z()]);
+        let air = AirRelative {
+            airspeed_mps: a.airspeed_mps,
+            alpha_rad: a.alpha_rad,
+            beta_rad: a.beta_rad,
             velocity_body: v,
-        }
+        };
+        (air, a.flow)
     }
 }
