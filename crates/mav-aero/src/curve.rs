@@ -434,6 +434,31 @@ impl Cubic {
     }
 }
 
+/// A compiled cubic whose policy is [`OutOfRange::Extrapolate`]: the polynomial everywhere, with
+/// no policy branch (`in_range` still says whether `x` was inside).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Extrapolating(Cubic);
+
+impl Extrapolating {
+    /// `Some` for a cubic that extrapolates.
+    pub(crate) fn new(cubic: &Cubic) -> Option<Self> {
+        (cubic.out_of_range == OutOfRange::Extrapolate).then_some(Extrapolating(*cubic))
+    }
+}
+
+impl Eval for Extrapolating {
+    #[inline(always)]
+    fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
+        let c = &self.0;
+        let ([a0, a1, a2, a3], [d0, d1, d2], [lo, hi]) = (c.value, c.slope, c.range);
+        Ok(CurveValue {
+            value: a0 + x * (a1 + x * (a2 + x * a3)),
+            slope: d0 + x * (d1 + x * d2),
+            in_range: x >= lo && x <= hi,
+        })
+    }
+}
+
 impl Eval for Cubic {
     #[inline(always)]
     fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
@@ -548,7 +573,14 @@ mod tests {
             let curve = Curve::polynomial(&a, [-1.0, 2.0], policy).unwrap();
             let cubic = Cubic::compile(&curve).unwrap();
             let scale: f64 = 1.0 + a.iter().map(|c| c.abs()).sum::<f64>() * 27.0;
-            match (Eval::eval(&cubic, x), curve.eval(x)) {
+            let compiled = match Extrapolating::new(&cubic) {
+                Some(e) => {
+                    proptest::prop_assert_eq!(policy, OutOfRange::Extrapolate);
+                    Eval::eval(&e, x)
+                }
+                None => Eval::eval(&cubic, x),
+            };
+            match (compiled, curve.eval(x)) {
                 (Ok(c), Ok(r)) => {
                     proptest::prop_assert!((c.value - r.value).abs() <= 1e-15 * scale);
                     proptest::prop_assert!((c.slope - r.slope).abs() <= 1e-15 * scale);

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::AeroError;
 use crate::axes::{BodyVector, Wrench, stability_to_body, wind_to_body};
-use crate::curve::{Cubic, Curve, CurveValue, Eval, RangeError};
+use crate::curve::{Cubic, Curve, CurveValue, Eval, Extrapolating, RangeError};
 
 /// Air-relative flight condition at the centre of gravity.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -422,9 +422,30 @@ impl<M: AeroModel + ?Sized> AeroModel for &M {
 #[serde(try_from = "AeroSpec", into = "AeroSpec")]
 pub struct ComponentBuildUp {
     spec: AeroSpec,
-    /// The spec's curves compiled for the hot path, when every one is a polynomial of degree
-    /// <= 3 (the thesis's are); otherwise the spec's curves are evaluated as they are.
-    compiled: Option<CurveSet<Cubic>>,
+    /// The spec's curves compiled for the hot path.
+    compiled: Compiled,
+}
+
+/// The curves compiled for the hot path: when every one is a polynomial of degree <= 3 (the
+/// thesis's are), padded cubics, without a policy branch if every one extrapolates (the
+/// thesis's do); otherwise the spec's curves are evaluated as they are.
+#[derive(Debug, Clone, PartialEq)]
+enum Compiled {
+    Extrapolating(CurveSet<Extrapolating>),
+    Cubic(CurveSet<Cubic>),
+    None,
+}
+
+impl Compiled {
+    fn of(spec: &AeroSpec) -> Self {
+        match CurveSet::of(spec).map(|c| Cubic::compile(c)) {
+            Some(cubic) => match cubic.map(Extrapolating::new) {
+                Some(e) => Compiled::Extrapolating(e),
+                None => Compiled::Cubic(cubic),
+            },
+            None => Compiled::None,
+        }
+    }
 }
 
 /// The curves of a build-up by role: the spec's own (`&Curve`) or compiled ([`Cubic`]).
@@ -460,33 +481,31 @@ impl<'a> CurveSet<&'a Curve> {
             stators: [&spec.stators.drag, &spec.stators.roll],
         }
     }
+}
 
-    /// Every curve compiled, or `None` if one cannot be.
-    fn compile(&self) -> Option<CurveSet<Cubic>> {
-        let all = |cs: &[&Curve]| {
-            cs.iter()
-                .map(|c| Cubic::compile(c))
-                .collect::<Option<Vec<_>>>()
-        };
-        let surface = |s: &SurfaceCurves<&Curve>| -> Option<SurfaceCurves<Cubic>> {
+impl<C> CurveSet<C> {
+    /// `f` of every curve, or `None` if `f` refuses one.
+    fn map<D>(&self, f: impl Fn(&C) -> Option<D>) -> Option<CurveSet<D>> {
+        let surface = |s: &SurfaceCurves<C>| -> Option<SurfaceCurves<D>> {
             Some(SurfaceCurves {
-                lift: Cubic::compile(s.lift)?,
-                drag: Cubic::compile(s.drag)?,
-                moment: match s.moment {
-                    Some(m) => Some(Cubic::compile(m)?),
+                lift: f(&s.lift)?,
+                drag: f(&s.drag)?,
+                moment: match &s.moment {
+                    Some(m) => Some(f(m)?),
                     None => None,
                 },
             })
         };
+        let [l, d, m, y, r, n] = &self.wing_body;
+        let [st_drag, st_roll] = &self.stators;
         Some(CurveSet {
-            wing_body: all(&self.wing_body)?.try_into().ok()?,
+            wing_body: [f(l)?, f(d)?, f(m)?, f(y)?, f(r)?, f(n)?],
             horizontal_tail: surface(&self.horizontal_tail)?,
             vertical_tail: surface(&self.vertical_tail)?,
-            stators: all(&self.stators)?.try_into().ok()?,
+            stators: [f(st_drag)?, f(st_roll)?],
         })
     }
 }
-
 impl TryFrom<AeroSpec> for ComponentBuildUp {
     type Error = AeroError;
     fn try_from(spec: AeroSpec) -> Result<Self, AeroError> {
@@ -606,7 +625,7 @@ impl ComponentBuildUp {
             "aero.motor.torque_per_thrust_m",
             spec.motor.torque_per_thrust_m,
         )?;
-        let compiled = CurveSet::of(&spec).compile();
+        let compiled = Compiled::of(&spec);
         Ok(ComponentBuildUp { spec, compiled })
     }
 
@@ -701,8 +720,9 @@ impl ComponentBuildUp {
         angles: &FlowAngles,
     ) -> Result<Breakdown, AeroError> {
         match &self.compiled {
-            Some(curves) => self.build_up(curves, input, angles),
-            None => self.build_up(&CurveSet::of(&self.spec), input, angles),
+            Compiled::Extrapolating(curves) => self.build_up(curves, input, angles),
+            Compiled::Cubic(curves) => self.build_up(curves, input, angles),
+            Compiled::None => self.build_up(&CurveSet::of(&self.spec), input, angles),
         }
     }
 
@@ -984,8 +1004,14 @@ mod tests {
             dht in -0.5f64..0.5, dvt in -0.5f64..0.5, ds in -0.3f64..0.3, thrust_n in 0.0f64..6.0,
         ) {
             let compiled = crate::thesis::thesis_mav().aero;
-            proptest::prop_assert!(compiled.compiled.is_some());
-            let general = ComponentBuildUp { spec: compiled.spec.clone(), compiled: None };
+            proptest::prop_assert!(matches!(compiled.compiled, Compiled::Extrapolating(_)));
+            let general = ComponentBuildUp { spec: compiled.spec.clone(), compiled: Compiled::None };
+            let mut ranged = general.clone();
+            ranged.compiled = match CurveSet::of(&ranged.spec).map(|c| Cubic::compile(c)) {
+                Some(c) => Compiled::Cubic(c),
+                None => Compiled::None,
+            };
+            proptest::prop_assert!(matches!(ranged.compiled, Compiled::Cubic(_)));
             let input = AeroInput {
                 air: AirData {
                     airspeed_mps: speed, alpha_rad: alpha, beta_rad: beta, density_kgpm3: 1.225,
@@ -994,7 +1020,8 @@ mod tests {
                 surfaces: Surfaces { delta_ht_rad: dht, delta_vt_rad: dvt, delta_s_rad: ds },
                 thrust_n,
             };
-            let (got, want) = (compiled.breakdown(&input).unwrap(), general.breakdown(&input).unwrap());
+            let want = general.breakdown(&input).unwrap();
+            for got in [compiled.breakdown(&input).unwrap(), ranged.breakdown(&input).unwrap()] {
             proptest::prop_assert_eq!(got.envelope, want.envelope);
             let scale = 1.0 + 0.5 * 1.225 * (speed + 10.0).powi(2);
             for (g, w) in [
@@ -1009,6 +1036,7 @@ mod tests {
                 ] {
                     proptest::prop_assert!((x - y).abs() <= 1e-13 * scale, "{} vs {}", x, y);
                 }
+            }
             }
         }
     }
