@@ -827,9 +827,9 @@ impl ComponentBuildUp {
 
         // Tails and stators in the duct-exit flow along body x (eqs 3.4-3.8, 3.12, 3.14-3.16).
         let qt_s = duct.dynamic_pressure_pa * area;
-        let v_rate = v.max(s.rate_min_airspeed_mps);
+        let inv_v_rate = 1.0 / v.max(s.rate_min_airspeed_mps);
         let ht = &s.horizontal_tail;
-        let a_h = d.delta_ht_rad + air.q_radps * ht.arm_m / v_rate;
+        let a_h = d.delta_ht_rad + air.q_radps * ht.arm_m * inv_v_rate;
         let (ht_lift, ht_drag, ht_moment) = surface(
             &curves.horizontal_tail,
             ht.arm_m,
@@ -844,7 +844,7 @@ impl ComponentBuildUp {
             moment_nm: BodyVector::new(0.0, ht_moment, 0.0),
         };
         let vt = &s.vertical_tail;
-        let a_v = d.delta_vt_rad + air.r_radps * vt.arm_m / v_rate;
+        let a_v = d.delta_vt_rad + air.r_radps * vt.arm_m * inv_v_rate;
         let (vt_side, vt_drag, vt_moment) = surface(
             &curves.vertical_tail,
             vt.arm_m,

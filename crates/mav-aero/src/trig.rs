@@ -41,17 +41,21 @@ const Q: [f64; 5] = [
     1.945_506_571_482_614e2,
 ];
 
-/// `atan(t)` for `|t| <= 0.66` (Cephes: t + t z P(z) / Q(z), z = t^2).
+/// `atan(t)` for `|t| <= 0.66` (Cephes: t + t z P(z) / Q(z), z = t^2). P and Q in Estrin's
+/// scheme (pairs, then powers z^2, z^4): the model's derivative waits on this, so latency
+/// counts more than operations.
 #[inline(always)]
 fn atan_kernel(t: f64) -> f64 {
     let z = t * t;
-    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
-    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
-    t + t * (z * p / q)
+    let (z2, tz) = (z * z, t * z);
+    let z4 = z2 * z2;
+    let p = (P[4] + P[3] * z) + z2 * (P[2] + P[1] * z) + z4 * P[0];
+    let q = (Q[4] + Q[3] * z) + z2 * (Q[2] + Q[1] * z) + z4 * (Q[0] + z);
+    t + tz * p / q
 }
 
 /// The four-quadrant arc tangent of `y / x`, as [`f64::atan2`] (see the module docs).
-#[inline]
+#[inline(always)]
 pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let swap = ay > ax;

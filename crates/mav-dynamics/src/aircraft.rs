@@ -52,6 +52,7 @@ pub struct Aircraft<A, W, E> {
     mass: MassProperties,
     inertia: Matrix3<f64>,
     inertia_inv: Matrix3<f64>,
+    inv_mass: f64,
     wind: W,
     atmosphere: E,
     gravity_mps2: f64,
@@ -68,6 +69,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             mass,
             inertia,
             inertia_inv,
+            inv_mass: 1.0 / mass.mass_kg(),
             wind,
             atmosphere,
             gravity_mps2: THESIS_GRAVITY_MPS2,
@@ -96,6 +98,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             mass: self.mass,
             inertia: self.inertia,
             inertia_inv: self.inertia_inv,
+            inv_mass: self.inv_mass,
             wind,
             atmosphere: self.atmosphere,
             gravity_mps2: self.gravity_mps2,
@@ -127,7 +130,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
     ///
     /// # Errors
     /// [`DynamicsError::Aero`] if the aerodynamic model refuses the evaluation.
-    #[inline]
+    #[inline(always)]
     pub fn evaluate(
         &self,
         t_s: f64,
@@ -139,23 +142,26 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
         let (qw, qx, qy, qz) = (x[6], x[7], x[8], x[9]);
         let n2 = qw * qw + qx * qx + qy * qy + qz * qz;
         let s = if n2 > 0.0 { 1.0 / n2 } else { 1.0 };
-        // C_nb of a (possibly slightly non-unit) quaternion, normalised in the formula.
-        let c_nb = Matrix3::new(
-            1.0 - 2.0 * s * (qy * qy + qz * qz),
-            2.0 * s * (qx * qy - qw * qz),
-            2.0 * s * (qx * qz + qw * qy),
-            2.0 * s * (qx * qy + qw * qz),
-            1.0 - 2.0 * s * (qx * qx + qz * qz),
-            2.0 * s * (qy * qz - qw * qx),
-            2.0 * s * (qx * qz - qw * qy),
-            2.0 * s * (qy * qz + qw * qx),
-            1.0 - 2.0 * s * (qx * qx + qy * qy),
+        // C_nb = I + s K of a (possibly slightly non-unit) quaternion, normalised in the formula
+        // (s = 1 / |q|^2): the products with K do not wait for the division.
+        let k = Matrix3::new(
+            -2.0 * (qy * qy + qz * qz),
+            2.0 * (qx * qy - qw * qz),
+            2.0 * (qx * qz + qw * qy),
+            2.0 * (qx * qy + qw * qz),
+            -2.0 * (qx * qx + qz * qz),
+            2.0 * (qy * qz - qw * qx),
+            2.0 * (qx * qz - qw * qy),
+            2.0 * (qy * qz + qw * qx),
+            -2.0 * (qx * qx + qy * qy),
         );
+        let c_nb = Matrix3::identity() + k * s;
         let position = Vec3::new(x[0], x[1], x[2]);
         let v = Vector3::new(x[3], x[4], x[5]);
         let w = Vector3::new(x[10], x[11], x[12]);
         let wind = self.wind.sample(t_s, &position);
-        let v_rel = v - c_nb.tr_mul(wind.mean_ned.vector()) - wind.gust_body.vector();
+        let wind_ned = wind.mean_ned.vector();
+        let v_rel = v - (wind_ned + k.tr_mul(wind_ned) * s) - wind.gust_body.vector();
         let w_rel = w - wind.gust_rates_body.vector();
         // alpha, beta and their sines and cosines from the velocity (no trigonometric calls).
         let (air, angles) = AirRelative::with_flow_angles(Vec3::<Body>::from_vector(v_rel));
@@ -180,11 +186,12 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
                 time_s: t_s,
                 source,
             })?;
-        let m = self.mass.mass_kg();
         let f = aero.wrench.force_n;
-        let gravity_body = c_nb.tr_mul(&Vector3::new(0.0, 0.0, m * self.gravity_mps2));
-        let force = Vector3::new(f.x + u.thrust_n, f.y, f.z) + gravity_body;
-        let v_dot = force / m - w.cross(&v);
+        // Gravity in body axes: g times the third row of C_nb (off the aerodynamic path).
+        let g = self.gravity_mps2;
+        let gravity_body = Vector3::new(g * c_nb[(2, 0)], g * c_nb[(2, 1)], g * c_nb[(2, 2)]);
+        let force = Vector3::new(f.x + u.thrust_n, f.y, f.z);
+        let v_dot = force * self.inv_mass - w.cross(&v) + gravity_body;
         let mo = aero.wrench.moment_nm;
         let moment = Vector3::new(mo.x, mo.y, mo.z);
         let w_dot = self.inertia_inv * (moment - w.cross(&(self.inertia * w)));
