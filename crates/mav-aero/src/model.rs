@@ -352,11 +352,12 @@ impl AirAngles {
     #[inline]
     pub fn from_body_velocity(velocity: [f64; 3]) -> Self {
         let [u, v, w] = velocity;
-        let vxz2 = u * u + w * w;
+        let (u2, v2, w2) = (u * u, v * v, w * w);
+        let vxz2 = u2 + w2;
         let vxz = vxz2.sqrt();
-        let speed = (vxz2 + v * v).sqrt();
-        let alpha_rad = crate::trig::atan2(w, u);
-        let beta_rad = crate::trig::atan2(v, vxz);
+        let speed = (vxz2 + v2).sqrt();
+        let alpha_rad = crate::trig::atan2_squared(w, u, w2, u2);
+        let beta_rad = crate::trig::atan2_squared(v, vxz, v2, vxz2);
         let flow = if vxz > 0.0 && speed < f64::INFINITY {
             let (inv_xz, inv_v) = (1.0 / vxz, 1.0 / speed);
             FlowAngles {

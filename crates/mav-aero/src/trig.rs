@@ -1,22 +1,23 @@
 //! `atan2` in straight-line arithmetic for the flow angles of the hot path.
 //!
 //! The 6-DOF model needs alpha = atan2(w, u) and beta = atan2(v, sqrt(u^2 + w^2)) at every
-//! stage of every step, and the platform `atan2` / `asin` (correctly rounded, with several
-//! branches and table look-ups) were an eighth of a derivative. This is the Cephes `atan`
-//! (S. L. Moshier, Cephes Math Library 2.8, `atan.c`: a rational function of degree 4/5 on
-//! `|t| <= 0.66`, with the reduction `(t - 1) / (t + 1)` above it; peak relative error 1.9e-16
-//! on [-10, 10]), arranged for two arguments:
+//! stage of every step, on the critical path of the integrator, and the platform `atan2` /
+//! `asin` (correctly rounded, with several branches and table look-ups) were an eighth of a
+//! derivative. This is the Cephes `atan` (S. L. Moshier, Cephes Math Library 2.8, `atan.c`: a
+//! rational function of degree 4/5 on `|t| <= 0.66`, with the reduction `(t - 1) / (t + 1)`
+//! above it; peak relative error 1.9e-16 on [-10, 10]), arranged for two arguments whose
+//! squares the caller may already have:
 //!
 //! ```text
 //! lo = min(|x|, |y|), hi = max(|x|, |y|)
 //! r  = atan(lo / hi)                        lo <= 0.66 hi
-//!    = pi/4 + atan((lo - hi) / (lo + hi))   otherwise           (one division either way)
+//!    = pi/4 + atan((lo - hi) / (lo + hi))   otherwise
 //! r -> pi/2 - r  if |y| > |x|;   r -> pi - r  if x < 0;   sign of y
 //! ```
 //!
 //! Agreement with the platform `atan2` is tested to `2 eps |atan2|` (two units in the last
-//! place). Non-finite arguments and `(0, 0)` (whose signed-zero rules the
-//! platform encodes) go to the platform `atan2`.
+//! place; the worst seen is 1.07). Non-finite arguments, `(0, 0)` (whose signed-zero rules the
+//! platform encodes) and `max(|x|, |y|)` outside `(1e-25, 1e25)` go to the platform `atan2`.
 
 use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
@@ -41,33 +42,45 @@ const Q: [f64; 5] = [
     1.945_506_571_482_614e2,
 ];
 
-/// `atan(t)` for `|t| <= 0.66` (Cephes: t + t z P(z) / Q(z), z = t^2). P and Q in Estrin's
-/// scheme (pairs, then powers z^2, z^4): the model's derivative waits on this, so latency
-/// counts more than operations.
+/// `atan(num / den)` for `|num| <= 0.66 den`, given the squares `a = num^2`, `b = den^2`.
+///
+/// Cephes's `t + t z P(z) / Q(z)` (t = num / den, z = t^2 = a / b) with P and Q made
+/// homogeneous in `(a, b)`: `z P(z) / Q(z) = a Ph(a, b) / Qh(a, b)` (`Ph = b^4 P(a/b)`,
+/// `Qh = b^5 Q(a/b)`). The two divisions are independent, so the correction does not wait for
+/// `num / den` nor for a square root the caller already squared. All coefficients of P are
+/// negative and all of Q positive, so neither sum cancels; `1e-25 < den < 1e25` keeps `Qh`
+/// finite and normal.
 #[inline(always)]
-fn atan_kernel(t: f64) -> f64 {
-    let z = t * t;
-    let (z2, tz) = (z * z, t * z);
-    let z4 = z2 * z2;
-    let p = (P[4] + P[3] * z) + z2 * (P[2] + P[1] * z) + z4 * P[0];
-    let q = (Q[4] + Q[3] * z) + z2 * (Q[2] + Q[1] * z) + z4 * (Q[0] + z);
-    t + tz * p / q
+fn atan_ratio(num: f64, den: f64, a: f64, b: f64) -> f64 {
+    let (a2, b2, ab) = (a * a, b * b, a * b);
+    let ph = a2 * (P[0] * a2 + P[1] * ab + P[2] * b2) + b2 * (P[3] * ab + P[4] * b2);
+    let qh =
+        (a2 * a) * (a2 + Q[0] * ab + Q[1] * b2) + (b2 * b) * (Q[2] * a2 + Q[3] * ab + Q[4] * b2);
+    let t = num / den;
+    t + t * (a * ph / qh)
 }
 
-/// The four-quadrant arc tangent of `y / x`, as [`f64::atan2`] (see the module docs).
+/// The four-quadrant arc tangent of `y / x`, as [`f64::atan2`] (see the module docs), with
+/// `y2 = y^2` and `x2 = x^2` supplied (the flow angles have them).
 #[inline(always)]
-pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+pub(crate) fn atan2_squared(y: f64, x: f64, y2: f64, x2: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let swap = ay > ax;
-    let (lo, hi) = if swap { (ax, ay) } else { (ay, ax) };
-    // NaN or an infinity makes the sum fail the comparison; (0, 0) fails `hi > 0`.
-    if !((ax + ay) < f64::INFINITY && hi > 0.0) {
+    let (lo, hi, lo2, hi2) = if swap {
+        (ax, ay, x2, y2)
+    } else {
+        (ay, ax, y2, x2)
+    };
+    // NaN in `hi`, an infinity, (0, 0) and extreme magnitudes go to the platform; NaN in
+    // `lo` propagates.
+    if !(hi > 1e-25 && hi < 1e25) {
         return y.atan2(x);
     }
     let mut r = if lo <= 0.66 * hi {
-        atan_kernel(lo / hi)
+        atan_ratio(lo, hi, lo2, hi2)
     } else {
-        FRAC_PI_4 + (atan_kernel((lo - hi) / (lo + hi)) + 0.5 * PI_2_TAIL)
+        let (num, den) = (lo - hi, lo + hi);
+        FRAC_PI_4 + (atan_ratio(num, den, num * num, den * den) + 0.5 * PI_2_TAIL)
     };
     if swap {
         r = FRAC_PI_2 - r + PI_2_TAIL;
@@ -81,6 +94,10 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn atan2(y: f64, x: f64) -> f64 {
+        atan2_squared(y, x, y * y, x * x)
+    }
 
     /// Difference from the platform in units of `eps |platform|` (two units in the last place
     /// is the tolerance).
@@ -124,6 +141,9 @@ mod tests {
             (-0.0, -1.0),
             (1e300, 1e300),
             (1.7e308, 1.7e308),
+            (1e25, 1.0),
+            (1e-25, 1e-26),
+            (887.266_449_809_745_2, -599.475_381_354_087_3),
         ] {
             check(y, x);
         }
