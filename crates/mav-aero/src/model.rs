@@ -287,7 +287,8 @@ pub struct Breakdown {
 impl Breakdown {
     /// The sum of all components.
     pub fn total(&self) -> Wrench {
-        self.wing_body + self.horizontal_tail + self.vertical_tail + self.stators + self.motor
+        // The wing-body last: it waits on alpha and beta, the others do not.
+        self.wing_body + ((self.horizontal_tail + self.vertical_tail) + (self.stators + self.motor))
     }
 }
 

@@ -190,8 +190,9 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
         // Gravity in body axes: g times the third row of C_nb (off the aerodynamic path).
         let g = self.gravity_mps2;
         let gravity_body = Vector3::new(g * c_nb[(2, 0)], g * c_nb[(2, 1)], g * c_nb[(2, 2)]);
-        let force = Vector3::new(f.x + u.thrust_n, f.y, f.z);
-        let v_dot = force * self.inv_mass - w.cross(&v) + gravity_body;
+        // The aerodynamic force last: the thrust, gravity and w x v terms do not wait for it.
+        let other = Vector3::new(u.thrust_n * self.inv_mass, 0.0, 0.0) + gravity_body - w.cross(&v);
+        let v_dot = Vector3::new(f.x, f.y, f.z) * self.inv_mass + other;
         let mo = aero.wrench.moment_nm;
         let moment = Vector3::new(mo.x, mo.y, mo.z);
         let w_dot = self.inertia_inv * (moment - w.cross(&(self.inertia * w)));

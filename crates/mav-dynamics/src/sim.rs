@@ -185,7 +185,32 @@ impl Recording {
     }
 }
 
+/// Scales the quaternion `x[6..10]` to unit length. Within 1e-8 of it (every step of a
+/// flight: one RK4 step moves `|q|^2` by ~1e-12), one Newton step of `1 / sqrt(n2)`,
+/// `(3 - n2) / 2`, leaves `|q|^2 - 1` at `~3/4 (n2 - 1)^2 < 1e-16` (below rounding) without a
+/// square root and a division on the integrator's critical path; farther away, the exact
+/// quotient.
+#[inline]
+fn renormalize(x: &mut StateVector) {
+    let n2 = x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9];
+    let scale = if (n2 - 1.0).abs() <= 1e-8 {
+        0.5 * (3.0 - n2)
+    } else if n2 > 0.0 {
+        1.0 / n2.sqrt()
+    } else {
+        return;
+    };
+    for i in 6..10 {
+        x[i] *= scale;
+    }
+}
+
+#[inline]
 fn check_finite(t_s: f64, x: &StateVector) -> Result<(), DynamicsError> {
+    // One branch for the whole state; the field is looked up only on failure.
+    if x.iter().fold(true, |all, v| all & v.is_finite()) {
+        return Ok(());
+    }
     match x.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(DynamicsError::NonFiniteState {
             time_s: t_s,
@@ -350,12 +375,7 @@ where
             let ts = t + j as f64 * dt;
             x = options.integrator.step(aircraft, ts, &x, &u, dt)?;
             if options.renormalize_quaternion {
-                let n = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();
-                if n > 0.0 {
-                    for i in 6..10 {
-                        x[i] /= n;
-                    }
-                }
+                renormalize(&mut x);
             }
             check_finite(ts + dt, &x)?;
         }
@@ -554,5 +574,42 @@ impl Schedule {
 impl Controller for Schedule {
     fn command(&mut self, t_s: f64, _state: &State, _outputs: &Outputs) -> Command {
         Command::Hold(self.at(t_s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quaternion_with_norm2(n2: f64) -> StateVector {
+        let mut x = StateVector::zeros();
+        let q = [0.5f64, -0.5, 0.7, 0.1];
+        let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+        for (i, c) in q.iter().enumerate() {
+            x[6 + i] = c / norm * n2.sqrt();
+        }
+        x
+    }
+
+    #[test]
+    fn analytic_renormalisation_restores_unit_length() {
+        // Near unit length (the Newton step) and far from it (the exact quotient).
+        for n2 in [
+            1.0 + 1e-12,
+            1.0 - 1e-9,
+            1.0 + 1e-8,
+            1.0 - 1e-8,
+            1.0 + 2e-8,
+            4.0,
+            1e-6,
+        ] {
+            let mut x = quaternion_with_norm2(n2);
+            renormalize(&mut x);
+            let got: f64 = (6..10).map(|i| x[i] * x[i]).sum();
+            assert!((got - 1.0).abs() <= 1e-15, "|q|^2 = {n2} -> {got}");
+        }
+        let mut zero = StateVector::zeros();
+        renormalize(&mut zero);
+        assert_eq!(zero, StateVector::zeros());
     }
 }
