@@ -73,13 +73,14 @@ fn bench(c: &mut Criterion) {
 }
 
 /// Numerical linearisation of the 6-DOF model at the thesis level trim (33 model
-/// evaluations), alone and with the lateral cut, its eigen decomposition and all its TFs.
+/// evaluations), alone and with the lateral cut, its eigen decomposition and all its TFs;
+/// the lateral-only linearisation (14 evaluations) with the same eigen decomposition and TFs.
 #[cfg(feature = "nonlinear")]
 fn nonlinear(c: &mut Criterion) {
     use mav_aero::thesis::thesis_mav;
     use mav_dynamics::Aircraft;
     use mav_dynamics::environment::{Calm, ConstantDensity};
-    use mav_linear::nonlinear::{LinearizeOptions, linearize_trim};
+    use mav_linear::nonlinear::{LinearizeOptions, linearize_lateral, linearize_trim};
     use mav_trim::{Condition, TrimOptions, trim};
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
@@ -99,6 +100,12 @@ fn nonlinear(c: &mut Criterion) {
             })
         },
     );
+    c.bench_function("nonlinear: lateral linearise + eigen + all 10 TFs", |b| {
+        b.iter(|| {
+            let lat = linearize_lateral(black_box(&ac), black_box(&p), &o).unwrap();
+            black_box((lat.eigen().unwrap(), lat.transfer_functions().unwrap()))
+        })
+    });
 }
 
 criterion_group!(benches, bench);

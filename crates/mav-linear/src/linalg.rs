@@ -116,15 +116,40 @@ pub(crate) fn modulus(z: C64) -> f64 {
     }
 }
 
+/// The crate's order of roots: ascending modulus (`ka`, `kb`), then ascending real part, then
+/// the member with positive imaginary part first.
+#[inline]
+fn root_order(ka: f64, a: C64, kb: f64, b: C64) -> core::cmp::Ordering {
+    ka.total_cmp(&kb)
+        .then(a.re.total_cmp(&b.re))
+        .then(b.im.total_cmp(&a.im))
+}
+
 /// Sorts roots by the crate's stated rule: ascending modulus, then ascending real part,
-/// then the member with positive imaginary part first.
+/// then the member with positive imaginary part first. Up to 16 roots: a stable insertion
+/// sort on moduli computed once (the order of a stable `sort_by` with the same rule).
 pub(crate) fn sort_roots(r: &mut [C64]) {
-    r.sort_by(|a, b| {
-        modulus(*a)
-            .total_cmp(&modulus(*b))
-            .then(a.re.total_cmp(&b.re))
-            .then(b.im.total_cmp(&a.im))
-    });
+    const STACK: usize = 16;
+    let n = r.len();
+    if n > STACK {
+        r.sort_by(|a, b| root_order(modulus(*a), *a, modulus(*b), *b));
+        return;
+    }
+    let mut key = [0.0; STACK];
+    for (k, z) in key.iter_mut().zip(r.iter()) {
+        *k = modulus(*z);
+    }
+    for i in 1..n {
+        let (zi, ki) = (r[i], key[i]);
+        let mut j = i;
+        while j > 0 && root_order(ki, zi, key[j - 1], r[j - 1]).is_lt() {
+            r[j] = r[j - 1];
+            key[j] = key[j - 1];
+            j -= 1;
+        }
+        r[j] = zi;
+        key[j] = ki;
+    }
 }
 
 /// Makes a set of roots of a real polynomial exactly conjugate-symmetric: members with
@@ -145,9 +170,16 @@ pub(crate) fn symmetrize(r: &mut [C64], tol: f64) {
             continue;
         }
         let z = r[i];
-        if z.im.abs() <= tol * (1.0 + modulus(z)) {
+        if z.im == 0.0 || z.im.abs() <= tol * (1.0 + modulus(z)) {
             r[i] = C64::new(z.re, 0.0);
             used[i] = true;
+            continue;
+        }
+        used[i] = true;
+        // An exact conjugate next to it (as the QR kernels deliver pairs) is the nearest
+        // one at distance 0, and its mean is the pair itself.
+        if i + 1 < n && !used[i + 1] && r[i + 1] == z.conj() {
+            used[i + 1] = true;
             continue;
         }
         let mut best = None;
@@ -162,7 +194,6 @@ pub(crate) fn symmetrize(r: &mut [C64], tol: f64) {
                 best = Some(j);
             }
         }
-        used[i] = true;
         if let Some(j) = best {
             used[j] = true;
             let re = 0.5 * (z.re + r[j].re);
@@ -229,4 +260,61 @@ pub(crate) fn polysub(a: &[f64], b: &[f64]) -> Vec<f64> {
         out[n - b.len() + i] -= y;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The insertion sort on precomputed moduli orders like a stable `sort_by` with the
+    /// same rule, including ties (equal moduli, equal real parts, conjugate pairs, -0.0).
+    #[test]
+    fn regress_sort_roots_equals_stable_sort_by() {
+        let mut seed = 3u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 33) % 7) as f64 - 3.0
+        };
+        for n in 0..=20 {
+            for _ in 0..50 {
+                let mut r: Vec<C64> = (0..n).map(|_| C64::new(next(), next())).collect();
+                if n > 1 {
+                    r[n - 1] = C64::new(-0.0, r[0].im);
+                }
+                let mut want = r.clone();
+                want.sort_by(|a, b| {
+                    modulus(*a)
+                        .total_cmp(&modulus(*b))
+                        .then(a.re.total_cmp(&b.re))
+                        .then(b.im.total_cmp(&a.im))
+                });
+                sort_roots(&mut r);
+                let bits = |v: &[C64]| -> Vec<(u64, u64)> {
+                    v.iter().map(|z| (z.re.to_bits(), z.im.to_bits())).collect()
+                };
+                assert_eq!(bits(&r), bits(&want), "n {n}");
+            }
+        }
+    }
+
+    /// The adjacent-exact-conjugate shortcut leaves pairs as the general search would, and
+    /// near-conjugates are still averaged.
+    #[test]
+    fn regress_symmetrize_pairs() {
+        let mut r = vec![
+            C64::new(-1.0, 2.0),
+            C64::new(-1.0, -2.0),
+            C64::new(-3.0, 1e-15),
+            C64::new(0.5, 1.0),
+            C64::new(0.5 + 1e-12, -1.0 - 2e-12),
+        ];
+        symmetrize(&mut r, 1e-13);
+        assert_eq!(r[0], C64::new(-1.0, 2.0));
+        assert_eq!(r[1], C64::new(-1.0, -2.0));
+        assert_eq!(r[2], C64::new(-3.0, 0.0));
+        assert_eq!(r[3], r[4].conj());
+        assert!((r[3] - C64::new(0.5, 1.0)).norm() < 2e-12);
+    }
 }

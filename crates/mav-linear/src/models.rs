@@ -110,13 +110,20 @@ pub fn longitudinal_model(
         a[(lon::H, lon::W)] = -1.0;
         a[(lon::H, lon::THETA)] = r.airspeed_mps;
     }
-    let sys = StateSpace::new(a, b, DMatrix::identity(n, n), DMatrix::zeros(n, 1))?;
     let states: &[&str] = if opts.altitude {
         &["u", "w", "q", "theta", "h"]
     } else {
         &["u", "w", "q", "theta"]
     };
-    sys.with_labels(states, &["delta_ht"], states)
+    StateSpace::labelled(
+        a,
+        b,
+        DMatrix::identity(n, n),
+        DMatrix::zeros(n, 1),
+        states,
+        &["delta_ht"],
+        states,
+    )
 }
 
 /// Lateral-directional state space of eq 4.38 from body-axis derivatives.
@@ -148,8 +155,8 @@ pub fn lateral_model(
     let det = 1.0 - kx * kz;
     let l_row = [d.l_beta, d.l_p, d.l_r, d.l_delta_vt, d.l_delta_s];
     let n_row = [d.n_beta, d.n_p, d.n_r, d.n_delta_vt, d.n_delta_s];
-    let p_row: Vec<f64> = (0..5).map(|k| (l_row[k] + kx * n_row[k]) / det).collect();
-    let r_row: Vec<f64> = (0..5).map(|k| (n_row[k] + kz * l_row[k]) / det).collect();
+    let p_row: [f64; 5] = core::array::from_fn(|k| (l_row[k] + kx * n_row[k]) / det);
+    let r_row: [f64; 5] = core::array::from_fn(|k| (n_row[k] + kz * l_row[k]) / det);
     for (j, col) in [lat::BETA, lat::P, lat::R].into_iter().enumerate() {
         a[(lat::P, col)] = p_row[j];
         a[(lat::R, col)] = r_row[j];
@@ -166,9 +173,16 @@ pub fn lateral_model(
         a[(lat::PHI, lat::P)] = 1.0;
         a[(lat::PSI, lat::R)] = 1.0;
     }
-    let sys = StateSpace::new(a, b, DMatrix::identity(5, 5), DMatrix::zeros(5, 2))?;
     let states = ["beta", "p", "r", "phi", "psi"];
-    sys.with_labels(&states, &["delta_vt", "delta_s"], &states)
+    StateSpace::labelled(
+        a,
+        b,
+        DMatrix::identity(5, 5),
+        DMatrix::zeros(5, 2),
+        &states,
+        &["delta_vt", "delta_s"],
+        &states,
+    )
 }
 
 fn check_shape(sys: &StateSpace, n_min: usize, m: usize, what: &'static str) -> Result<()> {

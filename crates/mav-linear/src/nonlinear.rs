@@ -39,7 +39,7 @@
 use mav_aero::AeroModel;
 use mav_dynamics::environment::{Atmosphere, WindField};
 use mav_dynamics::frames::{Euler321, Rot, Vec3};
-use mav_dynamics::{Aircraft, Controls, State, System};
+use mav_dynamics::{Aircraft, Controls, State, StateVector, System};
 use mav_trim::TrimPoint;
 use nalgebra::DMatrix;
 
@@ -157,23 +157,69 @@ fn controls_of(u: &[f64; full::N_INPUTS]) -> Controls {
     }
 }
 
+/// A minimal state with its 13-element model state and the sines and cosines of `phi`,
+/// `theta` that the Euler kinematics need.
+#[derive(Clone, Copy)]
+struct Point {
+    x: [f64; full::N_STATES],
+    model: StateVector,
+    sin_phi: f64,
+    cos_phi: f64,
+    sin_theta: f64,
+    cos_theta: f64,
+}
+
+impl Point {
+    /// Builds the point from scratch (Euler angles -> quaternion, sines and cosines).
+    fn new(x: [f64; full::N_STATES]) -> Result<Self> {
+        let (sin_phi, cos_phi) = x[full::PHI].sin_cos();
+        let (sin_theta, cos_theta) = x[full::THETA].sin_cos();
+        if cos_theta.abs() < 1e-6 {
+            return Err(LinearError::InvalidParameter {
+                name: "theta",
+                value: x[full::THETA],
+                reason: "Euler angles are singular at |theta| = pi/2",
+            });
+        }
+        Ok(Self {
+            x,
+            model: state_of(&x).to_vector(),
+            sin_phi,
+            cos_phi,
+            sin_theta,
+            cos_theta,
+        })
+    }
+
+    /// The point with state `j` set to `value`. A velocity, rate or position moves one
+    /// element of the model state (the same numbers [`Point::new`] would give); an Euler
+    /// angle rebuilds the attitude.
+    fn with(&self, j: usize, value: f64) -> Result<Self> {
+        let mut x = self.x;
+        x[j] = value;
+        let k = match j {
+            full::U | full::V | full::W => State::VELOCITY + j - full::U,
+            full::P | full::Q | full::R => State::RATES + j - full::P,
+            full::NORTH | full::EAST => State::POSITION + j - full::NORTH,
+            full::H => State::POSITION + 2,
+            _ => return Self::new(x),
+        };
+        let mut p = Self { x, ..*self };
+        p.model[k] = if j == full::H { -value } else { value };
+        Ok(p)
+    }
+}
+
 /// The minimal-state derivative `f(x, u)` (module docs).
 fn reduced<S: System<13, Input = Controls>>(
     model: &S,
     t_s: f64,
-    x: &[f64; full::N_STATES],
+    pt: &Point,
     u: &[f64; full::N_INPUTS],
 ) -> Result<[f64; full::N_STATES]> {
-    let (sf, cf) = x[full::PHI].sin_cos();
-    let (st, ct) = x[full::THETA].sin_cos();
-    if ct.abs() < 1e-6 {
-        return Err(LinearError::InvalidParameter {
-            name: "theta",
-            value: x[full::THETA],
-            reason: "Euler angles are singular at |theta| = pi/2",
-        });
-    }
-    let dx = model.derivative(t_s, &state_of(x).to_vector(), &controls_of(u))?;
+    let (sf, cf, st, ct) = (pt.sin_phi, pt.cos_phi, pt.sin_theta, pt.cos_theta);
+    let dx = model.derivative(t_s, &pt.model, &controls_of(u))?;
+    let x = &pt.x;
     let (p, q, r) = (x[full::P], x[full::Q], x[full::R]);
     let qr = q * sf + r * cf;
     let mut f = [0.0; full::N_STATES];
@@ -198,23 +244,13 @@ fn step(x: f64, o: &LinearizeOptions) -> f64 {
     (x + h) - x
 }
 
-/// Linearises any 13-state model of `mav-dynamics` with [`Controls`] input (an
-/// [`Aircraft`], or a wrapper of one) about `state`, `controls` by central differences on
-/// the minimal state (module docs). The reference condition assumes still air
-/// (airspeed = |body velocity|) and `I_xz = 0`; [`linearize_trim`] fills both from the
-/// aircraft.
-///
-/// # Errors
-/// [`LinearError::InvalidParameter`] for a bad step rule or `|theta|` at pi/2,
-/// [`LinearError::NonFinite`] for a non-finite operating point or Jacobian entry,
-/// [`LinearError::Model`] if the model refuses an evaluation (for example a curve with the
-/// `Error` policy pushed out of its range by a step).
-pub fn linearize<S: System<13, Input = Controls>>(
-    model: &S,
+/// The operating point as minimal state and inputs (checked finite), after checking the
+/// options.
+fn operating_point(
     state: &State,
     controls: &Controls,
     options: &LinearizeOptions,
-) -> Result<Linearization> {
+) -> Result<([f64; full::N_STATES], [f64; full::N_INPUTS])> {
     positive("step_factor", options.step_factor)?;
     positive("min_scale", options.min_scale)?;
     finite("time_s", options.time_s)?;
@@ -252,49 +288,87 @@ pub fn linearize<S: System<13, Input = Controls>>(
             });
         }
     }
+    Ok((x0, u0))
+}
+
+/// Column `j` of `A`: `(f(x0 + h e_j) - f(x0 - h e_j)) / (2 h)` (two model evaluations).
+fn state_column<S: System<13, Input = Controls>>(
+    model: &S,
+    t_s: f64,
+    base: &Point,
+    u0: &[f64; full::N_INPUTS],
+    j: usize,
+    options: &LinearizeOptions,
+) -> Result<[f64; full::N_STATES]> {
+    let xj = base.x[j];
+    let h = step(xj, options);
+    let (xp, xm) = (base.with(j, xj + h)?, base.with(j, xj - h)?);
+    let (fp, fm) = (reduced(model, t_s, &xp, u0)?, reduced(model, t_s, &xm, u0)?);
+    Ok(core::array::from_fn(|i| (fp[i] - fm[i]) / (2.0 * h)))
+}
+
+/// Column `j` of `B` (two model evaluations).
+fn input_column<S: System<13, Input = Controls>>(
+    model: &S,
+    t_s: f64,
+    base: &Point,
+    u0: &[f64; full::N_INPUTS],
+    j: usize,
+    options: &LinearizeOptions,
+) -> Result<[f64; full::N_STATES]> {
+    let h = step(u0[j], options);
+    let (mut up, mut um) = (*u0, *u0);
+    up[j] += h;
+    um[j] -= h;
+    let (fp, fm) = (
+        reduced(model, t_s, base, &up)?,
+        reduced(model, t_s, base, &um)?,
+    );
+    Ok(core::array::from_fn(|i| (fp[i] - fm[i]) / (2.0 * h)))
+}
+
+/// Linearises any 13-state model of `mav-dynamics` with [`Controls`] input (an
+/// [`Aircraft`], or a wrapper of one) about `state`, `controls` by central differences on
+/// the minimal state (module docs). The reference condition assumes still air
+/// (airspeed = |body velocity|) and `I_xz = 0`; [`linearize_trim`] fills both from the
+/// aircraft.
+///
+/// # Errors
+/// [`LinearError::InvalidParameter`] for a bad step rule or `|theta|` at pi/2,
+/// [`LinearError::NonFinite`] for a non-finite operating point or Jacobian entry,
+/// [`LinearError::Model`] if the model refuses an evaluation (for example a curve with the
+/// `Error` policy pushed out of its range by a step).
+pub fn linearize<S: System<13, Input = Controls>>(
+    model: &S,
+    state: &State,
+    controls: &Controls,
+    options: &LinearizeOptions,
+) -> Result<Linearization> {
+    let (x0, u0) = operating_point(state, controls, options)?;
     let t = options.time_s;
-    let residual = reduced(model, t, &x0, &u0)?;
+    let base = Point::new(x0)?;
+    let residual = reduced(model, t, &base, &u0)?;
     let mut a = DMatrix::zeros(full::N_STATES, full::N_STATES);
     let mut b = DMatrix::zeros(full::N_STATES, full::N_INPUTS);
     for j in 0..full::N_STATES {
-        let h = step(x0[j], options);
-        let (mut xp, mut xm) = (x0, x0);
-        xp[j] += h;
-        xm[j] -= h;
-        let (fp, fm) = (reduced(model, t, &xp, &u0)?, reduced(model, t, &xm, &u0)?);
-        for i in 0..full::N_STATES {
-            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
+        let col = state_column(model, t, &base, &u0, j, options)?;
+        a.column_mut(j).copy_from_slice(&col);
     }
     for j in 0..full::N_INPUTS {
-        let h = step(u0[j], options);
-        let (mut up, mut um) = (u0, u0);
-        up[j] += h;
-        um[j] -= h;
-        let (fp, fm) = (reduced(model, t, &x0, &up)?, reduced(model, t, &x0, &um)?);
-        for i in 0..full::N_STATES {
-            b[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
+        let col = input_column(model, t, &base, &u0, j, options)?;
+        b.column_mut(j).copy_from_slice(&col);
     }
     let n = full::N_STATES;
-    let system = StateSpace::new(
+    let system = StateSpace::labelled(
         a,
         b,
         DMatrix::identity(n, n),
         DMatrix::zeros(n, full::N_INPUTS),
-    )?
-    .with_labels(&full::STATES, &full::INPUTS, &full::STATES)?;
-    let airspeed = (x0[0] * x0[0] + x0[1] * x0[1] + x0[2] * x0[2]).sqrt();
-    let reference = ReferenceCondition {
-        airspeed_mps: airspeed,
-        u_e_mps: x0[full::U],
-        w_e_mps: x0[full::W],
-        theta_e_rad: x0[full::THETA],
-        g_mps2: mav_dynamics::THESIS_GRAVITY_MPS2,
-        ixz_over_ixx: 0.0,
-        ixz_over_izz: 0.0,
-    };
-    reference.check()?;
+        &full::STATES,
+        &full::INPUTS,
+        &full::STATES,
+    )?;
+    let reference = still_air_reference(&x0)?;
     Ok(Linearization {
         system,
         reference,
@@ -315,16 +389,104 @@ pub fn linearize_trim<A: AeroModel, W: WindField, E: Atmosphere>(
     options: &LinearizeOptions,
 ) -> Result<Linearization> {
     let mut lin = linearize(aircraft, &trim.state, &trim.controls, options)?;
+    lin.reference = trim_reference(aircraft, trim, options, lin.reference)?;
+    Ok(lin)
+}
+
+/// The reference condition of [`linearize`]: still air, thesis gravity, `I_xz = 0`.
+fn still_air_reference(x0: &[f64; full::N_STATES]) -> Result<ReferenceCondition> {
+    let airspeed = (x0[0] * x0[0] + x0[1] * x0[1] + x0[2] * x0[2]).sqrt();
+    let reference = ReferenceCondition {
+        airspeed_mps: airspeed,
+        u_e_mps: x0[full::U],
+        w_e_mps: x0[full::W],
+        theta_e_rad: x0[full::THETA],
+        g_mps2: mav_dynamics::THESIS_GRAVITY_MPS2,
+        ixz_over_ixx: 0.0,
+        ixz_over_izz: 0.0,
+    };
+    reference.check()?;
+    Ok(reference)
+}
+
+/// The reference condition of [`linearize_trim`]: `still` with the air-relative airspeed,
+/// the aircraft's gravity and `I_xz` (one model evaluation for the air data).
+fn trim_reference<A: AeroModel, W: WindField, E: Atmosphere>(
+    aircraft: &Aircraft<A, W, E>,
+    trim: &TrimPoint,
+    options: &LinearizeOptions,
+    still: ReferenceCondition,
+) -> Result<ReferenceCondition> {
     let out = aircraft.outputs(options.time_s, &trim.state, &trim.controls)?;
     let i = aircraft.mass().inertia();
-    lin.reference = ReferenceCondition {
+    let reference = ReferenceCondition {
         airspeed_mps: out.air.airspeed_mps,
         g_mps2: aircraft.gravity_mps2(),
-        ..lin.reference
+        ..still
     }
     .with_inertia(i.ixx(), i.izz(), i.ixz())?;
-    lin.reference.check()?;
-    Ok(lin)
+    reference.check()?;
+    Ok(reference)
+}
+
+/// The lateral states `v, p, r, phi, psi` and inputs `delta_VT, delta_S` in the full model.
+const LATERAL_STATES: [usize; 5] = [full::V, full::P, full::R, full::PHI, full::PSI];
+const LATERAL_INPUTS: [usize; 2] = [full::DELTA_VT, full::DELTA_S];
+
+/// The lateral model from the full-model entries `a(i, j)` = `A[LATERAL_STATES[i],
+/// LATERAL_STATES[j]]`, `b(i, k)` = `B[LATERAL_STATES[i], LATERAL_INPUTS[k]]` and the
+/// reference airspeed: `A' = T^-1 A T`, `B' = T^-1 B`, `T = diag(V, 1, 1, 1, 1)`.
+fn lateral_system(
+    a: impl Fn(usize, usize) -> f64,
+    b: impl Fn(usize, usize) -> f64,
+    airspeed_mps: f64,
+) -> Result<StateSpace> {
+    let t = [airspeed_mps, 1.0, 1.0, 1.0, 1.0];
+    let a = DMatrix::from_fn(5, 5, |i, j| a(i, j) * t[j] / t[i]);
+    let b = DMatrix::from_fn(5, 2, |i, k| b(i, k) / t[i]);
+    let states = ["beta", "p", "r", "phi", "psi"];
+    StateSpace::labelled(
+        a,
+        b,
+        DMatrix::identity(5, 5),
+        DMatrix::zeros(5, 2),
+        &states,
+        &["delta_vt", "delta_s"],
+        &states,
+    )
+}
+
+/// The decoupled lateral-directional model of an aircraft at a trim point, directly: the
+/// same system as `linearize_trim(aircraft, trim, options)?.lateral()` (the same numbers:
+/// the same steps and model evaluations), from the 5 lateral state columns and the 2
+/// lateral input columns only, i.e. 14 model evaluations (+ 1 for the air data) instead of
+/// 33 (+ 1). The cut drops the same couplings as [`Linearization::lateral`] (module docs).
+///
+/// # Errors
+/// As [`linearize_trim`].
+pub fn linearize_lateral<A: AeroModel, W: WindField, E: Atmosphere>(
+    aircraft: &Aircraft<A, W, E>,
+    trim: &TrimPoint,
+    options: &LinearizeOptions,
+) -> Result<StateSpace> {
+    let (x0, u0) = operating_point(&trim.state, &trim.controls, options)?;
+    let t = options.time_s;
+    let base = Point::new(x0)?;
+    let mut a = [[0.0; full::N_STATES]; 5];
+    for (col, &j) in a.iter_mut().zip(LATERAL_STATES.iter()) {
+        *col = state_column(aircraft, t, &base, &u0, j, options)?;
+    }
+    let mut b = [[0.0; full::N_STATES]; 2];
+    for (col, &j) in b.iter_mut().zip(LATERAL_INPUTS.iter()) {
+        *col = input_column(aircraft, t, &base, &u0, j, options)?;
+    }
+    let reference = trim_reference(aircraft, trim, options, still_air_reference(&x0)?)?;
+    let ls = LATERAL_STATES;
+    lateral_system(
+        |i, j| a[j][ls[i]],
+        |i, k| b[k][ls[i]],
+        reference.airspeed_mps,
+    )
 }
 
 impl Linearization {
@@ -350,20 +512,12 @@ impl Linearization {
     /// # Errors
     /// As [`Linearization::longitudinal`].
     pub fn lateral(&self) -> Result<StateSpace> {
-        let sub = self.system.select(
-            &["v", "p", "r", "phi", "psi"],
-            &["delta_vt", "delta_s"],
-            &["v", "p", "r", "phi", "psi"],
-        )?;
-        let vref = self.reference.airspeed_mps;
-        let t = [vref, 1.0, 1.0, 1.0, 1.0];
-        let a = DMatrix::from_fn(5, 5, |i, j| sub.a()[(i, j)] * t[j] / t[i]);
-        let b = DMatrix::from_fn(5, 2, |i, j| sub.b()[(i, j)] / t[i]);
-        let states = ["beta", "p", "r", "phi", "psi"];
-        StateSpace::new(a, b, DMatrix::identity(5, 5), DMatrix::zeros(5, 2))?.with_labels(
-            &states,
-            &["delta_vt", "delta_s"],
-            &states,
+        let (a, b) = (self.system.a(), self.system.b());
+        let (ls, li) = (LATERAL_STATES, LATERAL_INPUTS);
+        lateral_system(
+            |i, j| a[(ls[i], ls[j])],
+            |i, k| b[(ls[i], li[k])],
+            self.reference.airspeed_mps,
         )
     }
 
@@ -392,5 +546,32 @@ impl Linearization {
     /// The angle of attack of the operating point, `atan2(W_e, U_e)` (rad).
     pub fn alpha_e_rad(&self) -> f64 {
         self.reference.w_e_mps.atan2(self.reference.u_e_mps)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Point::with` (one element of the model state moved) gives exactly the point that
+    /// `Point::new` builds from scratch, for every state.
+    #[test]
+    fn regress_perturbed_point_equals_rebuilt_point() {
+        let x = [
+            14.8, 0.3, 2.1, 0.05, -0.02, 0.01, 0.2, 0.15, 1.1, 12.0, -4.0, 100.0,
+        ];
+        let base = Point::new(x).unwrap();
+        for j in 0..full::N_STATES {
+            for h in [1e-5, -3e-6] {
+                let moved = base.with(j, x[j] + h).unwrap();
+                let mut y = x;
+                y[j] += h;
+                let fresh = Point::new(y).unwrap();
+                assert_eq!(moved.x, fresh.x, "state {j}");
+                assert_eq!(moved.model, fresh.model, "state {j}");
+                let trig = |p: &Point| [p.sin_phi, p.cos_phi, p.sin_theta, p.cos_theta];
+                assert_eq!(trig(&moved), trig(&fresh), "state {j}");
+            }
+        }
     }
 }

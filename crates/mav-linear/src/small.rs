@@ -18,18 +18,21 @@ use crate::linalg::C64;
 /// Largest state dimension handled here (larger systems go through faer).
 pub(crate) const MAX: usize = 12;
 
-/// Row-major n x n matrix in a fixed buffer (callers keep `i, j < n <= MAX`).
+/// Row-major n x n matrix in a fixed `N x N` buffer (callers keep `i, j < n <= N`). The
+/// buffer size is a type parameter so that small systems (the 4- and 5-state models and
+/// their zero dynamics) copy and clear 4 x 4 or 6 x 6 buffers, not 12 x 12 ones.
 #[derive(Clone, Copy)]
-pub(crate) struct Mat {
+pub(crate) struct Mat<const N: usize> {
     pub(crate) n: usize,
-    a: [[f64; MAX]; MAX],
+    a: [[f64; N]; N],
 }
 
-impl Mat {
+impl<const N: usize> Mat<N> {
     pub(crate) fn zeros(n: usize) -> Self {
+        debug_assert!(n <= N);
         Self {
             n,
-            a: [[0.0; MAX]; MAX],
+            a: [[0.0; N]; N],
         }
     }
     #[inline(always)]
@@ -46,7 +49,7 @@ impl Mat {
     }
 }
 
-fn balance(m: &mut Mat) {
+fn balance<const N: usize>(m: &mut Mat<N>) {
     const RADIX: f64 = 2.0;
     let n = m.n;
     let sqrdx = RADIX * RADIX;
@@ -90,7 +93,7 @@ fn balance(m: &mut Mat) {
     }
 }
 
-fn hessenberg(m: &mut Mat) {
+fn hessenberg<const N: usize>(m: &mut Mat<N>) {
     let n = m.n;
     for k in 1..n.saturating_sub(1) {
         let mut x = 0.0f64;
@@ -140,7 +143,7 @@ fn hessenberg(m: &mut Mat) {
 
 /// Eigenvalues of an upper Hessenberg matrix (destroyed). Returns `false` if the iteration
 /// does not converge in 30 iterations per eigenvalue.
-fn hqr(m: &mut Mat, wr: &mut [f64], wi: &mut [f64]) -> bool {
+fn hqr<const N: usize>(m: &mut Mat<N>, wr: &mut [f64], wi: &mut [f64]) -> bool {
     let n = m.n;
     let mut anorm = 0.0;
     for i in 0..n {
@@ -149,7 +152,7 @@ fn hqr(m: &mut Mat, wr: &mut [f64], wi: &mut [f64]) -> bool {
         }
     }
     // 1-based indices below, as in the reference algorithm: a(i, j) = m[i - 1][j - 1]
-    let a = |m: &Mat, i: usize, j: usize| m.at(i - 1, j - 1);
+    let a = |m: &Mat<N>, i: usize, j: usize| m.at(i - 1, j - 1);
     let mut nn = n;
     let mut t = 0.0;
     let (mut p, mut q, mut r): (f64, f64, f64);
@@ -304,7 +307,7 @@ fn hqr(m: &mut Mat, wr: &mut [f64], wi: &mut [f64]) -> bool {
 }
 
 /// Eigenvalues of a general small matrix (consumed), written into `out[..n]`.
-pub(crate) fn eigenvalues(mut w: Mat, out: &mut [C64]) -> bool {
+pub(crate) fn eigenvalues<const N: usize>(mut w: Mat<N>, out: &mut [C64]) -> bool {
     let n = w.n;
     // 1x1 and 2x2 in closed form (the zero dynamics of most SISO pairs are this small):
     // lambda = m +- sqrt(h^2 + b c), m = (a + d)/2, h = (a - d)/2, with the real pair
@@ -339,8 +342,8 @@ pub(crate) fn eigenvalues(mut w: Mat, out: &mut [C64]) -> bool {
     }
     balance(&mut w);
     hessenberg(&mut w);
-    let mut wr = [0.0; MAX];
-    let mut wi = [0.0; MAX];
+    let mut wr = [0.0; N];
+    let mut wi = [0.0; N];
     if !hqr(&mut w, &mut wr[..n], &mut wi[..n]) {
         return false;
     }
@@ -353,8 +356,8 @@ pub(crate) fn eigenvalues(mut w: Mat, out: &mut [C64]) -> bool {
 /// Zeros of the SISO system `(A, b, c, d)` with relative degree `r` (`r = 0` iff `d != 0`)
 /// and leading Markov parameter `lead` (`d` or `c A^(r-1) b`). Writes `n - r` zeros into
 /// `out`; returns `false` if the QR iteration fails.
-pub(crate) fn siso_zeros(
-    a: &Mat,
+pub(crate) fn siso_zeros<const N: usize>(
+    a: &Mat<N>,
     b: &[f64],
     c: &[f64],
     r: usize,
@@ -366,8 +369,8 @@ pub(crate) fn siso_zeros(
     if nz == 0 {
         return true;
     }
-    // rows R_k = c A^k, k = 0..=r
-    let mut rows = [[0.0; MAX]; MAX + 1];
+    // rows R_k = c A^k, k = 0..=r (r < n <= N)
+    let mut rows = [[0.0; N]; N];
     rows[0][..n].copy_from_slice(&c[..n]);
     for k in 1..=r {
         for j in 0..n {
@@ -392,11 +395,11 @@ pub(crate) fn siso_zeros(
         return eigenvalues(az, out);
     }
     // Householder QR of R^T (n x r): Q = H_0 ... H_(r-1); null space = Q[:, r..n]
-    let mut q = Mat::zeros(n);
+    let mut q = Mat::<N>::zeros(n);
     for i in 0..n {
         q.set(i, i, 1.0);
     }
-    let mut rt = [[0.0; MAX]; MAX]; // rt[k] = column k of R^T = row k of R, being reduced
+    let mut rt = [[0.0; N]; N]; // rt[k] = column k of R^T = row k of R, being reduced
     for k in 0..r {
         rt[k][..n].copy_from_slice(&rows[k][..n]);
     }
@@ -407,7 +410,7 @@ pub(crate) fn siso_zeros(
             continue;
         }
         let alpha = -norm.copysign(rt[k][k]);
-        let mut v = [0.0; MAX];
+        let mut v = [0.0; N];
         v[k..n].copy_from_slice(&rt[k][k..n]);
         v[k] -= alpha;
         let vn2: f64 = v[k..n].iter().map(|x| x * x).sum();
@@ -430,7 +433,7 @@ pub(crate) fn siso_zeros(
         }
     }
     // Z = N^T A_z N with N = Q[:, r..n]
-    let mut t = [[0.0; MAX]; MAX]; // t = A_z N (n x nz)
+    let mut t = [[0.0; N]; N]; // t = A_z N (n x nz)
     for i in 0..n {
         for jj in 0..nz {
             let mut s = 0.0;
@@ -440,7 +443,7 @@ pub(crate) fn siso_zeros(
             t[i][jj] = s;
         }
     }
-    let mut zmat = Mat::zeros(nz);
+    let mut zmat = Mat::<N>::zeros(nz);
     for ii in 0..nz {
         for jj in 0..nz {
             let mut s = 0.0;
@@ -465,13 +468,47 @@ mod tests {
         ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 
+    /// The kernels give the same numbers in every buffer size that holds the matrix (the
+    /// arithmetic does not depend on `N`).
+    #[test]
+    fn regress_buffer_size_does_not_change_results() {
+        fn run<const N: usize>(src: &[[f64; MAX]; MAX], n: usize) -> (Vec<C64>, Vec<C64>) {
+            let mut m = Mat::<N>::zeros(n);
+            for i in 0..n {
+                for j in 0..n {
+                    m.set(i, j, src[i][j]);
+                }
+            }
+            let mut ev = vec![C64::new(0.0, 0.0); n];
+            assert!(eigenvalues(m, &mut ev));
+            let b: [f64; N] = core::array::from_fn(|i| if i < n { src[i][0] + 0.5 } else { 0.0 });
+            let c: [f64; N] = core::array::from_fn(|i| if i < n { src[0][i] } else { 0.0 });
+            let lead: f64 = (0..n).map(|i| c[i] * b[i]).sum();
+            let mut z = vec![C64::new(0.0, 0.0); n - 1];
+            assert!(siso_zeros(&m, &b, &c, 1, lead, &mut z));
+            (ev, z)
+        }
+        let mut seed = 11u64;
+        for n in 2..=4 {
+            let mut src = [[0.0; MAX]; MAX];
+            for row in src.iter_mut().take(n) {
+                for v in row.iter_mut().take(n) {
+                    *v = lcg(&mut seed);
+                }
+            }
+            let big = run::<MAX>(&src, n);
+            assert_eq!(run::<4>(&src, n), big, "n {n}");
+            assert_eq!(run::<6>(&src, n), big, "n {n}");
+        }
+    }
+
     /// The QR kernel and faer agree on random matrices of every size (two implementations).
     #[test]
     fn regress_kernel_matches_faer() {
         let mut seed = 7u64;
         for n in 1..=MAX {
             for _ in 0..5 {
-                let mut m = Mat::zeros(n);
+                let mut m = Mat::<MAX>::zeros(n);
                 let scale = 10f64.powf(3.0 * lcg(&mut seed));
                 for i in 0..n {
                     for j in 0..n {

@@ -54,6 +54,9 @@ fn check(name: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Resu
             expected_cols: cols,
         });
     }
+    if m.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
     for j in 0..cols {
         for i in 0..rows {
             let v = m[(i, j)];
@@ -70,6 +73,45 @@ fn check(name: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Resu
     Ok(())
 }
 
+/// Dimensions and finiteness of `(A, B, C, D)`, in that order.
+fn check_matrices(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+) -> Result<()> {
+    let n = a.nrows();
+    check("A", a, n, n)?;
+    let m = b.ncols();
+    check("B", b, n, m)?;
+    let p = c.nrows();
+    check("C", c, p, n)?;
+    check("D", d, p, m)
+}
+
+/// One label per state, input and output (`expected` = (n, m, p)).
+fn check_label_counts(
+    states: usize,
+    inputs: usize,
+    outputs: usize,
+    expected: (usize, usize, usize),
+) -> Result<()> {
+    for (kind, got, expected) in [
+        ("state", states, expected.0),
+        ("input", inputs, expected.1),
+        ("output", outputs, expected.2),
+    ] {
+        if got != expected {
+            return Err(LinearError::LabelCount {
+                kind,
+                got,
+                expected,
+            });
+        }
+    }
+    Ok(())
+}
+
 fn default_labels(prefix: &str, n: usize) -> Vec<String> {
     (0..n).map(|i| format!("{prefix}{i}")).collect()
 }
@@ -81,13 +123,8 @@ impl StateSpace {
     /// [`LinearError::DimensionMismatch`] if `B`, `C` or `D` do not fit `A` (square, n x n),
     /// [`LinearError::NonFinite`] for a NaN or infinite entry (with its position).
     pub fn new(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, d: DMatrix<f64>) -> Result<Self> {
-        let n = a.nrows();
-        check("A", &a, n, n)?;
-        let m = b.ncols();
-        check("B", &b, n, m)?;
-        let p = c.nrows();
-        check("C", &c, p, n)?;
-        check("D", &d, p, m)?;
+        check_matrices(&a, &b, &c, &d)?;
+        let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
         Ok(Self {
             a,
             b,
@@ -96,6 +133,36 @@ impl StateSpace {
             states: default_labels("x", n),
             inputs: default_labels("u", m),
             outputs: default_labels("y", p),
+        })
+    }
+
+    /// [`StateSpace::new`] followed by [`StateSpace::with_labels`], without building the
+    /// default labels first (the same checks, in the same order).
+    pub(crate) fn labelled(
+        a: DMatrix<f64>,
+        b: DMatrix<f64>,
+        c: DMatrix<f64>,
+        d: DMatrix<f64>,
+        states: &[&str],
+        inputs: &[&str],
+        outputs: &[&str],
+    ) -> Result<Self> {
+        check_matrices(&a, &b, &c, &d)?;
+        check_label_counts(
+            states.len(),
+            inputs.len(),
+            outputs.len(),
+            (a.nrows(), b.ncols(), c.nrows()),
+        )?;
+        let own = |l: &[&str]| l.iter().map(|s| (*s).to_owned()).collect();
+        Ok(Self {
+            a,
+            b,
+            c,
+            d,
+            states: own(states),
+            inputs: own(inputs),
+            outputs: own(outputs),
         })
     }
 
@@ -109,19 +176,12 @@ impl StateSpace {
         inputs: &[&str],
         outputs: &[&str],
     ) -> Result<Self> {
-        for (kind, got, expected) in [
-            ("state", states.len(), self.n_states()),
-            ("input", inputs.len(), self.n_inputs()),
-            ("output", outputs.len(), self.n_outputs()),
-        ] {
-            if got != expected {
-                return Err(LinearError::LabelCount {
-                    kind,
-                    got,
-                    expected,
-                });
-            }
-        }
+        check_label_counts(
+            states.len(),
+            inputs.len(),
+            outputs.len(),
+            (self.n_states(), self.n_inputs(), self.n_outputs()),
+        )?;
         self.states = states.iter().map(|s| (*s).to_owned()).collect();
         self.inputs = inputs.iter().map(|s| (*s).to_owned()).collect();
         self.outputs = outputs.iter().map(|s| (*s).to_owned()).collect();
@@ -258,7 +318,7 @@ impl StateSpace {
         let b = DMatrix::from_fn(si.len(), ii.len(), |i, j| self.b[(si[i], ii[j])]);
         let c = DMatrix::from_fn(oi.len(), si.len(), |i, j| self.c[(oi[i], si[j])]);
         let d = DMatrix::from_fn(oi.len(), ii.len(), |i, j| self.d[(oi[i], ii[j])]);
-        StateSpace::new(a, b, c, d)?.with_labels(states, inputs, outputs)
+        StateSpace::labelled(a, b, c, d, states, inputs, outputs)
     }
 
     /// Poles: eigenvalues of `A`, sorted by the crate rule (ascending modulus, then real part,
@@ -273,28 +333,54 @@ impl StateSpace {
         Ok(p)
     }
 
-    fn small_a(&self) -> small::Mat {
+    /// `A` in a kernel buffer of size `N >= n`.
+    fn small_a<const N: usize>(&self) -> small::Mat<N> {
         let n = self.n_states();
-        let mut m = small::Mat::zeros(n);
-        for i in 0..n {
-            for j in 0..n {
+        let mut m = small::Mat::<N>::zeros(n);
+        for j in 0..n {
+            for i in 0..n {
                 m.set(i, j, self.a[(i, j)]);
             }
         }
         m
     }
 
-    /// Eigenvalues of `A`: the allocation-free QR kernel for n <= 12, faer otherwise (and as
-    /// the fallback if the kernel does not converge).
+    /// Eigenvalues of `A`: the allocation-free QR kernel for n <= 12 (in a 4 x 4, 6 x 6 or
+    /// 12 x 12 buffer), faer otherwise (and as the fallback if the kernel does not converge).
     fn eigenvalues_unsorted(&self) -> Result<Vec<C64>> {
         let n = self.n_states();
         if n <= small::MAX {
             let mut out = vec![C64::new(0.0, 0.0); n];
-            if small::eigenvalues(self.small_a(), &mut out) {
+            let converged = match n {
+                0..=4 => small::eigenvalues(self.small_a::<4>(), &mut out),
+                5..=6 => small::eigenvalues(self.small_a::<6>(), &mut out),
+                _ => small::eigenvalues(self.small_a::<{ small::MAX }>(), &mut out),
+            };
+            if converged {
                 return Ok(out);
             }
         }
         linalg::eigenvalues(&self.a)
+    }
+
+    /// The `n - r` zeros of the SISO pair by the kernel (`N >= n`); `false` if it fails.
+    fn small_zeros<const N: usize>(
+        &self,
+        input: usize,
+        output: usize,
+        r: usize,
+        gain: f64,
+        out: &mut [C64],
+    ) -> bool {
+        let n = self.n_states();
+        let a = self.small_a::<N>();
+        let mut b = [0.0; N];
+        let mut c = [0.0; N];
+        for i in 0..n {
+            b[i] = self.b[(i, input)];
+            c[i] = self.c[(output, i)];
+        }
+        small::siso_zeros(&a, &b, &c, r, gain, out)
     }
 
     /// Eigenvalues and eigenvectors of `A` (faer), sorted like [`StateSpace::poles`].
@@ -373,7 +459,7 @@ impl StateSpace {
     pub fn transfer_function(&self, input: usize, output: usize) -> Result<TransferFunction> {
         self.check_io(input, output)?;
         let poles = self.poles()?;
-        self.transfer_function_with_poles(input, output, &poles)
+        self.transfer_function_with_poles(input, output, poles)
     }
 
     /// Transfer function by labels, see [`StateSpace::transfer_function`].
@@ -397,35 +483,34 @@ impl StateSpace {
         (0..self.n_outputs())
             .map(|o| {
                 (0..self.n_inputs())
-                    .map(|i| self.transfer_function_with_poles(i, o, &poles))
+                    .map(|i| self.transfer_function_with_poles(i, o, poles.clone()))
                     .collect()
             })
             .collect()
     }
 
+    /// The transfer function with the (sorted) poles already computed (moved into it).
     fn transfer_function_with_poles(
         &self,
         input: usize,
         output: usize,
-        poles: &[C64],
+        poles: Vec<C64>,
     ) -> Result<TransferFunction> {
         let n = self.n_states();
         let (r, gain) = self.relative_degree(input, output);
         let Some(r) = r else {
-            return TransferFunction::new(0.0, Vec::new(), poles.to_vec());
+            return TransferFunction::new(0.0, Vec::new(), poles);
         };
         let nz = n - r.min(n);
         let mut zeros = Vec::with_capacity(nz);
         if nz > 0 && n <= small::MAX {
-            let a = self.small_a();
-            let mut b = [0.0; small::MAX];
-            let mut c = [0.0; small::MAX];
-            for i in 0..n {
-                b[i] = self.b[(i, input)];
-                c[i] = self.c[(output, i)];
-            }
             zeros.resize(nz, C64::new(0.0, 0.0));
-            if !small::siso_zeros(&a, &b, &c, r, gain, &mut zeros) {
+            let converged = match n {
+                0..=4 => self.small_zeros::<4>(input, output, r, gain, &mut zeros),
+                5..=6 => self.small_zeros::<6>(input, output, r, gain, &mut zeros),
+                _ => self.small_zeros::<{ small::MAX }>(input, output, r, gain, &mut zeros),
+            };
+            if !converged {
                 zeros.clear();
             }
         }
@@ -442,7 +527,7 @@ impl StateSpace {
         }
         linalg::symmetrize(&mut zeros, 1e-10);
         linalg::sort_roots(&mut zeros);
-        TransferFunction::new(gain, zeros, poles.to_vec())
+        TransferFunction::new(gain, zeros, poles)
     }
 
     fn pencil(&self, inputs: &[usize], outputs: &[usize]) -> (DMatrix<f64>, DMatrix<f64>) {

@@ -28,7 +28,9 @@ use mav_dynamics::Aircraft;
 use mav_dynamics::environment::{Calm, ConstantDensity};
 use mav_linear::aero_derivatives::{TailFactor, derivative_inputs_at_trim};
 use mav_linear::models::{LongitudinalOptions, longitudinal_model};
-use mav_linear::nonlinear::{Linearization, LinearizeOptions, full, linearize, linearize_trim};
+use mav_linear::nonlinear::{
+    Linearization, LinearizeOptions, full, linearize, linearize_lateral, linearize_trim,
+};
 use mav_linear::{
     Axes, LateralDerivatives, LongitudinalDerivatives, ModeKind, MuConvention, longitudinal_modes,
     thesis,
@@ -304,6 +306,54 @@ fn analytic_kinematic_rows_of_the_full_linearisation() {
     assert_eq!(lin.evaluations, 33);
 }
 
+/// The lateral-only linearisation (14 evaluations) is the lateral cut of the full one
+/// (33 evaluations): the same steps and model evaluations, so the same numbers and labels
+/// (checked to 1e-12 relative; they are in fact bit-identical), at level, climbing and
+/// descending trims and with a non-default step rule.
+#[test]
+fn regress_lateral_linearisation_equals_the_cut_of_the_full_one() {
+    let ac = aircraft();
+    let fine = LinearizeOptions {
+        step_factor: 1e-5,
+        min_scale: 0.5,
+        ..LinearizeOptions::default()
+    };
+    for (v, climb, o) in [
+        (15.0, 0.0, LinearizeOptions::default()),
+        (12.0, 1.0, LinearizeOptions::default()),
+        (19.0, -1.0, fine),
+    ] {
+        let p = trimmed(&ac, v, climb);
+        let direct = linearize_lateral(&ac, &p, &o).unwrap();
+        let cut = linearize_trim(&ac, &p, &o).unwrap().lateral().unwrap();
+        assert_eq!(direct.states(), cut.states());
+        assert_eq!(direct.inputs(), cut.inputs());
+        assert_eq!(direct.outputs(), cut.outputs());
+        for (name, x, y) in [
+            ("A", direct.a(), cut.a()),
+            ("B", direct.b(), cut.b()),
+            ("C", direct.c(), cut.c()),
+            ("D", direct.d(), cut.d()),
+        ] {
+            let scale = y.amax().max(1.0);
+            let err = (x - y).amax();
+            assert!(
+                err <= 1e-12 * scale,
+                "{name} at V {v}, climb {climb}: {err:e}\n{x}{y}"
+            );
+        }
+        // not a trivial system: Y_beta, L_p, N_r, N_dVT are non-zero
+        for (i, j) in [(0, 0), (1, 1), (2, 2)] {
+            assert!(
+                direct.a()[(i, j)] < -0.1,
+                "A[{i}, {j}] = {}",
+                direct.a()[(i, j)]
+            );
+        }
+        assert!(direct.b()[(2, 0)].abs() > 1.0);
+    }
+}
+
 /// The longitudinal eigenvalues of our model (numerical linearisation, and the analytic
 /// Consistent derivatives) beside the thesis-table model (Table 4.2, M_u as printed; eq 4.42).
 /// They are not equal: ours uses n^2 = 2.218 where the thesis tables used N_d = 1.52361
@@ -522,6 +572,24 @@ fn analytic_errors_of_the_linearisation_and_the_model_derivatives() {
     nan.thrust_n = f64::NAN;
     assert!(matches!(
         linearize(&ac, &p.state, &nan, &LinearizeOptions::default()),
+        Err(LinearError::NonFinite { row: 12, .. })
+    ));
+    // the lateral-only linearisation checks the same
+    assert!(matches!(
+        linearize_lateral(&ac, &p, &bad),
+        Err(LinearError::InvalidParameter { name: "step_factor", value, .. }) if value == 0.0
+    ));
+    let vertical_trim = TrimPoint {
+        state: vertical,
+        ..p
+    };
+    assert!(matches!(
+        linearize_lateral(&ac, &vertical_trim, &LinearizeOptions::default()),
+        Err(LinearError::InvalidParameter { name: "theta", .. })
+    ));
+    let nan_trim = TrimPoint { controls: nan, ..p };
+    assert!(matches!(
+        linearize_lateral(&ac, &nan_trim, &LinearizeOptions::default()),
         Err(LinearError::NonFinite { row: 12, .. })
     ));
     // the model derivatives: zero airspeed, a VT slope unlike the HT's, a curve that refuses
