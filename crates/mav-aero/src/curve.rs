@@ -403,15 +403,23 @@ impl Eval for &Curve {
 }
 
 /// A polynomial curve of degree at most 3 compiled for the hot path: the coefficients padded
-/// with zeros to a cubic (the padded Horner steps add exact zeros, so the value is the
-/// polynomial's to rounding), the slope's coefficients `[a1, 2 a2, 3 a3]` precomputed, the
-/// range and policy inline. No length dispatch, no indirection.
+/// with zeros to a cubic (the padded terms are exact zeros, so the value is the polynomial's
+/// to rounding), the slope's coefficients `[a1, 2 a2, 3 a3]` precomputed, the range and policy
+/// inline. No length dispatch, no indirection. Evaluated in Estrin's form
+/// `(a0 + a1 x) + x^2 (a2 + a3 x)`: two multiply-add levels instead of Horner's three (the
+/// model's derivative waits on the curves of alpha and beta).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Cubic {
     value: [f64; 4],
     slope: [f64; 3],
     range: [f64; 2],
     out_of_range: OutOfRange,
+}
+
+/// `a0 + a1 x + a2 x^2 + a3 x^3` in Estrin's form.
+#[inline(always)]
+fn cubic(x: f64, [a0, a1, a2, a3]: [f64; 4]) -> f64 {
+    (a0 + a1 * x) + (x * x) * (a2 + a3 * x)
 }
 
 impl Cubic {
@@ -452,8 +460,8 @@ impl Eval for Extrapolating {
         let c = &self.0;
         let ([a0, a1, a2, a3], [d0, d1, d2], [lo, hi]) = (c.value, c.slope, c.range);
         Ok(CurveValue {
-            value: a0 + x * (a1 + x * (a2 + x * a3)),
-            slope: d0 + x * (d1 + x * d2),
+            value: cubic(x, [a0, a1, a2, a3]),
+            slope: (d0 + d1 * x) + (x * x) * d2,
             in_range: x >= lo && x <= hi,
         })
     }
@@ -464,7 +472,7 @@ impl Eval for Cubic {
     fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
         let ([a0, a1, a2, a3], [d0, d1, d2]) = (self.value, self.slope);
         apply_range(x, self.range, self.out_of_range, |x| {
-            (a0 + x * (a1 + x * (a2 + x * a3)), d0 + x * (d1 + x * d2))
+            (cubic(x, [a0, a1, a2, a3]), (d0 + d1 * x) + (x * x) * d2)
         })
     }
 }
