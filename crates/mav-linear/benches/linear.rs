@@ -24,7 +24,7 @@ fn bench(c: &mut Criterion) {
             black_box((e, tfs))
         })
     });
-    c.bench_function("lateral: eigenvalues + eigenvectors (faer)", |b| {
+    c.bench_function("lateral: eigenvalues + eigenvectors", |b| {
         b.iter(|| black_box(black_box(&lat).eigen().unwrap()))
     });
     c.bench_function("lateral: all 10 TFs", |b| {

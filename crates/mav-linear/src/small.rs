@@ -1,14 +1,21 @@
 //! Allocation-free dense kernels for small systems (n <= `MAX`): balancing, reduction to
 //! Hessenberg form and the Francis double-shift QR iteration for eigenvalues (EISPACK
 //! `balanc`/`elmhes`/`hqr`, as in Press et al., *Numerical Recipes*, 2nd ed., sec. 11.5-11.6),
-//! and the zero dynamics of a SISO system.
+//! eigenvectors by inverse iteration, and the zero dynamics of a SISO system.
 //!
 //! ```text
+//! eigenvector of lambda (Wilkinson's inverse iteration, as LAPACK `dlaein`):
+//!   LU = P (A - lambda I)  (complex, partial pivoting; a pivot below eps ||A||_F is set to
+//!   eps ||A||_F), x_0 = (1, ..., 1), x_(k+1) = (A - lambda I)^-1 x_k / max|.|, k = 0, 1;
+//!   v = x_2 / |x_2|, rotated so that its largest-modulus entry is real and positive;
+//!   accepted if |A v - lambda v| <= 1e-13 n (1 + ||A||_F), else the caller falls back
+//!
 //! SISO zeros (relative degree r, m = C A^(r-1) B != 0, D = 0):
 //!   A_z = A - B (C A^r) / m ;  N = null([C; C A; ...; C A^(r-1)])  (orthonormal, Householder)
 //!   N is A_z-invariant and the zeros are eig(N^T A_z N)   ((n - r) x (n - r))
 //! with D != 0: zeros = eig(A - B C / D)
 //! ```
+//! (the residual test of the eigenvector closes the first block: the fallback is faer.)
 
 // Index loops mirror the reference algorithms line by line, which keeps them checkable.
 #![allow(clippy::needless_range_loop)]
@@ -351,6 +358,110 @@ pub(crate) fn eigenvalues<const N: usize>(mut w: Mat<N>, out: &mut [C64]) -> boo
         out[k] = C64::new(wr[k], wi[k]);
     }
     true
+}
+
+/// Unit right eigenvector of `a` for its eigenvalue `lambda` (module docs) into `out[..n]`.
+/// Returns `false` if the residual test fails (the caller then uses faer).
+pub(crate) fn eigenvector<const N: usize>(a: &Mat<N>, lambda: C64, out: &mut [C64]) -> bool {
+    let n = a.n;
+    if n == 0 {
+        return true;
+    }
+    let zero = C64::new(0.0, 0.0);
+    let mut norm2 = 0.0;
+    let mut m = [[zero; N]; N];
+    for i in 0..n {
+        for j in 0..n {
+            let v = a.at(i, j);
+            norm2 += v * v;
+            m[i][j] = C64::new(v, 0.0);
+        }
+        m[i][i] -= lambda;
+    }
+    let norm = norm2.sqrt();
+    let tiny = f64::EPSILON * norm.max(f64::MIN_POSITIVE);
+    let abs1 = |z: C64| z.re.abs() + z.im.abs();
+    // LU with partial pivoting (row swaps applied to the whole rows, recorded in piv)
+    let mut piv = [0usize; N];
+    for k in 0..n {
+        let mut p = k;
+        for i in (k + 1)..n {
+            if abs1(m[i][k]) > abs1(m[p][k]) {
+                p = i;
+            }
+        }
+        piv[k] = p;
+        if p != k {
+            m.swap(p, k);
+        }
+        if abs1(m[k][k]) < tiny {
+            m[k][k] = C64::new(tiny, 0.0);
+        }
+        let inv = m[k][k].inv();
+        for i in (k + 1)..n {
+            let f = m[i][k] * inv;
+            m[i][k] = f;
+            if f != zero {
+                for j in (k + 1)..n {
+                    let u = m[k][j];
+                    m[i][j] -= f * u;
+                }
+            }
+        }
+    }
+    let mut x = [C64::new(1.0, 0.0); N];
+    for _ in 0..2 {
+        for k in 0..n {
+            x.swap(k, piv[k]);
+        }
+        for i in 1..n {
+            let mut s = x[i];
+            for j in 0..i {
+                s -= m[i][j] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for j in (i + 1)..n {
+                s -= m[i][j] * x[j];
+            }
+            x[i] = s / m[i][i];
+        }
+        let big = x[..n].iter().map(|z| abs1(*z)).fold(0.0, f64::max);
+        if !(big.is_finite() && big > 0.0) {
+            return false;
+        }
+        for z in x[..n].iter_mut() {
+            *z /= big;
+        }
+    }
+    // unit 2-norm, largest-modulus entry real and positive
+    let mut k_max = 0;
+    let mut sum = 0.0;
+    for k in 0..n {
+        let s = x[k].norm_sqr();
+        sum += s;
+        if s > x[k_max].norm_sqr() {
+            k_max = k;
+        }
+    }
+    let phase = x[k_max].conj() / x[k_max].norm();
+    let scale = phase / sum.sqrt();
+    for k in 0..n {
+        out[k] = x[k] * scale;
+    }
+    out[k_max].im = 0.0;
+    // residual |A v - lambda v|
+    let mut res2 = 0.0;
+    for i in 0..n {
+        let mut s = -lambda * out[i];
+        for j in 0..n {
+            s += out[j] * a.at(i, j);
+        }
+        res2 += s.norm_sqr();
+    }
+    res2.sqrt() <= 1e-13 * n as f64 * (1.0 + norm)
 }
 
 /// Zeros of the SISO system `(A, b, c, d)` with relative degree `r` (`r = 0` iff `d != 0`)

@@ -383,11 +383,77 @@ impl StateSpace {
         small::siso_zeros(&a, &b, &c, r, gain, out)
     }
 
-    /// Eigenvalues and eigenvectors of `A` (faer), sorted like [`StateSpace::poles`].
+    /// Eigenvalues and eigenvectors of `A`, sorted like [`StateSpace::poles`] (conjugate
+    /// pairs exactly symmetric, the member with `im > 0` first). Unit 2-norm eigenvectors.
+    ///
+    /// For n <= 12 with distinct eigenvalues (every two more than `1e-8 (1 + ||A||_F)`
+    /// apart, a conjugate pair included): the QR kernel's eigenvalues and inverse-iteration
+    /// vectors (each rotated so that its largest-modulus entry is real and positive, the
+    /// partner of a pair its conjugate, each checked by its residual
+    /// `|A v - lambda v| <= 1e-13 n (1 + ||A||_F)`). Otherwise, or if a check fails: faer's
+    /// decomposition (vectors normalised to unit 2-norm, phase as faer returns them).
     ///
     /// # Errors
     /// [`LinearError::EigenNotConverged`].
     pub fn eigen(&self) -> Result<Eigen> {
+        let small = match self.n_states() {
+            0 => None,
+            1..=4 => self.small_eigen::<4>(),
+            5..=6 => self.small_eigen::<6>(),
+            7..=small::MAX => self.small_eigen::<{ small::MAX }>(),
+            _ => None,
+        };
+        match small {
+            Some(e) => Ok(e),
+            None => self.faer_eigen(),
+        }
+    }
+
+    /// [`StateSpace::eigen`] by the kernels (`N >= n`); `None` where faer must do it.
+    fn small_eigen<const N: usize>(&self) -> Option<Eigen> {
+        let n = self.n_states();
+        let a = self.small_a::<N>();
+        let mut values = vec![C64::new(0.0, 0.0); n];
+        if !small::eigenvalues(a, &mut values) {
+            return None;
+        }
+        linalg::symmetrize(&mut values, 1e-13);
+        values.sort_by(|a, b| {
+            a.norm()
+                .total_cmp(&b.norm())
+                .then(a.re.total_cmp(&b.re))
+                .then(b.im.total_cmp(&a.im))
+        });
+        let gap = 1e-8 * (1.0 + self.a.norm());
+        for i in 0..n {
+            for j in (i + 1)..n {
+                if linalg::modulus(values[i] - values[j]) <= gap {
+                    return None;
+                }
+            }
+        }
+        let mut vectors = DMatrix::<C64>::zeros(n, n);
+        let mut v = [C64::new(0.0, 0.0); N];
+        for k in 0..n {
+            let lambda = values[k];
+            if k > 0 && lambda.im < 0.0 && values[k - 1] == lambda.conj() {
+                for i in 0..n {
+                    vectors[(i, k)] = vectors[(i, k - 1)].conj();
+                }
+                continue;
+            }
+            if !small::eigenvector(&a, lambda, &mut v) {
+                return None;
+            }
+            for i in 0..n {
+                vectors[(i, k)] = v[i];
+            }
+        }
+        Some(Eigen { values, vectors })
+    }
+
+    /// [`StateSpace::eigen`] by faer.
+    fn faer_eigen(&self) -> Result<Eigen> {
         let (vals, vecs) = linalg::eigen(&self.a)?;
         let mut idx: Vec<usize> = (0..vals.len()).collect();
         let mut keyed: Vec<C64> = vals.clone();
@@ -582,5 +648,98 @@ impl StateSpace {
         linalg::symmetrize(&mut z, 1e-10);
         linalg::sort_roots(&mut z);
         Ok(z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    fn system(a: DMatrix<f64>) -> StateSpace {
+        let n = a.nrows();
+        StateSpace::new(
+            a,
+            DMatrix::zeros(n, 1),
+            DMatrix::zeros(1, n),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap()
+    }
+
+    /// The kernel decomposition (QR + inverse iteration) and faer's agree on random
+    /// matrices of every kernel size: the same eigenvalues (1e-10 relative) and the same
+    /// eigenvector directions (|v^H w| = 1 to 1e-8 for unit vectors; two implementations).
+    #[test]
+    fn regress_kernel_eigen_matches_faer() {
+        let mut seed = 5u64;
+        let mut kernel_used = 0;
+        for n in 1..=small::MAX {
+            for _ in 0..6 {
+                let scale = 10f64.powf(2.0 * lcg(&mut seed));
+                let a = DMatrix::from_fn(n, n, |i, _| {
+                    lcg(&mut seed) * if i == 0 { scale } else { 1.0 }
+                });
+                let sys = system(a.clone());
+                let Some(ours) = (match n {
+                    1..=4 => sys.small_eigen::<4>(),
+                    5..=6 => sys.small_eigen::<6>(),
+                    _ => sys.small_eigen::<{ small::MAX }>(),
+                }) else {
+                    continue;
+                };
+                kernel_used += 1;
+                assert_eq!(sys.eigen().unwrap(), ours);
+                let theirs = sys.faer_eigen().unwrap();
+                let big = theirs.values.iter().map(|z| z.norm()).fold(1.0, f64::max);
+                for k in 0..n {
+                    let (l1, l2) = (ours.values[k], theirs.values[k]);
+                    assert!((l1 - l2).norm() <= 1e-10 * big, "n {n}: {l1} vs {l2}");
+                    let (v, w) = (ours.vectors.column(k), theirs.vectors.column(k));
+                    let dot: C64 = v.iter().zip(w.iter()).map(|(x, y)| x.conj() * y).sum();
+                    assert!(
+                        (dot.norm() - 1.0).abs() <= 1e-8,
+                        "n {n}, {l1}: |v^H w| = {}",
+                        dot.norm()
+                    );
+                    assert!((v.norm() - 1.0).abs() <= 1e-14);
+                }
+            }
+        }
+        assert!(kernel_used >= 60, "kernel used {kernel_used} times of 72");
+    }
+
+    /// The thesis's lateral and longitudinal models (distinct eigenvalues, one of them 0)
+    /// take the kernel path.
+    #[test]
+    fn regress_thesis_models_take_the_kernel_path() {
+        use crate::models::{
+            LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model,
+        };
+        use crate::{MuConvention, thesis};
+        let r = thesis::reference_condition();
+        let lat = lateral_model(&thesis::table_4_3(), &r, LateralOptions::default()).unwrap();
+        assert!(lat.small_eigen::<6>().is_some());
+        let lon_d = thesis::table_4_2(MuConvention::AsPrinted);
+        let lon = longitudinal_model(&lon_d, &r, LongitudinalOptions::default()).unwrap();
+        assert!(lon.small_eigen::<4>().is_some());
+    }
+
+    /// Repeated eigenvalues go to faer, which returns independent vectors; the kernel alone
+    /// would start both from the same vector.
+    #[test]
+    fn regress_repeated_eigenvalues_keep_independent_vectors() {
+        let a = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![-1.0, -1.0, -2.0]));
+        let sys = system(a);
+        assert!(sys.small_eigen::<4>().is_none());
+        let e = sys.eigen().unwrap();
+        let v = e.vectors.map(|z| z.re);
+        assert!(v.determinant().abs() > 0.5, "{v}");
     }
 }
