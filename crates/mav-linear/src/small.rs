@@ -281,24 +281,46 @@ fn hqr<const N: usize>(m: &mut Mat<N>, wr: &mut [f64], wi: &mut [f64]) -> bool {
                             z = r / s;
                             q /= p;
                             r /= p;
-                            for j in k..=nn {
-                                let mut pp = a(m, k, j) + q * a(m, k + 1, j);
-                                if k != nn - 1 {
-                                    pp += r * a(m, k + 2, j);
-                                    *m.get_mut(k + 1, j - 1) -= pp * z;
-                                }
-                                *m.get_mut(k, j - 1) -= pp * y;
-                                *m.get_mut(k - 1, j - 1) -= pp * x;
-                            }
+                            // Row and column updates as in the reference algorithm
+                            // (`for j in k..=nn` on rows k..k+2, `for i in l..=mmin` on
+                            // columns k..k+2, 1-based), over slices so that the index
+                            // checks happen once per loop, not per element.
                             let mmin = if nn < k + 3 { nn } else { k + 3 };
-                            for i in l..=mmin {
-                                let mut pp = x * a(m, i, k) + y * a(m, i, k + 1);
-                                if k != nn - 1 {
-                                    pp += z * a(m, i, k + 2);
-                                    *m.get_mut(i - 1, k + 1) -= pp * r;
+                            let (head, tail) = m.a.split_at_mut(k);
+                            let r0 = &mut head[k - 1][k - 1..nn];
+                            let (mid, low) = tail.split_at_mut(1);
+                            let r1 = &mut mid[0][k - 1..nn];
+                            if k != nn - 1 {
+                                let r2 = &mut low[0][k - 1..nn];
+                                for ((a0, a1), a2) in
+                                    r0.iter_mut().zip(r1.iter_mut()).zip(r2.iter_mut())
+                                {
+                                    let mut pp = *a0 + q * *a1;
+                                    pp += r * *a2;
+                                    *a2 -= pp * z;
+                                    *a1 -= pp * y;
+                                    *a0 -= pp * x;
                                 }
-                                *m.get_mut(i - 1, k) -= pp * q;
-                                *m.get_mut(i - 1, k - 1) -= pp;
+                                for row in m.a[l - 1..mmin].iter_mut() {
+                                    let c = &mut row[k - 1..k + 2];
+                                    let mut pp = x * c[0] + y * c[1];
+                                    pp += z * c[2];
+                                    c[2] -= pp * r;
+                                    c[1] -= pp * q;
+                                    c[0] -= pp;
+                                }
+                            } else {
+                                for (a0, a1) in r0.iter_mut().zip(r1.iter_mut()) {
+                                    let pp = *a0 + q * *a1;
+                                    *a1 -= pp * y;
+                                    *a0 -= pp * x;
+                                }
+                                for row in m.a[l - 1..mmin].iter_mut() {
+                                    let c = &mut row[k - 1..k + 1];
+                                    let pp = x * c[0] + y * c[1];
+                                    c[1] -= pp * q;
+                                    c[0] -= pp;
+                                }
                             }
                         }
                         k += 1;
