@@ -21,6 +21,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::linalg::C64;
+use nalgebra::ComplexField;
 
 /// Largest state dimension handled here (larger systems go through faer).
 pub(crate) const MAX: usize = 12;
@@ -382,33 +383,50 @@ pub(crate) fn eigenvalues<const N: usize>(mut w: Mat<N>, out: &mut [C64]) -> boo
     true
 }
 
-/// Unit right eigenvector of `a` for its eigenvalue `lambda` (module docs) into `out[..n]`.
+/// Unit right eigenvector of `a` for its eigenvalue `lambda` (module docs) into `out[..n]`,
+/// in real arithmetic for a real `lambda` (a real vector) and complex otherwise.
 /// Returns `false` if the residual test fails (the caller then uses faer).
 pub(crate) fn eigenvector<const N: usize>(a: &Mat<N>, lambda: C64, out: &mut [C64]) -> bool {
+    if lambda.im == 0.0 {
+        let mut v = [0.0; N];
+        let ok = inverse_iteration(a, lambda.re, &mut v);
+        for (o, x) in out.iter_mut().zip(v.iter()) {
+            *o = C64::new(*x, 0.0);
+        }
+        ok
+    } else {
+        inverse_iteration(a, lambda, out)
+    }
+}
+
+/// Inverse iteration (module docs) in the field `T` (`f64` or `C64`).
+fn inverse_iteration<T, const N: usize>(a: &Mat<N>, lambda: T, out: &mut [T]) -> bool
+where
+    T: ComplexField<RealField = f64> + Copy,
+{
     let n = a.n;
     if n == 0 {
         return true;
     }
-    let zero = C64::new(0.0, 0.0);
+    let zero = T::zero();
     let mut norm2 = 0.0;
     let mut m = [[zero; N]; N];
     for i in 0..n {
         for j in 0..n {
             let v = a.at(i, j);
             norm2 += v * v;
-            m[i][j] = C64::new(v, 0.0);
+            m[i][j] = T::from_real(v);
         }
         m[i][i] -= lambda;
     }
     let norm = norm2.sqrt();
     let tiny = f64::EPSILON * norm.max(f64::MIN_POSITIVE);
-    let abs1 = |z: C64| z.re.abs() + z.im.abs();
     // LU with partial pivoting (row swaps applied to the whole rows, recorded in piv)
     let mut piv = [0usize; N];
     for k in 0..n {
         let mut p = k;
         for i in (k + 1)..n {
-            if abs1(m[i][k]) > abs1(m[p][k]) {
+            if m[i][k].norm1() > m[p][k].norm1() {
                 p = i;
             }
         }
@@ -416,10 +434,10 @@ pub(crate) fn eigenvector<const N: usize>(a: &Mat<N>, lambda: C64, out: &mut [C6
         if p != k {
             m.swap(p, k);
         }
-        if abs1(m[k][k]) < tiny {
-            m[k][k] = C64::new(tiny, 0.0);
+        if m[k][k].norm1() < tiny {
+            m[k][k] = T::from_real(tiny);
         }
-        let inv = m[k][k].inv();
+        let inv = T::one() / m[k][k];
         for i in (k + 1)..n {
             let f = m[i][k] * inv;
             m[i][k] = f;
@@ -431,7 +449,7 @@ pub(crate) fn eigenvector<const N: usize>(a: &Mat<N>, lambda: C64, out: &mut [C6
             }
         }
     }
-    let mut x = [C64::new(1.0, 0.0); N];
+    let mut x = [T::one(); N];
     for _ in 0..2 {
         for k in 0..n {
             x.swap(k, piv[k]);
@@ -450,38 +468,39 @@ pub(crate) fn eigenvector<const N: usize>(a: &Mat<N>, lambda: C64, out: &mut [C6
             }
             x[i] = s / m[i][i];
         }
-        let big = x[..n].iter().map(|z| abs1(*z)).fold(0.0, f64::max);
+        let big = x[..n].iter().map(|z| z.norm1()).fold(0.0, f64::max);
         if !(big.is_finite() && big > 0.0) {
             return false;
         }
+        let inv = T::from_real(1.0 / big);
         for z in x[..n].iter_mut() {
-            *z /= big;
+            *z *= inv;
         }
     }
     // unit 2-norm, largest-modulus entry real and positive
     let mut k_max = 0;
     let mut sum = 0.0;
     for k in 0..n {
-        let s = x[k].norm_sqr();
+        let s = x[k].modulus_squared();
         sum += s;
-        if s > x[k_max].norm_sqr() {
+        if s > x[k_max].modulus_squared() {
             k_max = k;
         }
     }
-    let phase = x[k_max].conj() / x[k_max].norm();
-    let scale = phase / sum.sqrt();
+    let top = x[k_max];
+    let scale = top.conjugate() * T::from_real(1.0 / (top.modulus() * sum.sqrt()));
     for k in 0..n {
         out[k] = x[k] * scale;
     }
-    out[k_max].im = 0.0;
+    out[k_max] = T::from_real(out[k_max].real());
     // residual |A v - lambda v|
     let mut res2 = 0.0;
     for i in 0..n {
-        let mut s = -lambda * out[i];
+        let mut s = -(lambda * out[i]);
         for j in 0..n {
-            s += out[j] * a.at(i, j);
+            s += out[j] * T::from_real(a.at(i, j));
         }
-        res2 += s.norm_sqr();
+        res2 += s.modulus_squared();
     }
     res2.sqrt() <= 1e-13 * n as f64 * (1.0 + norm)
 }

@@ -418,12 +418,7 @@ impl StateSpace {
             return None;
         }
         linalg::symmetrize(&mut values, 1e-13);
-        values.sort_by(|a, b| {
-            a.norm()
-                .total_cmp(&b.norm())
-                .then(a.re.total_cmp(&b.re))
-                .then(b.im.total_cmp(&a.im))
-        });
+        linalg::sort_roots(&mut values);
         let gap = 1e-8 * (1.0 + self.a.norm());
         for i in 0..n {
             for j in (i + 1)..n {
