@@ -56,7 +56,8 @@ pub struct Mode {
     pub kind: ModeKind,
     /// Eigenvalue (for a complex pair, the member with positive imaginary part).
     pub eigenvalue: C64,
-    /// Unit-norm eigenvector of `eigenvalue`.
+    /// Unit-norm eigenvector of `eigenvalue` (its phase as [`crate::StateSpace::eigen`]
+    /// gives it: the largest-modulus entry real and positive on the kernel path).
     pub eigenvector: Vec<C64>,
 }
 

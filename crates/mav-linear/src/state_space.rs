@@ -35,7 +35,9 @@ pub struct StateSpace {
 }
 
 /// Eigenvalues and unit-norm right eigenvectors (columns) of `A`, sorted by the crate rule
-/// (ascending modulus, then ascending real part, then positive imaginary part first).
+/// (ascending modulus, then ascending real part, then positive imaginary part first). An
+/// eigenvector is defined up to a complex factor of modulus 1: see [`StateSpace::eigen`] for
+/// the one chosen.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eigen {
     /// Eigenvalues.
