@@ -830,30 +830,27 @@ impl ComponentBuildUp {
         // Tails and stators in the duct-exit flow along body x (eqs 3.4-3.8, 3.12, 3.14-3.16).
         let qt_s = duct.dynamic_pressure_pa * area;
         let inv_v_rate = 1.0 / v.max(s.rate_min_airspeed_mps);
-        let ht = &s.horizontal_tail;
-        let a_h = d.delta_ht_rad + air.q_radps * ht.arm_m * inv_v_rate;
-        let (ht_lift, ht_drag, ht_moment) = surface(
-            &curves.horizontal_tail,
-            ht.arm_m,
-            d.delta_ht_rad,
-            a_h,
+        let tails = DuctExit {
+            inv_v_rate,
             qt_s,
             span,
+        };
+        let (a_h, ht_lift, ht_drag, ht_moment) = tails.surface(
+            &curves.horizontal_tail,
+            s.horizontal_tail.arm_m,
+            d.delta_ht_rad,
+            air.q_radps,
             "delta_ht",
         )?;
         let horizontal_tail = Wrench {
             force_n: BodyVector::new(-ht_drag, 0.0, -ht_lift),
             moment_nm: BodyVector::new(0.0, ht_moment, 0.0),
         };
-        let vt = &s.vertical_tail;
-        let a_v = d.delta_vt_rad + air.r_radps * vt.arm_m * inv_v_rate;
-        let (vt_side, vt_drag, vt_moment) = surface(
+        let (a_v, vt_side, vt_drag, vt_moment) = tails.surface(
             &curves.vertical_tail,
-            vt.arm_m,
+            s.vertical_tail.arm_m,
             d.delta_vt_rad,
-            a_v,
-            qt_s,
-            span,
+            air.r_radps,
             "delta_vt",
         )?;
         let vertical_tail = Wrench {
@@ -894,27 +891,42 @@ impl ComponentBuildUp {
     }
 }
 
-/// Force along the surface normal, drag, and moment of a duct surface (see the module docs).
-#[inline(always)]
-fn surface<C: Eval>(
-    s: &SurfaceCurves<C>,
-    arm_m: f64,
-    deflection: f64,
-    incidence: f64,
+/// The duct-exit flow over the tails: `q_t S`, the span, `1 / max(V, V_min)`.
+struct DuctExit {
+    inv_v_rate: f64,
     qt_s: f64,
     span: f64,
-    quantity: &'static str,
-) -> Result<(f64, f64, f64), AeroError> {
-    let lift = eval(&s.lift, incidence, quantity)?.value * qt_s;
-    let drag = eval(&s.drag, incidence, quantity)?.value * qt_s;
-    let moment = match &s.moment {
-        Some(cm) => {
-            let static_lift = eval(&s.lift, deflection, quantity)?.value * qt_s;
-            eval(cm, deflection, quantity)?.value * qt_s * span - arm_m * (lift - static_lift)
-        }
-        None => -arm_m * lift,
-    };
-    Ok((lift, drag, moment))
+}
+
+impl DuctExit {
+    /// Incidence `deflection + rate arm / V` (the rate-induced part, eqs 3.4-3.7), and force
+    /// along the surface normal, drag and moment of a duct surface (see the module docs).
+    #[inline(always)]
+    fn surface<C: Eval>(
+        &self,
+        s: &SurfaceCurves<C>,
+        arm_m: f64,
+        deflection: f64,
+        rate_radps: f64,
+        quantity: &'static str,
+    ) -> Result<(f64, f64, f64, f64), AeroError> {
+        let DuctExit {
+            inv_v_rate,
+            qt_s,
+            span,
+        } = *self;
+        let incidence = deflection + rate_radps * arm_m * inv_v_rate;
+        let lift = eval(&s.lift, incidence, quantity)?.value * qt_s;
+        let drag = eval(&s.drag, incidence, quantity)?.value * qt_s;
+        let moment = match &s.moment {
+            Some(cm) => {
+                let static_lift = eval(&s.lift, deflection, quantity)?.value * qt_s;
+                eval(cm, deflection, quantity)?.value * qt_s * span - arm_m * (lift - static_lift)
+            }
+            None => -arm_m * lift,
+        };
+        Ok((incidence, lift, drag, moment))
+    }
 }
 
 impl AeroModel for ComponentBuildUp {
