@@ -1,4 +1,5 @@
-//! Allocation-free dense kernels for small systems (n <= `MAX`): balancing, reduction to
+//! Allocation-free dense kernels for small systems (n <= `MAX`): isolation of exactly
+//! decoupled states (the permutation step of LAPACK `dgebal`), balancing, reduction to
 //! Hessenberg form and the Francis double-shift QR iteration for eigenvalues (EISPACK
 //! `balanc`/`elmhes`/`hqr`, as in Press et al., *Numerical Recipes*, 2nd ed., sec. 11.5-11.6),
 //! eigenvectors by inverse iteration, and the zero dynamics of a SISO system.
@@ -337,7 +338,62 @@ fn hqr<const N: usize>(m: &mut Mat<N>, wr: &mut [f64], wi: &mut [f64]) -> bool {
 }
 
 /// Eigenvalues of a general small matrix (consumed), written into `out[..n]`.
-pub(crate) fn eigenvalues<const N: usize>(mut w: Mat<N>, out: &mut [C64]) -> bool {
+pub(crate) fn eigenvalues<const N: usize>(w: Mat<N>, out: &mut [C64]) -> bool {
+    if w.n >= 3 && has_isolated(&w) {
+        return eigenvalues_isolated(w, out);
+    }
+    eigenvalues_dense(w, out)
+}
+
+/// Whether a row or a column is exactly zero off the diagonal.
+fn has_isolated<const N: usize>(w: &Mat<N>) -> bool {
+    let n = w.n;
+    (0..n).any(|j| {
+        (0..n).all(|i| i == j || w.a[i][j] == 0.0)
+            || w.a[j][..n]
+                .iter()
+                .enumerate()
+                .all(|(k, x)| k == j || *x == 0.0)
+    })
+}
+
+/// Isolation (the permutation step of LAPACK `dgebal`): a state whose row or column is
+/// exactly zero off the diagonal, among the states left, makes the matrix block triangular
+/// under a permutation; its diagonal entry is an eigenvalue, exactly, and the others are
+/// those of the matrix without that row and column (e.g. the heading of the lateral model:
+/// psi enters no derivative). Repeated until no state is isolated, then the dense kernel.
+#[inline(never)]
+fn eigenvalues_isolated<const N: usize>(w: Mat<N>, out: &mut [C64]) -> bool {
+    let n = w.n;
+    let mut keep = [0usize; N];
+    for (i, k) in keep.iter_mut().enumerate().take(n) {
+        *k = i;
+    }
+    let mut m = n;
+    let mut p = 0;
+    while p < m {
+        let j = keep[p];
+        let column = (0..m).all(|q| q == p || w.at(keep[q], j) == 0.0);
+        if column || (0..m).all(|q| q == p || w.at(j, keep[q]) == 0.0) {
+            out[m - 1] = C64::new(w.at(j, j), 0.0);
+            keep.copy_within(p + 1..m, p);
+            m -= 1;
+            p = 0;
+        } else {
+            p += 1;
+        }
+    }
+    let mut sub = Mat::<N>::zeros(m);
+    for (i, &ki) in keep[..m].iter().enumerate() {
+        for (k, &kk) in keep[..m].iter().enumerate() {
+            sub.set(i, k, w.at(ki, kk));
+        }
+    }
+    eigenvalues_dense(sub, &mut out[..m])
+}
+
+/// Eigenvalues of a matrix without isolated states (or of size <= 2).
+fn eigenvalues_dense<const N: usize>(mut w: Mat<N>, out: &mut [C64]) -> bool {
     let n = w.n;
     // 1x1 and 2x2 in closed form (the zero dynamics of most SISO pairs are this small):
     // lambda = m +- sqrt(h^2 + b c), m = (a + d)/2, h = (a - d)/2, with the real pair
@@ -651,6 +707,53 @@ mod tests {
             let big = run::<MAX>(&src, n);
             assert_eq!(run::<4>(&src, n), big, "n {n}");
             assert_eq!(run::<6>(&src, n), big, "n {n}");
+        }
+    }
+
+    /// Isolated states (a row or a column zero off the diagonal, the lateral model's psi)
+    /// are split off exactly: the eigenvalues are faer's, and an isolated diagonal entry
+    /// comes back bit for bit; the dense kernel on the whole matrix agrees to rounding.
+    #[test]
+    fn regress_isolated_states_split_off_exactly() {
+        let mut seed = 21u64;
+        for n in 3..=MAX {
+            for t in 0..8 {
+                let mut m = Mat::<MAX>::zeros(n);
+                for i in 0..n {
+                    for j in 0..n {
+                        m.set(i, j, lcg(&mut seed));
+                    }
+                }
+                // zero the off-diagonal column j0 and (for odd t) the row j1
+                let (j0, j1) = (t % n, (3 * t + 1) % n);
+                for i in 0..n {
+                    if i != j0 {
+                        m.set(i, j0, 0.0);
+                    }
+                    if t % 2 == 1 && i != j1 {
+                        m.set(j1, i, 0.0);
+                    }
+                }
+                assert!(has_isolated(&m));
+                let mut ours = vec![C64::new(0.0, 0.0); n];
+                assert!(eigenvalues(m, &mut ours));
+                assert!(ours.contains(&C64::new(m.at(j0, j0), 0.0)), "n {n}, t {t}");
+                let mut dense = vec![C64::new(0.0, 0.0); n];
+                assert!(eigenvalues_dense(m, &mut dense));
+                let d = DMatrix::from_fn(n, n, |i, j| m.at(i, j));
+                let theirs = crate::linalg::eigenvalues(&d).unwrap();
+                let big = theirs.iter().map(|z| z.norm()).fold(1.0, f64::max);
+                for z in theirs.iter().chain(dense.iter()) {
+                    let best = ours
+                        .iter()
+                        .map(|w| (w - z).norm())
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        best <= 1e-9 * big,
+                        "n {n}, t {t}: {z} missing, nearest {best:e}"
+                    );
+                }
+            }
         }
     }
 
