@@ -410,10 +410,20 @@ impl Eval for &Curve {
 /// model's derivative waits on the curves of alpha and beta).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Cubic {
+    degree: Degree,
     value: [f64; 4],
     slope: [f64; 3],
     range: [f64; 2],
     out_of_range: OutOfRange,
+}
+
+/// The degree class of a compiled cubic: the extrapolating evaluation skips the padded terms
+/// (a branch that predicts perfectly, and a shorter dependency chain for the linear fits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Degree {
+    Linear,
+    Quadratic,
+    Cubic,
 }
 
 /// `a0 + a1 x + a2 x^2 + a3 x^3` in Estrin's form.
@@ -434,6 +444,11 @@ impl Cubic {
         let mut a = [0.0; 4];
         a[..p.coefficients.len()].copy_from_slice(&p.coefficients);
         Some(Cubic {
+            degree: match p.coefficients.len() {
+                0..=2 => Degree::Linear,
+                3 => Degree::Quadratic,
+                _ => Degree::Cubic,
+            },
             value: a,
             slope: [a[1], 2.0 * a[2], 3.0 * a[3]],
             range: p.range,
@@ -459,9 +474,14 @@ impl Eval for Extrapolating {
     fn eval(&self, x: f64) -> Result<CurveValue, RangeError> {
         let c = &self.0;
         let ([a0, a1, a2, a3], [d0, d1, d2], [lo, hi]) = (c.value, c.slope, c.range);
+        let (value, slope) = match c.degree {
+            Degree::Linear => (a0 + a1 * x, d0),
+            Degree::Quadratic => ((a0 + a1 * x) + (x * x) * a2, d0 + d1 * x),
+            Degree::Cubic => (cubic(x, [a0, a1, a2, a3]), (d0 + d1 * x) + (x * x) * d2),
+        };
         Ok(CurveValue {
-            value: cubic(x, [a0, a1, a2, a3]),
-            slope: (d0 + d1 * x) + (x * x) * d2,
+            value,
+            slope,
             in_range: x >= lo && x <= hi,
         })
     }
