@@ -723,8 +723,21 @@ impl ComponentBuildUp {
     ) -> Result<Breakdown, AeroError> {
         match &self.compiled {
             Compiled::Extrapolating(curves) => self.build_up(curves, input, angles),
+            _ => self.build_up_cold(input, angles),
+        }
+    }
+
+    /// The build-up on curves with range policies or beyond cubics, kept out of line so that
+    /// the hot path's code and registers are the extrapolating cubics' alone.
+    #[inline(never)]
+    fn build_up_cold(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<Breakdown, AeroError> {
+        match &self.compiled {
             Compiled::Cubic(curves) => self.build_up(curves, input, angles),
-            Compiled::None => self.build_up(&CurveSet::of(&self.spec), input, angles),
+            _ => self.build_up(&CurveSet::of(&self.spec), input, angles),
         }
     }
 
