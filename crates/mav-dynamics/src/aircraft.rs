@@ -195,7 +195,10 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
         let v_dot = Vector3::new(f.x, f.y, f.z) * self.inv_mass + other;
         let mo = aero.wrench.moment_nm;
         let moment = Vector3::new(mo.x, mo.y, mo.z);
-        let w_dot = self.inertia_inv * (moment - w.cross(&(self.inertia * w)));
+        // I^-1 (M - w x I w), with I^-1 M and I^-1 (w x I w) apart: the gyroscopic part does
+        // not wait for the aerodynamic moment.
+        let gyro = self.inertia_inv * w.cross(&(self.inertia * w));
+        let w_dot = self.inertia_inv * moment - gyro;
         let p_dot = c_nb * v;
         // q' = 1/2 q (x) [0, w]
         let q_dot = [
