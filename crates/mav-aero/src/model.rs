@@ -828,8 +828,10 @@ impl ComponentBuildUp {
         let p_s = air.p_radps * ca + air.r_radps * sa;
         let r_s = -air.p_radps * sa + air.r_radps * ca;
         let k = air.density_kgpm3 * v * wb.strip_integral_m4;
-        let l_damp = k * (-(cl.slope + cd.value) * p_s + 2.0 * cl.value * r_s);
-        let n_damp = k * ((cd.slope - cl.value) * p_s - 2.0 * cd.value * r_s);
+        // k p_s and 2 k r_s are formed while the coefficients of alpha are computed.
+        let (kp, kr) = (k * p_s, 2.0 * k * r_s);
+        let l_damp = kr * cl.value - kp * (cl.slope + cd.value);
+        let n_damp = kp * (cd.slope - cl.value) - kr * cd.value;
         let moment_stab = BodyVector::new(
             croll.value * qsb + l_damp,
             cm.value * qsb,
