@@ -4,19 +4,16 @@
 //! loop computed independently by `mav-linear` (root locus, closed-loop poles, exact-ZOH step).
 
 use mav_control::{
-    Actuator, ActuatorOptions, Controller, DisplacementAutopilot, SampleTime, Siso, thesis,
+    Actuator, ActuatorOptions, Controller, DisplacementAutopilot, SampleTime, thesis,
 };
 use mav_linear::models::{LongitudinalOptions, longitudinal_model};
 use mav_linear::root_locus::{
     closed_loop, closed_loop_poles, imaginary_axis_crossings, thesis_loop,
 };
-use mav_linear::time::Discrete;
 use mav_linear::{C64, MuConvention, StateSpace, TransferFunction};
 
-const THETA: usize = 3;
-const H: usize = 4;
-const PHYSICS_DT: f64 = 1e-3; // plant steps (exact ZOH of the linear model)
-const CONTROL_EVERY: usize = 10; // controller at 100 Hz
+mod common;
+use common::{H, THETA, continuous_step, max_re, simulate, worst_gap};
 
 fn model() -> StateSpace {
     let d = mav_linear::thesis::table_4_2(MuConvention::AsPrinted);
@@ -53,63 +50,6 @@ fn loop_with(plant: &TransferFunction, controller: &TransferFunction) -> Transfe
     thesis_loop(plant).series(controller)
 }
 
-fn max_re(p: &[C64]) -> f64 {
-    p.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
-}
-
-/// Run the discrete loop: `control(y_k)` every 10 ms gives a surface command; `servo` (if
-/// any) turns it into the deflection at 1 kHz; the plant is the exact ZOH of the model.
-fn simulate(
-    output: usize,
-    t_final: f64,
-    mut control: impl FnMut(f64) -> f64,
-    mut servo: Option<&mut Actuator>,
-) -> Vec<(f64, f64)> {
-    let sys = model();
-    let disc = Discrete::zoh(&sys, PHYSICS_DT).unwrap();
-    let n = sys.n_states();
-    let mut x = vec![0.0; n];
-    let mut cmd = 0.0;
-    let dt_phys = SampleTime::new(PHYSICS_DT).unwrap();
-    let steps = (t_final / PHYSICS_DT).round() as usize;
-    let mut out = Vec::with_capacity(steps / CONTROL_EVERY + 1);
-    for k in 0..=steps {
-        let y = x[output];
-        if k % CONTROL_EVERY == 0 {
-            out.push((k as f64 * PHYSICS_DT, y));
-            cmd = control(y);
-        }
-        let delta = match servo.as_deref_mut() {
-            Some(s) => s.step(dt_phys, cmd),
-            None => cmd,
-        };
-        let mut next = vec![0.0; n];
-        for (i, ni) in next.iter_mut().enumerate() {
-            *ni = (0..n).map(|j| disc.phi[(i, j)] * x[j]).sum::<f64>() + disc.gamma[(i, 0)] * delta;
-        }
-        x = next;
-    }
-    out
-}
-
-/// Continuous step response of `tf` sampled at the times of `ours`.
-fn continuous_step(tf: &TransferFunction, ours: &[(f64, f64)]) -> Vec<f64> {
-    let t_final = ours[ours.len() - 1].0;
-    tf.to_state_space()
-        .unwrap()
-        .step(0, t_final, ours.len())
-        .unwrap()
-        .y[0]
-        .clone()
-}
-
-fn worst_gap(ours: &[(f64, f64)], amplitude: f64, reference: &[f64]) -> f64 {
-    ours.iter()
-        .zip(reference)
-        .map(|(&(_, y), &r)| (y * amplitude - r * amplitude).abs())
-        .fold(0.0, f64::max)
-}
-
 #[test]
 fn val_thesis_pitch_displacement_autopilot_root_locus_and_steps() {
     let l = thesis_loop(&plant_tf("theta"));
@@ -127,7 +67,7 @@ fn val_thesis_pitch_displacement_autopilot_root_locus_and_steps() {
         assert!(max_re(&closed_loop_poles(&l, ka).unwrap()) < 0.0);
         let mut ap = DisplacementAutopilot::thesis(ka).unwrap();
         let dt = SampleTime::from_hz(100.0).unwrap();
-        let ours = simulate(THETA, 10.0, |y| ap.update(dt, step, y), None);
+        let ours = simulate(&model(), THETA, 10.0, |y| ap.update(dt, step, y), None);
         let reference = continuous_step(&closed_loop(&l, ka).unwrap(), &ours);
         let gap = worst_gap(
             &ours,
@@ -159,7 +99,13 @@ fn val_thesis_altitude_loop_stability_limit_and_table_4_7_pd_step() {
     let mut pid = thesis::altitude_loop();
     let mut servo = Actuator::new(ActuatorOptions::default()).unwrap();
     let dt = SampleTime::from_hz(100.0).unwrap();
-    let ours = simulate(H, 40.0, |y| pid.update(dt, 1.0, y), Some(&mut servo));
+    let ours = simulate(
+        &model(),
+        H,
+        40.0,
+        |y| pid.update(dt, 1.0, y),
+        Some(&mut servo),
+    );
     let reference = continuous_step(&reference_tf, &ours);
     let gap = worst_gap(&ours, 1.0, &reference);
     eprintln!("altitude: worst gap {gap} m");
@@ -207,7 +153,13 @@ fn val_thesis_pitch_pid_with_chosen_p_is_stable_and_tracks() {
     let mut servo = Actuator::new(ActuatorOptions::default()).unwrap();
     let dt = SampleTime::from_hz(100.0).unwrap();
     let step = 0.1;
-    let ours = simulate(THETA, 40.0, |y| pid.update(dt, step, y), Some(&mut servo));
+    let ours = simulate(
+        &model(),
+        THETA,
+        40.0,
+        |y| pid.update(dt, step, y),
+        Some(&mut servo),
+    );
     let reference = continuous_step(&reference_tf, &ours);
     let gap = worst_gap(
         &ours,

@@ -10,7 +10,7 @@
 //! 1/(0.1 s + 1) at 1 kHz, exact ZOH of the linear plant): stable, settled, overshoot.
 
 use mav_aero::thesis::thesis_mav;
-use mav_control::{Actuator, ActuatorOptions, Controller, PidGains, SampleTime, Siso, thesis};
+use mav_control::{Actuator, ActuatorOptions, Controller, PidGains, SampleTime, thesis};
 use mav_dynamics::Aircraft;
 use mav_dynamics::environment::{Calm, ConstantDensity};
 use mav_linear::models::LongitudinalOptions;
@@ -18,14 +18,11 @@ use mav_linear::nonlinear::{LinearizeOptions, linearize_trim};
 use mav_linear::root_locus::{
     closed_loop, closed_loop_poles, imaginary_axis_crossings, thesis_loop,
 };
-use mav_linear::time::Discrete;
 use mav_linear::{C64, StateSpace, TransferFunction};
 use mav_trim::{Condition, TrimOptions, trim};
 
-const THETA: usize = 3;
-const H: usize = 4;
-const PHYSICS_DT: f64 = 1e-3;
-const CONTROL_EVERY: usize = 10;
+mod common;
+use common::{H, THETA, continuous_step, max_re, simulate, worst_gap};
 
 /// Our model's longitudinal linearisation at the level trim (with or without `h`).
 fn our_model(altitude: bool) -> StateSpace {
@@ -44,42 +41,6 @@ fn plant_tf(output: &str) -> TransferFunction {
         .unwrap()
 }
 
-fn max_re(p: &[C64]) -> f64 {
-    p.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
-}
-
-/// Discrete loop on our linear model (exact ZOH at 1 kHz), controller every 10 ms, servo at
-/// 1 kHz. Returns (t, y) at the controller's samples.
-fn simulate(
-    output: usize,
-    t_final: f64,
-    mut control: impl FnMut(f64) -> f64,
-    servo: &mut Actuator,
-) -> Vec<(f64, f64)> {
-    let sys = our_model(true);
-    let disc = Discrete::zoh(&sys, PHYSICS_DT).unwrap();
-    let n = sys.n_states();
-    let mut x = vec![0.0; n];
-    let mut next = vec![0.0; n];
-    let mut cmd = 0.0;
-    let dt_phys = SampleTime::new(PHYSICS_DT).unwrap();
-    let steps = (t_final / PHYSICS_DT).round() as usize;
-    let mut out = Vec::with_capacity(steps / CONTROL_EVERY + 1);
-    for k in 0..=steps {
-        let y = x[output];
-        if k % CONTROL_EVERY == 0 {
-            out.push((k as f64 * PHYSICS_DT, y));
-            cmd = control(y);
-        }
-        let delta = servo.step(dt_phys, cmd);
-        for (i, ni) in next.iter_mut().enumerate() {
-            *ni = (0..n).map(|j| disc.phi[(i, j)] * x[j]).sum::<f64>() + disc.gamma[(i, 0)] * delta;
-        }
-        std::mem::swap(&mut x, &mut next);
-    }
-    out
-}
-
 /// Step figures: (settling time to `band` of the target, overshoot fraction, final value).
 fn figures(y: &[(f64, f64)], target: f64, band: f64) -> (f64, f64, f64) {
     let ts = y
@@ -92,24 +53,6 @@ fn figures(y: &[(f64, f64)], target: f64, band: f64) -> (f64, f64, f64) {
         .map(|p| p.1 / target)
         .fold(f64::NEG_INFINITY, f64::max);
     (ts, (peak - 1.0).max(0.0), y[y.len() - 1].1)
-}
-
-/// Continuous step response of `tf` sampled at the times of `ours`.
-fn continuous_step(tf: &TransferFunction, ours: &[(f64, f64)]) -> Vec<f64> {
-    let t_final = ours[ours.len() - 1].0;
-    tf.to_state_space()
-        .unwrap()
-        .step(0, t_final, ours.len())
-        .unwrap()
-        .y[0]
-        .clone()
-}
-
-fn worst_gap(ours: &[(f64, f64)], reference: &[f64]) -> f64 {
-    ours.iter()
-        .zip(reference)
-        .map(|(&(_, y), &r)| (y - r).abs())
-        .fold(0.0, f64::max)
 }
 
 /// PD `kp + kd s` (PidGains, rad per m) in the `K_a` convention of `thesis_loop`
@@ -156,12 +99,18 @@ fn regress_our_model_pitch_loop_poles_and_step() {
     let mut servo = Actuator::new(ActuatorOptions::default()).unwrap();
     let dt = SampleTime::from_hz(100.0).unwrap();
     let step = 0.1;
-    let y = simulate(THETA, 40.0, |y| pid.update(dt, step, y), &mut servo);
+    let y = simulate(
+        &our_model(true),
+        THETA,
+        40.0,
+        |y| pid.update(dt, step, y),
+        Some(&mut servo),
+    );
     let reference: Vec<f64> = continuous_step(&reference_tf, &y)
         .iter()
         .map(|v| v * step)
         .collect();
-    let gap = worst_gap(&y, &reference) / step;
+    let gap = worst_gap(&y, 1.0, &reference) / step;
     let (ts, overshoot, fin) = figures(&y, step, 0.02);
     eprintln!(
         "our model: pitch PID step: ts {ts} s, overshoot {overshoot}, final {fin}, gap {gap}"
@@ -197,8 +146,14 @@ fn regress_our_model_altitude_loop_table_4_7_and_our_design() {
         let mut pid = thesis::altitude_loop();
         pid.set_gains(gains).unwrap();
         let mut servo = Actuator::new(ActuatorOptions::default()).unwrap();
-        let y = simulate(H, 60.0, |y| pid.update(dt, 1.0, y), &mut servo);
-        let gap = worst_gap(&y, &continuous_step(&reference_tf, &y));
+        let y = simulate(
+            &our_model(true),
+            H,
+            60.0,
+            |y| pid.update(dt, 1.0, y),
+            Some(&mut servo),
+        );
+        let gap = worst_gap(&y, 1.0, &continuous_step(&reference_tf, &y));
         let (ts, overshoot, fin) = figures(&y, 1.0, 0.02);
         eprintln!(
             "our model, altitude PD {name}: poles {poles:?}\n  gain margin {margin}, ts {ts} s, \
