@@ -9,18 +9,17 @@
 //! `cargo run --release --example altitude_hold`
 
 use mav::control::{LoopSet, PidGains};
-use mav::dynamics::environment::ConstantWind;
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
 use mav::flights::{
-    FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, profile_trims,
-    thesis_aircraft, trimmed_in_wind,
+    FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, in_constant_wind,
+    profile_trims, thesis_aircraft,
 };
 use mav::linear::C64;
 use mav::linear::TransferFunction;
 use mav::linear::root_locus::{closed_loop, thesis_loop};
 use mav::linear::thesis::printed;
-use mav::report::{Run, claim_row, metrics, out_dir, settling_time_s, write_group};
+use mav::report::{Run, metrics, out_dir, print_claim, settling_time_s, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = out_dir("altitude_hold");
@@ -42,7 +41,7 @@ fn main() -> Result<(), FlightError> {
         "Altitude hold (thesis ch.4 sec.8.1), 15 m/s at 100 m, trim thrust {:.4} N",
         trims.level.controls.thrust_n
     );
-    println!("{}", claim_row("", "thesis", "ours"));
+    print_claim("", "thesis", "ours");
 
     // (i) no wind, altitude controller only (Fig 4.13).
     let calm = fly_with(
@@ -55,16 +54,13 @@ fn main() -> Result<(), FlightError> {
         &Laws::THESIS,
     )?;
     let m = metrics(&calm, 0.0);
-    println!(
-        "{}",
-        claim_row(
-            "(i) no wind: max |h - 100 m| over 100 s",
-            "holds (needed 2.46 N)",
-            &format!(
-                "{:.3} m at {:.4} N",
-                m.max_altitude_error_m, m.thrust_range_n.1
-            )
-        )
+    print_claim(
+        "(i) no wind: max |h - 100 m| over 100 s",
+        "holds (needed 2.46 N)",
+        &format!(
+            "{:.3} m at {:.4} N",
+            m.max_altitude_error_m, m.thrust_range_n.1
+        ),
     );
     write_group(
         &dir,
@@ -92,15 +88,9 @@ fn main() -> Result<(), FlightError> {
         duration_s: 60.0,
         ..opts
     };
-    let nl = fly_with(
-        &ac,
-        &start,
-        sched(),
-        HoldMode::Hold,
-        None,
-        &step_opts,
-        &Laws::THESIS,
-    )?;
+    let fly_step =
+        |modes, laws: &Laws| fly_with(&ac, &start, modes, HoldMode::Hold, None, &step_opts, laws);
+    let nl = fly_step(sched(), &Laws::THESIS)?;
     let big_p = Laws {
         altitude_gains: Some(PidGains {
             kp: -0.008,
@@ -109,15 +99,7 @@ fn main() -> Result<(), FlightError> {
         }),
         ..Laws::THESIS
     };
-    let nl_p = fly_with(
-        &ac,
-        &start,
-        sched(),
-        HoldMode::Hold,
-        None,
-        &step_opts,
-        &big_p,
-    )?;
+    let nl_p = fly_step(sched(), &big_p)?;
     let g = TransferFunction::from_coefficients(&printed::EQ_4_62_NUM, &printed::EQ_4_62_DEN)?;
     let pd = TransferFunction::new(0.05, vec![C64::new(-0.8, 0.0)], vec![])?; // 0.04 + 0.05 s
     let pre = TransferFunction::new(0.8, vec![], vec![C64::new(-0.8, 0.0)])?; // d on measurement
@@ -146,21 +128,15 @@ fn main() -> Result<(), FlightError> {
         settling_time_s(&after(&nl), 100.0 + step_m, band),
         settling_time_s(&after(&nl_p), 100.0 + step_m, band),
     );
-    println!(
-        "{}",
-        claim_row(
-            "(ii) 1 m step, 2 % settling: linear / nonlinear",
-            "nonlinear ~2x linear",
-            &format!("{ts_lin:.1} s / {ts_nl:.1} s ({:.2}x)", ts_nl / ts_lin)
-        )
+    print_claim(
+        "(ii) 1 m step, 2 % settling: linear / nonlinear",
+        "nonlinear ~2x linear",
+        &format!("{ts_lin:.1} s / {ts_nl:.1} s ({:.2}x)", ts_nl / ts_lin),
     );
-    println!(
-        "{}",
-        claim_row(
-            "     nonlinear with P doubled (-0.008)",
-            "larger P matches linear",
-            &format!("{ts_p:.1} s ({:.2}x linear)", ts_p / ts_lin)
-        )
+    print_claim(
+        "     nonlinear with P doubled (-0.008)",
+        "larger P matches linear",
+        &format!("{ts_p:.1} s ({:.2}x linear)", ts_p / ts_lin),
     );
     let vmin = nl
         .recording
@@ -168,13 +144,10 @@ fn main() -> Result<(), FlightError> {
         .iter()
         .map(|s| s.air.airspeed_mps)
         .fold(f64::INFINITY, f64::min);
-    println!(
-        "{}",
-        claim_row(
-            "     airspeed during the step (Table 4.7)",
-            "drops",
-            &format!("min {vmin:.2} m/s")
-        )
+    print_claim(
+        "     airspeed during the step (Table 4.7)",
+        "drops",
+        &format!("min {vmin:.2} m/s"),
     );
     write_group(
         &dir,
@@ -223,68 +196,36 @@ fn main() -> Result<(), FlightError> {
             Laws::beyond_thesis(),
         ),
     ] {
-        let f = fly_with(&ac, &start, big(), HoldMode::Hold, None, &step_opts, &laws)?;
+        let f = fly_step(big(), &laws)?;
         let m = metrics(&f, t_step);
-        println!(
-            "{}",
-            claim_row(
-                what,
-                "-",
-                &format!(
-                    "{:?} at {:.0} s, V min {:.2} m/s, alpha max {:.2} rad, end h {:.1} m",
-                    f.recording.stop,
-                    m.duration_s,
-                    m.airspeed_range_mps.0,
-                    m.alpha_range_rad.1,
-                    m.final_altitude_m
-                )
-            )
+        print_claim(
+            what,
+            "-",
+            &format!(
+                "{:?} at {:.0} s, V min {:.2} m/s, alpha max {:.2} rad, end h {:.1} m",
+                f.recording.stop,
+                m.duration_s,
+                m.airspeed_range_mps.0,
+                m.alpha_range_rad.1,
+                m.final_altitude_m
+            ),
         );
     }
 
     // (iii) wind (Figs 4.16-4.19).
     let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
-    let acw = ac.clone().with_wind(ConstantWind { velocity_ned: w });
-    let s0 = trimmed_in_wind(&start, w);
-    let no_heading = fly_with(
-        &acw,
-        &s0,
-        hold_schedule(&trims.level, 100.0, alt_only, None),
-        HoldMode::Hold,
-        None,
-        &opts,
-        &Laws::THESIS,
-    )?;
-    let heading = fly_with(
-        &acw,
-        &s0,
-        hold_schedule(&trims.level, 100.0, lateral, None),
-        HoldMode::Hold,
-        None,
-        &opts,
-        &Laws::THESIS,
-    )?;
-    let beyond = fly_with(
-        &acw,
-        &s0,
-        hold_schedule(&trims.level, 100.0, lateral, None),
-        HoldMode::Hold,
-        None,
-        &opts,
-        &Laws::beyond_thesis(),
-    )?;
+    let (acw, s0) = in_constant_wind(&ac, &start, w);
+    let fly_wind = |ac: &_, s0: &_, loops, laws: &Laws| {
+        let modes = hold_schedule(&trims.level, 100.0, loops, None);
+        fly_with(ac, s0, modes, HoldMode::Hold, None, &opts, laws)
+    };
+    let no_heading = fly_wind(&acw, &s0, alt_only, &Laws::THESIS)?;
+    let heading = fly_wind(&acw, &s0, lateral, &Laws::THESIS)?;
+    let beyond = fly_wind(&acw, &s0, lateral, &Laws::beyond_thesis())?;
     // The thesis set-up in the horizontal wind alone (no downdraft): the heading drift.
     let wh = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], 0.0);
-    let ach = ac.clone().with_wind(ConstantWind { velocity_ned: wh });
-    let horiz = fly_with(
-        &ach,
-        &trimmed_in_wind(&start, wh),
-        hold_schedule(&trims.level, 100.0, lateral, None),
-        HoldMode::Hold,
-        None,
-        &opts,
-        &Laws::THESIS,
-    )?;
+    let (ach, sh) = in_constant_wind(&ac, &start, wh);
+    let horiz = fly_wind(&ach, &sh, lateral, &Laws::THESIS)?;
     println!(
         "  wind NED (2, 3.5, 2.75) m/s = 2 north, 3.5 east, 2.75 down (downdraft), |w| = 4.88 m/s"
     );
@@ -310,27 +251,24 @@ fn main() -> Result<(), FlightError> {
             .iter()
             .map(|s| s.state.altitude_m())
             .fold(f64::INFINITY, f64::min);
-        println!(
-            "{}",
-            claim_row(
-                what,
-                thesis,
-                &format!(
-                    "{:?} at {:.0} s: h min {:.1} m, |h-100| after 20 s {:.2} m, V {:.1}-{:.1} m/s, end N {:.0} E {:.0} m",
-                    f.recording.stop,
-                    m.duration_s,
-                    h_min,
-                    if m.duration_s > 20.0 {
-                        m.max_altitude_error_m
-                    } else {
-                        f64::NAN
-                    },
-                    m.airspeed_range_mps.0,
-                    m.airspeed_range_mps.1,
-                    e.north(),
-                    e.east()
-                )
-            )
+        print_claim(
+            what,
+            thesis,
+            &format!(
+                "{:?} at {:.0} s: h min {:.1} m, |h-100| after 20 s {:.2} m, V {:.1}-{:.1} m/s, end N {:.0} E {:.0} m",
+                f.recording.stop,
+                m.duration_s,
+                h_min,
+                if m.duration_s > 20.0 {
+                    m.max_altitude_error_m
+                } else {
+                    f64::NAN
+                },
+                m.airspeed_range_mps.0,
+                m.airspeed_range_mps.1,
+                e.north(),
+                e.east()
+            ),
         );
     }
     write_group(

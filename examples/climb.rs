@@ -7,14 +7,13 @@
 //! Writes CSV and SVG into target/mav-out/climb/.
 //! `cargo run --release --example climb`
 
-use mav::dynamics::environment::ConstantWind;
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
 use mav::flights::{
-    ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with, profile_trims,
-    profile_trims_in_wind, thesis_aircraft, trimmed_in_wind,
+    ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with,
+    in_constant_wind, profile_trims, profile_trims_in_wind, thesis_aircraft,
 };
-use mav::report::{Run, claim_row, metrics, out_dir, write_group};
+use mav::report::{Run, metrics, out_dir, print_claim, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = out_dir("climb");
@@ -35,7 +34,7 @@ fn main() -> Result<(), FlightError> {
         trims.level.controls.thrust_n,
         trims.level.controls.surfaces.delta_s_rad
     );
-    println!("{}", claim_row("", "thesis", "ours"));
+    print_claim("", "thesis", "ours");
     let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
     let wh = Vec3::new(w.north(), w.east(), 0.0);
     let calm = fly_with(
@@ -47,48 +46,23 @@ fn main() -> Result<(), FlightError> {
         &opts,
         &Laws::THESIS,
     )?;
-    let ach = ac.clone().with_wind(ConstantWind { velocity_ned: wh });
-    let horiz = fly_with(
-        &ach,
-        &trimmed_in_wind(&start, wh),
-        sched(),
-        ClimbMode::Level,
-        None,
-        &opts,
-        &Laws::THESIS,
-    )?;
-    let acw = ac.clone().with_wind(ConstantWind { velocity_ned: w });
-    let s0 = trimmed_in_wind(&start, w);
-    let thesis_wind = fly_with(
-        &acw,
-        &s0,
-        sched(),
-        ClimbMode::Level,
-        None,
-        &opts,
-        &Laws::THESIS,
-    )?;
-    let beyond = fly_with(
-        &acw,
-        &s0,
-        sched(),
-        ClimbMode::Level,
-        None,
-        &opts,
-        &Laws::beyond_thesis(),
-    )?;
+    let fly_wind = |ac: &_, s0: &_, modes, laws: &Laws| {
+        fly_with(ac, s0, modes, ClimbMode::Level, None, &opts, laws)
+    };
+    let (ach, sh) = in_constant_wind(&ac, &start, wh);
+    let horiz = fly_wind(&ach, &sh, sched(), &Laws::THESIS)?;
+    let (acw, s0) = in_constant_wind(&ac, &start, w);
+    let thesis_wind = fly_wind(&acw, &s0, sched(), &Laws::THESIS)?;
+    let beyond = fly_wind(&acw, &s0, sched(), &Laws::beyond_thesis())?;
     // Beyond the thesis, trimmed in the wind: crabbed onto the course, climbing 2.75 m/s
     // through the air to hold level over the ground (tests/flights_wind.rs asserts this one).
     let wind_trims = profile_trims_in_wind(&ac, 100.0, w, 0.0)?;
     let mut s1 = wind_trims.level.state;
     s1.position_ned = Vec3::new(0.0, 0.0, -100.0);
-    let beyond_trimmed = fly_with(
+    let beyond_trimmed = fly_wind(
         &acw,
         &s1,
         climb_schedule(&wind_trims, 100.0, 150.0, 1.0, level_s),
-        ClimbMode::Level,
-        None,
-        &opts,
         &Laws::beyond_thesis(),
     )?;
     let report = |what: &str, thesis: &str, f: &Flight<ClimbMode>| {
@@ -105,23 +79,20 @@ fn main() -> Result<(), FlightError> {
                 .fold(0.0, f64::max)
         };
         let m = metrics(f, 0.0);
-        println!(
-            "{}",
-            claim_row(
-                what,
-                thesis,
-                &format!(
-                    "{:?} at {:.0} s: 150 m at t {:.1} s, end h {:.2} m, |bank| max {:.3} rad ({:.3} after 20 s), max cross-track {:.1} m, end E {:.0} m",
-                    f.recording.stop,
-                    m.duration_s,
-                    top,
-                    m.final_altitude_m,
-                    m.max_bank_rad,
-                    bank_after(20.0),
-                    m.max_cross_track_m,
-                    f.recording.final_state.position_ned.east()
-                )
-            )
+        print_claim(
+            what,
+            thesis,
+            &format!(
+                "{:?} at {:.0} s: 150 m at t {:.1} s, end h {:.2} m, |bank| max {:.3} rad ({:.3} after 20 s), max cross-track {:.1} m, end E {:.0} m",
+                f.recording.stop,
+                m.duration_s,
+                top,
+                m.final_altitude_m,
+                m.max_bank_rad,
+                bank_after(20.0),
+                m.max_cross_track_m,
+                f.recording.final_state.position_ned.east()
+            ),
         );
     };
     report("calm air, thesis set-up", "reaches 150 m", &calm);
@@ -137,48 +108,25 @@ fn main() -> Result<(), FlightError> {
         "|bank| < 0.05 rad throughout",
         &beyond_trimmed,
     );
+    let runs = [
+        ("calm_thesis", &calm),
+        ("horizontal_wind_thesis", &horiz),
+        ("full_wind_thesis", &thesis_wind),
+        ("full_wind_beyond", &beyond),
+    ]
+    .map(|(name, flight)| Run { name, flight });
     write_group(
         &dir,
         "climb",
         "Climb 100 -> 150 m at 1 m/s (Figs 4.20-4.21)",
-        &[
-            Run {
-                name: "calm_thesis",
-                flight: &calm,
-            },
-            Run {
-                name: "horizontal_wind_thesis",
-                flight: &horiz,
-            },
-            Run {
-                name: "full_wind_thesis",
-                flight: &thesis_wind,
-            },
-            Run {
-                name: "full_wind_beyond",
-                flight: &beyond,
-            },
-        ],
+        &runs,
     )?;
     // The same without the run that falls, so the plots keep a readable scale.
     write_group(
         &dir,
         "climb_flying",
         "Climb 100 -> 150 m at 1 m/s, the runs that climb",
-        &[
-            Run {
-                name: "calm_thesis",
-                flight: &calm,
-            },
-            Run {
-                name: "horizontal_wind_thesis",
-                flight: &horiz,
-            },
-            Run {
-                name: "full_wind_beyond",
-                flight: &beyond,
-            },
-        ],
+        &[runs[0], runs[1], runs[3]],
     )?;
     println!("  wrote CSV and SVG into {}", dir.display());
     Ok(())

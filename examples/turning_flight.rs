@@ -5,14 +5,13 @@
 //! Writes CSV and SVG into target/mav-out/turning_flight/.
 //! `cargo run --release --example turning_flight`
 
-use mav::dynamics::environment::ConstantWind;
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
 use mav::flights::{
-    FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, profile_trims, thesis_aircraft,
-    trimmed_in_wind, turn_schedule,
+    FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, in_constant_wind, profile_trims,
+    thesis_aircraft, turn_schedule,
 };
-use mav::report::{Run, claim_row, metrics, out_dir, turn_figures, write_group};
+use mav::report::{Run, metrics, out_dir, print_claim, turn_figures, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = out_dir("turning_flight");
@@ -29,7 +28,7 @@ fn main() -> Result<(), FlightError> {
         "Turning flight (thesis ch.4 sec.8.3): turn trim T {:.4} N, bank {:.4} rad, alpha {:.4} rad",
         t.controls.thrust_n, t.bank_rad, t.alpha_rad
     );
-    println!("{}", claim_row("", "thesis", "ours"));
+    print_claim("", "thesis", "ours");
     let sched = || turn_schedule(t, 100.0, 3.0);
     let calm = fly_with(
         &ac,
@@ -42,79 +41,47 @@ fn main() -> Result<(), FlightError> {
     )?;
     let f = turn_figures(&calm, 0.0, 0.0);
     let m = metrics(&calm, 0.0);
-    println!(
-        "{}",
-        claim_row(
+    for (what, thesis, ours) in [
+        (
             "calm: radius",
             "about 75 m (eq 3.46: 75 m)",
-            &format!("{:.2} m", f.radius_m)
-        )
-    );
-    println!(
-        "{}",
-        claim_row(
+            format!("{:.2} m", f.radius_m),
+        ),
+        (
             "calm: turn rate",
             "0.185 rad/s (trim 0.2)",
-            &format!("{:.4} rad/s", f.rate_radps)
-        )
-    );
-    println!(
-        "{}",
-        claim_row(
+            format!("{:.4} rad/s", f.rate_radps),
+        ),
+        (
             "calm: time per circle",
             "34 s",
-            &format!("{:.2} s", f.period_s)
-        )
-    );
-    println!(
-        "{}",
-        claim_row(
+            format!("{:.2} s", f.period_s),
+        ),
+        (
             "calm: successive circles",
             "nearly identical",
-            &format!("within {:.2} m", f.circle_gap_m)
-        )
-    );
-    println!(
-        "{}",
-        claim_row(
+            format!("within {:.2} m", f.circle_gap_m),
+        ),
+        (
             "calm: max |h - 100 m|",
             "-",
-            &format!("{:.3} m", m.max_altitude_error_m)
-        )
-    );
+            format!("{:.3} m", m.max_altitude_error_m),
+        ),
+    ] {
+        print_claim(what, thesis, &ours);
+    }
 
     let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
-    let acw = ac.clone().with_wind(ConstantWind { velocity_ned: w });
-    let s0 = trimmed_in_wind(&start, w);
-    let thesis_wind = fly_with(
-        &acw,
-        &s0,
-        sched(),
-        TurnMode::Circling,
-        Some(TurnMode::Done),
-        &opts,
-        &Laws::THESIS,
-    )?;
-    let beyond = fly_with(
-        &acw,
-        &s0,
-        sched(),
-        TurnMode::Circling,
-        Some(TurnMode::Done),
-        &opts,
-        &Laws::beyond_thesis(),
-    )?;
+    let fly_wind = |ac: &_, s0: &_, laws: &Laws| {
+        let (first, last) = (TurnMode::Circling, Some(TurnMode::Done));
+        fly_with(ac, s0, sched(), first, last, &opts, laws)
+    };
+    let (acw, s0) = in_constant_wind(&ac, &start, w);
+    let thesis_wind = fly_wind(&acw, &s0, &Laws::THESIS)?;
+    let beyond = fly_wind(&acw, &s0, &Laws::beyond_thesis())?;
     let wh = Vec3::new(w.north(), w.east(), 0.0);
-    let ach = ac.clone().with_wind(ConstantWind { velocity_ned: wh });
-    let horiz = fly_with(
-        &ach,
-        &trimmed_in_wind(&start, wh),
-        sched(),
-        TurnMode::Circling,
-        Some(TurnMode::Done),
-        &opts,
-        &Laws::THESIS,
-    )?;
+    let (ach, sh) = in_constant_wind(&ac, &start, wh);
+    let horiz = fly_wind(&ach, &sh, &Laws::THESIS)?;
     for (what, fl) in [
         ("horizontal wind (2, 3.5, 0), thesis set-up", &horiz),
         ("wind, thesis set-up (thrust fixed)", &thesis_wind),
@@ -123,27 +90,24 @@ fn main() -> Result<(), FlightError> {
         let m = metrics(fl, 20.0);
         let e = fl.recording.final_state.position_ned;
         let fig = turn_figures(fl, w.north(), w.east());
-        println!(
-            "{}",
-            claim_row(
-                what,
-                "circular pattern",
-                &format!(
-                    "{:?} at {:.0} s, h min {:.1} m; in the air mass: radius {:.1} m, {:.3} rad/s; |h-100| after 20 s {:.2} m; end N {:.0} E {:.0} m",
-                    fl.recording.stop,
-                    m.duration_s,
-                    fl.recording
-                        .samples
-                        .iter()
-                        .map(|s| s.state.altitude_m())
-                        .fold(f64::INFINITY, f64::min),
-                    fig.radius_m,
-                    fig.rate_radps,
-                    m.max_altitude_error_m,
-                    e.north(),
-                    e.east()
-                )
-            )
+        print_claim(
+            what,
+            "circular pattern",
+            &format!(
+                "{:?} at {:.0} s, h min {:.1} m; in the air mass: radius {:.1} m, {:.3} rad/s; |h-100| after 20 s {:.2} m; end N {:.0} E {:.0} m",
+                fl.recording.stop,
+                m.duration_s,
+                fl.recording
+                    .samples
+                    .iter()
+                    .map(|s| s.state.altitude_m())
+                    .fold(f64::INFINITY, f64::min),
+                fig.radius_m,
+                fig.rate_radps,
+                m.max_altitude_error_m,
+                e.north(),
+                e.east()
+            ),
         );
     }
     write_group(

@@ -18,7 +18,7 @@ use mav_control::{
     Autopilot, Condition as Exit, CourseHold, LoopSet, Measurements, Mode, PidGains, References,
     Reset, SampleTime, Scheduler, SurfaceCommand, Track, TrackGuidance, TrimInputs,
 };
-use mav_dynamics::environment::{Calm, ConstantDensity, WindField};
+use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
 use mav_dynamics::sim::{Command, Recording, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Controls, Outputs, State};
@@ -348,6 +348,23 @@ pub fn trimmed_in_wind(state: &State, wind_ned: Vec3<Ned>) -> State {
     s
 }
 
+/// The `aircraft` moved into the constant wind `wind_ned` and the trim `start` moved into the
+/// same wind ([`trimmed_in_wind`]): the set-up of a flight that starts trimmed in the air mass.
+#[must_use]
+pub fn in_constant_wind<A: AeroModel, W: WindField, E: Atmosphere>(
+    aircraft: &Aircraft<A, W, E>,
+    start: &State,
+    wind_ned: Vec3<Ned>,
+) -> (Aircraft<A, ConstantWind, E>, State)
+where
+    Aircraft<A, W, E>: Clone,
+{
+    let windy = aircraft.clone().with_wind(ConstantWind {
+        velocity_ned: wind_ned,
+    });
+    (windy, trimmed_in_wind(start, wind_ned))
+}
+
 /// A flight's time history with the mode, references and cross-track error of every
 /// recorded sample.
 #[derive(Debug, Clone)]
@@ -632,4 +649,29 @@ pub fn turn_schedule(turn: &TrimPoint, altitude_m: f64, circles: f64) -> Vec<Mod
             .with_loops(loops)
             .with_references(refs),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The wind set-up: the aircraft carries the wind, the start keeps its attitude and
+    /// air-relative velocity, its ground velocity is shifted by exactly the wind.
+    #[test]
+    fn analytic_in_constant_wind_shifts_the_ground_velocity_by_the_wind() {
+        let ac = thesis_aircraft();
+        let start = profile_trims(&ac, 100.0).unwrap().level.state;
+        let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
+        let (windy, s0) = in_constant_wind(&ac, &start, w);
+        assert_eq!(windy.wind().velocity_ned, w);
+        assert_eq!(s0.attitude, start.attitude);
+        let dv = s0.attitude * s0.velocity_body - start.attitude * start.velocity_body;
+        for (got, want) in [
+            (dv.north(), w.north()),
+            (dv.east(), w.east()),
+            (dv.down(), w.down()),
+        ] {
+            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        }
+    }
 }

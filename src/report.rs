@@ -324,6 +324,11 @@ pub fn claim_row(what: &str, thesis: &str, ours: &str) -> String {
     s
 }
 
+/// Prints one [`claim_row`] on stdout.
+pub fn print_claim(what: &str, thesis: &str, ours: &str) {
+    println!("{}", claim_row(what, thesis, ours));
+}
+
 /// The output directory of an example: `target/mav-out/<example>/` under the facade's root.
 #[must_use]
 pub fn out_dir(example: &str) -> PathBuf {
