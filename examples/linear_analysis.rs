@@ -9,13 +9,13 @@
 use mav::linear::models::{LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model};
 use mav::linear::plot::Plot;
 use mav::linear::quality::{Category, mil_f_8785c_class_i};
-use mav::linear::root_locus::{RootLocusOptions, closed_loop, root_locus, thesis_loop};
+use mav::linear::root_locus::closed_loop;
 use mav::linear::thesis::{self, printed};
 use mav::linear::{
     C64, LinearError, ModeKind, Modes, MuConvention, StateSpace, TransferFunction, lateral_modes,
     longitudinal_modes,
 };
-use std::path::PathBuf;
+use mav::report::{ThesisLoci, out_dir, root_locus_svg, thesis_loci};
 
 fn row(name: &str, thesis: f64, ours: f64) {
     let rel = if thesis == 0.0 {
@@ -148,39 +148,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let th = lon.transfer_function_by_label("delta_ht", "theta")?;
     let h = lon_h.transfer_function_by_label("delta_ht", "h")?;
     header("Eqs 4.45-4.47 factored transfer functions");
-    let (uz, wz) = (upper(&u), upper(&w));
-    row("u/dHT gain", printed::U_DHT.0, u.gain());
-    row(
-        "u/dHT zero",
-        printed::U_DHT.1,
-        uz.iter().find(|z| z.im == 0.0).map_or(f64::NAN, |z| z.re),
-    );
-    row(
-        "u/dHT zero pair re",
-        printed::U_DHT.2.0,
-        uz.iter().find(|z| z.im > 0.0).map_or(f64::NAN, |z| z.re),
-    );
-    row(
-        "u/dHT zero pair im",
-        printed::U_DHT.2.1,
-        uz.iter().find(|z| z.im > 0.0).map_or(f64::NAN, |z| z.im),
-    );
-    row("w/dHT gain", printed::W_DHT.0, w.gain());
-    row(
-        "w/dHT zero",
-        printed::W_DHT.1,
-        wz.iter().find(|z| z.im == 0.0).map_or(f64::NAN, |z| z.re),
-    );
-    row(
-        "w/dHT zero pair re",
-        printed::W_DHT.2.0,
-        wz.iter().find(|z| z.im > 0.0).map_or(f64::NAN, |z| z.re),
-    );
-    row(
-        "w/dHT zero pair im",
-        printed::W_DHT.2.1,
-        wz.iter().find(|z| z.im > 0.0).map_or(f64::NAN, |z| z.im),
-    );
+    // Eqs 4.45-4.46: gain, a real zero and a complex pair (upper half-plane member).
+    for (name, (gain, real, (pair_re, pair_im)), tf) in
+        [("u", printed::U_DHT, &u), ("w", printed::W_DHT, &w)]
+    {
+        let zs = upper(tf);
+        let zero = zs.iter().find(|z| z.im == 0.0);
+        let pair = zs.iter().find(|z| z.im > 0.0);
+        row(&format!("{name}/dHT gain"), gain, tf.gain());
+        row(
+            &format!("{name}/dHT zero"),
+            real,
+            zero.map_or(f64::NAN, |z| z.re),
+        );
+        row(
+            &format!("{name}/dHT zero pair re"),
+            pair_re,
+            pair.map_or(f64::NAN, |z| z.re),
+        );
+        row(
+            &format!("{name}/dHT zero pair im"),
+            pair_im,
+            pair.map_or(f64::NAN, |z| z.im),
+        );
+    }
     row("theta/dHT gain", printed::THETA_DHT.0, th.gain());
     row(
         "theta/dHT zero 1",
@@ -242,21 +233,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .transfer_function_by_label("delta_s", "phi")?
         .cancel(1e-8);
     header("Eqs 4.53-4.55 factored transfer functions (heading pole cancelled as printed)");
-    row("beta/dVT gain", printed::BETA_DVT.0, bv.gain());
-    for (k, z) in bv.zeros().iter().enumerate() {
-        row(
-            &format!("beta/dVT zero {}", k + 1),
-            printed::BETA_DVT.1[2 - k],
-            z.re,
-        );
-    }
-    row("psi/dVT gain", printed::PSI_DVT.0, pv.gain());
-    for (k, z) in pv.zeros().iter().enumerate() {
-        row(
-            &format!("psi/dVT zero {}", k + 1),
-            printed::PSI_DVT.1[2 - k],
-            z.re,
-        );
+    // Eqs 4.53-4.54: gain and three real zeros (printed in the reverse order).
+    for (name, (gain, zeros), tf) in [
+        ("beta", printed::BETA_DVT, &bv),
+        ("psi", printed::PSI_DVT, &pv),
+    ] {
+        row(&format!("{name}/dVT gain"), gain, tf.gain());
+        for (k, z) in tf.zeros().iter().enumerate() {
+            row(&format!("{name}/dVT zero {}", k + 1), zeros[2 - k], z.re);
+        }
     }
     row("phi/dS gain", printed::PHI_DS.0, fs.gain());
     row("phi/dS zero pair re", printed::PHI_DS.1.0, fs.zeros()[0].re);
@@ -346,24 +331,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     // ---------------------------------------------------------------- root locus
-    let g456 = TransferFunction::from_coefficients(&printed::EQ_4_56_NUM, &printed::EQ_4_56_DEN)?;
-    let g462 = TransferFunction::from_coefficients(&printed::EQ_4_62_NUM, &printed::EQ_4_62_DEN)?;
-    let pitch = thesis_loop(&g456);
-    let alt = thesis_loop(&g462);
-    let rl_p = root_locus(
-        &pitch,
-        &RootLocusOptions {
-            k_max: Some(10.0),
-            ..Default::default()
-        },
-    )?;
-    let rl_h = root_locus(
-        &alt,
-        &RootLocusOptions {
-            k_max: Some(0.2),
-            ..Default::default()
-        },
-    )?;
+    let ThesisLoci {
+        pitch,
+        pitch_locus: rl_p,
+        altitude: alt,
+        altitude_locus: rl_h,
+    } = thesis_loci()?;
     header("Root-locus gains K_a, G_c = K_a/(s+10), 1 + G_c(-G) = 0 (ch.4 sec.7)");
     let first =
         |v: &[mav::linear::root_locus::CriticalPoint]| v.first().map_or(f64::NAN, |c| c.gain);
@@ -408,22 +381,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     our_model_modes(&lm, &am)?;
 
     // ---------------------------------------------------------------- plots
-    let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/mav-out/linear_analysis");
+    let out = out_dir("linear_analysis");
     std::fs::create_dir_all(&out)?;
-    write_locus(
-        &out,
-        "root_locus_pitch.svg",
-        "Pitch loop root locus (TF 4.56, G_c = K_a/(s+10))",
-        &pitch,
-        &rl_p,
-    )?;
-    write_locus(
-        &out,
-        "root_locus_altitude.svg",
-        "Altitude loop root locus (TF 4.62)",
-        &alt,
-        &rl_h,
-    )?;
+    for (file, title, l, rl) in [
+        (
+            "root_locus_pitch.svg",
+            "Pitch loop root locus (TF 4.56, G_c = K_a/(s+10))",
+            &pitch,
+            &rl_p,
+        ),
+        (
+            "root_locus_altitude.svg",
+            "Altitude loop root locus (TF 4.62)",
+            &alt,
+            &rl_h,
+        ),
+    ] {
+        std::fs::write(
+            out.join(file),
+            root_locus_svg(title, l, rl, (-16.0, 4.0), 15.0),
+        )?;
+    }
     let omegas: Vec<f64> = (0..400)
         .map(|k| 10f64.powf(-2.0 + 5.0 * k as f64 / 399.0))
         .collect();
@@ -610,45 +588,4 @@ fn step_plot(sys: &StateSpace, title: &str, t_final: f64) -> Result<Plot, Linear
         );
     }
     Ok(p)
-}
-
-fn write_locus(
-    dir: &std::path::Path,
-    file: &str,
-    title: &str,
-    l: &TransferFunction,
-    rl: &mav::linear::root_locus::RootLocus,
-) -> std::io::Result<()> {
-    let mut p = Plot::new(title, "Re s", "Im s");
-    let colours = [
-        "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-    ];
-    let nb = rl.points[0].roots.len();
-    for b in 0..nb {
-        let pts: Vec<(f64, f64)> = rl
-            .points
-            .iter()
-            .map(|pt| (pt.roots[b].re, pt.roots[b].im))
-            .collect();
-        p = p.line(
-            &format!("branch {}", b + 1),
-            colours[b % colours.len()],
-            pts,
-        );
-    }
-    p = p.markers(
-        "open-loop poles",
-        "black",
-        l.poles().iter().map(|z| (z.re, z.im)).collect(),
-    );
-    let crit: Vec<(f64, f64)> = rl
-        .imaginary_axis
-        .iter()
-        .chain(rl.real_axis.iter())
-        .flat_map(|c| [(c.s.re, c.s.im), (c.s.re, -c.s.im)])
-        .collect();
-    p = p.markers("critical gains", "#e377c2", crit);
-    p.x_range = Some((-16.0, 4.0));
-    p.y_range = Some((-15.0, 15.0));
-    std::fs::write(dir.join(file), p.to_svg())
 }

@@ -10,43 +10,13 @@
 
 use mav::control::thesis::{ALTITUDE_GAINS, PITCH_GAINS};
 use mav::linear::plot::Plot;
-use mav::linear::root_locus::{
-    RootLocus, RootLocusOptions, closed_loop, closed_loop_poles, root_locus, thesis_loop,
-};
+use mav::linear::root_locus::{closed_loop, closed_loop_poles};
 use mav::linear::thesis::printed;
 use mav::linear::{C64, TransferFunction};
-use mav::report::{PALETTE, claim_row, out_dir, settling_time_s, write_series_csv};
-
-fn locus_plot(title: &str, l: &TransferFunction, rl: &RootLocus, range: (f64, f64, f64)) -> String {
-    let mut p = Plot::new(title, "Re s", "Im s");
-    for b in 0..rl.points[0].roots.len() {
-        let pts = rl
-            .points
-            .iter()
-            .map(|pt| (pt.roots[b].re, pt.roots[b].im))
-            .collect();
-        p = p.line(
-            &format!("branch {}", b + 1),
-            PALETTE[b % PALETTE.len()],
-            pts,
-        );
-    }
-    p = p.markers(
-        "open-loop poles",
-        "black",
-        l.poles().iter().map(|z| (z.re, z.im)).collect(),
-    );
-    let crit = rl
-        .imaginary_axis
-        .iter()
-        .chain(&rl.real_axis)
-        .flat_map(|c| [(c.s.re, c.s.im), (c.s.re, -c.s.im)])
-        .collect();
-    p = p.markers("critical gains", "#e377c2", crit);
-    p.x_range = Some((range.0, range.1));
-    p.y_range = Some((-range.2, range.2));
-    p.to_svg()
-}
+use mav::report::{
+    PALETTE, ThesisLoci, out_dir, print_claim, root_locus_svg, settling_time_s, thesis_loci,
+    write_series_csv,
+};
 
 fn step(
     tf: &TransferFunction,
@@ -62,70 +32,51 @@ fn step(
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = out_dir("pitch_autopilot");
     std::fs::create_dir_all(&dir)?;
-    let g_theta =
-        TransferFunction::from_coefficients(&printed::EQ_4_56_NUM, &printed::EQ_4_56_DEN)?;
-    let g_h = TransferFunction::from_coefficients(&printed::EQ_4_62_NUM, &printed::EQ_4_62_DEN)?;
-    let (lp, lh) = (thesis_loop(&g_theta), thesis_loop(&g_h));
-    let rl_p = root_locus(
-        &lp,
-        &RootLocusOptions {
-            k_max: Some(10.0),
-            ..Default::default()
-        },
-    )?;
-    let rl_h = root_locus(
-        &lh,
-        &RootLocusOptions {
-            k_max: Some(0.2),
-            ..Default::default()
-        },
-    )?;
+    let ThesisLoci {
+        pitch: lp,
+        pitch_locus: rl_p,
+        altitude: lh,
+        altitude_locus: rl_h,
+    } = thesis_loci()?;
     let first =
         |v: &[mav::linear::root_locus::CriticalPoint]| v.first().map_or(f64::NAN, |c| c.gain);
     println!(
         "Pitch and altitude autopilots (thesis ch.4 sec.7.1-7.2), G_c = K_a/(s + 10), 1 + G_c(-G) = 0"
     );
-    println!("{}", claim_row("", "thesis", "ours"));
-    println!(
-        "{}",
-        claim_row(
-            "pitch: phugoid reaches the real axis, K_a",
-            &format!("about {}", printed::KA_PHUGOID_REAL),
-            &format!("{:.3}", first(&rl_p.real_axis))
-        )
+    print_claim("", "thesis", "ours");
+    print_claim(
+        "pitch: phugoid reaches the real axis, K_a",
+        &format!("about {}", printed::KA_PHUGOID_REAL),
+        &format!("{:.3}", first(&rl_p.real_axis)),
     );
-    println!(
-        "{}",
-        claim_row(
-            "pitch: short period enters the RHP, K_a",
-            &format!("about {}", printed::KA_SHORT_PERIOD_RHP),
-            &format!("{:.3}", first(&rl_p.imaginary_axis))
-        )
+    print_claim(
+        "pitch: short period enters the RHP, K_a",
+        &format!("about {}", printed::KA_SHORT_PERIOD_RHP),
+        &format!("{:.3}", first(&rl_p.imaginary_axis)),
     );
-    println!(
-        "{}",
-        claim_row(
-            "altitude: phugoid unstable, K_a",
-            &format!("> {}", printed::KA_ALTITUDE_UNSTABLE),
-            &format!("{:.4}", first(&rl_h.imaginary_axis))
-        )
+    print_claim(
+        "altitude: phugoid unstable, K_a",
+        &format!("> {}", printed::KA_ALTITUDE_UNSTABLE),
+        &format!("{:.4}", first(&rl_h.imaginary_axis)),
     );
     std::fs::write(
         dir.join("root_locus_pitch.svg"),
-        locus_plot(
+        root_locus_svg(
             "Pitch: root locus of K_a/(s+10) on TF 4.56",
             &lp,
             &rl_p,
-            (-16.0, 4.0, 15.0),
+            (-16.0, 4.0),
+            15.0,
         ),
     )?;
     std::fs::write(
         dir.join("root_locus_altitude.svg"),
-        locus_plot(
+        root_locus_svg(
             "Altitude: root locus of K_a/(s+10) on TF 4.62",
             &lh,
             &rl_h,
-            (-12.0, 2.0, 10.0),
+            (-12.0, 2.0),
+            10.0,
         ),
     )?;
 
@@ -145,13 +96,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .iter()
             .map(|z| z.re)
             .fold(f64::NEG_INFINITY, f64::max);
-        println!(
-            "{}",
-            claim_row(
-                &format!("pitch K_a = {ka}: final value, slowest pole"),
-                "stable",
-                &format!("{fin:.3}, Re {slow:.3}")
-            )
+        print_claim(
+            &format!("pitch K_a = {ka}: final value, slowest pole"),
+            "stable",
+            &format!("{fin:.3}, Re {slow:.3}"),
         );
         p = p.line(&format!("K_a = {ka}"), PALETTE[i], y);
     }
@@ -164,15 +112,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let c = TransferFunction::from_coefficients(&[kd, kp, ki], &[1.0, 0.0])?;
     let pre = TransferFunction::from_coefficients(&[kp, ki], &[kd, kp, ki])?;
-    let pid = closed_loop(&thesis_loop(&g_theta).series(&c), 1.0)?.series(&pre);
+    let pid = closed_loop(&lp.series(&c), 1.0)?.series(&pre);
     let y = step(&pid, 10.0)?;
-    println!(
-        "{}",
-        claim_row(
-            "pitch PID (I 0.4, D 0.1, P 1.5 chosen): value at 10 s",
-            "tracks",
-            &format!("{:.3}", y.last().map_or(f64::NAN, |v| v.1))
-        )
+    print_claim(
+        "pitch PID (I 0.4, D 0.1, P 1.5 chosen): value at 10 s",
+        "tracks",
+        &format!("{:.3}", y.last().map_or(f64::NAN, |v| v.1)),
     );
     pitch_csv.push(("theta_pid".to_owned(), y.clone()));
     p = p.line("PID (P 1.5, I 0.4, D 0.1)", PALETTE[3], y);
@@ -189,21 +134,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     p = p.line("K_a = 0.04", PALETTE[0], y_p.clone());
     let (kp, kd) = (-10.0 * ALTITUDE_GAINS.kp, -10.0 * ALTITUDE_GAINS.kd);
     let pd = TransferFunction::new(kd, vec![C64::new(-kp / kd, 0.0)], vec![])?;
-    let cl = closed_loop(&thesis_loop(&g_h).series(&pd), 1.0)?;
+    let cl = closed_loop(&lh.series(&pd), 1.0)?;
     let on_error = step(&cl, 60.0)?;
     let pre = TransferFunction::new(kp / kd, vec![], vec![C64::new(-kp / kd, 0.0)])?;
     let on_meas = step(&cl.series(&pre), 60.0)?;
-    println!(
-        "{}",
-        claim_row(
-            "altitude PD 0.04 + 0.05 s: 2 % settling",
-            "about 10 s",
-            &format!(
-                "{:.1} s (derivative on error), {:.1} s (on measurement)",
-                settling_time_s(&on_error, 1.0, 0.02),
-                settling_time_s(&on_meas, 1.0, 0.02)
-            )
-        )
+    print_claim(
+        "altitude PD 0.04 + 0.05 s: 2 % settling",
+        "about 10 s",
+        &format!(
+            "{:.1} s (derivative on error), {:.1} s (on measurement)",
+            settling_time_s(&on_error, 1.0, 0.02),
+            settling_time_s(&on_meas, 1.0, 0.02)
+        ),
     );
     write_series_csv(
         &[

@@ -17,6 +17,9 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use mav_linear::plot::Plot;
+use mav_linear::root_locus::{RootLocus, RootLocusOptions, root_locus, thesis_loop};
+use mav_linear::thesis::printed;
+use mav_linear::{LinearError, TransferFunction};
 
 use crate::flights::Flight;
 
@@ -329,6 +332,86 @@ pub fn print_claim(what: &str, thesis: &str, ours: &str) {
     println!("{}", claim_row(what, thesis, ours));
 }
 
+/// The displacement-autopilot loops of thesis ch.4 sec.7 on the printed transfer functions and
+/// their root loci, as the linear examples print and plot them.
+#[derive(Debug, Clone)]
+pub struct ThesisLoci {
+    /// Pitch loop `K_a/(s + 10) (-G)` with `G` = theta/dHT of eq 4.56 (`thesis_loop`).
+    pub pitch: TransferFunction,
+    /// Its root locus for `0 <= K_a <= 10`.
+    pub pitch_locus: RootLocus,
+    /// Altitude loop `K_a/(s + 10) (-G)` with `G` = h/dHT of eq 4.62.
+    pub altitude: TransferFunction,
+    /// Its root locus for `0 <= K_a <= 0.2`.
+    pub altitude_locus: RootLocus,
+}
+
+/// The pitch and altitude loops of thesis ch.4 sec.7 and their root loci ([`ThesisLoci`]).
+///
+/// # Errors
+/// A printed transfer function that does not build, or a root locus that fails.
+pub fn thesis_loci() -> Result<ThesisLoci, LinearError> {
+    let g456 = TransferFunction::from_coefficients(&printed::EQ_4_56_NUM, &printed::EQ_4_56_DEN)?;
+    let g462 = TransferFunction::from_coefficients(&printed::EQ_4_62_NUM, &printed::EQ_4_62_DEN)?;
+    let (pitch, altitude) = (thesis_loop(&g456), thesis_loop(&g462));
+    let locus = |l: &TransferFunction, k_max: f64| {
+        root_locus(
+            l,
+            &RootLocusOptions {
+                k_max: Some(k_max),
+                ..Default::default()
+            },
+        )
+    };
+    Ok(ThesisLoci {
+        pitch_locus: locus(&pitch, 10.0)?,
+        altitude_locus: locus(&altitude, 0.2)?,
+        pitch,
+        altitude,
+    })
+}
+
+/// SVG of the root locus `rl` of the loop `l`: one line per branch (colours of [`PALETTE`]),
+/// the open-loop poles of `l`, and the critical gains of `rl` (imaginary- and real-axis
+/// points with their mirror images), on `Re s` in `re_range` and `Im s` in `±im_max`.
+#[must_use]
+pub fn root_locus_svg(
+    title: &str,
+    l: &TransferFunction,
+    rl: &RootLocus,
+    re_range: (f64, f64),
+    im_max: f64,
+) -> String {
+    let mut p = Plot::new(title, "Re s", "Im s");
+    for b in 0..rl.points[0].roots.len() {
+        let pts = rl
+            .points
+            .iter()
+            .map(|pt| (pt.roots[b].re, pt.roots[b].im))
+            .collect();
+        p = p.line(
+            &format!("branch {}", b + 1),
+            PALETTE[b % PALETTE.len()],
+            pts,
+        );
+    }
+    p = p.markers(
+        "open-loop poles",
+        "black",
+        l.poles().iter().map(|z| (z.re, z.im)).collect(),
+    );
+    let crit = rl
+        .imaginary_axis
+        .iter()
+        .chain(&rl.real_axis)
+        .flat_map(|c| [(c.s.re, c.s.im), (c.s.re, -c.s.im)])
+        .collect();
+    p = p.markers("critical gains", "#e377c2", crit);
+    p.x_range = Some(re_range);
+    p.y_range = Some((-im_max, im_max));
+    p.to_svg()
+}
+
 /// The output directory of an example: `target/mav-out/<example>/` under the facade's root.
 #[must_use]
 pub fn out_dir(example: &str) -> PathBuf {
@@ -348,6 +431,23 @@ mod tests {
         let svg = histogram_svg("h", "x", &v, 10);
         assert!(svg.starts_with("<svg") && svg.contains("101 runs"));
         assert!(quantiles(&[f64::NAN]).0.is_nan());
+    }
+
+    /// Thesis ch.4 sec.7.1-7.2: the short period enters the RHP at K_a "about 6.5" (2 %), the
+    /// altitude loop's phugoid goes unstable above 0.062 (5 %); reproduced 6.541 and 0.0604.
+    #[test]
+    fn val_thesis_loci_critical_gains_and_svg() {
+        let t = thesis_loci().unwrap();
+        let first = |v: &[mav_linear::root_locus::CriticalPoint]| v.first().map(|c| c.gain);
+        let ka_sp = first(&t.pitch_locus.imaginary_axis).unwrap();
+        let ka_h = first(&t.altitude_locus.imaginary_axis).unwrap();
+        assert!((ka_sp - 6.5).abs() < 0.02 * 6.5, "{ka_sp}");
+        assert!((ka_h - 0.062).abs() < 0.05 * 0.062, "{ka_h}");
+        let svg = root_locus_svg("pitch", &t.pitch, &t.pitch_locus, (-16.0, 4.0), 15.0);
+        let n = t.pitch_locus.points[0].roots.len();
+        assert_eq!(n, 5); // 4 states + the servo pole of K_a/(s + 10)
+        assert!(svg.contains("branch 5") && !svg.contains("branch 6"));
+        assert!(svg.contains("open-loop poles") && svg.contains("critical gains"));
     }
 
     #[test]
