@@ -17,6 +17,8 @@ pub mod quality;
 pub mod root_locus;
 mod small;
 mod state_space;
+#[cfg(test)]
+mod test_rng;
 pub mod tf;
 pub mod thesis;
 pub mod time;

@@ -173,6 +173,15 @@ pub fn lateral_model(
         a[(lat::PHI, lat::P)] = 1.0;
         a[(lat::PSI, lat::R)] = 1.0;
     }
+    lateral_labelled(a, b)
+}
+
+/// The lateral-directional system of eq 4.38 with its labels: states `beta, p, r, phi, psi`
+/// (all measured), inputs `delta_vt, delta_s`.
+///
+/// # Errors
+/// As [`StateSpace::labelled`].
+pub(crate) fn lateral_labelled(a: DMatrix<f64>, b: DMatrix<f64>) -> Result<StateSpace> {
     let states = ["beta", "p", "r", "phi", "psi"];
     StateSpace::labelled(
         a,

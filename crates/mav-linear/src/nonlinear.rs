@@ -444,16 +444,7 @@ fn lateral_system(
     let t = [airspeed_mps, 1.0, 1.0, 1.0, 1.0];
     let a = DMatrix::from_fn(5, 5, |i, j| a(i, j) * t[j] / t[i]);
     let b = DMatrix::from_fn(5, 2, |i, k| b(i, k) / t[i]);
-    let states = ["beta", "p", "r", "phi", "psi"];
-    StateSpace::labelled(
-        a,
-        b,
-        DMatrix::identity(5, 5),
-        DMatrix::zeros(5, 2),
-        &states,
-        &["delta_vt", "delta_s"],
-        &states,
-    )
+    crate::models::lateral_labelled(a, b)
 }
 
 /// The decoupled lateral-directional model of an aircraft at a trim point, directly: the

@@ -669,12 +669,7 @@ mod tests {
     use super::*;
     use nalgebra::DMatrix;
 
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_rng::lcg;
 
     /// The kernels give the same numbers in every buffer size that holds the matrix (the
     /// arithmetic does not depend on `N`).

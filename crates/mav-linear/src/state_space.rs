@@ -652,12 +652,7 @@ impl StateSpace {
 mod tests {
     use super::*;
 
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_rng::lcg;
 
     fn system(a: DMatrix<f64>) -> StateSpace {
         let n = a.nrows();
