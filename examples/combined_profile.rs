@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use mav::dynamics::sim::SimOptions;
 use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
-use mav::report::{claim_row, out_dir, profile_figures};
+use mav::report::{out_dir, print_claim, profile_figures};
 
 fn main() -> Result<(), mav::flights::FlightError> {
     let aircraft = thesis_aircraft();
@@ -72,44 +72,32 @@ fn main() -> Result<(), mav::flights::FlightError> {
         rec.stop
     );
     let p = profile_figures(&flight);
-    println!("{}", claim_row("metric", "thesis (Figs 4.25-4.26)", "ours"));
+    print_claim("metric", "thesis (Figs 4.25-4.26)", "ours");
     for (k, leg) in ["cruise (north)", "return (south)"].iter().enumerate() {
-        println!(
-            "{}",
-            claim_row(
-                &format!("{leg}: max |h - h_ref| from entry"),
-                "altitude held (issue: < 1 m)",
-                &format!("{:.3} m", p.cruise_altitude_error_m[k])
-            )
+        print_claim(
+            &format!("{leg}: max |h - h_ref| from entry"),
+            "altitude held (issue: < 1 m)",
+            &format!("{:.3} m", p.cruise_altitude_error_m[k]),
         );
     }
-    println!(
-        "{}",
-        claim_row(
-            "heading reversal: error at return entry / end",
-            "reversed (issue: < 10 deg)",
-            &format!(
-                "{:.2} / {:.3} deg",
-                p.reversal_error_rad[0].to_degrees(),
-                p.reversal_error_rad[1].to_degrees()
-            )
-        )
+    print_claim(
+        "heading reversal: error at return entry / end",
+        "reversed (issue: < 10 deg)",
+        &format!(
+            "{:.2} / {:.3} deg",
+            p.reversal_error_rad[0].to_degrees(),
+            p.reversal_error_rad[1].to_degrees()
+        ),
     );
-    println!(
-        "{}",
-        claim_row(
-            "half-turn radius (circle fit of the track)",
-            "75 m (sec.8.3 turn)",
-            &format!("{:.2} m", p.turn_radius_m)
-        )
+    print_claim(
+        "half-turn radius (circle fit of the track)",
+        "75 m (sec.8.3 turn)",
+        &format!("{:.2} m", p.turn_radius_m),
     );
-    println!(
-        "{}",
-        claim_row(
-            "duration",
-            "about 200 s (issue 8)",
-            &format!("{:.1} s", p.duration_s)
-        )
+    print_claim(
+        "duration",
+        "about 200 s (issue 8)",
+        &format!("{:.1} s", p.duration_s),
     );
     let dir = out_dir("combined_profile");
     fs::create_dir_all(&dir)?;
