@@ -350,7 +350,10 @@ pub struct AirAngles {
 
 impl AirAngles {
     /// From the air-relative body velocity `[u, v, w]`, m/s (see the type's docs).
-    #[inline]
+    // Always inlined, as are the build-up's entry points: with one codegen unit or fat LTO
+    // the optimiser otherwise calls them out of line and an RK4 step of the 6-DOF model
+    // slows by a third (docs/performance.md).
+    #[inline(always)]
     pub fn from_body_velocity(velocity: [f64; 3]) -> Self {
         let [u, v, w] = velocity;
         let (u2, v2, w2) = (u * u, v * v, w * w);
@@ -715,7 +718,7 @@ impl ComponentBuildUp {
     ///
     /// # Errors
     /// As [`ComponentBuildUp::breakdown`].
-    #[inline]
+    #[inline(always)]
     pub fn breakdown_with_angles(
         &self,
         input: &AeroInput,
@@ -952,7 +955,7 @@ impl AeroModel for ComponentBuildUp {
             &FlowAngles::from_angles(input.air.alpha_rad, input.air.beta_rad),
         )
     }
-    #[inline]
+    #[inline(always)]
     fn evaluate_with_angles(
         &self,
         input: &AeroInput,

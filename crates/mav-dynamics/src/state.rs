@@ -133,7 +133,7 @@ impl AirRelative {
 
     /// From the air-relative body velocity, with the sines and cosines of alpha and beta
     /// (see [`AirAngles::from_body_velocity`]).
-    #[inline]
+    #[inline(always)]
     pub fn with_flow_angles(v: Vec3<Body>) -> (Self, FlowAngles) {
         let a = AirAngles::from_body_velocity([v.x(), v.y(), v.z()]);
         let air = AirRelative {
