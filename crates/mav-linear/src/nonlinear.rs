@@ -291,6 +291,15 @@ fn operating_point(
     Ok((x0, u0))
 }
 
+/// `(f(+h) - f(-h)) / (2 h)`: a central difference of a model evaluated at a perturbation.
+fn central<F>(h: f64, mut f: F) -> Result<[f64; full::N_STATES]>
+where
+    F: FnMut(f64) -> Result<[f64; full::N_STATES]>,
+{
+    let (fp, fm) = (f(h)?, f(-h)?);
+    Ok(core::array::from_fn(|i| (fp[i] - fm[i]) / (2.0 * h)))
+}
+
 /// Column `j` of `A`: `(f(x0 + h e_j) - f(x0 - h e_j)) / (2 h)` (two model evaluations).
 fn state_column<S: System<13, Input = Controls>>(
     model: &S,
@@ -301,10 +310,9 @@ fn state_column<S: System<13, Input = Controls>>(
     options: &LinearizeOptions,
 ) -> Result<[f64; full::N_STATES]> {
     let xj = base.x[j];
-    let h = step(xj, options);
-    let (xp, xm) = (base.with(j, xj + h)?, base.with(j, xj - h)?);
-    let (fp, fm) = (reduced(model, t_s, &xp, u0)?, reduced(model, t_s, &xm, u0)?);
-    Ok(core::array::from_fn(|i| (fp[i] - fm[i]) / (2.0 * h)))
+    central(step(xj, options), |d| {
+        reduced(model, t_s, &base.with(j, xj + d)?, u0)
+    })
 }
 
 /// Column `j` of `B` (two model evaluations).
@@ -316,15 +324,11 @@ fn input_column<S: System<13, Input = Controls>>(
     j: usize,
     options: &LinearizeOptions,
 ) -> Result<[f64; full::N_STATES]> {
-    let h = step(u0[j], options);
-    let (mut up, mut um) = (*u0, *u0);
-    up[j] += h;
-    um[j] -= h;
-    let (fp, fm) = (
-        reduced(model, t_s, base, &up)?,
-        reduced(model, t_s, base, &um)?,
-    );
-    Ok(core::array::from_fn(|i| (fp[i] - fm[i]) / (2.0 * h)))
+    central(step(u0[j], options), |d| {
+        let mut u = *u0;
+        u[j] += d;
+        reduced(model, t_s, base, &u)
+    })
 }
 
 /// Linearises any 13-state model of `mav-dynamics` with [`Controls`] input (an
