@@ -5,8 +5,15 @@
 //!           buf[i+18] = S and sum(buf[i+18..i+36]) ≡ 0. Only then emit frame i and lock.
 //!           A failed candidate advances one byte.
 //! locked:   the next frame must sit exactly 18 bytes later with start byte S and sum ≡ 0.
-//!           A failure is reported once, lock is dropped and hunting restarts at +1.
+//!           A failure is reported once, lock is dropped and hunting restarts one byte after
+//!           the start of the previous (accepted) frame.
 //! ```
+//!
+//! Why the previous frame: while locked, garbage in the 18 bytes after a good frame passes
+//! as a frame when it starts with S and sums to 0 (about 1 in 256 such windows). The true
+//! frame then starts inside that window, and hunting from the failure after it would lose
+//! it; hunting again over the window's bytes recovers it. Those bytes are re-examined, not
+//! counted twice in [`Stats::bytes_skipped`].
 //!
 //! The confirmation is what rejects the +1 alias of protocols.md §2.3: the window starting
 //! at the counter byte of frame k always sums to 0 (`(0 − S) + S`), and starts with S when
@@ -154,6 +161,10 @@ pub struct Decoder {
     buf: [u8; BUF_LEN],
     len: usize,
     locked: bool,
+    /// The bytes of the last frame emitted (hunting restarts inside it after a failure).
+    prev: [u8; FRAME_LEN],
+    /// Bytes at the front of `buf` that were emitted before and are being hunted over again.
+    rescan: usize,
     last_counter: Option<u8>,
     stats: Stats,
 }
@@ -177,6 +188,8 @@ impl Decoder {
             buf: [0; BUF_LEN],
             len: 0,
             locked: false,
+            prev: [0; FRAME_LEN],
+            rescan: 0,
             last_counter: None,
             stats: Stats::default(),
         })
@@ -198,6 +211,7 @@ impl Decoder {
     pub fn reset(&mut self) {
         self.len = 0;
         self.locked = false;
+        self.rescan = 0;
         self.last_counter = None;
     }
 
@@ -217,13 +231,13 @@ impl Decoder {
                 {
                     match self.check_locked(frame) {
                         Ok(raw) => {
+                            self.prev = *frame;
                             *input = rest;
                             return Some(Ok(self.emit(raw)));
                         }
                         Err(e) => {
-                            // Hunt again from the byte after the failed frame's first byte.
-                            *input = &orig[1..];
-                            self.stats.bytes_skipped += 1;
+                            // The failed frame stays in `input`; hunting starts before it.
+                            self.rescan_prev();
                             return Some(Err(e));
                         }
                     }
@@ -235,20 +249,19 @@ impl Decoder {
                 let frame = self.head();
                 match self.check_locked(&frame) {
                     Ok(raw) => {
+                        self.prev = frame;
                         self.consume(FRAME_LEN);
                         return Some(Ok(self.emit(raw)));
                     }
                     Err(e) => {
-                        self.consume(1);
-                        self.stats.bytes_skipped += 1;
+                        self.rescan_prev();
                         return Some(Err(e));
                     }
                 }
             }
             // Hunting.
             while self.len > 0 && self.buf[0] != self.start {
-                self.consume(1);
-                self.stats.bytes_skipped += 1;
+                self.skip_one();
             }
             if self.len == 0 {
                 let skip = input
@@ -266,8 +279,7 @@ impl Decoder {
                 return None;
             }
             if byte_sum(&self.buf[..FRAME_LEN]) != 0 {
-                self.consume(1);
-                self.stats.bytes_skipped += 1;
+                self.skip_one();
                 continue;
             }
             self.fill(input, BUF_LEN);
@@ -276,14 +288,15 @@ impl Decoder {
             }
             if self.buf[FRAME_LEN] == self.start && byte_sum(&self.buf[FRAME_LEN..]) == 0 {
                 let frame = self.head();
+                self.prev = frame;
                 self.consume(FRAME_LEN);
+                self.rescan = self.rescan.saturating_sub(FRAME_LEN);
                 self.locked = true;
                 let raw = RawFrame::parse_unchecked(&frame, self.order);
                 return Some(Ok(self.emit(raw)));
             }
             self.stats.candidates_rejected += 1;
-            self.consume(1);
-            self.stats.bytes_skipped += 1;
+            self.skip_one();
         }
     }
 
@@ -292,6 +305,29 @@ impl Decoder {
         let mut input = bytes;
         while let Some(item) = self.decode(&mut input) {
             sink(item);
+        }
+    }
+
+    /// After a locked failure: puts the previous frame's bytes after its start byte in front
+    /// of the buffered bytes (at most one frame while locked), to be hunted over again.
+    #[cold]
+    fn rescan_prev(&mut self) {
+        const BACK: usize = FRAME_LEN - 1;
+        self.buf.copy_within(..self.len, BACK);
+        self.buf[..BACK].copy_from_slice(&self.prev[1..]);
+        self.len += BACK;
+        self.rescan = BACK;
+    }
+
+    /// Drops the first buffered byte while hunting; counted as skipped unless it is one of
+    /// the re-examined bytes of an emitted frame.
+    #[inline]
+    fn skip_one(&mut self) {
+        self.consume(1);
+        if self.rescan > 0 {
+            self.rescan -= 1;
+        } else {
+            self.stats.bytes_skipped += 1;
         }
     }
 

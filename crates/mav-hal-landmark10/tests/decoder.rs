@@ -186,6 +186,37 @@ fn analytic_garbage_prefix_with_start_bytes() {
     assert_eq!(dec.stats().bytes_skipped, garbage);
 }
 
+/// While locked, 11 bytes of garbage start with S and, with the first 7 bytes of the next
+/// true frame, sum to 0: the decoder takes that window for a frame. The window after it fails,
+/// and hunting must restart inside the false frame, or the true frame it hides is lost (the
+/// case proptest found, `tests/decoder.proptest-regressions`).
+#[test]
+fn analytic_false_frame_in_garbage_does_not_hide_the_true_frame() {
+    let (before, after) = (frames_from(0, 3), frames_from(3, 3));
+    let next = stream_of(&after);
+    let mut garbage = vec![S, 0x10, 0x20, 0x30, 0x40, 0x50, 0x60, 0x70, 0x80, 0x90, 0];
+    let partial = sum(&garbage).wrapping_add(sum(&next[..7]));
+    garbage[10] = 0u8.wrapping_sub(partial);
+    let mut bytes = stream_of(&before);
+    bytes.extend(&garbage);
+    bytes.extend(&next);
+    assert_eq!(
+        sum(&bytes[54..72]),
+        0,
+        "the garbage window passes as a frame"
+    );
+    assert_ne!(bytes[72], S, "and the window after it does not");
+    let (items, dec) = decode_chunks(&bytes, &[]);
+    let got = ok_raws(&items);
+    // Every true frame, in order, around the one false frame.
+    assert_eq!(&got[..3], &before[..]);
+    assert_eq!(&got[4..], &after[..]);
+    assert_eq!(got.len(), 7);
+    assert_eq!(dec.stats().sync_losses, 1);
+    // The false frame's bytes are hunted over again, not counted twice.
+    assert!(dec.stats().bytes_skipped <= garbage.len() as u64);
+}
+
 #[test]
 fn analytic_big_endian_and_other_start_byte_are_configuration() {
     let cfg = Config {
