@@ -333,8 +333,9 @@ impl FlowAngles {
 /// beta = atan2(v, V_xz),   sin b = v / V,     cos b = V_xz / V    (= asin(v / V))
 /// ```
 ///
-/// `atan2` is evaluated in straight-line arithmetic within two units in the last place of the
-/// platform's. At zero airspeed both angles are 0; where the velocity has no x-z component the
+/// `atan2` is evaluated in straight-line arithmetic: alpha within two units in the last place
+/// of the platform's `atan2(w, u)`, beta within three of `atan2(v, V_xz)` (its ratio is formed
+/// as `|v| (1 / V_xz^2) V_xz`, so that no division waits for the square root). At zero airspeed both angles are 0; where the velocity has no x-z component the
 /// sines and cosines come from the angles (alpha = atan2(0, 0), beta = +-pi/2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirAngles {
@@ -358,12 +359,20 @@ impl AirAngles {
         let [u, v, w] = velocity;
         let (u2, v2, w2) = (u * u, v * v, w * w);
         let vxz2 = u2 + w2;
-        let vxz = vxz2.sqrt();
-        let speed = (vxz2 + v2).sqrt();
+        let speed2 = vxz2 + v2;
+        let (vxz, speed) = (vxz2.sqrt(), speed2.sqrt());
+        // 1 / sqrt(s) as (1 / s) sqrt(s): the division does not wait for the square root.
+        let (inv_xz, inv_v) = ((1.0 / vxz2) * vxz, (1.0 / speed2) * speed);
         let alpha_rad = crate::trig::atan2_squared(w, u, w2, u2);
-        let beta_rad = crate::trig::atan2_squared(v, vxz, v2, vxz2);
-        let flow = if vxz > 0.0 && speed < f64::INFINITY {
-            let (inv_xz, inv_v) = (1.0 / vxz, 1.0 / speed);
+        // beta = atan(|v| / V_xz) with the ratio from 1 / V_xz (no division after the square
+        // root) where that is in the rational approximation's range (|beta| <= 33 deg).
+        let beta_rad = if v.abs() <= 0.66 * vxz && vxz > 1e-25 && vxz < 1e25 {
+            crate::trig::atan_small(v.abs() * inv_xz, v2, vxz2).copysign(v)
+        } else {
+            crate::trig::atan2_squared(v, vxz, v2, vxz2)
+        };
+        // 1 / V_xz^2 and 1 / V^2 finite and non-zero (the angles' sines and cosines otherwise).
+        let flow = if vxz2 > 1e-300 && speed2 < 1e300 {
             FlowAngles {
                 alpha: (w * inv_xz, u * inv_xz),
                 beta: ((v * inv_v).clamp(-1.0, 1.0), (vxz * inv_v).min(1.0)),
@@ -1071,6 +1080,40 @@ mod tests {
             }
             }
         }
+    }
+
+    /// Alpha and beta against the platform's `atan2` in units of `eps |angle|`, over a
+    /// deterministic spread of velocities (both signs, |beta| up to 80 deg, 1e-3 to 1e3 m/s).
+    #[test]
+    fn analytic_flow_angles_within_two_and_three_ulp_of_the_platform() {
+        let mut worst = [0.0f64; 2];
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..200_000 {
+            let scale = 10f64.powf(6.0 * uniform() - 3.0);
+            let (u, w) = (
+                scale * (2.0 * uniform() - 1.0),
+                scale * (2.0 * uniform() - 1.0),
+            );
+            let v = (u.hypot(w)) * (6.0 * uniform() - 3.0);
+            let a = AirAngles::from_body_velocity([u, v, w]);
+            let want = [w.atan2(u), v.atan2((u * u + w * w).sqrt())];
+            for (k, (got, want)) in [a.alpha_rad, a.beta_rad].into_iter().zip(want).enumerate() {
+                if got != want {
+                    worst[k] = worst[k].max((got - want).abs() / (f64::EPSILON * want.abs()));
+                }
+            }
+        }
+        // Seen: 1.08 and 2.09 (beta's ratio |v| (1 / V_xz^2) V_xz carries two more roundings).
+        assert!(
+            worst[0] <= 2.0 && worst[1] <= 3.0,
+            "worst ulp (alpha, beta) {worst:?}"
+        );
     }
 
     #[test]

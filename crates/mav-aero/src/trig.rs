@@ -42,22 +42,28 @@ const Q: [f64; 5] = [
     1.945_506_571_482_614e2,
 ];
 
-/// `atan(num / den)` for `|num| <= 0.66 den`, given the squares `a = num^2`, `b = den^2`.
+/// `atan(t)` for `0 <= t = sqrt(a / b) <= 0.66`, given the squares `a = num^2`, `b = den^2` of
+/// the ratio's terms and the ratio `t = num / den` itself (computed as the caller likes).
 ///
-/// Cephes's `t + t z P(z) / Q(z)` (t = num / den, z = t^2 = a / b) with P and Q made
-/// homogeneous in `(a, b)`: `z P(z) / Q(z) = a Ph(a, b) / Qh(a, b)` (`Ph = b^4 P(a/b)`,
-/// `Qh = b^5 Q(a/b)`). The two divisions are independent, so the correction does not wait for
-/// `num / den` nor for a square root the caller already squared. All coefficients of P are
-/// negative and all of Q positive, so neither sum cancels; `1e-25 < den < 1e25` keeps `Qh`
-/// finite and normal.
+/// Cephes's `t + t z P(z) / Q(z)` (z = t^2 = a / b) with P and Q made homogeneous in `(a, b)`:
+/// `z P(z) / Q(z) = a Ph(a, b) / Qh(a, b)` (`Ph = b^4 P(a/b)`, `Qh = b^5 Q(a/b)`). The correction
+/// does not wait for `t` nor for a square root the caller already squared. All coefficients of
+/// P are negative and all of Q positive, so neither sum cancels; `1e-25 < den < 1e25` keeps
+/// `Qh` finite and normal.
 #[inline(always)]
-fn atan_ratio(num: f64, den: f64, a: f64, b: f64) -> f64 {
+pub(crate) fn atan_small(t: f64, a: f64, b: f64) -> f64 {
     let (a2, b2, ab) = (a * a, b * b, a * b);
     let ph = a2 * (P[0] * a2 + P[1] * ab + P[2] * b2) + b2 * (P[3] * ab + P[4] * b2);
     let qh =
         (a2 * a) * (a2 + Q[0] * ab + Q[1] * b2) + (b2 * b) * (Q[2] * a2 + Q[3] * ab + Q[4] * b2);
-    let t = num / den;
     t + t * (a * ph / qh)
+}
+
+/// `atan(num / den)` for `|num| <= 0.66 den` (see [`atan_small`]): the two divisions are
+/// independent.
+#[inline(always)]
+fn atan_ratio(num: f64, den: f64, a: f64, b: f64) -> f64 {
+    atan_small(num / den, a, b)
 }
 
 /// The four-quadrant arc tangent of `y / x`, as [`f64::atan2`] (see the module docs), with

@@ -50,8 +50,7 @@ pub struct Outputs {
 pub struct Aircraft<A, W, E> {
     aero: A,
     mass: MassProperties,
-    inertia: Matrix3<f64>,
-    inertia_inv: Matrix3<f64>,
+    rates: RateEquations,
     inv_mass: f64,
     wind: W,
     atmosphere: E,
@@ -61,14 +60,10 @@ pub struct Aircraft<A, W, E> {
 impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
     /// An aircraft with the thesis's gravity (9.81 m/s^2).
     pub fn new(aero: A, mass: MassProperties, wind: W, atmosphere: E) -> Self {
-        let inertia = Matrix3::from_fn(|r, c| mass.inertia().matrix()[r][c]);
-        // Validated positive definite by `Inertia::new`, so the inverse exists.
-        let inertia_inv = inertia.try_inverse().unwrap_or_else(Matrix3::identity);
         Aircraft {
             aero,
             mass,
-            inertia,
-            inertia_inv,
+            rates: RateEquations::new(mass.inertia()),
             inv_mass: 1.0 / mass.mass_kg(),
             wind,
             atmosphere,
@@ -96,8 +91,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
         Aircraft {
             aero: self.aero,
             mass: self.mass,
-            inertia: self.inertia,
-            inertia_inv: self.inertia_inv,
+            rates: self.rates,
             inv_mass: self.inv_mass,
             wind,
             atmosphere: self.atmosphere,
@@ -193,12 +187,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
         // The aerodynamic force last: the thrust, gravity and w x v terms do not wait for it.
         let other = Vector3::new(u.thrust_n * self.inv_mass, 0.0, 0.0) + gravity_body - w.cross(&v);
         let v_dot = Vector3::new(f.x, f.y, f.z) * self.inv_mass + other;
-        let mo = aero.wrench.moment_nm;
-        let moment = Vector3::new(mo.x, mo.y, mo.z);
-        // I^-1 (M - w x I w), with I^-1 M and I^-1 (w x I w) apart: the gyroscopic part does
-        // not wait for the aerodynamic moment.
-        let gyro = self.inertia_inv * w.cross(&(self.inertia * w));
-        let w_dot = self.inertia_inv * moment - gyro;
+        let w_dot = self.rates.rate_derivative(&w, &aero.wrench.moment_nm);
         let p_dot = c_nb * v;
         // q' = 1/2 q (x) [0, w]
         let q_dot = [
@@ -230,9 +219,67 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
     }
 }
 
+/// The moment equations 3.20-3.22 solved for the body-rate derivatives, for an inertia tensor
+/// with x-z symmetry (Ixy = Iyz = 0, the form `mav_aero::Inertia` holds):
+///
+/// ```text
+/// p' = (c1 r + c2 p) q + c3 L + c4 N
+/// q' = c5 p r - c6 (p^2 - r^2) + c7 M
+/// r' = (c8 p - c2 r) q + c4 L + c9 N
+/// ```
+///
+/// with `G = Ixx Izz - Ixz^2` and c1 = ((Iyy - Izz) Izz - Ixz^2) / G, c2 = (Ixx - Iyy + Izz) Ixz / G,
+/// c3 = Izz / G, c4 = Ixz / G, c5 = (Izz - Ixx) / Iyy, c6 = Ixz / Iyy, c7 = 1 / Iyy,
+/// c8 = (Ixx (Ixx - Iyy) + Ixz^2) / G, c9 = Ixx / G (Stevens, Lewis & Johnson, *Aircraft Control
+/// and Simulation*, sec. 1.7). This is `I^-1 (M - w x I w)` to rounding, with 16 products
+/// instead of 33.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RateEquations {
+    c: [f64; 9],
+}
+
+impl RateEquations {
+    fn new(inertia: &mav_aero::Inertia) -> Self {
+        let (ixx, iyy, izz, ixz) = (inertia.ixx(), inertia.iyy(), inertia.izz(), inertia.ixz());
+        // Positive definite (validated by `Inertia::new`): G > 0 and Iyy > 0.
+        let g = ixx * izz - ixz * ixz;
+        RateEquations {
+            c: [
+                ((iyy - izz) * izz - ixz * ixz) / g,
+                (ixx - iyy + izz) * ixz / g,
+                izz / g,
+                ixz / g,
+                (izz - ixx) / iyy,
+                ixz / iyy,
+                1.0 / iyy,
+                (ixx * (ixx - iyy) + ixz * ixz) / g,
+                ixx / g,
+            ],
+        }
+    }
+
+    /// `[p', q', r']` from the body rates and the moment `[L, M, N]`.
+    #[inline(always)]
+    fn rate_derivative(&self, w: &Vector3<f64>, moment: &mav_aero::BodyVector) -> Vector3<f64> {
+        let c = &self.c;
+        let (p, q, r) = (w.x, w.y, w.z);
+        let (l, m, n) = (moment.x, moment.y, moment.z);
+        // The gyroscopic terms do not wait for the moment.
+        Vector3::new(
+            (c[0] * r + c[1] * p) * q + (c[2] * l + c[3] * n),
+            (c[4] * p * r - c[5] * (p * p - r * r)) + c[6] * m,
+            (c[7] * p - c[1] * r) * q + (c[3] * l + c[8] * n),
+        )
+    }
+}
+
 impl<A: AeroModel, W: WindField, E: Atmosphere> System<13> for Aircraft<A, W, E> {
     type Input = Controls;
-    #[inline]
+    // Always inlined into the integrator's stages: called out of line, the derivative returns
+    // its 13 values through memory with scalar stores, and the stage arithmetic reads them
+    // back as 16-byte pairs that cannot be forwarded from the store buffer (each stage waits
+    // for the stores to retire). Inlined: RK4 step -6 %, DP45 attempt -20 % (docs/performance.md).
+    #[inline(always)]
     fn derivative(
         &self,
         t_s: f64,
@@ -240,5 +287,32 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> System<13> for Aircraft<A, W, E>
         u: &Controls,
     ) -> Result<StateVector, DynamicsError> {
         self.evaluate(t_s, x, u).map(|(dx, _)| dx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    proptest::proptest! {
+        /// The c1..c9 form is `I^-1 (M - w x I w)` with the full tensor (Ixz of either sign).
+        #[test]
+        fn analytic_rate_equations_are_the_inverse_inertia_form(
+            ixx in 0.01f64..1.0, iyy in 0.01f64..1.0, izz in 0.01f64..1.0, k in -0.9f64..0.9,
+            p in -5.0f64..5.0, q in -5.0f64..5.0, r in -5.0f64..5.0,
+            l in -2.0f64..2.0, m in -2.0f64..2.0, n in -2.0f64..2.0,
+        ) {
+            let ixz = k * (ixx * izz).sqrt();
+            let Ok(inertia) = mav_aero::Inertia::new(ixx, iyy, izz, ixz) else {
+                return Ok(()); // outside the triangle inequality
+            };
+            let t = Matrix3::from_fn(|i, j| inertia.matrix()[i][j]);
+            let w = Vector3::new(p, q, r);
+            let want = t.try_inverse().unwrap() * (Vector3::new(l, m, n) - w.cross(&(t * w)));
+            let got = RateEquations::new(&inertia)
+                .rate_derivative(&w, &mav_aero::BodyVector::new(l, m, n));
+            let scale = 1.0 + want.norm();
+            proptest::prop_assert!((got - want).norm() <= 1e-12 * scale, "{got} vs {want}");
+        }
     }
 }

@@ -23,6 +23,7 @@ pub trait System<const N: usize> {
 
 impl<S: System<N> + ?Sized, const N: usize> System<N> for &S {
     type Input = S::Input;
+    #[inline(always)]
     fn derivative(
         &self,
         t_s: f64,
