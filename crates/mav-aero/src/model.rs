@@ -578,6 +578,41 @@ fn outside(r: [f64; 2], x: f64) -> bool {
     x < r[0] || x > r[1]
 }
 
+/// The error of a build-up input set that failed the hot path's one test: the first non-finite
+/// value (in [`AirData`], surfaces, thrust order), else a negative airspeed, else a
+/// non-positive density.
+#[cold]
+#[inline(never)]
+fn input_error(values: &[f64; 11]) -> AeroError {
+    const NAMES: [&str; 11] = [
+        "airspeed_mps",
+        "alpha_rad",
+        "beta_rad",
+        "density_kgpm3",
+        "p_radps",
+        "q_radps",
+        "r_radps",
+        "delta_ht_rad",
+        "delta_vt_rad",
+        "delta_s_rad",
+        "thrust_n",
+    ];
+    let positive = |k: usize| AeroError::OutOfRange {
+        quantity: NAMES[k],
+        value: values[k],
+        lo: 0.0,
+        hi: f64::INFINITY,
+    };
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(k) => AeroError::NonFiniteInput {
+            quantity: NAMES[k],
+            value: values[k],
+        },
+        None if values[0] < 0.0 => positive(0),
+        None => positive(3),
+    }
+}
+
 #[inline(always)]
 fn eval<C: Eval>(curve: &C, x: f64, quantity: &'static str) -> Result<CurveValue, AeroError> {
     curve.eval(x).map_err(|e: RangeError| e.named(quantity))
@@ -779,42 +814,10 @@ impl ComponentBuildUp {
             d.delta_s_rad,
             thrust_n,
         ];
-        // One branch for all; the name is looked up only on failure.
-        if !values.iter().fold(true, |all, v| all & v.is_finite()) {
-            const NAMES: [&str; 11] = [
-                "airspeed_mps",
-                "alpha_rad",
-                "beta_rad",
-                "density_kgpm3",
-                "p_radps",
-                "q_radps",
-                "r_radps",
-                "delta_ht_rad",
-                "delta_vt_rad",
-                "delta_s_rad",
-                "thrust_n",
-            ];
-            let k = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
-            return Err(AeroError::NonFiniteInput {
-                quantity: NAMES[k],
-                value: values[k],
-            });
-        }
-        if air.airspeed_mps < 0.0 {
-            return Err(AeroError::OutOfRange {
-                quantity: "airspeed_mps",
-                value: air.airspeed_mps,
-                lo: 0.0,
-                hi: f64::INFINITY,
-            });
-        }
-        if air.density_kgpm3 <= 0.0 {
-            return Err(AeroError::OutOfRange {
-                quantity: "density_kgpm3",
-                value: air.density_kgpm3,
-                lo: 0.0,
-                hi: f64::INFINITY,
-            });
+        // One branch for all; the error is built out of line.
+        let finite = values.iter().fold(true, |all, v| all & v.is_finite());
+        if !finite | (air.airspeed_mps < 0.0) | (air.density_kgpm3 <= 0.0) {
+            return Err(input_error(&values));
         }
         let s = &self.spec;
         let (area, span) = (s.geometry.wing_area_m2, s.geometry.span_m);
