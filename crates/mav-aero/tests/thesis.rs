@@ -303,6 +303,63 @@ fn envelope_is_reported_not_panicked() {
 // Bad input: each validation error has a test.
 
 #[test]
+fn bad_air_data_names_the_first_offending_input() {
+    let m = thesis_mav().aero;
+    let good = AeroInput {
+        air: AirData {
+            airspeed_mps: V,
+            alpha_rad: 0.1677,
+            density_kgpm3: RHO,
+            ..Default::default()
+        },
+        surfaces: Surfaces::default(),
+        thrust_n: 2.1941,
+    };
+    assert!(m.evaluate(&good).is_ok());
+    let with = |f: &dyn Fn(&mut AeroInput)| {
+        let mut i = good;
+        f(&mut i);
+        m.evaluate(&i)
+    };
+    // Non-finite values first, in AirData / surfaces / thrust order.
+    assert!(matches!(
+        with(&|i| {
+            i.surfaces.delta_vt_rad = f64::INFINITY;
+            i.air.r_radps = f64::NAN;
+            i.air.airspeed_mps = -1.0;
+        }),
+        Err(AeroError::NonFiniteInput { quantity: "r_radps", value }) if value.is_nan()
+    ));
+    assert!(matches!(
+        with(&|i| i.thrust_n = f64::NEG_INFINITY),
+        Err(AeroError::NonFiniteInput { quantity: "thrust_n", value }) if value == f64::NEG_INFINITY
+    ));
+    // Then a negative airspeed, then a non-positive density.
+    let out_of_range = |q: &'static str, v: f64| AeroError::OutOfRange {
+        quantity: q,
+        value: v,
+        lo: 0.0,
+        hi: f64::INFINITY,
+    };
+    assert_eq!(
+        with(&|i| {
+            i.air.airspeed_mps = -2.0;
+            i.air.density_kgpm3 = 0.0;
+        })
+        .err(),
+        Some(out_of_range("airspeed_mps", -2.0))
+    );
+    assert_eq!(
+        with(&|i| i.air.density_kgpm3 = -0.5).err(),
+        Some(out_of_range("density_kgpm3", -0.5))
+    );
+    assert_eq!(
+        with(&|i| i.air.density_kgpm3 = 0.0).err(),
+        Some(out_of_range("density_kgpm3", 0.0))
+    );
+}
+
+#[test]
 fn bad_mass_and_inertia() {
     let i = Inertia::new(0.00154, 0.0044, 0.00569, 0.0).unwrap();
     assert_eq!(
