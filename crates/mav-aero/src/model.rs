@@ -335,8 +335,9 @@ impl FlowAngles {
 ///
 /// `atan2` is evaluated in straight-line arithmetic: alpha within two units in the last place
 /// of the platform's `atan2(w, u)`, beta within three of `atan2(v, V_xz)` (its ratio is formed
-/// as `|v| (1 / V_xz^2) V_xz`, so that no division waits for the square root). At zero airspeed both angles are 0; where the velocity has no x-z component the
-/// sines and cosines come from the angles (alpha = atan2(0, 0), beta = +-pi/2).
+/// as `|v| (1 / V_xz^2) V_xz`, so that no division waits for the square root). At zero
+/// airspeed both angles are 0; where the velocity has no x-z component the sines and cosines
+/// come from the angles (alpha = atan2(0, 0), beta = +-pi/2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AirAngles {
     /// `V = |(u, v, w)|`, m/s.
@@ -364,13 +365,8 @@ impl AirAngles {
         // 1 / sqrt(s) as (1 / s) sqrt(s): the division does not wait for the square root.
         let (inv_xz, inv_v) = ((1.0 / vxz2) * vxz, (1.0 / speed2) * speed);
         let alpha_rad = crate::trig::atan2_squared(w, u, w2, u2);
-        // beta = atan(|v| / V_xz) with the ratio from 1 / V_xz (no division after the square
-        // root) where that is in the rational approximation's range (|beta| <= 33 deg).
-        let beta_rad = if v.abs() <= 0.66 * vxz && vxz > 1e-25 && vxz < 1e25 {
-            crate::trig::atan_small(v.abs() * inv_xz, v2, vxz2).copysign(v)
-        } else {
-            crate::trig::atan2_squared(v, vxz, v2, vxz2)
-        };
+        // beta's ratio from 1 / V_xz: no division after the square root.
+        let beta_rad = crate::trig::atan2_squared_inv(v, vxz, v2, vxz2, inv_xz);
         // 1 / V_xz^2 and 1 / V^2 finite and non-zero (the angles' sines and cosines otherwise).
         let flow = if vxz2 > 1e-300 && speed2 < 1e300 {
             FlowAngles {
@@ -603,13 +599,15 @@ fn input_error(values: &[f64; 11]) -> AeroError {
         lo: 0.0,
         hi: f64::INFINITY,
     };
+    const AIRSPEED: usize = 0;
+    const DENSITY: usize = 3;
     match values.iter().position(|v| !v.is_finite()) {
         Some(k) => AeroError::NonFiniteInput {
             quantity: NAMES[k],
             value: values[k],
         },
-        None if values[0] < 0.0 => positive(0),
-        None => positive(3),
+        None if values[AIRSPEED] < 0.0 => positive(AIRSPEED),
+        None => positive(DENSITY),
     }
 }
 

@@ -48,10 +48,10 @@ const Q: [f64; 5] = [
 /// Cephes's `t + t z P(z) / Q(z)` (z = t^2 = a / b) with P and Q made homogeneous in `(a, b)`:
 /// `z P(z) / Q(z) = a Ph(a, b) / Qh(a, b)` (`Ph = b^4 P(a/b)`, `Qh = b^5 Q(a/b)`). The correction
 /// does not wait for `t` nor for a square root the caller already squared. All coefficients of
-/// P are negative and all of Q positive, so neither sum cancels; `1e-25 < den < 1e25` keeps
-/// `Qh` finite and normal.
+/// P are negative and all of Q positive, so neither sum cancels; `sqrt(b)` inside [`RANGE`]
+/// keeps `Qh` finite and normal.
 #[inline(always)]
-pub(crate) fn atan_small(t: f64, a: f64, b: f64) -> f64 {
+fn atan_small(t: f64, a: f64, b: f64) -> f64 {
     let (a2, b2, ab) = (a * a, b * b, a * b);
     let ph = a2 * (P[0] * a2 + P[1] * ab + P[2] * b2) + b2 * (P[3] * ab + P[4] * b2);
     let qh =
@@ -64,6 +64,24 @@ pub(crate) fn atan_small(t: f64, a: f64, b: f64) -> f64 {
 #[inline(always)]
 fn atan_ratio(num: f64, den: f64, a: f64, b: f64) -> f64 {
     atan_small(num / den, a, b)
+}
+
+/// The largest ratio `lo / hi` the rational approximation takes directly (Cephes's 0.66).
+const DIRECT: f64 = 0.66;
+
+/// The magnitudes `max(|x|, |y|)` evaluated here; others go to the platform.
+const RANGE: (f64, f64) = (1e-25, 1e25);
+
+/// [`atan2_squared`] for `x > 0` with `1 / x` supplied: where `|y| <= 0.66 x` the ratio is
+/// `|y| (1 / x)`, so no division waits for the caller's `x` (a square root, for sideslip).
+/// The multiplication adds a rounding: within 3 ulp of the platform instead of 2.
+#[inline(always)]
+pub(crate) fn atan2_squared_inv(y: f64, x: f64, y2: f64, x2: f64, inv_x: f64) -> f64 {
+    if y.abs() <= DIRECT * x && x > RANGE.0 && x < RANGE.1 {
+        atan_small(y.abs() * inv_x, y2, x2).copysign(y)
+    } else {
+        atan2_squared(y, x, y2, x2)
+    }
 }
 
 /// The four-quadrant arc tangent of `y / x`, as [`f64::atan2`] (see the module docs), with
@@ -79,10 +97,10 @@ pub(crate) fn atan2_squared(y: f64, x: f64, y2: f64, x2: f64) -> f64 {
     };
     // NaN in `hi`, an infinity, (0, 0) and extreme magnitudes go to the platform; NaN in
     // `lo` propagates.
-    if !(hi > 1e-25 && hi < 1e25) {
+    if !(hi > RANGE.0 && hi < RANGE.1) {
         return y.atan2(x);
     }
-    let mut r = if lo <= 0.66 * hi {
+    let mut r = if lo <= DIRECT * hi {
         atan_ratio(lo, hi, lo2, hi2)
     } else {
         let (num, den) = (lo - hi, lo + hi);
