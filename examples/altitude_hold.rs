@@ -11,7 +11,7 @@
 use mav::control::{LoopSet, PidGains};
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
-use mav::flights::{
+use mav::sim::flights::{
     FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, in_constant_wind,
     profile_trims, thesis_aircraft,
 };
@@ -19,7 +19,7 @@ use mav::linear::C64;
 use mav::linear::TransferFunction;
 use mav::linear::root_locus::{closed_loop, thesis_loop};
 use mav::linear::thesis::printed;
-use mav::report::{Run, metrics, out_dir, print_claim, settling_time_s, write_group};
+use mav::sim::report::{Run, metrics, out_dir, print_claim, settling_time_s, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = out_dir("altitude_hold");
@@ -114,7 +114,7 @@ fn main() -> Result<(), FlightError> {
             )
         })
         .collect();
-    let after = |f: &mav::flights::Flight<HoldMode>| -> Vec<(f64, f64)> {
+    let after = |f: &mav::sim::flights::Flight<HoldMode>| -> Vec<(f64, f64)> {
         f.recording
             .samples
             .iter()
@@ -164,7 +164,7 @@ fn main() -> Result<(), FlightError> {
             },
         ],
     )?;
-    let mut p = mav::linear::plot::Plot::new(
+    let mut p = mav::sim::plot::Plot::new(
         "Altitude step 1 m: linear vs nonlinear (Figs 4.14-4.15)",
         "t [s]",
         "h [m]",

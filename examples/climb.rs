@@ -9,11 +9,11 @@
 
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
-use mav::flights::{
+use mav::sim::flights::{
     ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with,
     in_constant_wind, profile_trims, profile_trims_in_wind, thesis_aircraft,
 };
-use mav::report::{Run, metrics, out_dir, print_claim, write_group};
+use mav::sim::report::{Run, metrics, out_dir, print_claim, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = out_dir("climb");

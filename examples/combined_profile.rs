@@ -1,8 +1,8 @@
 //! The thesis's combined profile (ch.4 §8.4, Figs 4.25-4.26): climb 100 -> 150 m at 1 m/s,
 //! cruise, a half-circle turn, and back towards the start, on the nonlinear 6-DOF model with
 //! the thesis's Table 4.7 loops. Prints the mode changes and a metric summary beside the
-//! thesis's claims (`mav::report::profile_figures`); writes a CSV time history and SVG plots
-//! into target/mav-out/combined_profile/ (`mav::report::out_dir`).
+//! thesis's claims (`mav::sim::report::profile_figures`); writes a CSV time history and SVG plots
+//! into target/mav-out/combined_profile/ (`mav::sim::report::out_dir`).
 //!
 //! `cargo run --release --example combined_profile`
 
@@ -10,10 +10,10 @@ use std::fs;
 use std::time::Instant;
 
 use mav::dynamics::sim::SimOptions;
-use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
-use mav::report::{out_dir, print_claim, profile_figures};
+use mav::sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav::sim::report::{out_dir, print_claim, profile_figures};
 
-fn main() -> Result<(), mav::flights::FlightError> {
+fn main() -> Result<(), mav::sim::flights::FlightError> {
     let aircraft = thesis_aircraft();
     let trims = profile_trims(&aircraft, 100.0)?;
     let mut start = trims.climb.state;
@@ -101,13 +101,13 @@ fn main() -> Result<(), mav::flights::FlightError> {
     );
     let dir = out_dir("combined_profile");
     fs::create_dir_all(&dir)?;
-    rec.write_csv(fs::File::create(dir.join("history.csv"))?)?;
+    mav::sim::report::write_recording_csv(&rec, fs::File::create(dir.join("history.csv"))?)?;
     println!("  wrote {}", dir.join("history.csv").display());
-    mav::report::write_group(
+    mav::sim::report::write_group(
         &dir,
         "profile",
         "Combined profile (Figs 4.25-4.26)",
-        &[mav::report::Run {
+        &[mav::sim::report::Run {
             name: "table_4_7",
             flight: &flight,
         }],

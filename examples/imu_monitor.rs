@@ -1,5 +1,6 @@
-//! LandMark 10 monitor: prints angular rates, accelerations, tilt (thesis eqs 5.1–5.4) and
-//! link statistics, from a real serial port or from the simulated IMU.
+//! LandMark 10 monitor: prints angular rates, specific force, tilt (pitch and roll from the
+//! accelerometer, `mav_estimation::tilt::roll_pitch_rad`, thesis eqs 5.1–5.4 in the atan2
+//! form) and link statistics, from a real serial port or from the simulated IMU.
 //!
 //! ```text
 //! cargo run --example imu_monitor -- --simulate                 # 3 s, then exits
@@ -11,13 +12,18 @@
 //! `--port PATH` | `--simulate`, `--seconds S` (simulate: default 3; port: default 0 = until
 //! Ctrl-C), `--baud N` (115200), `--parity none|even|odd` (even), `--stop-bits 1|2` (2),
 //! `--start-byte 0xNN` (0x3E), `--big-endian`, `--gyro-lsb DPS` (0.01), `--accel-lsb G`
-//! (0.001), `--print-hz N` (5), `--corrupt-every N` (simulate only: flip a bit in every N-th
-//! frame, default 0 = never).
+//! (0.001), `--accel-sign thesis|specific-force` (thesis: the raw counts are −f, +1000 on z
+//! level and at rest, as thesis eq 5.1; specific-force: they are f), `--print-hz N` (5),
+//! `--corrupt-every N` (simulate only: flip a bit in every N-th frame, default 0 = never).
+//!
+//! The accelerations printed are the specific force in body axes (x forward, y right,
+//! z down): level and at rest they read `[0, 0, −9.81]` m/s².
 
+use mav::estimation::tilt::roll_pitch_rad;
 use mav::hal_landmark10::sim::{Lm10Stream, Pacing};
 use mav::hal_landmark10::{
-    ByteOrder, Config, Error, Lm10Port, Motion, Parity, PortOptions, SimulatedLm10, StopBits,
-    transport,
+    AccelSign, ByteOrder, Config, Lm10Error, Lm10Port, Motion, Parity, PortOptions, SimulatedLm10,
+    StopBits,
 };
 use std::io::Read;
 use std::process::ExitCode;
@@ -35,7 +41,8 @@ struct Args {
 fn usage() -> &'static str {
     "usage: imu_monitor (--simulate | --port PATH) [--seconds S] [--baud N] \
      [--parity none|even|odd] [--stop-bits 1|2] [--start-byte 0xNN] [--big-endian] \
-     [--gyro-lsb DPS] [--accel-lsb G] [--print-hz N] [--corrupt-every N]"
+     [--gyro-lsb DPS] [--accel-lsb G] [--accel-sign thesis|specific-force] [--print-hz N] \
+     [--corrupt-every N]"
 }
 
 fn parse_u8(s: &str) -> Result<u8, String> {
@@ -90,6 +97,13 @@ fn parse_args() -> Result<Args, String> {
             "--accel-lsb" => {
                 a.config.accel_lsb_g = value()?.parse().map_err(|e| format!("--accel-lsb: {e}"))?
             }
+            "--accel-sign" => {
+                a.config.accel_sign = match value()?.as_str() {
+                    "thesis" => AccelSign::NegatedSpecificForce,
+                    "specific-force" => AccelSign::SpecificForce,
+                    other => return Err(format!("--accel-sign: unknown {other:?}")),
+                }
+            }
             "--print-hz" => {
                 a.print_hz = value()?.parse().map_err(|e| format!("--print-hz: {e}"))?
             }
@@ -118,7 +132,8 @@ fn parse_args() -> Result<Args, String> {
 }
 
 /// A slow pitch oscillation θ(t) = 0.5 sin(0.5 t) rad with some roll, as the IMU would sense
-/// it at rest otherwise (thesis eq. 5.1 with g = 9.81).
+/// it with no acceleration of its own: the specific force `f = C_bn (0 − g_ned)` with
+/// g = 9.81, i.e. minus the thesis's eq 5.1 reading.
 fn pitching(t: f64) -> Motion {
     let theta = 0.5 * (0.5 * t).sin();
     let q = 0.25 * (0.5 * t).cos();
@@ -127,9 +142,9 @@ fn pitching(t: f64) -> Motion {
     Motion {
         rate_body_rps: [0.0, q, 0.0],
         accel_body_mps2: [
-            -g * theta.sin(),
-            g * phi.sin() * theta.cos(),
-            g * phi.cos() * theta.cos(),
+            g * theta.sin(),
+            -g * phi.sin() * theta.cos(),
+            -g * phi.cos() * theta.cos(),
         ],
         temperature_c: 25.0 + 0.02 * t,
     }
@@ -139,7 +154,7 @@ fn monitor<P: Read>(
     mut port: Lm10Port<P>,
     seconds: Option<f64>,
     print_hz: f64,
-) -> Result<(), Error> {
+) -> Result<(), Lm10Error> {
     let start = Instant::now();
     let end = seconds.filter(|&s| s > 0.0).map(Duration::from_secs_f64);
     let print_every = Duration::from_secs_f64(1.0 / print_hz);
@@ -166,7 +181,7 @@ fn monitor<P: Read>(
         }
         let rx = match port.read_sample() {
             Ok(rx) => rx,
-            Err(Error::Disconnected { .. }) if seconds.is_some() => break,
+            Err(Lm10Error::Disconnected { .. }) if seconds.is_some() => break,
             Err(e) => return Err(e),
         };
         let now = rx.read_at;
@@ -179,7 +194,7 @@ fn monitor<P: Read>(
             } else {
                 0.0
             };
-            let tilt = s.tilt(9.81);
+            let (roll_rad, pitch_rad) = roll_pitch_rad(&s.accel_body_mps2.into());
             let r = s.rate_body_rps.map(f64::to_degrees);
             let a = s.accel_body_mps2;
             println!(
@@ -192,8 +207,8 @@ fn monitor<P: Read>(
                 a[0],
                 a[1],
                 a[2],
-                tilt.pitch_rad.to_degrees(),
-                tilt.roll_rad.to_degrees(),
+                pitch_rad.to_degrees(),
+                roll_rad.to_degrees(),
                 hz,
                 st.frames,
                 st.checksum_failures,
@@ -231,7 +246,7 @@ fn main() -> ExitCode {
             .and_then(|port| monitor(port, Some(seconds), args.print_hz))
     } else {
         let path = args.port.clone().unwrap_or_default();
-        transport::open(
+        Lm10Port::open(
             &path,
             &args.config,
             Duration::from_millis(100),

@@ -1,6 +1,6 @@
 //! The drift experiment of thesis Figs 5.5–5.6: the IMU lies still at 90° pitch with a gyro
 //! bias of 0.02 rad/s; 60 s at 50 Hz. Pure integration of the gyro drifts by about 1.2 rad;
-//! the thesis's two-state Kalman filter (reference a.12) holds the angle and learns the bias.
+//! the thesis's two-state Kalman filter (ch.5 sec. 1.4) holds the angle and learns the bias.
 //!
 //! ```text
 //! cargo run --example kalman_drift            # noisy IMU (seed 5)

@@ -7,7 +7,7 @@
 //! ```
 
 use mav::linear::models::{LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model};
-use mav::linear::plot::Plot;
+use mav::sim::plot::Plot;
 use mav::linear::quality::{Category, mil_f_8785c_class_i};
 use mav::linear::root_locus::closed_loop;
 use mav::linear::thesis::{self, printed};
@@ -15,7 +15,7 @@ use mav::linear::{
     C64, LinearError, ModeKind, Modes, MuConvention, StateSpace, TransferFunction, lateral_modes,
     longitudinal_modes,
 };
-use mav::report::{ThesisLoci, out_dir, root_locus_svg, thesis_loci};
+use mav::sim::report::{ThesisLoci, out_dir, root_locus_svg, thesis_loci};
 
 fn row(name: &str, thesis: f64, ours: f64) {
     let rel = if thesis == 0.0 {
@@ -38,7 +38,7 @@ fn upper(tf: &TransferFunction) -> Vec<C64> {
     tf.zeros().iter().copied().filter(|z| z.im >= 0.0).collect()
 }
 
-fn mode(m: &Modes, k: ModeKind) -> &mav::linear::Mode {
+fn mode(m: &Modes, k: ModeKind) -> &mav::linear::DynamicMode {
     m.get(k).expect("mode present in the thesis models")
 }
 
@@ -356,7 +356,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         first(&rl_h.imaginary_axis),
     );
 
-    // corrected M_u (reference c.1 item 1)
+    // corrected M_u (docs/model.md#i1)
     let lon_c = longitudinal_model(
         &thesis::table_4_2(MuConvention::Corrected),
         &r,
@@ -474,11 +474,11 @@ fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Err
     use mav::dynamics::environment::{Calm, ConstantDensity};
     use mav::linear::aero_derivatives::{TailFactor, derivative_inputs_at_trim};
     use mav::linear::nonlinear::{LinearizeOptions, linearize_trim};
-    use mav::trim::{Condition, TrimOptions, trim};
+    use mav::trim::{TrimCondition, TrimOptions, trim};
 
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    let p = trim(&ac, &Condition::level(15.0, 100.0), &TrimOptions::default())?;
+    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default())?;
     let lin = linearize_trim(&ac, &p, &LinearizeOptions::default())?;
     let num_lon = longitudinal_modes(&lin.longitudinal(LongitudinalOptions::default())?)?;
     let num_lat = lateral_modes(&lin.lateral()?)?;

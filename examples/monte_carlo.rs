@@ -9,13 +9,12 @@
 //! Physics at 200 Hz RK4 (`--physics-hz 1000` for the 1 kHz of the other examples; the
 //! coarser step changes the trajectory by less than 1 cm, docs/flights.md).
 
-use std::io::Write as _;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use mav::dynamics::sim::SimOptions;
-use mav::monte_carlo::{Outcome, Setup};
-use mav::report::{histogram_svg, out_dir, quantiles};
+use mav::sim::monte_carlo::{Outcome, Setup};
+use mav::sim::report::{histogram_svg, out_dir, quantiles};
 use rayon::prelude::*;
 
 fn arg(name: &str, default: f64) -> Result<f64, String> {
@@ -29,7 +28,7 @@ fn arg(name: &str, default: f64) -> Result<f64, String> {
     }
 }
 
-fn main() -> Result<(), mav::flights::FlightError> {
+fn main() -> Result<(), mav::sim::flights::FlightError> {
     let runs = arg("--runs", 500.0)? as u64;
     let base = arg("--seed", 1.0)? as u64;
     let physics_hz = arg("--physics-hz", 200.0)?;
@@ -124,28 +123,7 @@ fn main() -> Result<(), mav::flights::FlightError> {
         dir.join("hist_cross_track.svg"),
         histogram_svg("Monte Carlo: max |cross-track| in cruise", "m", &xt, 30),
     )?;
-    let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join("runs.csv"))?);
-    writeln!(
-        f,
-        "seed,wind_n_mps,wind_e_mps,wind_d_mps,completed,success,altitude_error_m,bank_rad,cross_track_m,duration_s"
-    )?;
-    for o in &out {
-        let w = o.dispersion.wind_ned;
-        writeln!(
-            f,
-            "{},{},{},{},{},{},{},{},{},{}",
-            o.dispersion.seed,
-            w[0],
-            w[1],
-            w[2],
-            o.completed,
-            o.success,
-            o.altitude_error_m,
-            o.bank_rad,
-            o.cross_track_m,
-            o.duration_s
-        )?;
-    }
+    mav::sim::monte_carlo::write_outcomes_csv(&out, std::fs::File::create(dir.join("runs.csv"))?)?;
     println!("  wrote histograms and runs.csv into {}", dir.display());
     Ok(())
 }

@@ -20,10 +20,10 @@
 //! 1100–1900 µs; VT neutral 1500 µs, 700 µs/rad reversed, travel 1150–1850 µs (the HT and VT
 //! collide on the thesis's airframe, so both are limited).
 
-use mav::hal_pololu::transport::{self, MINI_SSC_BAUD};
+use mav::hal_pololu::transport::MINI_SSC_BAUD;
 use mav::hal_pololu::{
-    Addressing, ChannelCalibration, Command, Direction, Error, MiniSscRange, MiniSscSpan, Mode,
-    ServoChannel, ServoLink, SimulatedBoard,
+    Addressing, ChannelCalibration, Direction, MiniSscRange, MiniSscSpan, PololuError, Protocol,
+    ServoChannel, ServoCommand, ServoLink, SimulatedBoard,
 };
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
@@ -39,7 +39,7 @@ enum Input {
 struct Args {
     port: Option<String>,
     simulate: bool,
-    mode: Mode,
+    mode: Protocol,
     baud: Option<u32>,
     input: Input,
     seconds: Option<f64>,
@@ -63,7 +63,7 @@ fn parse_args() -> Result<Args, String> {
     let mut a = Args {
         port: None,
         simulate: false,
-        mode: Mode::MiniSsc,
+        mode: Protocol::MiniSsc,
         baud: None,
         input: Input::Sine,
         seconds: None,
@@ -78,8 +78,8 @@ fn parse_args() -> Result<Args, String> {
             "--port" => a.port = Some(it.next().ok_or("--port needs a value")?),
             "--mode" => {
                 a.mode = match it.next().as_deref() {
-                    Some("mini-ssc") => Mode::MiniSsc,
-                    Some("pololu") => Mode::Pololu,
+                    Some("mini-ssc") => Protocol::MiniSsc,
+                    Some("pololu") => Protocol::Pololu,
                     other => return Err(format!("--mode: unknown {other:?}")),
                 }
             }
@@ -129,14 +129,14 @@ impl Write for BoardSink {
     }
 }
 
-fn channels(mode: Mode) -> Result<[ServoChannel; 2], Error> {
+fn channels(mode: Protocol) -> Result<[ServoChannel; 2], PololuError> {
     let addressing = match mode {
-        Mode::MiniSsc => Addressing::MiniSsc {
+        Protocol::MiniSsc => Addressing::MiniSsc {
             bank: 0,
             range: MiniSscRange::Wide,
             span: MiniSscSpan::WIDE,
         },
-        Mode::Pololu => Addressing::Pololu { bank: 0 },
+        Protocol::Pololu => Addressing::Pololu { bank: 0 },
     };
     let ht = ChannelCalibration::new(1500.0, 700.0, Direction::Normal, 1100.0, 1900.0)?;
     let vt = ChannelCalibration::new(1500.0, 700.0, Direction::Reversed, 1150.0, 1850.0)?;
@@ -166,7 +166,7 @@ fn run<W: Write>(
     args: &Args,
     seconds: Option<f64>,
     mut report: impl FnMut(&ServoLink<W>) -> String,
-) -> Result<(), Error> {
+) -> Result<(), PololuError> {
     let keys = (args.input == Input::Keys).then(spawn_keys);
     if keys.is_some() {
         println!("keys: w/s = HT ±0.05 rad, a/d = VT ±0.05 rad, 0 = centre, q = quit (then Enter)");
@@ -250,7 +250,7 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let safe: Vec<Command> = chans
+    let safe: Vec<ServoCommand> = chans
         .iter()
         .filter_map(|c| c.command(0.0).ok())
         .map(|(c, _)| c)
@@ -288,11 +288,11 @@ fn main() -> ExitCode {
         })
     } else {
         let baud = args.baud.unwrap_or(match args.mode {
-            Mode::MiniSsc => MINI_SSC_BAUD,
-            Mode::Pololu => 38_400,
+            Protocol::MiniSsc => MINI_SSC_BAUD,
+            Protocol::Pololu => 38_400,
         });
         let path = args.port.clone().unwrap_or_default();
-        transport::open(&path, args.mode, baud, Duration::from_millis(200), &safe).and_then(
+        ServoLink::open(&path, args.mode, baud, Duration::from_millis(200), &safe).and_then(
             |mut link| {
                 run(&mut link, &chans, &args, args.seconds, |l| {
                     format!("{} bytes sent", l.bytes_written())

@@ -7,11 +7,11 @@
 
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
-use mav::flights::{
+use mav::sim::flights::{
     FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, in_constant_wind, profile_trims,
     thesis_aircraft, turn_schedule,
 };
-use mav::report::{Run, metrics, out_dir, print_claim, turn_figures, write_group};
+use mav::sim::report::{Run, metrics, out_dir, print_claim, turn_figures, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = out_dir("turning_flight");

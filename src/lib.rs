@@ -9,8 +9,5 @@ pub use mav_estimation as estimation;
 pub use mav_hal_landmark10 as hal_landmark10;
 pub use mav_hal_pololu as hal_pololu;
 pub use mav_linear as linear;
+pub use mav_sim as sim;
 pub use mav_trim as trim;
-
-pub mod flights;
-pub mod monte_carlo;
-pub mod report;

@@ -2,10 +2,10 @@
 //! assert, not just run. Thesis claims: Figs 4.22-4.26 and sec.8.3-8.4 (75 m, 0.185 rad/s,
 //! 34 s a circle; the combined profile climbs, cruises, turns back).
 
-use mav::control::{Condition as Exit, LoopSet, Mode, References};
+use mav::control::{ExitCondition, LoopSet, FlightMode, References};
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
-use mav::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav::sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
 
 fn wrap(a: f64) -> f64 {
     (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
@@ -44,7 +44,7 @@ fn combined_profile_completes_and_holds() {
     }
     assert_eq!(
         rec.stop,
-        mav::dynamics::sim::StopReason::Controller,
+        mav::dynamics::sim::StopReason::ControlLaw,
         "profile did not finish"
     );
     let entered = |m: ProfileMode| rec.samples[f.modes.iter().position(|x| *x == m).unwrap()].t_s;
@@ -106,7 +106,7 @@ fn turning_flight_three_circles() {
         },
     };
     let modes = vec![
-        Mode::new(0u8, inputs)
+        FlightMode::new(0u8, inputs)
             .with_loops(LoopSet {
                 altitude: true,
                 bank: true,
@@ -118,12 +118,12 @@ fn turning_flight_three_circles() {
                 ..Default::default()
             })
             .then(
-                Exit::TurnedThrough {
+                ExitCondition::TurnedThrough {
                     angle_rad: 6.0 * std::f64::consts::PI,
                 },
                 1u8,
             ),
-        Mode::new(1u8, inputs),
+        FlightMode::new(1u8, inputs),
     ];
     let options = SimOptions {
         duration_s: 200.0,

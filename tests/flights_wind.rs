@@ -9,14 +9,15 @@
 //! in `beyond_thesis_climb_in_full_wind`, which starts from the trims solved in the wind
 //! (`profile_trims_in_wind`).
 
-use mav::control::LoopSet;
+use mav::control::{Lateral, LoopSet};
 use mav::dynamics::environment::ConstantWind;
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::{SimOptions, StopReason};
-use mav::flights::*;
-use mav::report::metrics;
+use mav::sim::flights::*;
+use mav::sim::report::metrics;
+use mav::trim::trimmed_in_wind;
 
-const MASS_KG: f64 = 0.4587; // reference (b): m = 0.45870 kg
+const MASS_KG: f64 = 0.4587; // docs/model.md#parameters: m = 0.45870 kg
 const G: f64 = 9.81; // thesis ch.3 sec.2.1
 const V: f64 = 15.0; // thesis Table 3.1 airspeed
 
@@ -69,12 +70,12 @@ fn options(duration_s: f64) -> SimOptions {
 /// (0.825 N); the elevator alone trades airspeed for height until the MAV stalls and falls.
 #[test]
 fn fact_fixed_thrust_cannot_hold_a_downdraft() {
-    use mav::trim::{Condition, TrimOptions, trim};
+    use mav::trim::{TrimCondition, TrimOptions, trim};
     let closed_form = MASS_KG * G * (2.75 / V); // sin(gamma) = climb rate / airspeed
     let ac0 = thesis_aircraft();
     let o = TrimOptions::default();
-    let level = trim(&ac0, &Condition::level(V, 100.0), &o).unwrap();
-    let climb = trim(&ac0, &Condition::climb(V, 100.0, 2.75), &o).unwrap();
+    let level = trim(&ac0, &TrimCondition::level(V, 100.0), &o).unwrap();
+    let climb = trim(&ac0, &TrimCondition::climb(V, 100.0, 2.75), &o).unwrap();
     let extra = climb.controls.thrust_n - level.controls.thrust_n;
     eprintln!("trim: extra thrust {extra} N, closed form {closed_form} N");
     // The trim needs 1.00 N, 22 % more than the closed form, which ignores the drag of the
@@ -299,7 +300,7 @@ fn turning_flight_in_wind_runs_and_drifts_with_the_wind() {
     .unwrap();
     assert_eq!(
         f.recording.stop,
-        StopReason::Controller,
+        StopReason::ControlLaw,
         "three circles not completed"
     );
     let m = metrics(&f, 20.0);
@@ -358,7 +359,7 @@ fn regress_physics_at_200_hz_matches_1_khz_within_1_cm() {
         .unwrap()
     };
     let (fine, coarse) = (run(0.001), run(0.005));
-    assert_eq!(fine.recording.stop, StopReason::Controller);
+    assert_eq!(fine.recording.stop, StopReason::ControlLaw);
     assert_eq!(fine.recording.samples.len(), coarse.recording.samples.len());
     let worst = fine
         .recording

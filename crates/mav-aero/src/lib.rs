@@ -4,6 +4,7 @@ mod axes;
 mod curve;
 mod error;
 mod model;
+pub mod perturbation;
 pub mod thesis;
 mod trig;
 mod vehicle;

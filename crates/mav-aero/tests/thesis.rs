@@ -1,7 +1,8 @@
 //! Validation of `mav-aero` against the thesis (Nguyen 2010) and analytic properties.
 //!
 //! Reference numbers are copied here with their citation; the reconstructed trim points are
-//! those of the project's reference reconstruction (thesis Table 3.1 to its printed digits).
+//! those of the project's reconstruction (docs/model.md, "Reconstructed parameters": thesis
+//! Table 3.1 to its printed digits).
 
 use mav_aero::thesis::{CnBetaFit, ThesisMavOptions, appendix_a, thesis_mav, thesis_mav_with};
 use mav_aero::{
@@ -116,8 +117,8 @@ fn val_thesis_stators_cancel_motor_torque() {
     }
 }
 
-/// Duct factor n at the trims (reference reconstruction of eqs 3.14/3.16: level 1.48936, climb
-/// 1.53080), to 1e-4.
+/// Duct factor n at the trims (the reconstruction of eqs 3.14/3.16, docs/model.md#parameters:
+/// level 1.48936, climb 1.53080), to 1e-4.
 #[test]
 fn val_thesis_duct_factor_at_trims() {
     let vehicle = thesis_mav();
@@ -156,9 +157,9 @@ fn assert_digits(name: &str, got: f64, printed: f64, half_unit: f64) {
 }
 
 /// Least squares over the shipped App. A tables reproduces the printed fits to their printed
-/// digits (thesis eqs 3.1, 3.2, 3.4-3.6, 3.8-3.12; reference a.2). The half-unit tolerance is
+/// digits (thesis eqs 3.1, 3.2, 3.4-3.6, 3.8-3.12). The half-unit tolerance is
 /// the rounding of the printed coefficient. Table A.1's C_m row as extracted does not match eq
-/// 3.3 (reference c.1 item 11) and is not asserted.
+/// 3.3 (docs/model.md#i11) and is not asserted.
 #[test]
 fn val_thesis_appendix_a_fits_reproduce_printed_coefficients() {
     let a = appendix_a(OutOfRange::Extrapolate).unwrap();

@@ -3,8 +3,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mav_control::{
-    Actuator, ActuatorOptions, Autopilot, Condition, Controller, Limits, LoopSet, Measurements,
-    Mode, References, SampleTime, Scheduler, Siso, SurfaceCommand, TrimInputs, thesis,
+    Actuator, ActuatorOptions, Autopilot, ExitCondition, Controller, Limits, LoopSet, Measurements,
+    FlightMode, References, SampleTime, Scheduler, Siso, SurfaceCommand, TrimInputs, thesis,
 };
 use std::hint::black_box;
 
@@ -78,12 +78,12 @@ fn benches(c: &mut Criterion) {
     });
 
     let modes = vec![
-        Mode::new(0u8, LEVEL)
+        FlightMode::new(0u8, LEVEL)
             .with_loops(all)
             .with_references(r)
-            .then(Condition::TimeInMode { seconds: 1e9 }, 1)
-            .then(Condition::TurnedThrough { angle_rad: 1e9 }, 1),
-        Mode::new(1u8, LEVEL),
+            .then(ExitCondition::TimeInMode { seconds: 1e9 }, 1)
+            .then(ExitCondition::TurnedThrough { angle_rad: 1e9 }, 1),
+        FlightMode::new(1u8, LEVEL),
     ];
     let mut s = Scheduler::new(Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(), modes, 0).unwrap();
     let mut k = 0u32;

@@ -15,7 +15,7 @@
 //! Because the command is clamped and the solution between samples is a convex combination of
 //! the position and the clamped command, the position never leaves `[lo, hi]` once inside.
 
-use crate::core::{Limits, Reset, SampleTime, Siso};
+use crate::block::{Limits, Reset, SampleTime, Siso};
 use crate::error::{Result, finite, positive, time_constant};
 
 /// Servo time constant used by the thesis, s (eq. 4.57; typical servos 0.05-0.25 s).

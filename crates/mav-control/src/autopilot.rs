@@ -16,7 +16,7 @@
 //! limits shifted by the trim, so the anti-windup acts on the real saturation. An inactive
 //! loop contributes 0 (the channel sits at trim).
 
-use crate::core::{Controller, Limits, Reset, SampleTime};
+use crate::block::{Controller, Limits, Reset, SampleTime};
 use crate::error::{ControlError, Result};
 use crate::pid::{Pid, PidGains, PidOptions};
 use crate::thesis;

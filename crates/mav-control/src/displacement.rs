@@ -7,9 +7,9 @@
 //!   x_{k+1} = a x_k + (K_a/p)(1 − a) e_k ,   delta_k = −x_k ,   e_k = ref_k − y_k
 //! ```
 //! The block is strictly proper: `delta_k` depends on errors up to `k − 1`. Its DC gain is
-//! `−K_a/p`, so Table 4.7's unity-DC-servo gain is `K = −K_a/10` (reference a.10).
+//! `−K_a/p`, so Table 4.7's unity-DC-servo gain is `K = −K_a/10` (docs/model.md#control).
 
-use crate::core::{Controller, Reset, SampleTime};
+use crate::block::{Controller, Reset, SampleTime};
 use crate::error::{Result, finite, positive};
 
 /// The pole of the thesis's amplifier-servo block, rad/s (eq. 4.58: `s + 10`).

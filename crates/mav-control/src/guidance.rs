@@ -30,7 +30,7 @@
 //! course loop's own time constant so the two loops do not fight. Far off the track the
 //! intercept angle saturates at `chi_max`.
 
-use crate::core::{Reset, SampleTime, wrap_angle};
+use crate::block::{Reset, SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite, positive};
 
 /// A straight track over the ground: a point and a course (north = 0, east = pi/2).
@@ -230,6 +230,129 @@ impl Reset for CourseHold {
     fn reset(&mut self) {
         self.crab_rad = 0.0;
         self.primed = false;
+    }
+}
+
+/// How the heading (vertical-tail) loop's reference is formed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Lateral {
+    /// The thesis: the loop holds the yaw angle (heading) the mode asks for.
+    Heading,
+    /// Beyond the thesis: the mode's heading reference is read as a course over ground,
+    /// held by adding the filtered crab angle to the heading loop's reference
+    /// ([`CourseHold`]).
+    Course(CourseHold),
+    /// Beyond the thesis: course hold with track guidance ([`TrackGuidance`]). In every mode
+    /// with the heading loop on, the aircraft holds the track along the mode's heading
+    /// reference through the point where it entered the mode; a mode that keeps the previous
+    /// mode's course keeps its track.
+    Track(TrackGuidance, CourseHold),
+}
+
+/// What the lateral outer loop reads at each control step (NED position, heading and
+/// course over ground).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LateralInputs {
+    /// North position, m.
+    pub north_m: f64,
+    /// East position, m.
+    pub east_m: f64,
+    /// Yaw angle (heading), rad.
+    pub heading_rad: f64,
+    /// Course over ground, rad.
+    pub course_rad: f64,
+}
+
+/// The lateral outer loop of a scheduled flight ([`Lateral`]), with its state: the track of
+/// the current straight leg and the crab filter.
+///
+/// ```text
+/// heading loop off (a turn):      forget the track, reset the crab filter (after a turn the
+///                                 crab angle has the other sign)
+/// heading loop on, course chi_r:  keep the track if its course is chi_r (to 1e-9 rad), else
+///                                 start a track through the present position along chi_r;
+///                                 Heading: psi_ref = chi_r
+///                                 Course:  psi_ref = CourseHold(chi_r)
+///                                 Track:   psi_ref = CourseHold(TrackGuidance(track))
+/// ```
+/// [`LateralGuidance::update`] allocates nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LateralGuidance {
+    lateral: Lateral,
+    track: Option<Track>,
+}
+
+impl LateralGuidance {
+    /// The outer loop `lateral`, with no track yet.
+    #[must_use]
+    pub fn new(lateral: Lateral) -> Self {
+        Self {
+            lateral,
+            track: None,
+        }
+    }
+
+    /// The law it applies.
+    #[must_use]
+    pub fn lateral(&self) -> Lateral {
+        self.lateral
+    }
+
+    /// The track of the current leg, if any.
+    #[must_use]
+    pub fn track(&self) -> Option<Track> {
+        self.track
+    }
+
+    /// One control step: replaces `*heading_reference_rad` (the mode's heading, read as the
+    /// course of the leg) by the heading the loop should hold, when `heading_loop_on`.
+    /// Returns the distance right of the leg's track, m (`None` without a track: the
+    /// heading loop is off, or the position is not finite).
+    pub fn update(
+        &mut self,
+        dt: SampleTime,
+        heading_loop_on: bool,
+        heading_reference_rad: &mut f64,
+        y: &LateralInputs,
+    ) -> Option<f64> {
+        if !heading_loop_on {
+            self.reset();
+            return None;
+        }
+        let course_ref = *heading_reference_rad;
+        let keep = matches!(self.track,
+            Some(t) if wrap_angle(t.course_rad() - course_ref).abs() < 1e-9);
+        if !keep {
+            self.track = Track::new(y.north_m, y.east_m, course_ref).ok();
+        }
+        let cross_track_m = self.track.map(|t| t.cross_track_m(y.north_m, y.east_m));
+        match &mut self.lateral {
+            Lateral::Heading => {}
+            Lateral::Course(hold) => {
+                *heading_reference_rad =
+                    hold.heading_reference(dt, course_ref, y.heading_rad, y.course_rad);
+            }
+            Lateral::Track(guide, hold) => {
+                let chi = match self.track {
+                    Some(t) => guide.course_command(&t, y.north_m, y.east_m),
+                    None => course_ref,
+                };
+                *heading_reference_rad =
+                    hold.heading_reference(dt, chi, y.heading_rad, y.course_rad);
+            }
+        }
+        cross_track_m
+    }
+}
+
+impl Reset for LateralGuidance {
+    /// Forgets the track and re-primes the crab filter.
+    fn reset(&mut self) {
+        self.track = None;
+        match &mut self.lateral {
+            Lateral::Heading => {}
+            Lateral::Course(hold) | Lateral::Track(_, hold) => hold.reset(),
+        }
     }
 }
 

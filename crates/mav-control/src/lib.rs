@@ -3,7 +3,7 @@
 
 pub mod actuator;
 pub mod autopilot;
-pub mod core;
+pub mod block;
 pub mod displacement;
 pub mod error;
 pub mod guidance;
@@ -16,9 +16,11 @@ pub use crate::autopilot::{
     Autopilot, AutopilotLoops, ChannelLimits, Commands, LoopSet, Measurements, References,
     SurfaceCommand, Transfer, TrimInputs,
 };
-pub use crate::core::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
+pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;
 pub use crate::error::{ControlError, Result};
-pub use crate::guidance::{CourseHold, Track, TrackGuidance, TrackGuidanceOptions};
+pub use crate::guidance::{
+    CourseHold, Lateral, LateralGuidance, LateralInputs, Track, TrackGuidance, TrackGuidanceOptions,
+};
 pub use crate::pid::{AntiWindup, DerivativeFilter, ErrorKind, Pid, PidGains, PidOptions};
-pub use crate::scheduler::{Condition, Mode, Scheduler, Step, Transition};
+pub use crate::scheduler::{ExitCondition, FlightMode, Scheduler, Step, Transition};

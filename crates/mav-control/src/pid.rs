@@ -20,7 +20,7 @@
 //! `(−pi, pi]` (heading loops), so crossing ±pi gives neither an error jump nor a derivative
 //! spike.
 
-use crate::core::{Controller, Limits, Reset, SampleTime, wrap_angle};
+use crate::block::{Controller, Limits, Reset, SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite, positive, time_constant};
 
 /// The three gains, in output units per unit of error (`delta = K (ref − y)`).

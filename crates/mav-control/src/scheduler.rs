@@ -14,13 +14,13 @@
 use crate::autopilot::{
     Autopilot, Commands, LoopSet, Measurements, References, Transfer, TrimInputs, check_mode,
 };
-use crate::core::{SampleTime, wrap_angle};
+use crate::block::{SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite};
 
 /// When to leave a mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
-pub enum Condition {
+pub enum ExitCondition {
     /// After this long in the mode, s.
     TimeInMode {
         /// Duration, s.
@@ -63,7 +63,7 @@ pub enum Condition {
     },
 }
 
-impl Condition {
+impl ExitCondition {
     fn validate(&self) -> Result<()> {
         match *self {
             Self::TimeInMode { seconds } => finite("transition time in mode", seconds).map(|_| ()),
@@ -93,15 +93,15 @@ impl Condition {
 /// A transition: when `condition` holds, go to `next`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transition<M> {
-    /// Condition.
-    pub condition: Condition,
+    /// ExitCondition.
+    pub condition: ExitCondition,
     /// Target mode.
     pub next: M,
 }
 
 /// One flight mode: trim, loops, references, exits.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Mode<M> {
+pub struct FlightMode<M> {
     /// The caller's name for the mode.
     pub id: M,
     /// Open-loop inputs (thrust and surfaces) of this mode's trim point.
@@ -118,7 +118,7 @@ pub struct Mode<M> {
     pub transitions: Vec<Transition<M>>,
 }
 
-impl<M> Mode<M> {
+impl<M> FlightMode<M> {
     /// A mode with no loops, zero references, no ramp, bumpless transfer and no exits.
     pub fn new(id: M, trim: TrimInputs) -> Self {
         Self {
@@ -162,7 +162,7 @@ impl<M> Mode<M> {
 
     /// Builder: add an exit.
     #[must_use]
-    pub fn then(mut self, condition: Condition, next: M) -> Self {
+    pub fn then(mut self, condition: ExitCondition, next: M) -> Self {
         self.transitions.push(Transition { condition, next });
         self
     }
@@ -184,8 +184,8 @@ pub struct Step<M> {
 /// The scheduler; see the [module docs](self).
 #[derive(Debug, Clone)]
 pub struct Scheduler<M> {
-    modes: Vec<Mode<M>>,
-    exits: Vec<Vec<(Condition, usize)>>,
+    modes: Vec<FlightMode<M>>,
+    exits: Vec<Vec<(ExitCondition, usize)>>,
     current: usize,
     autopilot: Autopilot,
     t_s: f64,
@@ -206,7 +206,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
     /// finite and positive; [`ControlError::ConflictingLoops`] for a mode with altitude and
     /// pitch both on; [`ControlError::NonFinite`] for non-finite trims, references or
     /// thresholds.
-    pub fn new(mut autopilot: Autopilot, modes: Vec<Mode<M>>, initial: M) -> Result<Self> {
+    pub fn new(mut autopilot: Autopilot, modes: Vec<FlightMode<M>>, initial: M) -> Result<Self> {
         if modes.is_empty() {
             return Err(ControlError::EmptySchedule);
         }
@@ -312,21 +312,21 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         self.last_heading_rad = y.heading_rad;
     }
 
-    fn holds(&self, c: &Condition, y: &Measurements) -> bool {
+    fn holds(&self, c: &ExitCondition, y: &Measurements) -> bool {
         match *c {
-            Condition::TimeInMode { seconds } => self.time_in_mode_s() >= seconds,
-            Condition::AtTime { t_s } => self.t_s >= t_s,
-            Condition::AltitudeAbove { altitude_m } => y.altitude_m >= altitude_m,
-            Condition::AltitudeBelow { altitude_m } => y.altitude_m <= altitude_m,
-            Condition::AltitudeWithin {
+            ExitCondition::TimeInMode { seconds } => self.time_in_mode_s() >= seconds,
+            ExitCondition::AtTime { t_s } => self.t_s >= t_s,
+            ExitCondition::AltitudeAbove { altitude_m } => y.altitude_m >= altitude_m,
+            ExitCondition::AltitudeBelow { altitude_m } => y.altitude_m <= altitude_m,
+            ExitCondition::AltitudeWithin {
                 altitude_m,
                 tolerance_m,
             } => (y.altitude_m - altitude_m).abs() <= tolerance_m,
-            Condition::HeadingWithin {
+            ExitCondition::HeadingWithin {
                 heading_rad,
                 tolerance_rad,
             } => wrap_angle(y.heading_rad - heading_rad).abs() <= tolerance_rad,
-            Condition::TurnedThrough { angle_rad } => self.turned_rad.abs() >= angle_rad,
+            ExitCondition::TurnedThrough { angle_rad } => self.turned_rad.abs() >= angle_rad,
         }
     }
 
@@ -338,9 +338,9 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
 
     /// As [`update`](Self::update), with an outer loop: `guide(mode, references)` may change
     /// the references after the mode switch and the altitude ramp, before the autopilot
-    /// runs (a track-guidance course command in place of the mode's fixed heading, say).
-    /// Allocates nothing.
-    pub fn update_with<F: FnOnce(M, &mut References)>(
+    /// runs (a track-guidance course command in place of the mode's fixed heading, say;
+    /// see [`LateralGuidance`](crate::LateralGuidance)). Allocates nothing.
+    pub fn update_with<F: FnOnce(&FlightMode<M>, &mut References)>(
         &mut self,
         dt: SampleTime,
         measurements: &Measurements,
@@ -370,7 +370,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
             r.altitude_m = self.entry_altitude_m
                 + span.signum() * (rate * self.time_in_mode_s()).min(span.abs());
         }
-        guide(m.id, &mut r);
+        guide(m, &mut r);
         let commands = self.autopilot.update(dt, &r, y);
         self.t_s += dt.seconds();
         Step {

@@ -1,10 +1,11 @@
 //! The thesis's loops as ready-made PIDs (ch.4 sec.7, Table 4.7).
 //!
-//! Sign convention (reference a.10): `delta = K (ref − y)` with `K < 0`, because each surface
-//! deflects against the response (M_delta_HT = −254.36, N_delta_VT = −175.71,
-//! L_delta_S = −189.37 1/s² in Tables 4.2-4.3). Table 4.7 belongs to a unity-DC-gain servo
-//! `10/(s + 10)`: the altitude gains are exactly the sec.7.2 values in the `K_a` convention of
-//! eq. 4.58 divided by 10 with the sign made explicit (0.04 → −0.004, 0.05 → −0.005).
+//! Sign convention (Table 4.7, docs/model.md#control): `delta = K (ref − y)` with `K < 0`,
+//! because each surface deflects against the response (M_delta_HT = −254.36,
+//! N_delta_VT = −175.71, L_delta_S = −189.37 1/s² in Tables 4.2-4.3). Table 4.7 belongs to a
+//! unity-DC-gain servo `10/(s + 10)`: the altitude gains are exactly the sec.7.2 values in the
+//! `K_a` convention of eq. 4.58 divided by 10 with the sign made explicit (0.04 → −0.004,
+//! 0.05 → −0.005).
 //!
 //! | loop (surface) | P | I | D | source |
 //! |---|---|---|---|---|

@@ -1,8 +1,8 @@
 //! Bad input gives errors that carry the offending values.
 
 use mav_control::{
-    Actuator, ActuatorOptions, AntiWindup, Autopilot, Condition, ControlError, DerivativeFilter,
-    DisplacementAutopilot, Limits, LoopSet, Mode, Pid, PidGains, PidOptions, SampleTime, Scheduler,
+    Actuator, ActuatorOptions, AntiWindup, Autopilot, ExitCondition, ControlError, DerivativeFilter,
+    DisplacementAutopilot, Limits, LoopSet, FlightMode, Pid, PidGains, PidOptions, SampleTime, Scheduler,
     TrimInputs,
 };
 
@@ -209,7 +209,7 @@ fn bad_schedules_are_rejected() {
         Scheduler::<u8>::new(ap(), vec![], 0).unwrap_err(),
         ControlError::EmptySchedule
     );
-    let m = |id: u8| Mode::new(id, TrimInputs::default());
+    let m = |id: u8| FlightMode::new(id, TrimInputs::default());
     assert!(matches!(
         Scheduler::new(ap(), vec![m(0), m(0)], 0),
         Err(ControlError::BadSchedule { mode_index: 1, .. })
@@ -217,7 +217,7 @@ fn bad_schedules_are_rejected() {
     assert!(matches!(
         Scheduler::new(
             ap(),
-            vec![m(0).then(Condition::TimeInMode { seconds: 1.0 }, 7)],
+            vec![m(0).then(ExitCondition::TimeInMode { seconds: 1.0 }, 7)],
             0
         ),
         Err(ControlError::BadSchedule { mode_index: 0, .. })
@@ -234,7 +234,7 @@ fn bad_schedules_are_rejected() {
         Scheduler::new(
             ap(),
             vec![m(0).then(
-                Condition::AltitudeAbove {
+                ExitCondition::AltitudeAbove {
                     altitude_m: f64::NAN
                 },
                 0
@@ -255,7 +255,7 @@ fn bad_schedules_are_rejected() {
         ..Default::default()
     };
     assert!(matches!(
-        Scheduler::new(ap(), vec![Mode::new(0u8, bad_trim)], 0),
+        Scheduler::new(ap(), vec![FlightMode::new(0u8, bad_trim)], 0),
         Err(ControlError::NonFinite {
             name: "trim thrust",
             ..

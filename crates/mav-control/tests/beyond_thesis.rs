@@ -2,7 +2,7 @@
 //! hook, and course hold with track guidance closed around a kinematic model in a crosswind.
 
 use mav_control::{
-    Autopilot, ControlError, CourseHold, LoopSet, Measurements, Mode, References, SampleTime,
+    Autopilot, ControlError, CourseHold, LoopSet, Measurements, FlightMode, References, SampleTime,
     Scheduler, SurfaceCommand, Track, TrackGuidance, TrackGuidanceOptions, TrimInputs,
 };
 use proptest::prelude::*;
@@ -57,17 +57,18 @@ fn analytic_update_with_overrides_the_reference() {
         heading: true,
         ..LoopSet::NONE
     };
-    let modes = vec![Mode::new(0u8, LEVEL).with_loops(hold)];
+    let modes = vec![FlightMode::new(0u8, LEVEL).with_loops(hold)];
     let mut a = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), modes.clone(), 0).unwrap();
     let mut b = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), modes, 0).unwrap();
     let y = Measurements::default();
     let sa = a.update_with(dt(), &y, |m, r| {
-        assert_eq!(m, 0);
+        assert_eq!(m.id, 0);
+        assert!(m.loops.heading);
         r.heading_rad = 0.3;
     });
     // The same as a mode whose reference is 0.3.
     let modes = vec![
-        Mode::new(0u8, LEVEL)
+        FlightMode::new(0u8, LEVEL)
             .with_loops(hold)
             .with_references(References {
                 heading_rad: 0.3,

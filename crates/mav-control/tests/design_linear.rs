@@ -110,7 +110,7 @@ fn val_thesis_altitude_loop_stability_limit_and_table_4_7_pd_step() {
     let gap = worst_gap(&ours, 1.0, &reference);
     eprintln!("altitude: worst gap {gap} m");
     assert!(gap < 0.02, "worst gap {gap} m of a 1 m step"); // 100 Hz sampling, T_f: 2 %
-    // Settling to 2 %: reference c.1 item 11 reproduces 16 s for this PD on the linear model
+    // Settling to 2 %: docs/model.md#i15 reproduces 16 s for this PD on the linear model
     // (derivative on the error; the thesis says "about 10 s"). Check that with mav-linear
     // (1 s: the reproduction is quoted to 2 figures), then ours (derivative on the
     // measurement, slower by the prefilter) against its own continuous counterpart (0.5 s).

@@ -3,7 +3,7 @@
 //! (`mav_linear::nonlinear::linearize_trim` at the `mav-trim` level trim, 15 m/s, 100 m,
 //! longitudinal cut `u, w, q, theta (, h)`, input delta_HT). Our model is consistent (tail and
 //! stator authority with n^2 from the trim) where the thesis's derivatives used a smaller
-//! constant N_d (reference c.1 item 2).
+//! constant N_d (docs/model.md#i2).
 //!
 //! Checks, as on the thesis's model (tests/design_linear.rs): closed-loop poles (mav-linear,
 //! continuous), and the step response of the discrete loop as implemented here (100 Hz, servo
@@ -19,7 +19,7 @@ use mav_linear::root_locus::{
     closed_loop, closed_loop_poles, imaginary_axis_crossings, thesis_loop,
 };
 use mav_linear::{C64, StateSpace, TransferFunction};
-use mav_trim::{Condition, TrimOptions, trim};
+use mav_trim::{TrimCondition, TrimOptions, trim};
 
 mod common;
 use common::{H, THETA, continuous_step, max_re, simulate, worst_gap};
@@ -28,7 +28,7 @@ use common::{H, THETA, continuous_step, max_re, simulate, worst_gap};
 fn our_model(altitude: bool) -> StateSpace {
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    let p = trim(&ac, &Condition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
+    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
     linearize_trim(&ac, &p, &LinearizeOptions::default())
         .unwrap()
         .longitudinal(LongitudinalOptions { altitude })

@@ -3,7 +3,7 @@
 
 use approx::assert_abs_diff_eq;
 use mav_control::{
-    Autopilot, Condition, Controller, LoopSet, Measurements, Mode, Pid, PidOptions, References,
+    Autopilot, ExitCondition, Controller, LoopSet, Measurements, FlightMode, Pid, PidOptions, References,
     SampleTime, Scheduler, SurfaceCommand, Transfer, TrimInputs, thesis,
 };
 
@@ -106,7 +106,7 @@ fn analytic_autopilot_adds_increments_to_trim_and_sign_follows_thesis() {
         epsilon = 1e-15
     );
     assert_abs_diff_eq!(c.thrust_n, 2.1941); // airspeed loop off
-    // Below the reference -> more negative delta_HT (nose up, M_delta < 0): thesis a.10.
+    // Below the reference -> more negative delta_HT (nose up, M_delta < 0): Table 4.7 signs.
     assert!(c.surfaces.delta_ht_rad < LEVEL.surfaces.delta_ht_rad);
     // A huge error saturates at the channel limit (0.349 rad total), not at trim + 0.349.
     let far = References {
@@ -212,24 +212,24 @@ enum Phase {
 }
 
 /// thesis sec.8.4: climb, cruise, half-circle turn, back towards the start.
-fn combined_profile() -> Vec<Mode<Phase>> {
+fn combined_profile() -> Vec<FlightMode<Phase>> {
     let lateral = LoopSet {
         heading: true,
         bank: true,
         ..LoopSet::NONE
     };
     vec![
-        Mode::new(Phase::Climb, CLIMB)
+        FlightMode::new(Phase::Climb, CLIMB)
             .with_loops(lateral)
             .with_references(References {
                 altitude_m: 150.0,
                 ..Default::default()
             })
             .then(
-                Condition::AltitudeAbove { altitude_m: 150.0 },
+                ExitCondition::AltitudeAbove { altitude_m: 150.0 },
                 Phase::Cruise,
             ),
-        Mode::new(Phase::Cruise, LEVEL)
+        FlightMode::new(Phase::Cruise, LEVEL)
             .with_loops(LoopSet {
                 altitude: true,
                 ..lateral
@@ -238,8 +238,8 @@ fn combined_profile() -> Vec<Mode<Phase>> {
                 altitude_m: 150.0,
                 ..Default::default()
             })
-            .then(Condition::TimeInMode { seconds: 20.0 }, Phase::Turn),
-        Mode::new(Phase::Turn, TURN)
+            .then(ExitCondition::TimeInMode { seconds: 20.0 }, Phase::Turn),
+        FlightMode::new(Phase::Turn, TURN)
             .with_loops(LoopSet {
                 altitude: true,
                 bank: true,
@@ -251,12 +251,12 @@ fn combined_profile() -> Vec<Mode<Phase>> {
                 ..Default::default()
             })
             .then(
-                Condition::TurnedThrough {
+                ExitCondition::TurnedThrough {
                     angle_rad: std::f64::consts::PI,
                 },
                 Phase::Back,
             ),
-        Mode::new(Phase::Back, LEVEL)
+        FlightMode::new(Phase::Back, LEVEL)
             .with_loops(LoopSet {
                 altitude: true,
                 ..lateral
@@ -328,7 +328,7 @@ fn analytic_combined_profile_schedule_runs_through_every_mode() {
 #[test]
 fn analytic_altitude_reference_ramps_at_the_mode_rate() {
     let modes = vec![
-        Mode::new(0u8, CLIMB)
+        FlightMode::new(0u8, CLIMB)
             .with_loops(LoopSet {
                 altitude: true,
                 ..LoopSet::NONE
@@ -358,15 +358,15 @@ fn analytic_altitude_reference_ramps_at_the_mode_rate() {
 #[test]
 fn regress_scheduler_heading_within_and_time_conditions() {
     let modes = vec![
-        Mode::new('a', LEVEL).then(
-            Condition::HeadingWithin {
+        FlightMode::new('a', LEVEL).then(
+            ExitCondition::HeadingWithin {
                 heading_rad: -3.1,
                 tolerance_rad: 0.05,
             },
             'b',
         ),
-        Mode::new('b', LEVEL).then(Condition::AtTime { t_s: 1.0 }, 'c'),
-        Mode::new('c', LEVEL),
+        FlightMode::new('b', LEVEL).then(ExitCondition::AtTime { t_s: 1.0 }, 'c'),
+        FlightMode::new('c', LEVEL),
     ];
     let mut s =
         Scheduler::new(Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(), modes, 'a').unwrap();

@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use mav_dynamics::environment::ConstantWind;
 use mav_dynamics::frames::Vec3;
 use mav_dynamics::integrate::{DormandPrinceOptions, dormand_prince_attempt};
-use mav_dynamics::sim::{Command, SimOptions, simulate};
+use mav_dynamics::sim::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Integrator, Outputs, State, System};
 
 #[path = "../tests/common/mod.rs"]
@@ -45,7 +45,7 @@ fn bench(c: &mut Criterion) {
             simulate(
                 &ac,
                 black_box(&state),
-                &mut |_: f64, _: &State, _: &Outputs| Command::Hold(controls),
+                &mut |_: f64, _: &State, _: &Outputs| ControlAction::Hold(controls),
                 &opts,
             )
         })

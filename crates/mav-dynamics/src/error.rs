@@ -64,29 +64,9 @@ pub enum DynamicsError {
         /// The aero error.
         source: mav_aero::AeroError,
     },
-    /// A matrix given as a direction-cosine matrix has a non-finite entry.
-    #[error("direction-cosine matrix entry ({row}, {col}) is not finite: {value}")]
-    NonFiniteMatrix {
-        /// Row of the entry.
-        row: usize,
-        /// Column of the entry.
-        col: usize,
-        /// The value found.
-        value: f64,
-    },
-    /// A matrix given as a direction-cosine matrix is not a proper rotation: not orthonormal
-    /// within the tolerance (`max |C^T C - I|`), or a reflection (`det C < 0`).
-    #[error(
-        "not a rotation matrix: max |C^T C - I| = {orthonormality_error} (tolerance {tolerance}), det C = {determinant}"
-    )]
-    NotARotation {
-        /// Largest entry of `|C^T C - I|`.
-        orthonormality_error: f64,
-        /// The tolerance it was held to.
-        tolerance: f64,
-        /// The determinant (+1 for a rotation).
-        determinant: f64,
-    },
+    /// A matrix that is not a rotation (from the frames, [`mav_frames::FrameError`]).
+    #[error(transparent)]
+    Frame(#[from] mav_frames::FrameError),
     /// A schedule of inputs that is empty, not in time order or not finite.
     #[error("schedule point {index}: {reason} (t = {time_s} s, value {value})")]
     BadSchedule {
@@ -98,11 +78,5 @@ pub enum DynamicsError {
         time_s: f64,
         /// The offending value (the time itself for time errors).
         value: f64,
-    },
-    /// Writing a recording failed.
-    #[error("writing the recording: {message}")]
-    Io {
-        /// The I/O error's message.
-        message: String,
     },
 }

@@ -3,11 +3,13 @@
 mod aircraft;
 pub mod environment;
 mod error;
-pub mod frames;
 pub mod integrate;
 pub mod rng;
 pub mod sim;
 mod state;
+
+/// The typed frames, [`mav_frames`] under its old path (`mav_dynamics::frames::Vec3`, ...).
+pub use mav_frames as frames;
 
 pub use aircraft::{Aircraft, Controls, Outputs, THESIS_GRAVITY_MPS2};
 pub use error::DynamicsError;

@@ -9,9 +9,8 @@
 //! ```
 //!
 //! Scheduled inputs: [`Schedule`] (piecewise-constant or piecewise-linear controls over
-//! time, e.g. [`Schedule::doublet`]) is a [`Controller`].
+//! time, e.g. [`Schedule::doublet`]) is a [`ControlLaw`].
 
-use std::io::Write;
 
 use mav_aero::AeroModel;
 
@@ -23,7 +22,7 @@ use crate::state::{AirRelative, State, StateVector};
 
 /// What the controller decides at each control period.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Command {
+pub enum ControlAction {
     /// Hold these controls until the next control period.
     Hold(Controls),
     /// End the run (the controller's own stop condition, a mode schedule that is done).
@@ -31,13 +30,13 @@ pub enum Command {
 }
 
 /// A discrete controller called at the control rate.
-pub trait Controller {
+pub trait ControlLaw {
     /// The controls for the next control period, from the time, state and outputs.
-    fn command(&mut self, t_s: f64, state: &State, outputs: &Outputs) -> Command;
+    fn command(&mut self, t_s: f64, state: &State, outputs: &Outputs) -> ControlAction;
 }
 
-impl<F: FnMut(f64, &State, &Outputs) -> Command> Controller for F {
-    fn command(&mut self, t_s: f64, state: &State, outputs: &Outputs) -> Command {
+impl<F: FnMut(f64, &State, &Outputs) -> ControlAction> ControlLaw for F {
+    fn command(&mut self, t_s: f64, state: &State, outputs: &Outputs) -> ControlAction {
         self(t_s, state, outputs)
     }
 }
@@ -107,12 +106,12 @@ pub enum StopReason {
     /// The altitude fell below the ground.
     GroundContact,
     /// The controller said stop.
-    Controller,
+    ControlLaw,
 }
 
 /// One recorded instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
+pub struct RecordedSample {
     /// Time, s.
     pub t_s: f64,
     /// State.
@@ -127,62 +126,13 @@ pub struct Sample {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
     /// The samples in time order.
-    pub samples: Vec<Sample>,
+    pub samples: Vec<RecordedSample>,
     /// Why the run ended.
     pub stop: StopReason,
     /// The final state.
     pub final_state: State,
     /// The final time, s.
     pub final_time_s: f64,
-}
-
-impl Recording {
-    /// Writes the history as CSV (header line, then one row per sample).
-    ///
-    /// # Errors
-    /// [`DynamicsError::Io`] when the writer fails.
-    pub fn write_csv<W: Write>(&self, mut w: W) -> Result<(), DynamicsError> {
-        let io = |e: std::io::Error| DynamicsError::Io {
-            message: e.to_string(),
-        };
-        writeln!(
-            w,
-            "t_s,north_m,east_m,altitude_m,u_mps,v_mps,w_mps,roll_rad,pitch_rad,yaw_rad,p_radps,q_radps,r_radps,\
-             airspeed_mps,alpha_rad,beta_rad,thrust_n,delta_ht_rad,delta_vt_rad,delta_s_rad"
-        )
-        .map_err(io)?;
-        for s in &self.samples {
-            let x = &s.state;
-            let e = x.euler();
-            let c = &s.controls;
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                s.t_s,
-                x.position_ned.north(),
-                x.position_ned.east(),
-                x.altitude_m(),
-                x.velocity_body.x(),
-                x.velocity_body.y(),
-                x.velocity_body.z(),
-                e.roll_rad,
-                e.pitch_rad,
-                e.yaw_rad,
-                x.rates_body.x(),
-                x.rates_body.y(),
-                x.rates_body.z(),
-                s.air.airspeed_mps,
-                s.air.alpha_rad,
-                s.air.beta_rad,
-                c.thrust_n,
-                c.surfaces.delta_ht_rad,
-                c.surfaces.delta_vt_rad,
-                c.surfaces.delta_s_rad
-            )
-            .map_err(io)?;
-        }
-        Ok(())
-    }
 }
 
 /// Scales the quaternion `x[6..10]` to unit length. Within 1e-8 of it (every step of a
@@ -281,7 +231,7 @@ where
     A: AeroModel,
     W: WindField,
     E: Atmosphere,
-    C: Controller + ?Sized,
+    C: ControlLaw + ?Sized,
 {
     let substeps = validate_options(options)?;
     let dt = options.physics_dt_s;
@@ -316,7 +266,7 @@ where
             }
         }
         if k >= n_control && stop == StopReason::Time {
-            samples.push(Sample {
+            samples.push(RecordedSample {
                 t_s: t,
                 state,
                 controls: probe,
@@ -325,7 +275,7 @@ where
             break;
         }
         if stop != StopReason::Time {
-            samples.push(Sample {
+            samples.push(RecordedSample {
                 t_s: t,
                 state,
                 controls: probe,
@@ -334,10 +284,10 @@ where
             break;
         }
         let commanded = match controller.command(t, &state, &outputs) {
-            Command::Hold(c) => c,
-            Command::Stop => {
-                stop = StopReason::Controller;
-                samples.push(Sample {
+            ControlAction::Hold(c) => c,
+            ControlAction::Stop => {
+                stop = StopReason::ControlLaw;
+                samples.push(RecordedSample {
                     t_s: t,
                     state,
                     controls: probe,
@@ -357,7 +307,7 @@ where
             thrust_n: current,
         };
         if k % every == 0 {
-            samples.push(Sample {
+            samples.push(RecordedSample {
                 t_s: t,
                 state,
                 controls: probe,
@@ -428,7 +378,7 @@ impl Channel {
 }
 
 /// Scheduled inputs: [`Controls`] as a piecewise-constant or piecewise-linear function of time,
-/// usable as the driver's [`Controller`] (it never stops the run). Before the first point the
+/// usable as the driver's [`ControlLaw`] (it never stops the run). Before the first point the
 /// first value holds, after the last the last value.
 ///
 /// ```text
@@ -571,9 +521,9 @@ impl Schedule {
     }
 }
 
-impl Controller for Schedule {
-    fn command(&mut self, t_s: f64, _state: &State, _outputs: &Outputs) -> Command {
-        Command::Hold(self.at(t_s))
+impl ControlLaw for Schedule {
+    fn command(&mut self, t_s: f64, _state: &State, _outputs: &Outputs) -> ControlAction {
+        ControlAction::Hold(self.at(t_s))
     }
 }
 

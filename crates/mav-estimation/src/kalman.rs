@@ -95,7 +95,7 @@ pub struct UpdateReport<const N: usize, const M: usize> {
 /// use mav_estimation::{KalmanFilter, KalmanOptions, LinearModel};
 /// use nalgebra::{Matrix1, Matrix1x2, Matrix2, Vector1, Vector2, Matrix2x1};
 /// let dt = 0.02;
-/// // the thesis's pitch model (reference a.12) in textbook form
+/// // the thesis's pitch model (ch.5 sec. 1.4) in textbook form
 /// let model = LinearModel {
 ///     a: Matrix2::new(1.0, -dt, 0.0, 1.0),
 ///     b: Matrix2x1::new(dt, 0.0),

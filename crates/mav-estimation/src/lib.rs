@@ -21,8 +21,9 @@ pub use imu::{
 pub use kalman::{CovarianceUpdate, KalmanFilter, KalmanOptions, LinearModel, UpdateReport};
 pub use pitch::{PitchEstimate, PitchFilter, PitchFilterConfig, PitchForm, SteadyState};
 
-/// Result alias of this crate.
-pub type Result<T> = core::result::Result<T, EstimationError>;
+/// Result alias used inside this crate (not public: the workspace has one public name per
+/// thing, and the public signatures spell `Result<T, EstimationError>` out).
+pub(crate) type Result<T> = core::result::Result<T, EstimationError>;
 
 /// Standard gravity used by the thesis (eqs 5.1–5.4 write `9.81`), m/s².
 pub const GRAVITY_MPS2: f64 = 9.81;

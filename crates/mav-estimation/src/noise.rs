@@ -1,5 +1,5 @@
 //! Noise covariances `Sz` and `Sw` from static recordings, as the thesis
-//! measured them with the IMU at rest at 0, 45 and 90° (reference a.12).
+//! measured them with the IMU at rest at 0, 45 and 90° (ch.5 sec. 1.4).
 //!
 //! ```text
 //! Sz  = sample variance of the accelerometer angle y_k at rest

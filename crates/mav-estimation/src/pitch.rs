@@ -1,5 +1,5 @@
-//! The thesis's two-state pitch Kalman filter (chapter 5, sec. 1.4;
-//! reference a.12).
+//! The thesis's two-state pitch Kalman filter (chapter 5, sec. 1.4, Fig 5.4;
+//! docs/model.md#kalman).
 //!
 //! ```text
 //! state    x = [angle θ, gyro bias b]ᵀ, input u = gyro rate, measurement y = accelerometer angle
@@ -29,9 +29,9 @@
 use crate::math::{abs, finite, positive, wrap_pi};
 use crate::{EstimationError, Result};
 
-/// The thesis's measurement noise `Sz` (rad²), reference a.12.
+/// The thesis's measurement noise `Sz` (rad²), ch.5 sec. 1.4.
 pub const THESIS_SZ: f64 = 0.012;
-/// The thesis's process noise `Sw`, reference a.12.
+/// The thesis's process noise `Sw`, ch.5 sec. 1.4.
 pub const THESIS_SW: [[f64; 2]; 2] = [[0.00005, 0.00089], [0.00089, 0.01788]];
 
 /// Which recursion the filter runs.
@@ -67,7 +67,7 @@ pub struct PitchFilterConfig {
 impl PitchFilterConfig {
     /// The thesis's filter at sampling period `dt_s`: `Sz = 0.012`,
     /// `Sw = [[0.00005, 0.00089], [0.00089, 0.01788]]`, `P₀ = Sw`, Simon form,
-    /// no wrapping (reference a.12).
+    /// no wrapping (ch.5 sec. 1.4; docs/model.md#kalman).
     pub fn thesis(dt_s: f64) -> Self {
         Self {
             dt_s,
@@ -149,7 +149,7 @@ pub struct PitchEstimate {
     pub gain: [f64; 2],
 }
 
-/// The thesis's two-state pitch filter (reference a.12).
+/// The thesis's two-state pitch filter (ch.5 sec. 1.4, Fig 5.4; docs/model.md#kalman).
 ///
 /// ```
 /// use mav_estimation::{PitchFilter, PitchFilterConfig};

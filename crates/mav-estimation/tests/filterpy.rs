@@ -11,7 +11,7 @@ use nalgebra::{Matrix1, Matrix1x2, Matrix2, Matrix2x1, Matrix2x3, Matrix3, Matri
 use nalgebra::{Vector2, Vector3};
 
 /// Both sides are double precision over a few hundred steps: the issue asks for
-/// 1e-10, thesis-mav c.2 for 1e-12 against the reference script; the largest
+/// 1e-10, docs/model.md#tolerances 1e-12 against the reference script; the largest
 /// deviation seen is below 1e-14.
 const TOL: f64 = 1e-12;
 
@@ -57,7 +57,7 @@ fn val_filterpy_textbook_pitch_filter_matches() {
 
 #[test]
 fn val_numpy_simon_pitch_filter_matches() {
-    // numpy transcription of the recursion in thesis-mav a.12, same script
+    // numpy transcription of the Simon recursion (docs/model.md#kalman), same script
     let data = rows(PITCH);
     let mut f = PitchFilter::new(PitchFilterConfig::thesis(0.02), 0.0, 0.0).unwrap();
     for r in &data {

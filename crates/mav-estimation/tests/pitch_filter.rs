@@ -1,4 +1,4 @@
-//! The thesis's pitch filter (thesis-mav a.12): steady-state gains, the drift
+//! The thesis's pitch filter (ch.5 sec. 1.4; docs/model.md#kalman): steady-state gains, the drift
 //! experiment (Figs 5.5–5.6) and the motion sequence (Fig 5.7).
 
 mod common;
@@ -8,12 +8,13 @@ use mav_estimation::pitch::steady_state;
 use mav_estimation::tilt::{pitch_full_range_rad, pitch_thesis_rad};
 use mav_estimation::{PitchFilter, PitchFilterConfig, PitchForm, ScriptedAttitude, SyntheticImu};
 
-/// The thesis prints the gains to 5 decimals; the issue asks for 1e-4.
+/// The gains are our computed Simon recursion (the thesis prints none), quoted to 5 decimals
+/// in docs/model.md#kalman; the issue asks for 1e-4.
 const GAIN_TOL: f64 = 1e-4;
 
 #[test]
 fn val_thesis_steady_state_gain_dt_0_01() {
-    // thesis-mav a.12: dt = 0.01 s, K = [0.16862, -1.12047]
+    // docs/model.md#kalman: dt = 0.01 s, K = [0.16862, -1.12047]
     let ss = steady_state(&PitchFilterConfig::thesis(0.01), 1e-13, 100_000).unwrap();
     assert!((ss.gain[0] - 0.16862).abs() < GAIN_TOL, "{:?}", ss.gain);
     assert!((ss.gain[1] - -1.12047).abs() < GAIN_TOL, "{:?}", ss.gain);
@@ -21,7 +22,7 @@ fn val_thesis_steady_state_gain_dt_0_01() {
 
 #[test]
 fn val_thesis_steady_state_gain_dt_0_02() {
-    // thesis-mav a.12: dt = 0.02 s, K = [0.23003, -1.08610]
+    // docs/model.md#kalman: dt = 0.02 s, K = [0.23003, -1.08610]
     let ss = steady_state(&PitchFilterConfig::thesis(0.02), 1e-13, 100_000).unwrap();
     assert!((ss.gain[0] - 0.23003).abs() < GAIN_TOL, "{:?}", ss.gain);
     assert!((ss.gain[1] - -1.08610).abs() < GAIN_TOL, "{:?}", ss.gain);
@@ -37,7 +38,7 @@ fn analytic_simon_gain_is_a_times_textbook_gain() {
         let t = steady_state(&cfg.with_form(PitchForm::Textbook), 1e-14, 100_000).unwrap();
         assert!((s.gain[0] - (t.gain[0] - dt * t.gain[1])).abs() < 1e-10);
         assert!((s.gain[1] - t.gain[1]).abs() < 1e-10);
-        // and the textbook gain differs ("slightly different gains", a.12)
+        // and the textbook gain differs (docs/model.md#kalman)
         assert!((s.gain[0] - t.gain[0]).abs() > 1e-3);
     }
 }

@@ -12,7 +12,8 @@ fn recording() -> Vec<u8> {
     let cfg = Config::default();
     let mut sim = SimulatedLm10::new(&cfg, |t: f64| Motion {
         rate_body_rps: [0.3 * (t * 2.0).sin(), 0.1, -0.05 * t.cos()],
-        accel_body_mps2: [-9.81 * (0.2 * t).sin(), 0.3, 9.81 * (0.2 * t).cos()],
+        // specific force of a slow pitch oscillation θ = 0.2 t: [g sin θ, ·, −g cos θ]
+        accel_body_mps2: [9.81 * (0.2 * t).sin(), 0.3, -9.81 * (0.2 * t).cos()],
         temperature_c: 25.0 + 0.01 * t,
     })
     .unwrap();
@@ -72,7 +73,7 @@ fn benches(c: &mut Criterion) {
     };
     let motion = Motion {
         rate_body_rps: [0.1, -0.2, 0.3],
-        accel_body_mps2: [0.0, 0.5, 9.81],
+        accel_body_mps2: [0.0, 0.5, -9.81],
         temperature_c: 25.0,
     };
     c.bench_function("landmark10/encode_frame", |b| {

@@ -1,7 +1,7 @@
 //! Configuration: everything about the thesis's LandMark 10 that is inferred rather than
 //! confirmed is a field here, with the documented default (see the README's protocol table).
 
-use crate::error::Error;
+use crate::error::Lm10Error;
 
 /// Byte order of the 16-bit fields.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -11,6 +11,42 @@ pub enum ByteOrder {
     LittleEndian,
     /// Most significant byte first.
     BigEndian,
+}
+
+/// What the accelerometer's raw counts are, relative to the specific force `f` that
+/// [`crate::Lm10Sample::accel_body_mps2`] always reports.
+///
+/// ```text
+/// f = C_bn (a − g_ned),  g_ned = [0, 0, +9.81] m/s²   specific force, body axes, −g on z at rest
+/// acc_thesis = D [0, 0, g]ᵀ = −f  (at rest)            thesis eq 5.1: +g on z at rest
+/// ```
+///
+/// No LandMark 10 document found states the sign, only the size: accel z reads about 1000
+/// counts at rest (0.001 g per LSB), of either sign (see the README's protocol table). The
+/// thesis feeds the unit's accelerations into eqs 5.1–5.4, which model the reading as
+/// `D [0, 0, g]ᵀ` (+1 g on z at rest), so the default is that sign
+/// ([`AccelSign::NegatedSpecificForce`]): **inferred**, not confirmed. Check it on a first log:
+/// level and at rest, raw accel z ≈ +1000 counts keeps the default, ≈ −1000 counts means
+/// [`AccelSign::SpecificForce`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AccelSign {
+    /// Raw counts are `−f` (the thesis eq 5.1 sign: +1000 counts on z at rest and level at
+    /// 0.001 g per LSB); the decoder negates them. Default, inferred.
+    #[default]
+    NegatedSpecificForce,
+    /// Raw counts are `f` (−1000 counts on z at rest and level); no sign change.
+    SpecificForce,
+}
+
+impl AccelSign {
+    /// The factor from raw counts (after scaling) to specific force: −1 or +1.
+    #[must_use]
+    pub fn to_specific_force(self) -> f64 {
+        match self {
+            Self::NegatedSpecificForce => -1.0,
+            Self::SpecificForce => 1.0,
+        }
+    }
 }
 
 /// Serial parity.
@@ -91,8 +127,8 @@ impl Mounting {
     /// Builds a mounting from a row-major matrix `M` with `v_body = M · v_sensor`.
     ///
     /// # Errors
-    /// [`Error::InvalidMounting`] unless `M` is orthonormal to 1e-9 with determinant +1.
-    pub fn from_matrix(m: [[f64; 3]; 3]) -> Result<Self, Error> {
+    /// [`Lm10Error::InvalidMounting`] unless `M` is orthonormal to 1e-9 with determinant +1.
+    pub fn from_matrix(m: [[f64; 3]; 3]) -> Result<Self, Lm10Error> {
         let mut worst = 0.0f64;
         for i in 0..3 {
             for j in 0..3 {
@@ -111,7 +147,7 @@ impl Mounting {
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
         let det_ok = (det - 1.0).abs() <= 1e-9;
         if worst > 1e-9 || !det_ok {
-            return Err(Error::InvalidMounting {
+            return Err(Lm10Error::InvalidMounting {
                 orthogonality_error: worst,
                 determinant: det,
             });
@@ -169,6 +205,9 @@ pub struct Config {
     pub gyro_lsb_dps: f64,
     /// Accelerometer LSB in g per count (default 0.001, inferred).
     pub accel_lsb_g: f64,
+    /// Sign of the raw accelerometer counts relative to the specific force (default
+    /// [`AccelSign::NegatedSpecificForce`], the thesis eq 5.1 sign, inferred).
+    pub accel_sign: AccelSign,
     /// Temperature LSB in °C per count (default 0.01, inferred).
     pub temperature_lsb_c: f64,
     /// The value of 1 g in m/s² used to convert accelerations (default 9.80665, standard gravity).
@@ -186,6 +225,7 @@ impl Default for Config {
             byte_order: ByteOrder::LittleEndian,
             gyro_lsb_dps: 0.01,
             accel_lsb_g: 0.001,
+            accel_sign: AccelSign::NegatedSpecificForce,
             temperature_lsb_c: 0.01,
             g_mps2: 9.80665,
             mounting: Mounting::IDENTITY,
@@ -194,11 +234,11 @@ impl Default for Config {
     }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), Error> {
+fn positive(name: &'static str, value: f64) -> Result<(), Lm10Error> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidScale { name, value })
+        Err(Lm10Error::InvalidScale { name, value })
     }
 }
 
@@ -206,15 +246,15 @@ impl Config {
     /// Checks the scale factors and baud rate (the mounting is validated when it is built).
     ///
     /// # Errors
-    /// [`Error::InvalidScale`] for a non-finite or non-positive LSB or gravity constant,
-    /// [`Error::InvalidBaud`] for a zero baud rate.
-    pub fn validate(&self) -> Result<(), Error> {
+    /// [`Lm10Error::InvalidScale`] for a non-finite or non-positive LSB or gravity constant,
+    /// [`Lm10Error::InvalidBaud`] for a zero baud rate.
+    pub fn validate(&self) -> Result<(), Lm10Error> {
         positive("gyro_lsb_dps", self.gyro_lsb_dps)?;
         positive("accel_lsb_g", self.accel_lsb_g)?;
         positive("temperature_lsb_c", self.temperature_lsb_c)?;
         positive("g_mps2", self.g_mps2)?;
         if self.serial.baud == 0 {
-            return Err(Error::InvalidBaud { baud: 0 });
+            return Err(Lm10Error::InvalidBaud { baud: 0 });
         }
         Ok(())
     }
@@ -225,9 +265,16 @@ impl Config {
         self.gyro_lsb_dps * core::f64::consts::PI / 180.0
     }
 
-    /// Accelerometer scale in m/s² per count.
+    /// Accelerometer scale in m/s² per count (a magnitude; the sign is [`Config::accel_sign`]).
     #[must_use]
     pub fn accel_mps2_per_count(&self) -> f64 {
         self.accel_lsb_g * self.g_mps2
+    }
+
+    /// Specific force in m/s² per raw count, sign included: `f_sensor = counts · this`
+    /// (negative by default, see [`AccelSign`]).
+    #[must_use]
+    pub fn specific_force_mps2_per_count(&self) -> f64 {
+        self.accel_sign.to_specific_force() * self.accel_mps2_per_count()
     }
 }

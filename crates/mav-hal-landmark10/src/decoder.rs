@@ -15,16 +15,19 @@
 //! it; hunting again over the window's bytes recovers it. Those bytes are re-examined, not
 //! counted twice in [`Stats::bytes_skipped`].
 //!
-//! The confirmation is what rejects the +1 alias of protocols.md §2.3: the window starting
+//! The confirmation is what rejects the +1 alias (docs/model.md#i20): the window starting
 //! at the counter byte of frame k always sums to 0 (`(0 − S) + S`), and starts with S when
 //! the counter equals S, but the window 18 bytes after it starts at the next counter
 //! `C + 1 ≠ S`.
 //!
 //! Memory is a fixed 36-byte buffer; nothing allocates. Whole frames are decoded straight
 //! from the input slice while locked.
+//!
+//! Units and sign: gyro in rad/s, accelerometer as **specific force, body axes, −g on z at
+//! rest** (see [`Lm10Sample`]); the raw counts are kept as the wire carries them.
 
 use crate::config::{ByteOrder, Config, Mounting};
-use crate::error::Error;
+use crate::error::Lm10Error;
 use crate::frame::{FRAME_LEN, RawFrame, byte_sum};
 
 const BUF_LEN: usize = 2 * FRAME_LEN;
@@ -52,28 +55,26 @@ pub struct Stats {
 }
 
 /// One decoded sample, in SI units and the body frame, with the raw frame kept.
+///
+/// `accel_body_mps2` is the **specific force, body axes (x forward, y right, z down), −g on z
+/// at rest**: `f = C_bn (a − g_ned)` with `g_ned = [0, 0, +9.81]` m/s², so a unit at rest and
+/// level reads `[0, 0, −g]`. The thesis writes the reading with the opposite sign (eq 5.1:
+/// `acc_thesis = D [0, 0, g]ᵀ = −f`). The raw counts in `raw` are what the wire carries; the
+/// decoder applies [`crate::Config::accel_sign`] when it scales them. Attitude from this
+/// vector is flight maths and lives in the estimator (`mav_estimation::tilt`), not here.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// The raw counts, counter and status as received (sensor axes).
+pub struct Lm10Sample {
+    /// The raw counts, counter and status as received (sensor axes, wire sign).
     pub raw: RawFrame,
     /// Angular rate in the body frame, rad/s.
     pub rate_body_rps: [f64; 3],
-    /// Specific force (accelerometer reading) in the body frame, m/s².
+    /// Specific force in the body frame, m/s²: `[0, 0, −g]` at rest and level.
     pub accel_body_mps2: [f64; 3],
     /// Temperature in °C.
     pub temperature_c: f64,
 }
 
-/// Attitude from the gravity vector, thesis eqs 5.1–5.4.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tilt {
-    /// Pitch θ in rad: `asin(−a_x / g)`, ±π/2 when `|a_x| > g` (thesis ch. 5 sec. 1.3).
-    pub pitch_rad: f64,
-    /// Roll φ in rad: `atan2(a_y, a_z)`.
-    pub roll_rad: f64,
-}
-
-impl Sample {
+impl Lm10Sample {
     /// Message counter.
     #[must_use]
     pub fn counter(&self) -> u8 {
@@ -85,37 +86,13 @@ impl Sample {
     pub fn status(&self) -> u8 {
         self.raw.status
     }
-
-    /// Pitch and roll from the accelerometer, assuming the vehicle's own acceleration is
-    /// small against gravity (thesis eqs 5.1–5.4):
-    ///
-    /// ```text
-    /// [a_x, a_y, a_z] = [−g sin θ, g sin φ cos θ, g cos φ cos θ]
-    /// ```
-    ///
-    /// `g_mps2` is the gravity used by the thesis (9.81).
-    #[must_use]
-    pub fn tilt(&self, g_mps2: f64) -> Tilt {
-        let [ax, ay, az] = self.accel_body_mps2;
-        let ratio = -ax / g_mps2;
-        let pitch_rad = if ratio >= 1.0 {
-            core::f64::consts::FRAC_PI_2
-        } else if ratio <= -1.0 {
-            -core::f64::consts::FRAC_PI_2
-        } else {
-            libm::asin(ratio)
-        };
-        Tilt {
-            pitch_rad,
-            roll_rad: libm::atan2(ay, az),
-        }
-    }
 }
 
-/// Precomputed conversion from raw frames to [`Sample`]s.
+/// Precomputed conversion from raw frames to [`Lm10Sample`]s.
 #[derive(Debug, Clone, Copy)]
 struct Scale {
     gyro: f64,
+    /// Specific force per count, sign included ([`Config::specific_force_mps2_per_count`]).
     accel: f64,
     temperature: f64,
     mounting: Mounting,
@@ -123,10 +100,10 @@ struct Scale {
 
 impl Scale {
     #[inline]
-    fn sample(&self, raw: RawFrame) -> Sample {
+    fn sample(&self, raw: RawFrame) -> Lm10Sample {
         let g = raw.gyro.map(|c| f64::from(c) * self.gyro);
         let a = raw.accel.map(|c| f64::from(c) * self.accel);
-        Sample {
+        Lm10Sample {
             raw,
             rate_body_rps: self.mounting.to_body(g),
             accel_body_mps2: self.mounting.to_body(a),
@@ -147,11 +124,15 @@ impl Scale {
 /// }
 /// let mut dec = Decoder::new(&cfg).unwrap();
 /// let mut input = &stream[..];
-/// let mut counters = Vec::new();
+/// let mut samples = Vec::new();
 /// while let Some(item) = dec.decode(&mut input) {
-///     counters.push(item.unwrap().counter());
+///     samples.push(item.unwrap());
 /// }
+/// let counters: Vec<u8> = samples.iter().map(|s| s.counter()).collect();
 /// assert_eq!(counters, [0, 1, 2]);
+/// // +1000 counts on z (the thesis eq 5.1 sign at rest) is a specific force of −1 g:
+/// assert_eq!(samples[0].raw.accel, [0, 0, 1000]);
+/// assert!((samples[0].accel_body_mps2[2] + 9.80665).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone)]
 pub struct Decoder {
@@ -174,12 +155,12 @@ impl Decoder {
     ///
     /// # Errors
     /// Whatever [`Config::validate`] rejects.
-    pub fn new(config: &Config) -> Result<Self, Error> {
+    pub fn new(config: &Config) -> Result<Self, Lm10Error> {
         config.validate()?;
         Ok(Self {
             scale: Scale {
                 gyro: config.gyro_rps_per_count(),
-                accel: config.accel_mps2_per_count(),
+                accel: config.specific_force_mps2_per_count(),
                 temperature: config.temperature_lsb_c,
                 mounting: config.mounting,
             },
@@ -221,9 +202,9 @@ impl Decoder {
     /// gives the same items.
     ///
     /// # Errors
-    /// An item is [`Error::ChecksumMismatch`] or [`Error::StartByteMismatch`] when a locked
+    /// An item is [`Lm10Error::ChecksumMismatch`] or [`Lm10Error::StartByteMismatch`] when a locked
     /// frame fails; the decoder has then already dropped lock and carries on by itself.
-    pub fn decode(&mut self, input: &mut &[u8]) -> Option<Result<Sample, Error>> {
+    pub fn decode(&mut self, input: &mut &[u8]) -> Option<Result<Lm10Sample, Lm10Error>> {
         loop {
             if self.locked {
                 let orig: &[u8] = input;
@@ -301,7 +282,7 @@ impl Decoder {
     }
 
     /// Decodes all of `bytes`, handing every item to `sink`.
-    pub fn feed(&mut self, bytes: &[u8], mut sink: impl FnMut(Result<Sample, Error>)) {
+    pub fn feed(&mut self, bytes: &[u8], mut sink: impl FnMut(Result<Lm10Sample, Lm10Error>)) {
         let mut input = bytes;
         while let Some(item) = self.decode(&mut input) {
             sink(item);
@@ -339,11 +320,11 @@ impl Decoder {
     }
 
     #[inline]
-    fn check_locked(&mut self, frame: &[u8; FRAME_LEN]) -> Result<RawFrame, Error> {
+    fn check_locked(&mut self, frame: &[u8; FRAME_LEN]) -> Result<RawFrame, Lm10Error> {
         if frame[0] != self.start {
             self.locked = false;
             self.stats.sync_losses += 1;
-            return Err(Error::StartByteMismatch {
+            return Err(Lm10Error::StartByteMismatch {
                 expected: self.start,
                 got: frame[0],
             });
@@ -352,7 +333,7 @@ impl Decoder {
         if sum != 0 {
             self.locked = false;
             self.stats.checksum_failures += 1;
-            return Err(Error::ChecksumMismatch {
+            return Err(Lm10Error::ChecksumMismatch {
                 counter: frame[1],
                 sum,
             });
@@ -361,7 +342,7 @@ impl Decoder {
     }
 
     #[inline]
-    fn emit(&mut self, raw: RawFrame) -> Sample {
+    fn emit(&mut self, raw: RawFrame) -> Lm10Sample {
         if let Some(prev) = self.last_counter {
             let expected = prev.wrapping_add(1);
             if raw.counter != expected {

@@ -4,7 +4,7 @@
 /// checks while the decoder is locked, and (with `std`) transport failures.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum Error {
+pub enum Lm10Error {
     /// A scale factor (LSB) or the gravity constant is not a finite positive number.
     #[error("{name} must be finite and positive, got {value}")]
     InvalidScale {

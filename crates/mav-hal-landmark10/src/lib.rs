@@ -11,9 +11,9 @@ pub mod thesis;
 #[cfg(feature = "std")]
 pub mod transport;
 
-pub use config::{ByteOrder, Config, Mounting, Parity, SerialSettings, StopBits};
-pub use decoder::{Decoder, Sample, Stats, Tilt};
-pub use error::Error;
+pub use config::{AccelSign, ByteOrder, Config, Mounting, Parity, SerialSettings, StopBits};
+pub use decoder::{Decoder, Lm10Sample, Stats};
+pub use error::Lm10Error;
 pub use frame::{FRAME_LEN, RawFrame};
 pub use sim::{Encoder, Motion, SampleSource, SimulatedLm10};
 #[cfg(feature = "std")]

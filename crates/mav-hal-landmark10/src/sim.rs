@@ -2,7 +2,7 @@
 //! (100 Hz by default, thesis ch. 5 sec. 1.2), through the same [`Config`] as the decoder.
 
 use crate::config::{ByteOrder, Config, Mounting};
-use crate::error::Error;
+use crate::error::Lm10Error;
 use crate::frame::{FRAME_LEN, RawFrame};
 
 /// What the IMU senses at one instant, in SI units and the body frame.
@@ -10,8 +10,9 @@ use crate::frame::{FRAME_LEN, RawFrame};
 pub struct Motion {
     /// Angular rate, body frame, rad/s.
     pub rate_body_rps: [f64; 3],
-    /// Specific force as the accelerometer reads it, body frame, m/s². At rest and level the
-    /// thesis's convention reads `[0, 0, +g]` (eq. 5.1).
+    /// Specific force, body frame, m/s²: `f = C_bn (a − g_ned)`, `g_ned = [0, 0, +g]`, so
+    /// `[0, 0, −g]` at rest and level (the thesis's eq 5.1 reading is `−f`). The encoder
+    /// turns it into raw counts with the wire sign of [`Config::accel_sign`].
     pub accel_body_mps2: [f64; 3],
     /// Temperature, °C.
     pub temperature_c: f64,
@@ -38,12 +39,14 @@ fn to_count(value: f64, per_count: f64) -> i16 {
     r as i16
 }
 
-/// Encodes SI values into raw frames: the inverse of the decoder's scaling and mounting.
+/// Encodes SI values into raw frames: the inverse of the decoder's scaling, accelerometer
+/// sign and mounting, so raw frames round-trip exactly.
 #[derive(Debug, Clone, Copy)]
 pub struct Encoder {
     start: u8,
     order: ByteOrder,
     gyro: f64,
+    /// Specific force per count, sign included ([`Config::specific_force_mps2_per_count`]).
     accel: f64,
     temperature: f64,
     mounting: Mounting,
@@ -54,13 +57,13 @@ impl Encoder {
     ///
     /// # Errors
     /// Whatever [`Config::validate`] rejects.
-    pub fn new(config: &Config) -> Result<Self, Error> {
+    pub fn new(config: &Config) -> Result<Self, Lm10Error> {
         config.validate()?;
         Ok(Self {
             start: config.start_byte,
             order: config.byte_order,
             gyro: config.gyro_rps_per_count(),
-            accel: config.accel_mps2_per_count(),
+            accel: config.specific_force_mps2_per_count(),
             temperature: config.temperature_lsb_c,
             mounting: config.mounting,
         })
@@ -104,7 +107,7 @@ impl<S: SampleSource> SimulatedLm10<S> {
     ///
     /// # Errors
     /// Whatever [`Config::validate`] rejects.
-    pub fn new(config: &Config, source: S) -> Result<Self, Error> {
+    pub fn new(config: &Config, source: S) -> Result<Self, Lm10Error> {
         Ok(Self {
             encoder: Encoder::new(config)?,
             source,
@@ -119,10 +122,10 @@ impl<S: SampleSource> SimulatedLm10<S> {
     /// Sets the output rate.
     ///
     /// # Errors
-    /// [`Error::InvalidRate`] unless `rate_hz` is finite and positive.
-    pub fn with_rate_hz(mut self, rate_hz: f64) -> Result<Self, Error> {
+    /// [`Lm10Error::InvalidRate`] unless `rate_hz` is finite and positive.
+    pub fn with_rate_hz(mut self, rate_hz: f64) -> Result<Self, Lm10Error> {
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
-            return Err(Error::InvalidRate { rate_hz });
+            return Err(Lm10Error::InvalidRate { rate_hz });
         }
         self.rate_hz = rate_hz;
         Ok(self)

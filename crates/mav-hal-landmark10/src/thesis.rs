@@ -9,7 +9,7 @@
 //! (positions 1-based, 62 = the start byte S, 63 = S + 1)
 //! ```
 //!
-//! The exception patches the +1 alias (protocols.md §2.3) only when the next counter is
+//! The exception patches the +1 alias (docs/model.md#i20) only when the next counter is
 //! `S + 1`. When the counter after `S` is anything else — a 1 pps reset to 0, or a lost frame —
 //! the alias window (frame k's bytes 1..17 plus frame k+1's start byte) is accepted as a packet:
 //! its "counter" is frame k's first gyro byte and every field is shifted by one byte.

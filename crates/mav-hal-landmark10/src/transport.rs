@@ -1,23 +1,23 @@
 //! A transport that owns a byte stream and turns it into samples (`std` only).
 //!
 //! Any `std::io::Read` works (a file, a pty, the simulator's [`crate::sim::Lm10Stream`]);
-//! [`open`] opens a real port with `serialport`. Timeouts and a lost port are errors:
+//! [`Lm10Port::open`] opens a real port with `serialport`. Timeouts and a lost port are errors:
 //!
 //! - the port's own read timeout (`TimedOut`/`WouldBlock`) is retried until
-//!   [`PortOptions::sample_timeout`] has passed without a valid sample → [`Error::Timeout`];
+//!   [`PortOptions::sample_timeout`] has passed without a valid sample → [`Lm10Error::Timeout`];
 //! - end of file, `BrokenPipe` (a hang-up), `UnexpectedEof`, `NotConnected` and `EIO`
-//!   → [`Error::Disconnected`]; other I/O errors → [`Error::Io`].
+//!   → [`Lm10Error::Disconnected`]; other I/O errors → [`Lm10Error::Io`].
 
 use crate::config::{Config, Parity, SerialSettings, StopBits};
-use crate::decoder::{Decoder, Sample, Stats};
-use crate::error::Error;
+use crate::decoder::{Decoder, Lm10Sample, Stats};
+use crate::error::Lm10Error;
 use std::io::{ErrorKind, Read};
 use std::time::{Duration, Instant};
 
 /// Transport options.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PortOptions {
-    /// Longest wait for a valid sample before [`Error::Timeout`] (default 500 ms = 50 frames
+    /// Longest wait for a valid sample before [`Lm10Error::Timeout`] (default 500 ms = 50 frames
     /// at 100 Hz).
     pub sample_timeout: Duration,
 }
@@ -34,7 +34,7 @@ impl Default for PortOptions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Received {
     /// The decoded sample.
-    pub sample: Sample,
+    pub sample: Lm10Sample,
     /// When the `read` that delivered the sample's last byte returned.
     pub read_at: Instant,
 }
@@ -70,7 +70,7 @@ impl<P: Read> Lm10Port<P> {
     ///
     /// # Errors
     /// Whatever [`Config::validate`] rejects.
-    pub fn new(port: P, config: &Config, options: PortOptions) -> Result<Self, Error> {
+    pub fn new(port: P, config: &Config, options: PortOptions) -> Result<Self, Lm10Error> {
         Ok(Self {
             port,
             decoder: Decoder::new(config)?,
@@ -92,9 +92,9 @@ impl<P: Read> Lm10Port<P> {
     /// [`Lm10Port::stats`] and skipped.
     ///
     /// # Errors
-    /// [`Error::Timeout`] if no valid sample arrives within the sample timeout,
-    /// [`Error::Disconnected`] if the port is gone, [`Error::Io`] for other read errors.
-    pub fn read_sample(&mut self) -> Result<Received, Error> {
+    /// [`Lm10Error::Timeout`] if no valid sample arrives within the sample timeout,
+    /// [`Lm10Error::Disconnected`] if the port is gone, [`Lm10Error::Io`] for other read errors.
+    pub fn read_sample(&mut self) -> Result<Received, Lm10Error> {
         let began = Instant::now();
         loop {
             let mut input = &self.buf[self.start..self.end];
@@ -115,13 +115,13 @@ impl<P: Read> Lm10Port<P> {
             }
             let waited = began.elapsed();
             if waited > self.options.sample_timeout {
-                return Err(Error::Timeout {
+                return Err(Lm10Error::Timeout {
                     waited_ms: u64::try_from(waited.as_millis()).unwrap_or(u64::MAX),
                 });
             }
             match self.port.read(&mut self.buf) {
                 Ok(0) => {
-                    return Err(Error::Disconnected {
+                    return Err(Lm10Error::Disconnected {
                         kind: ErrorKind::UnexpectedEof,
                     });
                 }
@@ -136,9 +136,9 @@ impl<P: Read> Lm10Port<P> {
                         ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
                     ) => {}
                 Err(e) if is_disconnect(&e) => {
-                    return Err(Error::Disconnected { kind: e.kind() });
+                    return Err(Lm10Error::Disconnected { kind: e.kind() });
                 }
-                Err(e) => return Err(Error::Io(e)),
+                Err(e) => return Err(Lm10Error::Io(e)),
             }
         }
     }
@@ -150,27 +150,29 @@ impl<P: Read> Lm10Port<P> {
     }
 }
 
-/// Opens a real serial port with the configuration's line settings (8 data bits) and the
-/// given per-read timeout.
-///
-/// # Errors
-/// [`Error::InvalidBaud`] for a zero baud rate, [`Error::Open`] if `serialport` cannot open or
-/// configure the port.
-pub fn open(
-    path: &str,
-    config: &Config,
-    read_timeout: Duration,
-    options: PortOptions,
-) -> Result<Lm10Port<Box<dyn serialport::SerialPort>>, Error> {
-    config.validate()?;
-    let port = serial_builder(path, &config.serial)
-        .timeout(read_timeout)
-        .open()
-        .map_err(|e| Error::Open {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-    Lm10Port::new(port, config, options)
+impl Lm10Port<Box<dyn serialport::SerialPort>> {
+    /// Opens a real serial port with the configuration's line settings (8 data bits) and the
+    /// given per-read timeout.
+    ///
+    /// # Errors
+    /// [`Lm10Error::InvalidBaud`] for a zero baud rate, [`Lm10Error::Open`] if `serialport`
+    /// cannot open or configure the port.
+    pub fn open(
+        path: &str,
+        config: &Config,
+        read_timeout: Duration,
+        options: PortOptions,
+    ) -> Result<Self, Lm10Error> {
+        config.validate()?;
+        let port = serial_builder(path, &config.serial)
+            .timeout(read_timeout)
+            .open()
+            .map_err(|e| Lm10Error::Open {
+                path: path.to_owned(),
+                message: e.to_string(),
+            })?;
+        Lm10Port::new(port, config, options)
+    }
 }
 
 /// A `serialport` builder with these line settings.

@@ -3,7 +3,8 @@
 
 use mav_hal_landmark10::thesis::{THESIS_WINDOW, find_packet};
 use mav_hal_landmark10::{
-    ByteOrder, Config, Decoder, Encoder, Error, Motion, Mounting, RawFrame, Sample,
+    AccelSign, ByteOrder, Config, Decoder, Encoder, Lm10Error, Lm10Sample, Motion, Mounting,
+    RawFrame,
 };
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -55,7 +56,7 @@ fn stream_of(frames: &[RawFrame]) -> Vec<u8> {
     frames.iter().flat_map(|f| frame_bytes(S, f)).collect()
 }
 
-fn decode_chunks(bytes: &[u8], cuts: &[usize]) -> (Vec<Result<Sample, Error>>, Decoder) {
+fn decode_chunks(bytes: &[u8], cuts: &[usize]) -> (Vec<Result<Lm10Sample, Lm10Error>>, Decoder) {
     let mut dec = Decoder::new(&Config::default()).unwrap();
     let mut out = Vec::new();
     let mut last = 0;
@@ -67,7 +68,7 @@ fn decode_chunks(bytes: &[u8], cuts: &[usize]) -> (Vec<Result<Sample, Error>>, D
     (out, dec)
 }
 
-fn ok_raws(items: &[Result<Sample, Error>]) -> Vec<RawFrame> {
+fn ok_raws(items: &[Result<Lm10Sample, Lm10Error>]) -> Vec<RawFrame> {
     items
         .iter()
         .filter_map(|r| r.as_ref().ok().map(|s| s.raw))
@@ -114,18 +115,18 @@ fn analytic_single_byte_corruption_loses_only_that_frame() {
             let (items, dec) = decode_chunks(&bytes, &[]);
             let got: Vec<u8> = ok_raws(&items).iter().map(|f| f.counter).collect();
             assert_eq!(got, [0, 1, 3, 4], "byte {pos} ^ {flip:#x}");
-            let errors: Vec<&Error> = items.iter().filter_map(|r| r.as_ref().err()).collect();
+            let errors: Vec<&Lm10Error> = items.iter().filter_map(|r| r.as_ref().err()).collect();
             assert_eq!(errors.len(), 1);
             if pos == 0 {
                 assert!(matches!(
                     errors[0],
-                    Error::StartByteMismatch { expected: S, .. }
+                    Lm10Error::StartByteMismatch { expected: S, .. }
                 ));
                 assert_eq!(dec.stats().sync_losses, 1);
             } else {
                 let want = bytes[2 * 18 + pos].wrapping_sub(clean[2 * 18 + pos]);
                 assert!(
-                    matches!(errors[0], Error::ChecksumMismatch { sum, .. } if *sum == want),
+                    matches!(errors[0], Lm10Error::ChecksumMismatch { sum, .. } if *sum == want),
                     "{:?}",
                     errors[0]
                 );
@@ -267,15 +268,17 @@ fn analytic_mounting_rotates_into_body_frame() {
     let rate = 10.0_f64.to_radians(); // 1000 counts × 0.01 °/s
     assert!(s.rate_body_rps[0].abs() < 1e-15);
     assert!((s.rate_body_rps[1] - rate).abs() < 1e-12);
-    assert!((s.accel_body_mps2[0] + 0.5 * 9.80665).abs() < 1e-12);
+    // Sensor y = +500 counts = −0.5 g of specific force (default sign), i.e. body −x → +x.
+    assert!((s.accel_body_mps2[0] - 0.5 * 9.80665).abs() < 1e-12);
     assert_eq!(s.raw.gyro, [1000, 0, 0], "raw counts stay in sensor axes");
+    assert_eq!(s.raw.accel, [0, 500, 0], "raw counts keep the wire sign");
 }
 
 #[test]
 fn analytic_invalid_configuration_is_an_error() {
     assert!(matches!(
         Mounting::from_matrix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]),
-        Err(Error::InvalidMounting { determinant, .. }) if (determinant + 1.0).abs() < 1e-12
+        Err(Lm10Error::InvalidMounting { determinant, .. }) if (determinant + 1.0).abs() < 1e-12
     ));
     assert!(Mounting::from_matrix([[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]).is_err());
     assert!(Mounting::from_matrix([[f64::NAN; 3]; 3]).is_err());
@@ -286,7 +289,7 @@ fn analytic_invalid_configuration_is_an_error() {
         };
         assert!(matches!(
             Decoder::new(&cfg),
-            Err(Error::InvalidScale {
+            Err(Lm10Error::InvalidScale {
                 name: "gyro_lsb_dps",
                 ..
             })
@@ -294,28 +297,74 @@ fn analytic_invalid_configuration_is_an_error() {
     }
 }
 
+fn decode_two(cfg: &Config, raw: RawFrame) -> Lm10Sample {
+    let stream = [
+        raw.encode(cfg.start_byte, cfg.byte_order),
+        RawFrame {
+            counter: raw.counter.wrapping_add(1),
+            ..raw
+        }
+        .encode(cfg.start_byte, cfg.byte_order),
+    ]
+    .concat();
+    let mut dec = Decoder::new(cfg).unwrap();
+    let mut got = Vec::new();
+    dec.feed(&stream, |r| got.push(r.unwrap()));
+    got[0]
+}
+
+/// The sensor convention: level and at rest the wire carries +1000 counts on z (the thesis
+/// eq 5.1 reading `D [0, 0, g]ᵀ = −f`), and the decoder reports the specific force,
+/// −g on z. `AccelSign::SpecificForce` (a unit whose counts are `+f`) changes only the SI
+/// value, never the raw counts.
 #[test]
-fn analytic_tilt_inverts_thesis_eq_5_1() {
-    // thesis eqs 5.1–5.4: a = [−g sin θ, g sin φ cos θ, g cos φ cos θ]
-    let g = 9.81;
-    let (theta, phi) = (0.3_f64, -0.2_f64);
-    let s = Sample {
-        raw: RawFrame::default(),
-        rate_body_rps: [0.0; 3],
-        accel_body_mps2: [
-            -g * theta.sin(),
-            g * phi.sin() * theta.cos(),
-            g * phi.cos() * theta.cos(),
-        ],
-        temperature_c: 0.0,
+fn analytic_plus_1000_counts_on_z_at_rest_is_minus_g_of_specific_force() {
+    let raw = RawFrame {
+        accel: [0, 0, 1000],
+        ..RawFrame::default()
     };
-    let t = s.tilt(g);
-    assert!((t.pitch_rad - theta).abs() < 1e-12);
-    assert!((t.roll_rad - phi).abs() < 1e-12);
-    // |a_x| > g → θ = ∓90° (thesis ch. 5 sec. 1.3).
-    let mut over = s;
-    over.accel_body_mps2[0] = -10.5;
-    assert!((over.tilt(g).pitch_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    let cfg = Config::default();
+    assert_eq!(cfg.accel_sign, AccelSign::NegatedSpecificForce);
+    let s = decode_two(&cfg, raw);
+    assert_eq!(s.raw.accel, [0, 0, 1000]);
+    // 1000 counts × 0.001 g × 9.80665 m/s²; tolerance: rounding of the products.
+    assert!((s.accel_body_mps2[2] + 9.80665).abs() < 1e-12);
+    assert_eq!(s.accel_body_mps2[0], 0.0);
+    assert_eq!(s.accel_body_mps2[1], 0.0);
+
+    let other = Config {
+        accel_sign: AccelSign::SpecificForce,
+        ..Config::default()
+    };
+    let t = decode_two(&other, raw);
+    assert_eq!(t.raw, s.raw);
+    assert!((t.accel_body_mps2[2] - 9.80665).abs() < 1e-12);
+    // The gyro is not affected by the accelerometer sign.
+    assert_eq!(t.rate_body_rps, s.rate_body_rps);
+}
+
+/// The simulator's input is specific force too: at rest and level `[0, 0, −g]` goes on the
+/// wire as +1000 counts (at g = 9.80665, exactly 1000 LSB) and comes back as `[0, 0, −g]`.
+#[test]
+fn analytic_simulator_encodes_minus_g_at_rest_as_plus_1000_counts() {
+    let cfg = Config::default();
+    let enc = Encoder::new(&cfg).unwrap();
+    let level = Motion {
+        accel_body_mps2: [0.0, 0.0, -9.80665],
+        ..Motion::default()
+    };
+    let raw = enc.raw(&level, 0, 0);
+    assert_eq!(raw.accel, [0, 0, 1000]);
+    let s = decode_two(&cfg, raw);
+    assert!((s.accel_body_mps2[2] + 9.80665).abs() < 1e-12);
+    let other = Config {
+        accel_sign: AccelSign::SpecificForce,
+        ..Config::default()
+    };
+    assert_eq!(
+        Encoder::new(&other).unwrap().raw(&level, 0, 0).accel,
+        [0, 0, -1000]
+    );
 }
 
 fn arb_raw() -> impl Strategy<Value = RawFrame> {
@@ -397,6 +446,27 @@ proptest! {
             prop_assert!((s.accel_body_mps2[i] - accel[i]).abs() <= half_acc);
         }
         prop_assert!((s.temperature_c - temp).abs() <= 0.005 * (1.0 + 1e-9));
+    }
+
+    #[test]
+    fn prop_raw_frames_round_trip_through_si_for_either_accel_sign(
+        raw in arb_raw(),
+        specific in any::<bool>(),
+    ) {
+        // The encoder is the exact inverse of the decoder's scaling and sign: raw → SI →
+        // raw gives the same counts (the wire does not depend on the SI convention).
+        let cfg = Config {
+            accel_sign: if specific { AccelSign::SpecificForce } else { AccelSign::NegatedSpecificForce },
+            ..Config::default()
+        };
+        let s = decode_two(&cfg, raw);
+        let m = Motion {
+            rate_body_rps: s.rate_body_rps,
+            accel_body_mps2: s.accel_body_mps2,
+            temperature_c: s.temperature_c,
+        };
+        let back = Encoder::new(&cfg).unwrap().raw(&m, raw.counter, raw.status);
+        prop_assert_eq!(back, raw);
     }
 
     #[test]

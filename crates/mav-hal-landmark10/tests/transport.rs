@@ -2,7 +2,7 @@
 //! `serialport`), and failure modes (timeouts, lost port).
 
 use mav_hal_landmark10::sim::{Lm10Stream, Pacing};
-use mav_hal_landmark10::{Config, Error, Lm10Port, Motion, PortOptions, SimulatedLm10};
+use mav_hal_landmark10::{Config, Lm10Error, Lm10Port, Motion, PortOptions, SimulatedLm10};
 use serialport::{SerialPort, TTYPort};
 use std::io::{Read, Write};
 use std::time::{Duration, Instant};
@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 fn at_rest(t: f64) -> Motion {
     Motion {
         rate_body_rps: [0.01 * t, 0.0, -0.02],
-        accel_body_mps2: [0.0, 0.0, 9.81],
+        accel_body_mps2: [0.0, 0.0, -9.81], // specific force, level
         temperature_c: 25.0,
     }
 }
@@ -58,7 +58,7 @@ fn regress_pty_ten_seconds_at_100_hz_none_lost() {
             .read_sample()
             .unwrap_or_else(|e| panic!("frame {k}: {e}"));
         assert_eq!(got.sample.counter(), expected);
-        assert!((got.sample.accel_body_mps2[2] - 9.81).abs() < 0.0049);
+        assert!((got.sample.accel_body_mps2[2] + 9.81).abs() < 0.0049);
         expected = expected.wrapping_add(1);
     }
     assert_eq!(writer.join().unwrap(), FRAMES);
@@ -71,7 +71,7 @@ fn regress_pty_ten_seconds_at_100_hz_none_lost() {
     assert_eq!((st.counter_gaps, st.frames_missed), (0, 0));
     // The master is gone: the next read is a lost port, not a hang.
     match port.read_sample() {
-        Err(Error::Disconnected { .. }) => {}
+        Err(Lm10Error::Disconnected { .. }) => {}
         other => panic!("expected Disconnected, got {other:?}"),
     }
 }
@@ -132,7 +132,7 @@ fn analytic_silent_port_times_out() {
     let t0 = Instant::now();
     let mut port = Lm10Port::new(AlwaysTimesOut, &Config::default(), opts).unwrap();
     match port.read_sample() {
-        Err(Error::Timeout { waited_ms }) => assert!(waited_ms >= 50),
+        Err(Lm10Error::Timeout { waited_ms }) => assert!(waited_ms >= 50),
         other => panic!("expected Timeout, got {other:?}"),
     }
     assert!(t0.elapsed() < Duration::from_secs(2));
@@ -144,7 +144,7 @@ fn analytic_garbage_port_times_out() {
         sample_timeout: Duration::from_millis(30),
     };
     let mut port = Lm10Port::new(Garbage, &Config::default(), opts).unwrap();
-    assert!(matches!(port.read_sample(), Err(Error::Timeout { .. })));
+    assert!(matches!(port.read_sample(), Err(Lm10Error::Timeout { .. })));
     assert!(port.stats().bytes_skipped > 0);
 }
 
@@ -159,7 +159,7 @@ fn analytic_end_of_stream_is_a_lost_port() {
     }
     assert!(matches!(
         port.read_sample(),
-        Err(Error::Disconnected {
+        Err(Lm10Error::Disconnected {
             kind: std::io::ErrorKind::UnexpectedEof
         })
     ));
@@ -205,16 +205,16 @@ fn regress_pps_reset_in_simulator() {
 
 #[test]
 fn analytic_open_missing_port_is_an_error() {
-    let r = mav_hal_landmark10::transport::open(
+    let r = Lm10Port::open(
         "/dev/does-not-exist-mav",
         &Config::default(),
         Duration::from_millis(10),
         PortOptions::default(),
     );
-    assert!(matches!(r, Err(Error::Open { .. })));
+    assert!(matches!(r, Err(Lm10Error::Open { .. })));
 }
 
-/// The real-port path: `transport::open` by device name (termios with 8E2 and a read timeout)
+/// The real-port path: `Lm10Port::open` by device name (termios with 8E2 and a read timeout)
 /// on the slave side of a pty.
 #[test]
 fn regress_open_by_path_on_a_pty() {
@@ -223,7 +223,7 @@ fn regress_open_by_path_on_a_pty() {
     drop(slave); // reopen it by name below, as a user would
     master.set_timeout(Duration::from_secs(1)).unwrap();
     let cfg = Config::default();
-    let mut port = mav_hal_landmark10::transport::open(
+    let mut port = Lm10Port::open(
         &path,
         &cfg,
         Duration::from_millis(50),
@@ -242,5 +242,5 @@ fn regress_open_by_path_on_a_pty() {
         assert_eq!(port.read_sample().unwrap().sample.counter(), c);
     }
     // Nothing more arrives: a timeout, not a hang.
-    assert!(matches!(port.read_sample(), Err(Error::Timeout { .. })));
+    assert!(matches!(port.read_sample(), Err(Lm10Error::Timeout { .. })));
 }

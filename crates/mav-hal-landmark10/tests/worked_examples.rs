@@ -1,37 +1,37 @@
-//! Byte-exact checks of every worked example in protocols.md §2.3
-//! (shared/reference/protocols.md, "The thesis's exceptional case is exactly what this layout
-//! predicts"). The bytes are re-declared here, not taken from the driver.
+//! Byte-exact checks of every worked example in the crate README ("Worked examples": the
+//! plain frame and the thesis's exceptional case, docs/model.md#i20). The bytes are
+//! re-declared here, not taken from the driver.
 
 use mav_hal_landmark10::thesis::{THESIS_WINDOW, ThesisWindowDecoder, find_packet};
 use mav_hal_landmark10::{ByteOrder, Config, Decoder, RawFrame};
 
-/// protocols.md §2.3: the thesis's start byte, 62.
+/// The thesis's start byte, 62 (ch. 5 sec. 1.2).
 const THESIS_START: u8 = 0x3E;
-/// protocols.md §2.2: the LM-series IMU-mode start byte, '*'.
+/// The LM-series IMU-mode start byte, '*' (README, "Sources").
 const LM_SERIES_START: u8 = 0x2A;
 
-/// protocols.md §2.3, "A plain example frame": gyro (+1.00, −0.50, 0) °/s, accel (0, 0, +1.000) g,
+/// README, "Worked examples", the plain frame: gyro (+1.00, −0.50, 0) °/s, accel (0, 0, +1.000) g,
 /// 25.00 °C, status 0, counter 5, header 0x3E.
 const PLAIN_3E: [u8; 18] = [
     0x3E, 0x05, 0x64, 0x00, 0xCE, 0xFF, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xE8, 0x03, 0xC4, 0x09,
     0x00, 0xD4,
 ];
-/// protocols.md §2.3: the same payload with the LM-series header 0x2A.
+/// README, "Worked examples": the same payload with the LM-series header 0x2A.
 const PLAIN_2A: [u8; 18] = [
     0x2A, 0x05, 0x64, 0x00, 0xCE, 0xFF, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xE8, 0x03, 0xC4, 0x09,
     0x00, 0xE8,
 ];
-/// protocols.md §2.3, frame A (counter 0x3E).
+/// README, "Worked examples", frame A (counter 0x3E).
 const FRAME_A: [u8; 18] = [
     0x3E, 0x3E, 0x0C, 0x00, 0xF9, 0xFF, 0x03, 0x00, 0x05, 0x00, 0xFE, 0xFF, 0xE9, 0x03, 0xD0, 0x09,
     0x00, 0xB6,
 ];
-/// protocols.md §2.3, frame B (counter 0x3F).
+/// README, "Worked examples", frame B (counter 0x3F).
 const FRAME_B: [u8; 18] = [
     0x3E, 0x3F, 0x0B, 0x00, 0xFA, 0xFF, 0x02, 0x00, 0x04, 0x00, 0xFF, 0xFF, 0xE8, 0x03, 0xD0, 0x09,
     0x40, 0x77,
 ];
-/// protocols.md §2.3, the 35-byte read starting at A's counter.
+/// README, "Worked examples", the 35-byte read starting at A's counter.
 const READ_35: [u8; 35] = [
     0x3E, 0x0C, 0x00, 0xF9, 0xFF, 0x03, 0x00, 0x05, 0x00, 0xFE, 0xFF, 0xE9, 0x03, 0xD0, 0x09, 0x00,
     0xB6, 0x3E, 0x3F, 0x0B, 0x00, 0xFA, 0xFF, 0x02, 0x00, 0x04, 0x00, 0xFF, 0xFF, 0xE8, 0x03, 0xD0,
@@ -81,13 +81,16 @@ fn val_protocols_md_2_3_plain_frame_decodes_to_si() {
     assert_eq!(samples.len(), 2);
     let s = samples[0];
     assert_eq!(s.counter(), 5);
-    // protocols.md: gyro X = 100 → 1.00 °/s; gyro Y = −50 → −0.50 °/s; accel Z = 1000 → 1.000 g;
-    // temperature 2500 → 25.00 °C. Tolerance: one ulp-scale rounding of the products.
+    // README, "Worked examples": gyro X = 100 → 1.00 °/s; gyro Y = −50 → −0.50 °/s;
+    // accel Z = 1000 → 1.000 g; temperature 2500 → 25.00 °C. Tolerance: one ulp-scale rounding of the products.
     let deg = std::f64::consts::PI / 180.0;
     assert!((s.rate_body_rps[0] - 1.00 * deg).abs() < 1e-12);
     assert!((s.rate_body_rps[1] + 0.50 * deg).abs() < 1e-12);
     assert!(s.rate_body_rps[2].abs() < 1e-15);
-    assert!((s.accel_body_mps2[2] - 9.80665).abs() < 1e-12);
+    // The wire's +1000 counts on z are the thesis eq 5.1 reading (+1 g at rest, `−f`); the
+    // decoder reports the specific force, −1 g on z (same bytes, same tolerance).
+    assert_eq!(s.raw.accel, [0, 0, 1000]);
+    assert!((s.accel_body_mps2[2] + 9.80665).abs() < 1e-12);
     assert!((s.temperature_c - 25.00).abs() < 1e-12);
 
     // Same payload with the 0x2A header needs only the start byte configured.
@@ -155,7 +158,7 @@ fn val_protocols_md_2_3_decoder_rejects_alias_in_the_35_byte_read() {
 
 #[test]
 fn val_protocols_md_2_3_thesis_accepts_alias_after_pps_reset() {
-    // Frame B with its counter reset to 0 by the 1 pps input (protocols.md §2.6); checksum
+    // Frame B with its counter reset to 0 by the 1 pps input (README, "Sources"); checksum
     // adjusted by hand: 0x77 + 0x3F = 0xB6.
     const FRAME_B_RESET: [u8; 18] = [
         0x3E, 0x00, 0x0B, 0x00, 0xFA, 0xFF, 0x02, 0x00, 0x04, 0x00, 0xFF, 0xFF, 0xE8, 0x03, 0xD0,
@@ -185,8 +188,8 @@ fn val_protocols_md_2_3_thesis_accepts_alias_after_pps_reset() {
 #[test]
 fn val_protocols_md_2_3_sum_rule_alone_takes_the_alias() {
     // Without the thesis's exception, "a 62 starts a packet iff the 18-byte sum is divisible
-    // by 256" (thesis ch. 5 sec. 1.2; GLAMR steps A–E, protocols.md §3 item 1) picks byte 1 of
-    // the 35-byte read: the +1 alias. This is why the thesis needed the exception.
+    // by 256" (thesis ch. 5 sec. 1.2; also the 2012 AHRS guide's GLAMR parser, steps A–E)
+    // picks byte 1 of the 35-byte read: the +1 alias. This is why the thesis needed the exception.
     let first = (0..18).find(|&i| READ_35[i] == THESIS_START && sum(&READ_35[i..i + 18]) == 0);
     assert_eq!(first, Some(0));
 }

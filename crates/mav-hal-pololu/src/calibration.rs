@@ -10,14 +10,14 @@
 //! a channel's `min_us..=max_us` is where its surface may go, and commands beyond it are
 //! clamped (and flagged as saturated), never sent.
 
-use crate::command::Command;
-use crate::error::Error;
+use crate::command::ServoCommand;
+use crate::error::PololuError;
 use crate::mini_ssc::{self, MiniSscCommand, MiniSscRange};
 use crate::pololu_mode::{ABSOLUTE_MAX, ABSOLUTE_MIN, PololuCommand};
 
-/// Shortest pulse the board can produce, µs (protocols.md §1.2).
+/// Shortest pulse the board can produce, µs (the manual; README, "Protocol facts").
 pub const BOARD_MIN_US: f64 = 250.0;
-/// Longest pulse the board can produce, µs (protocols.md §1.2).
+/// Longest pulse the board can produce, µs (the manual; README, "Protocol facts").
 pub const BOARD_MAX_US: f64 = 2750.0;
 
 /// A servo pulse width in microseconds (finite by construction).
@@ -28,12 +28,12 @@ impl PulseUs {
     /// A pulse width.
     ///
     /// # Errors
-    /// [`Error::NotFinite`] for NaN or infinity.
-    pub fn new(pulse_us: f64) -> Result<Self, Error> {
+    /// [`PololuError::NotFinite`] for NaN or infinity.
+    pub fn new(pulse_us: f64) -> Result<Self, PololuError> {
         if pulse_us.is_finite() {
             Ok(Self(pulse_us))
         } else {
-            Err(Error::NotFinite {
+            Err(PololuError::NotFinite {
                 field: "pulse_us",
                 value: pulse_us,
             })
@@ -49,11 +49,11 @@ impl PulseUs {
     /// Pololu absolute position (0.5 µs units) for this pulse.
     ///
     /// # Errors
-    /// [`Error::PulseOutOfRange`] outside 250–2750 µs.
-    pub fn to_absolute(self) -> Result<u16, Error> {
+    /// [`PololuError::PulseOutOfRange`] outside 250–2750 µs.
+    pub fn to_absolute(self) -> Result<u16, PololuError> {
         let half = round_non_negative(self.0 * 2.0);
         if half < f64::from(ABSOLUTE_MIN) || half > f64::from(ABSOLUTE_MAX) {
-            return Err(Error::PulseOutOfRange {
+            return Err(PololuError::PulseOutOfRange {
                 pulse_us: self.0,
                 min_us: f64::from(ABSOLUTE_MIN) / 2.0,
                 max_us: f64::from(ABSOLUTE_MAX) / 2.0,
@@ -92,7 +92,7 @@ pub struct MiniSscSpan {
 }
 
 impl MiniSscSpan {
-    /// Servo numbers 8–15: 500–2500 µs (confirmed by Pololu staff, protocols.md §1.3).
+    /// Servo numbers 8–15: 500–2500 µs (confirmed by Pololu staff; README, "Sources").
     pub const WIDE: Self = Self {
         min_us: 500.0,
         max_us: 2500.0,
@@ -122,14 +122,14 @@ impl MiniSscSpan {
     /// The nearest position for a pulse width.
     ///
     /// # Errors
-    /// [`Error::PulseOutOfRange`] if the pulse lies outside the span (by more than half a
+    /// [`PololuError::PulseOutOfRange`] if the pulse lies outside the span (by more than half a
     /// step).
-    pub fn position(&self, pulse: PulseUs) -> Result<u8, Error> {
+    pub fn position(&self, pulse: PulseUs) -> Result<u8, PololuError> {
         let steps = (pulse.get() - self.min_us) / (self.max_us - self.min_us)
             * f64::from(mini_ssc::MAX_VALUE);
         let pos = round_non_negative(steps);
         if !(0.0..=f64::from(mini_ssc::MAX_VALUE)).contains(&pos) {
-            return Err(Error::PulseOutOfRange {
+            return Err(PololuError::PulseOutOfRange {
                 pulse_us: pulse.get(),
                 min_us: self.min_us,
                 max_us: self.max_us,
@@ -176,30 +176,31 @@ impl ChannelCalibration {
     /// A validated calibration.
     ///
     /// # Errors
-    /// [`Error::NotFinite`] for a non-finite neutral or limit, [`Error::InvalidGain`] for a
-    /// zero or non-finite gain, [`Error::InvalidTravel`] unless `min_us < max_us` inside the
-    /// board's 250–2750 µs, [`Error::NeutralOutsideTravel`] unless the neutral lies inside.
+    /// [`PololuError::NotFinite`] for a non-finite neutral or limit,
+    /// [`PololuError::InvalidGain`] for a zero or non-finite gain,
+    /// [`PololuError::InvalidTravel`] unless `min_us < max_us` inside the board's 250–2750 µs,
+    /// [`PololuError::NeutralOutsideTravel`] unless the neutral lies inside.
     pub fn new(
         neutral_us: f64,
         us_per_rad: f64,
         direction: Direction,
         min_us: f64,
         max_us: f64,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, PololuError> {
         for (field, value) in [
             ("neutral_us", neutral_us),
             ("min_us", min_us),
             ("max_us", max_us),
         ] {
             if !value.is_finite() {
-                return Err(Error::NotFinite { field, value });
+                return Err(PololuError::NotFinite { field, value });
             }
         }
         if !(us_per_rad.is_finite() && us_per_rad != 0.0) {
-            return Err(Error::InvalidGain { us_per_rad });
+            return Err(PololuError::InvalidGain { us_per_rad });
         }
         if !(min_us < max_us && min_us >= BOARD_MIN_US && max_us <= BOARD_MAX_US) {
-            return Err(Error::InvalidTravel {
+            return Err(PololuError::InvalidTravel {
                 min_us,
                 max_us,
                 hw_min_us: BOARD_MIN_US,
@@ -207,7 +208,7 @@ impl ChannelCalibration {
             });
         }
         if !(min_us..=max_us).contains(&neutral_us) {
-            return Err(Error::NeutralOutsideTravel {
+            return Err(PololuError::NeutralOutsideTravel {
                 neutral_us,
                 min_us,
                 max_us,
@@ -252,10 +253,10 @@ impl ChannelCalibration {
     /// The pulse for a surface angle, clamped to the travel limits.
     ///
     /// # Errors
-    /// [`Error::NotFinite`] for a NaN or infinite angle.
-    pub fn pulse(&self, angle_rad: f64) -> Result<Pulse, Error> {
+    /// [`PololuError::NotFinite`] for a NaN or infinite angle.
+    pub fn pulse(&self, angle_rad: f64) -> Result<Pulse, PololuError> {
         if !angle_rad.is_finite() {
-            return Err(Error::NotFinite {
+            return Err(PololuError::NotFinite {
                 field: "angle_rad",
                 value: angle_rad,
             });
@@ -306,14 +307,14 @@ impl ServoChannel {
     /// A channel (0–7).
     ///
     /// # Errors
-    /// [`Error::OutOfRange`] for a channel above 7 or bank above 15 (or bank 15, wide range,
-    /// channel 7 in Mini SSC mode), [`Error::PulseOutOfRange`] if the travel limits do not fit
-    /// in the Mini SSC span.
+    /// [`PololuError::OutOfRange`] for a channel above 7 or bank above 15 (or bank 15, wide
+    /// range, channel 7 in Mini SSC mode), [`PololuError::PulseOutOfRange`] if the travel
+    /// limits do not fit in the Mini SSC span.
     pub fn new(
         channel: u8,
         addressing: Addressing,
         calibration: ChannelCalibration,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, PololuError> {
         let ch = Self {
             channel,
             addressing,
@@ -341,7 +342,7 @@ impl ServoChannel {
     ///
     /// # Errors
     /// Out-of-range channel/bank, or a pulse outside what the protocol can express.
-    pub fn command_for_pulse(&self, pulse: PulseUs) -> Result<Command, Error> {
+    pub fn command_for_pulse(&self, pulse: PulseUs) -> Result<ServoCommand, PololuError> {
         crate::error::check("channel", self.channel.into(), 0, 7)?;
         match self.addressing {
             Addressing::MiniSsc { bank, range, span } => {
@@ -363,8 +364,8 @@ impl ServoChannel {
     /// The command for a surface angle (clamped to the travel limits), and the pulse.
     ///
     /// # Errors
-    /// [`Error::NotFinite`] for a NaN or infinite angle.
-    pub fn command(&self, angle_rad: f64) -> Result<(Command, Pulse), Error> {
+    /// [`PololuError::NotFinite`] for a NaN or infinite angle.
+    pub fn command(&self, angle_rad: f64) -> Result<(ServoCommand, Pulse), PololuError> {
         let p = self.calibration.pulse(angle_rad)?;
         Ok((self.command_for_pulse(p.pulse)?, p))
     }

@@ -1,7 +1,7 @@
-//! Either protocol as one [`Command`], its encoded [`Packet`], and the board-side
+//! Either protocol as one [`ServoCommand`], its encoded [`Packet`], and the board-side
 //! [`CommandDecoder`] (used by the simulated board and the round-trip tests).
 
-use crate::error::Error;
+use crate::error::PololuError;
 use crate::mini_ssc::{self, MiniSscCommand};
 use crate::pololu_mode::{self, PololuCommand};
 
@@ -41,7 +41,7 @@ impl Packet {
 
 /// The board's protocol, chosen by its jumper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Mode {
+pub enum Protocol {
     /// Jumper on: Mini SSC II (the thesis's choice, 9600 baud).
     #[default]
     MiniSsc,
@@ -51,32 +51,32 @@ pub enum Mode {
 
 /// A command in either protocol.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Command {
+pub enum ServoCommand {
     /// Mini SSC II.
     MiniSsc(MiniSscCommand),
     /// Pololu mode.
     Pololu(PololuCommand),
 }
 
-impl From<MiniSscCommand> for Command {
+impl From<MiniSscCommand> for ServoCommand {
     fn from(c: MiniSscCommand) -> Self {
         Self::MiniSsc(c)
     }
 }
 
-impl From<PololuCommand> for Command {
+impl From<PololuCommand> for ServoCommand {
     fn from(c: PololuCommand) -> Self {
         Self::Pololu(c)
     }
 }
 
-impl Command {
+impl ServoCommand {
     /// Which protocol the command belongs to.
     #[must_use]
-    pub fn mode(&self) -> Mode {
+    pub fn protocol(&self) -> Protocol {
         match self {
-            Self::MiniSsc(_) => Mode::MiniSsc,
-            Self::Pololu(_) => Mode::Pololu,
+            Self::MiniSsc(_) => Protocol::MiniSsc,
+            Self::Pololu(_) => Protocol::Pololu,
         }
     }
 
@@ -85,7 +85,7 @@ impl Command {
     /// # Errors
     /// Whatever [`PololuCommand::validate`] rejects (Mini SSC commands are valid by
     /// construction).
-    pub fn encode(&self) -> Result<Packet, Error> {
+    pub fn encode(&self) -> Result<Packet, PololuError> {
         match self {
             Self::MiniSsc(c) => {
                 let [a, b, d] = c.encode();
@@ -98,11 +98,12 @@ impl Command {
     /// Validates and encodes into `out`, returning the number of bytes written.
     ///
     /// # Errors
-    /// [`Error::BufferTooSmall`] if `out` is too short, or whatever [`Command::encode`] rejects.
-    pub fn encode_into(&self, out: &mut [u8]) -> Result<usize, Error> {
+    /// [`PololuError::BufferTooSmall`] if `out` is too short, or whatever
+    /// [`ServoCommand::encode`] rejects.
+    pub fn encode_into(&self, out: &mut [u8]) -> Result<usize, PololuError> {
         let p = self.encode()?;
         let got = out.len();
-        let dst = out.get_mut(..p.len()).ok_or(Error::BufferTooSmall {
+        let dst = out.get_mut(..p.len()).ok_or(PololuError::BufferTooSmall {
             needed: p.len(),
             got,
         })?;
@@ -111,12 +112,12 @@ impl Command {
     }
 }
 
-/// Board-side decoder of the byte stream, for one [`Mode`]. Any byte the real board would
+/// Board-side decoder of the byte stream, for one [`Protocol`]. Any byte the real board would
 /// reject (its red-LED fatal state) is an error; the decoder then waits for the next start
 /// byte.
 #[derive(Debug, Clone)]
 pub struct CommandDecoder {
-    mode: Mode,
+    mode: Protocol,
     buf: [u8; 6],
     len: usize,
 }
@@ -124,7 +125,7 @@ pub struct CommandDecoder {
 impl CommandDecoder {
     /// A decoder for `mode`.
     #[must_use]
-    pub fn new(mode: Mode) -> Self {
+    pub fn new(mode: Protocol) -> Self {
         Self {
             mode,
             buf: [0; 6],
@@ -134,7 +135,7 @@ impl CommandDecoder {
 
     /// The protocol being decoded.
     #[must_use]
-    pub fn mode(&self) -> Mode {
+    pub fn protocol(&self) -> Protocol {
         self.mode
     }
 
@@ -143,9 +144,9 @@ impl CommandDecoder {
         byte: u8,
         offset: usize,
         mode: &'static str,
-    ) -> Option<Result<Command, Error>> {
+    ) -> Option<Result<ServoCommand, PololuError>> {
         self.len = 0;
-        Some(Err(Error::UnexpectedByte {
+        Some(Err(PololuError::UnexpectedByte {
             byte,
             offset: offset as u8,
             mode,
@@ -156,16 +157,17 @@ impl CommandDecoder {
     /// board would reject.
     ///
     /// # Errors
-    /// An item is [`Error::UnexpectedByte`] for a malformed stream, or [`Error::OutOfRange`]
-    /// for a well-formed Pololu command with an invalid absolute position.
-    pub fn push(&mut self, byte: u8) -> Option<Result<Command, Error>> {
+    /// An item is [`PololuError::UnexpectedByte`] for a malformed stream, or
+    /// [`PololuError::OutOfRange`] for a well-formed Pololu command with an invalid absolute
+    /// position.
+    pub fn push(&mut self, byte: u8) -> Option<Result<ServoCommand, PololuError>> {
         match self.mode {
-            Mode::MiniSsc => self.push_mini_ssc(byte),
-            Mode::Pololu => self.push_pololu(byte),
+            Protocol::MiniSsc => self.push_mini_ssc(byte),
+            Protocol::Pololu => self.push_pololu(byte),
         }
     }
 
-    fn push_mini_ssc(&mut self, byte: u8) -> Option<Result<Command, Error>> {
+    fn push_mini_ssc(&mut self, byte: u8) -> Option<Result<ServoCommand, PololuError>> {
         const M: &str = "mini ssc";
         let offset = self.len;
         if offset == 0 {
@@ -189,10 +191,10 @@ impl CommandDecoder {
             return None;
         }
         self.len = 0;
-        Some(MiniSscCommand::new(self.buf[1], self.buf[2]).map(Command::MiniSsc))
+        Some(MiniSscCommand::new(self.buf[1], self.buf[2]).map(ServoCommand::MiniSsc))
     }
 
-    fn push_pololu(&mut self, byte: u8) -> Option<Result<Command, Error>> {
+    fn push_pololu(&mut self, byte: u8) -> Option<Result<ServoCommand, PololuError>> {
         const M: &str = "pololu";
         let offset = self.len;
         if byte == pololu_mode::START {
@@ -215,8 +217,12 @@ impl CommandDecoder {
             (pololu_mode::DEVICE_BANK, 3) => {
                 self.len = 0;
                 match b[2] {
-                    0..=15 => Some(Ok(Command::Pololu(PololuCommand::SetBank { bank: b[2] }))),
-                    pololu_mode::BANK_QUERY => Some(Ok(Command::Pololu(PololuCommand::QueryBank))),
+                    0..=15 => Some(Ok(ServoCommand::Pololu(PololuCommand::SetBank {
+                        bank: b[2],
+                    }))),
+                    pololu_mode::BANK_QUERY => {
+                        Some(Ok(ServoCommand::Pololu(PololuCommand::QueryBank)))
+                    }
                     other => self.fail(other, 2, M),
                 }
             }
@@ -264,7 +270,7 @@ impl CommandDecoder {
                         position: wide,
                     },
                 };
-                Some(c.validate().map(|()| Command::Pololu(c)))
+                Some(c.validate().map(|()| ServoCommand::Pololu(c)))
             }
             (other, _) => self.fail(other, 1, M),
         }

@@ -6,7 +6,7 @@
 /// transport.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
-pub enum Error {
+pub enum PololuError {
     /// A command field is outside its valid range.
     #[error("{field} {value} is outside {min}..={max}")]
     OutOfRange {
@@ -116,11 +116,16 @@ pub enum Error {
     },
 }
 
-pub(crate) fn check(field: &'static str, value: u32, min: u32, max: u32) -> Result<(), Error> {
+pub(crate) fn check(
+    field: &'static str,
+    value: u32,
+    min: u32,
+    max: u32,
+) -> Result<(), PololuError> {
     if (min..=max).contains(&value) {
         Ok(())
     } else {
-        Err(Error::OutOfRange {
+        Err(PololuError::OutOfRange {
             field,
             value,
             min,

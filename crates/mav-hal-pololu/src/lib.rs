@@ -15,8 +15,8 @@ pub mod transport;
 pub use calibration::{
     Addressing, ChannelCalibration, Direction, MiniSscSpan, Pulse, PulseUs, ServoChannel,
 };
-pub use command::{Command, CommandDecoder, Mode, Packet};
-pub use error::Error;
+pub use command::{CommandDecoder, Packet, Protocol, ServoCommand};
+pub use error::PololuError;
 pub use mini_ssc::{MiniSscCommand, MiniSscRange};
 pub use pololu_mode::PololuCommand;
 #[cfg(feature = "std")]

@@ -8,9 +8,9 @@
 //!
 //! Servo numbers 0–7 drive channels 0–7 with the narrow ("90°") range, 8–15 the same channels
 //! with the wide ("180°", 500–2500 µs) range; a board whose servo-number setting is `n`
-//! answers `16n..=16n+15` (protocols.md §1.3).
+//! answers `16n..=16n+15` (README, "Protocol facts").
 
-use crate::error::{Error, check};
+use crate::error::{PololuError, check};
 
 /// The Mini SSC II sync byte.
 pub const SYNC: u8 = 0xFF;
@@ -40,8 +40,8 @@ impl MiniSscCommand {
     /// A command from the raw servo number and position.
     ///
     /// # Errors
-    /// [`Error::OutOfRange`] if either is 0xFF (the sync value).
-    pub fn new(servo_number: u8, position: u8) -> Result<Self, Error> {
+    /// [`PololuError::OutOfRange`] if either is 0xFF (the sync value).
+    pub fn new(servo_number: u8, position: u8) -> Result<Self, PololuError> {
         check("servo", servo_number.into(), 0, MAX_VALUE.into())?;
         check("position", position.into(), 0, MAX_VALUE.into())?;
         Ok(Self {
@@ -53,14 +53,14 @@ impl MiniSscCommand {
     /// A command for `channel` (0–7) of the board with servo-number setting `bank` (0–15).
     ///
     /// # Errors
-    /// [`Error::OutOfRange`] for a channel above 7, a bank above 15, a position of 0xFF, or
+    /// [`PololuError::OutOfRange`] for a channel above 7, a bank above 15, a position of 0xFF, or
     /// bank 15 with the wide range on channel 7 (servo number 0xFF is the sync).
     pub fn for_channel(
         bank: u8,
         channel: u8,
         range: MiniSscRange,
         position: u8,
-    ) -> Result<Self, Error> {
+    ) -> Result<Self, PololuError> {
         check("channel", channel.into(), 0, 7)?;
         check("bank", bank.into(), 0, 15)?;
         let wide = if range == MiniSscRange::Wide { 8 } else { 0 };

@@ -17,10 +17,10 @@
 //! 80 02 0x10   flash the current bank on the green LED
 //! ```
 //!
-//! All from protocols.md §1.4–1.5 (confirmed from the manual's text).
+//! All from the manual's text (README, "Protocol facts" and "Sources").
 
 use crate::command::Packet;
-use crate::error::{Error, check};
+use crate::error::{PololuError, check};
 
 /// Pololu-mode start byte.
 pub const START: u8 = 0x80;
@@ -136,9 +136,9 @@ impl PololuCommand {
     /// Checks every field against what the board accepts.
     ///
     /// # Errors
-    /// [`Error::OutOfRange`] for a servo above 127, range above 31, speed or 7-bit position
+    /// [`PololuError::OutOfRange`] for a servo above 127, range above 31, speed or 7-bit position
     /// above 127, absolute or neutral position outside 500–5500, bank above 15.
-    pub fn validate(&self) -> Result<(), Error> {
+    pub fn validate(&self) -> Result<(), PololuError> {
         if let Some(servo) = self.servo() {
             check("servo", servo.into(), 0, 127)?;
         }
@@ -163,7 +163,7 @@ impl PololuCommand {
     ///
     /// # Errors
     /// Whatever [`PololuCommand::validate`] rejects.
-    pub fn encode(&self) -> Result<Packet, Error> {
+    pub fn encode(&self) -> Result<Packet, PololuError> {
         self.validate()?;
         let mut b = [0u8; 6];
         b[0] = START;

@@ -1,7 +1,7 @@
 //! A simulated Micro Serial Servo Controller (`std`): decodes the byte stream exactly as
 //! the board's protocol defines it and records the servo pulse widths over time.
 //!
-//! Behaviour modelled (protocols.md §1.3–1.6):
+//! Behaviour modelled (README, "Protocol facts"):
 //! - Mini SSC II mode: all 8 outputs on at neutral (1500 µs) from power-up; position → pulse
 //!   through [`MiniSscSpan`] (wide 500–2500 µs, narrow ≈ 1000–2000 µs); only servo numbers of
 //!   this board's bank (16·bank..16·bank+15) are obeyed.
@@ -13,8 +13,8 @@
 //!   until a power cycle, like the real board.
 
 use crate::calibration::{BOARD_MAX_US, BOARD_MIN_US, MiniSscSpan};
-use crate::command::{Command, CommandDecoder, Mode};
-use crate::error::Error;
+use crate::command::{CommandDecoder, Protocol, ServoCommand};
+use crate::error::PololuError;
 use crate::mini_ssc::MiniSscRange;
 use crate::pololu_mode::PololuCommand;
 
@@ -41,9 +41,9 @@ struct Servo {
 }
 
 impl Servo {
-    fn power_up(mode: Mode) -> Self {
+    fn power_up(mode: Protocol) -> Self {
         Self {
-            on: mode == Mode::MiniSsc,
+            on: mode == Protocol::MiniSsc,
             reversed: false,
             range: 15,
             speed: 0,
@@ -57,7 +57,7 @@ impl Servo {
 /// The simulated board.
 #[derive(Debug, Clone)]
 pub struct SimulatedBoard {
-    mode: Mode,
+    mode: Protocol,
     bank: u8,
     pending_bank: Option<u8>,
     narrow: MiniSscSpan,
@@ -65,16 +65,16 @@ pub struct SimulatedBoard {
     decoder: CommandDecoder,
     servos: [Servo; 8],
     t_s: f64,
-    fatal: Option<Error>,
+    fatal: Option<PololuError>,
     history: Vec<PulseEvent>,
     received: Vec<u8>,
-    commands: Vec<Command>,
+    commands: Vec<ServoCommand>,
 }
 
 impl SimulatedBoard {
     /// A board with its jumper set for `mode`, servo-number setting 0, just powered up.
     #[must_use]
-    pub fn new(mode: Mode) -> Self {
+    pub fn new(mode: Protocol) -> Self {
         Self {
             mode,
             bank: 0,
@@ -163,7 +163,7 @@ impl SimulatedBoard {
 
     /// The fatal error, if the board is in its red-LED state.
     #[must_use]
-    pub fn fatal(&self) -> Option<&Error> {
+    pub fn fatal(&self) -> Option<&PololuError> {
         self.fatal.as_ref()
     }
 
@@ -187,7 +187,7 @@ impl SimulatedBoard {
 
     /// Every command decoded.
     #[must_use]
-    pub fn commands(&self) -> &[Command] {
+    pub fn commands(&self) -> &[ServoCommand] {
         &self.commands
     }
 
@@ -207,9 +207,9 @@ impl SimulatedBoard {
         });
     }
 
-    fn apply(&mut self, cmd: Command) {
+    fn apply(&mut self, cmd: ServoCommand) {
         match cmd {
-            Command::MiniSsc(c) => {
+            ServoCommand::MiniSsc(c) => {
                 if c.bank() != self.bank {
                     return;
                 }
@@ -219,7 +219,7 @@ impl SimulatedBoard {
                 };
                 self.set_target(usize::from(c.channel()), span.pulse_us(c.position()));
             }
-            Command::Pololu(c) => self.apply_pololu(c),
+            ServoCommand::Pololu(c) => self.apply_pololu(c),
         }
     }
 

@@ -5,19 +5,19 @@
 //!
 //! - when a write fails, it tries once to write the safe positions (best effort: the failure
 //!   may have been a timeout on a port that is still there), marks the port lost and returns
-//!   [`Error::PortLost`]; further commands are refused without touching the port;
+//!   [`PololuError::PortLost`]; further commands are refused without touching the port;
 //! - [`ServoLink::reattach`] takes a new port and writes the safe positions *first*;
 //! - [`ServoLink::go_safe`] writes them on demand (e.g. when the upstream IMU link is lost),
 //!   and [`ServoLink::shutdown`] before giving the port back.
 
-use crate::command::{Command, Mode};
-use crate::error::Error;
+use crate::command::{Protocol, ServoCommand};
+use crate::error::PololuError;
 use std::io::{ErrorKind, Write};
 use std::time::Duration;
 
 /// Mini SSC II baud rate used by the thesis (ch. 5 sec. 2).
 pub const MINI_SSC_BAUD: u32 = 9600;
-/// Pololu-mode baud range (the board auto-detects within it; protocols.md §1.2).
+/// Pololu-mode baud range (the board auto-detects within it; README, "Protocol facts").
 pub const POLOLU_BAUD_RANGE: (u32, u32) = (2000, 40_000);
 
 /// A servo board on a byte sink.
@@ -29,7 +29,7 @@ pub struct ServoLink<W> {
     bytes_written: u64,
 }
 
-fn encode_all(cmds: &[Command]) -> Result<Vec<u8>, Error> {
+fn encode_all(cmds: &[ServoCommand]) -> Result<Vec<u8>, PololuError> {
     let mut out = Vec::with_capacity(6 * cmds.len());
     for c in cmds {
         out.extend_from_slice(c.encode()?.as_bytes());
@@ -41,8 +41,8 @@ impl<W: Write> ServoLink<W> {
     /// Wraps a byte sink with the given safe positions (nothing is written yet).
     ///
     /// # Errors
-    /// Whatever [`Command::encode`] rejects in `safe_positions`.
-    pub fn new(port: W, safe_positions: &[Command]) -> Result<Self, Error> {
+    /// Whatever [`ServoCommand::encode`] rejects in `safe_positions`.
+    pub fn new(port: W, safe_positions: &[ServoCommand]) -> Result<Self, PololuError> {
         Ok(Self {
             port: Some(port),
             safe: encode_all(safe_positions)?,
@@ -75,8 +75,8 @@ impl<W: Write> ServoLink<W> {
     /// Sends one command.
     ///
     /// # Errors
-    /// Validation errors (nothing is written), or [`Error::PortLost`].
-    pub fn send(&mut self, cmd: &Command) -> Result<(), Error> {
+    /// Validation errors (nothing is written), or [`PololuError::PortLost`].
+    pub fn send(&mut self, cmd: &ServoCommand) -> Result<(), PololuError> {
         let p = cmd.encode()?;
         self.write(p.as_bytes())
     }
@@ -84,8 +84,8 @@ impl<W: Write> ServoLink<W> {
     /// Sends several commands in one write, after validating all of them.
     ///
     /// # Errors
-    /// Validation errors (nothing is written), or [`Error::PortLost`].
-    pub fn send_all(&mut self, cmds: &[Command]) -> Result<(), Error> {
+    /// Validation errors (nothing is written), or [`PololuError::PortLost`].
+    pub fn send_all(&mut self, cmds: &[ServoCommand]) -> Result<(), PololuError> {
         let bytes = encode_all(cmds)?;
         self.write(&bytes)
     }
@@ -93,8 +93,8 @@ impl<W: Write> ServoLink<W> {
     /// Writes the safe positions.
     ///
     /// # Errors
-    /// [`Error::PortLost`].
-    pub fn go_safe(&mut self) -> Result<(), Error> {
+    /// [`PololuError::PortLost`].
+    pub fn go_safe(&mut self) -> Result<(), PololuError> {
         let safe = std::mem::take(&mut self.safe);
         let r = self.write(&safe);
         self.safe = safe;
@@ -105,8 +105,8 @@ impl<W: Write> ServoLink<W> {
     /// on it before anything else.
     ///
     /// # Errors
-    /// [`Error::PortLost`] if the new port fails too.
-    pub fn reattach(&mut self, port: W) -> Result<(), Error> {
+    /// [`PololuError::PortLost`] if the new port fails too.
+    pub fn reattach(&mut self, port: W) -> Result<(), PololuError> {
         self.port = Some(port);
         self.lost = None;
         self.go_safe()
@@ -115,10 +115,10 @@ impl<W: Write> ServoLink<W> {
     /// Writes the safe positions and gives the port back.
     ///
     /// # Errors
-    /// [`Error::PortLost`] if the write fails (the port is then dropped).
-    pub fn shutdown(mut self) -> Result<W, Error> {
+    /// [`PololuError::PortLost`] if the write fails (the port is then dropped).
+    pub fn shutdown(mut self) -> Result<W, PololuError> {
         self.go_safe()?;
-        self.port.take().ok_or(Error::PortLost {
+        self.port.take().ok_or(PololuError::PortLost {
             kind: ErrorKind::NotConnected,
             safe_sent: "not sent",
         })
@@ -133,12 +133,12 @@ impl<W: Write> ServoLink<W> {
         self.port.take()
     }
 
-    fn write(&mut self, bytes: &[u8]) -> Result<(), Error> {
+    fn write(&mut self, bytes: &[u8]) -> Result<(), PololuError> {
         if let Some((kind, safe_sent)) = self.lost {
-            return Err(Error::PortLost { kind, safe_sent });
+            return Err(PololuError::PortLost { kind, safe_sent });
         }
         let Some(port) = self.port.as_mut() else {
-            return Err(Error::PortLost {
+            return Err(PololuError::PortLost {
                 kind: ErrorKind::NotConnected,
                 safe_sent: "not sent",
             });
@@ -154,7 +154,7 @@ impl<W: Write> ServoLink<W> {
                     Err(_) => "not sent",
                 };
                 self.lost = Some((e.kind(), safe_sent));
-                Err(Error::PortLost {
+                Err(PololuError::PortLost {
                     kind: e.kind(),
                     safe_sent,
                 })
@@ -163,37 +163,39 @@ impl<W: Write> ServoLink<W> {
     }
 }
 
-/// Opens a real serial port for the board: 8N1, 9600 baud in Mini SSC II mode, `baud` in
-/// Pololu mode (2000–40000), with a write timeout.
-///
-/// # Errors
-/// [`Error::BaudOutOfRange`] for a Pololu-mode baud outside 2000–40000 (or anything but 9600
-/// in Mini SSC mode), [`Error::Open`] if the port cannot be opened, and whatever
-/// [`ServoLink::new`] rejects.
-pub fn open(
-    path: &str,
-    mode: Mode,
-    baud: u32,
-    write_timeout: Duration,
-    safe_positions: &[Command],
-) -> Result<ServoLink<Box<dyn serialport::SerialPort>>, Error> {
-    let (min, max) = match mode {
-        Mode::MiniSsc => (MINI_SSC_BAUD, MINI_SSC_BAUD),
-        Mode::Pololu => POLOLU_BAUD_RANGE,
-    };
-    if !(min..=max).contains(&baud) {
-        return Err(Error::BaudOutOfRange { baud, min, max });
+impl ServoLink<Box<dyn serialport::SerialPort>> {
+    /// Opens a real serial port for the board: 8N1, 9600 baud in Mini SSC II mode, `baud` in
+    /// Pololu mode (2000–40000), with a write timeout.
+    ///
+    /// # Errors
+    /// [`PololuError::BaudOutOfRange`] for a Pololu-mode baud outside 2000–40000 (or anything
+    /// but 9600 in Mini SSC mode), [`PololuError::Open`] if the port cannot be opened, and
+    /// whatever [`ServoLink::new`] rejects.
+    pub fn open(
+        path: &str,
+        protocol: Protocol,
+        baud: u32,
+        write_timeout: Duration,
+        safe_positions: &[ServoCommand],
+    ) -> Result<Self, PololuError> {
+        let (min, max) = match protocol {
+            Protocol::MiniSsc => (MINI_SSC_BAUD, MINI_SSC_BAUD),
+            Protocol::Pololu => POLOLU_BAUD_RANGE,
+        };
+        if !(min..=max).contains(&baud) {
+            return Err(PololuError::BaudOutOfRange { baud, min, max });
+        }
+        let port = serialport::new(path, baud)
+            .data_bits(serialport::DataBits::Eight)
+            .parity(serialport::Parity::None)
+            .stop_bits(serialport::StopBits::One)
+            .flow_control(serialport::FlowControl::None)
+            .timeout(write_timeout)
+            .open()
+            .map_err(|e| PololuError::Open {
+                path: path.to_owned(),
+                message: e.to_string(),
+            })?;
+        ServoLink::new(port, safe_positions)
     }
-    let port = serialport::new(path, baud)
-        .data_bits(serialport::DataBits::Eight)
-        .parity(serialport::Parity::None)
-        .stop_bits(serialport::StopBits::One)
-        .flow_control(serialport::FlowControl::None)
-        .timeout(write_timeout)
-        .open()
-        .map_err(|e| Error::Open {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })?;
-    ServoLink::new(port, safe_positions)
 }

@@ -3,14 +3,14 @@
 #![allow(clippy::float_cmp)]
 
 use mav_hal_pololu::{
-    Addressing, ChannelCalibration, Command, Direction, Error, MiniSscCommand, MiniSscRange,
-    MiniSscSpan, Mode, PololuCommand, ServoChannel, ServoLink, SimulatedBoard,
+    Addressing, ChannelCalibration, Direction, MiniSscCommand, MiniSscRange, MiniSscSpan,
+    PololuCommand, PololuError, Protocol, ServoChannel, ServoCommand, ServoLink, SimulatedBoard,
 };
 use serialport::{SerialPort, TTYPort};
 use std::io::{Read, Write};
 use std::time::Duration;
 
-fn bytes_of(cmds: &[Command]) -> Vec<u8> {
+fn bytes_of(cmds: &[ServoCommand]) -> Vec<u8> {
     cmds.iter()
         .flat_map(|c| c.encode().unwrap().as_bytes().to_vec())
         .collect()
@@ -18,9 +18,9 @@ fn bytes_of(cmds: &[Command]) -> Vec<u8> {
 
 #[test]
 fn val_pololu_forum_8_bit_pulse_arithmetic() {
-    // Pololu's Jan (protocols.md §1.4, source S16): range 15 → 7.5 µs per 8-bit step; with
+    // Pololu's Jan on the Pololu forum (README, "Sources"): range 15 → 7.5 µs per 8-bit step; with
     // neutral 1500 µs position 0 → 540 µs, position 4 → 570 µs (2430 µs reversed).
-    let mut b = SimulatedBoard::new(Mode::Pololu);
+    let mut b = SimulatedBoard::new(Protocol::Pololu);
     assert_eq!(b.pulse_us(0), None, "Pololu mode waits for a command");
     let cmds = [
         PololuCommand::SetPosition8 {
@@ -46,7 +46,7 @@ fn val_pololu_forum_8_bit_pulse_arithmetic() {
             position: 2000,
         },
     ];
-    let cmds: Vec<Command> = cmds.into_iter().map(Command::from).collect();
+    let cmds: Vec<ServoCommand> = cmds.into_iter().map(ServoCommand::from).collect();
     b.feed(0.0, &bytes_of(&cmds));
     assert!(b.fatal().is_none());
     assert_eq!(b.pulse_us(0), Some(570.0));
@@ -57,16 +57,16 @@ fn val_pololu_forum_8_bit_pulse_arithmetic() {
 
 #[test]
 fn analytic_mini_ssc_board_spans_banks_and_power_up() {
-    let mut b = SimulatedBoard::new(Mode::MiniSsc).with_bank(1);
-    // protocols.md §1.3: Mini SSC mode sets all servos to neutral at power-up.
+    let mut b = SimulatedBoard::new(Protocol::MiniSsc).with_bank(1);
+    // README, "Protocol facts": Mini SSC mode sets all servos to neutral at power-up.
     assert_eq!(b.pulse_us(5), Some(1500.0));
-    let cmds: Vec<Command> = [
+    let cmds: Vec<ServoCommand> = [
         MiniSscCommand::new(0x1A, 0xFE).unwrap(), // bank 1, wide, channel 2 → 2500 µs
         MiniSscCommand::new(0x13, 0x00).unwrap(), // bank 1, narrow, channel 3 → 1000 µs
         MiniSscCommand::new(0x02, 0x00).unwrap(), // bank 0: another board's
     ]
     .into_iter()
-    .map(Command::from)
+    .map(ServoCommand::from)
     .collect();
     b.feed(0.5, &bytes_of(&cmds));
     assert_eq!(b.pulse_us(2), Some(2500.0));
@@ -77,8 +77,8 @@ fn analytic_mini_ssc_board_spans_banks_and_power_up() {
 
 #[test]
 fn analytic_speed_ramps_at_50_us_per_s_per_unit() {
-    let mut b = SimulatedBoard::new(Mode::Pololu);
-    let set = |p: u16| -> Command {
+    let mut b = SimulatedBoard::new(Protocol::Pololu);
+    let set = |p: u16| -> ServoCommand {
         PololuCommand::SetPositionAbsolute {
             servo: 0,
             position: p,
@@ -97,7 +97,7 @@ fn analytic_speed_ramps_at_50_us_per_s_per_unit() {
             set(4000),
         ]),
     );
-    // speed 10 → 500 µs/s (protocols.md §1.4): 1500 → 2000 µs in 1 s.
+    // speed 10 → 500 µs/s (README, "Protocol facts"): 1500 → 2000 µs in 1 s.
     b.advance_to(0.5);
     assert!((b.pulse_us(0).unwrap() - 1750.0).abs() < 1e-9);
     b.advance_to(2.0);
@@ -106,13 +106,13 @@ fn analytic_speed_ramps_at_50_us_per_s_per_unit() {
 
 #[test]
 fn analytic_fatal_state_and_bank_after_power_cycle() {
-    let mut b = SimulatedBoard::new(Mode::Pololu);
+    let mut b = SimulatedBoard::new(Protocol::Pololu);
     b.feed(0.0, &[0x80, 0x02, 0x03]); // store bank 3
     assert_eq!(b.bank(), 0);
     b.feed(0.0, &[0x80, 0x01, 0x04, 0x00, 0x97, 0x38]); // data byte above 0x7F
     assert!(matches!(
         b.fatal(),
-        Some(Error::UnexpectedByte { byte: 0x97, .. })
+        Some(PololuError::UnexpectedByte { byte: 0x97, .. })
     ));
     b.feed(0.1, &[0x80, 0x01, 0x04, 0x18, 0x17, 0x38]);
     assert_eq!(b.pulse_us(0), None, "a fatal board ignores everything");
@@ -141,7 +141,7 @@ impl Write for FailingWriter {
 
 #[test]
 fn analytic_link_validates_first_and_goes_safe_on_loss() {
-    let neutral: Command = MiniSscCommand::new(8, 127).unwrap().into();
+    let neutral: ServoCommand = MiniSscCommand::new(8, 127).unwrap().into();
     let mut link = ServoLink::new(
         FailingWriter {
             fail: false,
@@ -151,12 +151,12 @@ fn analytic_link_validates_first_and_goes_safe_on_loss() {
     )
     .unwrap();
     // Invalid commands never reach the wire, not even part of a batch.
-    let bad: Command = PololuCommand::SetSpeed {
+    let bad: ServoCommand = PololuCommand::SetSpeed {
         servo: 0,
         speed: 200,
     }
     .into();
-    let good: Command = MiniSscCommand::new(8, 10).unwrap().into();
+    let good: ServoCommand = MiniSscCommand::new(8, 10).unwrap().into();
     assert!(link.send_all(&[good, bad]).is_err());
     assert_eq!(link.bytes_written(), 0);
     link.send(&good).unwrap();
@@ -176,13 +176,16 @@ fn analytic_link_validates_first_and_goes_safe_on_loss() {
     .unwrap();
     assert!(matches!(
         link.send(&good),
-        Err(Error::PortLost {
+        Err(PololuError::PortLost {
             kind: std::io::ErrorKind::BrokenPipe,
             safe_sent: "not sent"
         })
     ));
     assert!(link.is_lost());
-    assert!(matches!(link.send(&good), Err(Error::PortLost { .. })));
+    assert!(matches!(
+        link.send(&good),
+        Err(PololuError::PortLost { .. })
+    ));
     link.reattach(FailingWriter {
         fail: false,
         written: Vec::new(),
@@ -264,7 +267,7 @@ fn regress_pty_servo_sweep_arrives_byte_exact() {
     let received = reader.join().unwrap();
     drop(link);
 
-    let mut board = SimulatedBoard::new(Mode::MiniSsc);
+    let mut board = SimulatedBoard::new(Protocol::MiniSsc);
     for (k, chunk) in received.chunks(7).enumerate() {
         board.feed(k as f64 * 0.01, chunk);
     }
@@ -289,7 +292,7 @@ fn regress_pty_servo_sweep_arrives_byte_exact() {
     );
 }
 
-/// The real-port path: `transport::open` by device name (8N1, 9600 baud) on a pty slave; the
+/// The real-port path: `ServoLink::open` by device name (8N1, 9600 baud) on a pty slave; the
 /// master side reads what the board would receive.
 #[test]
 fn regress_open_by_path_on_a_pty() {
@@ -297,30 +300,30 @@ fn regress_open_by_path_on_a_pty() {
     let path = slave.name().expect("slave name");
     drop(slave);
     master.set_timeout(Duration::from_millis(300)).unwrap();
-    let neutral: Command = MiniSscCommand::new(8, 127).unwrap().into();
+    let neutral: ServoCommand = MiniSscCommand::new(8, 127).unwrap().into();
     assert!(matches!(
-        mav_hal_pololu::transport::open(
+        ServoLink::open(
             &path,
-            Mode::MiniSsc,
+            Protocol::MiniSsc,
             19_200,
             Duration::from_millis(100),
             &[neutral]
         ),
-        Err(Error::BaudOutOfRange { baud: 19_200, .. })
+        Err(PololuError::BaudOutOfRange { baud: 19_200, .. })
     ));
     assert!(matches!(
-        mav_hal_pololu::transport::open(
+        ServoLink::open(
             &path,
-            Mode::Pololu,
+            Protocol::Pololu,
             57_600,
             Duration::from_millis(100),
             &[]
         ),
-        Err(Error::BaudOutOfRange { max: 40_000, .. })
+        Err(PololuError::BaudOutOfRange { max: 40_000, .. })
     ));
-    let mut link = mav_hal_pololu::transport::open(
+    let mut link = ServoLink::open(
         &path,
-        Mode::MiniSsc,
+        Protocol::MiniSsc,
         9600,
         Duration::from_millis(100),
         &[neutral],

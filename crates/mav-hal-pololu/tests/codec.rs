@@ -4,14 +4,14 @@
 
 use mav_hal_pololu::calibration::{BOARD_MAX_US, BOARD_MIN_US};
 use mav_hal_pololu::{
-    Addressing, ChannelCalibration, Command, CommandDecoder, Direction, Error, MiniSscCommand,
-    MiniSscRange, MiniSscSpan, Mode, PololuCommand, PulseUs, ServoChannel,
+    Addressing, ChannelCalibration, CommandDecoder, Direction, MiniSscCommand, MiniSscRange,
+    MiniSscSpan, PololuCommand, PololuError, Protocol, PulseUs, ServoChannel, ServoCommand,
 };
 use proptest::prelude::*;
 
-fn out_of_range(r: Result<impl std::fmt::Debug, Error>, field: &str, value: u32) {
+fn out_of_range(r: Result<impl std::fmt::Debug, PololuError>, field: &str, value: u32) {
     match r {
-        Err(Error::OutOfRange {
+        Err(PololuError::OutOfRange {
             field: f, value: v, ..
         }) => {
             assert_eq!((f, v), (field, value));
@@ -22,7 +22,7 @@ fn out_of_range(r: Result<impl std::fmt::Debug, Error>, field: &str, value: u32)
 
 #[test]
 fn analytic_invalid_fields_never_encode() {
-    // protocols.md §1.3 / §1.6: 0xFF only as sync, position ≤ 254.
+    // README, "Protocol facts": 0xFF only as sync, position ≤ 254.
     out_of_range(MiniSscCommand::new(0, 255), "position", 255);
     out_of_range(MiniSscCommand::new(255, 0), "servo", 255);
     out_of_range(
@@ -119,7 +119,7 @@ fn analytic_invalid_fields_never_encode() {
         .is_ok()
     );
     // A short buffer is an error, not a panic.
-    let cmd: Command = P::SetPositionAbsolute {
+    let cmd: ServoCommand = P::SetPositionAbsolute {
         servo: 0,
         position: 3000,
     }
@@ -127,7 +127,7 @@ fn analytic_invalid_fields_never_encode() {
     let mut small = [0u8; 5];
     assert_eq!(
         cmd.encode_into(&mut small),
-        Err(Error::BufferTooSmall { needed: 6, got: 5 })
+        Err(PololuError::BufferTooSmall { needed: 6, got: 5 })
     );
     let mut big = [0u8; 8];
     assert_eq!(cmd.encode_into(&mut big), Ok(6));
@@ -135,7 +135,7 @@ fn analytic_invalid_fields_never_encode() {
 
 #[test]
 fn analytic_decoder_flags_what_the_board_would_reject() {
-    let mut d = CommandDecoder::new(Mode::Pololu);
+    let mut d = CommandDecoder::new(Protocol::Pololu);
     // Data byte with bit 7 set.
     let items: Vec<_> = [0x80, 0x01, 0x02, 0x00, 0xC0]
         .iter()
@@ -143,7 +143,7 @@ fn analytic_decoder_flags_what_the_board_would_reject() {
         .collect();
     assert!(matches!(
         items[..],
-        [Err(Error::UnexpectedByte {
+        [Err(PololuError::UnexpectedByte {
             byte: 0xC0,
             offset: 4,
             ..
@@ -156,14 +156,14 @@ fn analytic_decoder_flags_what_the_board_would_reject() {
         .collect();
     assert!(matches!(
         items[..],
-        [Err(Error::OutOfRange {
+        [Err(PololuError::OutOfRange {
             field: "position",
             value: 0,
             ..
         })]
     ));
     // Mini SSC: 0xFF as the position.
-    let mut m = CommandDecoder::new(Mode::MiniSsc);
+    let mut m = CommandDecoder::new(Protocol::MiniSsc);
     let items: Vec<_> = [0xFF, 0x00, 0xFF, 0x01, 0x7F]
         .iter()
         .filter_map(|&b| m.push(b))
@@ -188,7 +188,7 @@ fn analytic_calibration_maps_angle_to_pulse_and_clamps() {
     assert!((lo + 280.0 / 600.0).abs() < 1e-12 && (hi - 320.0 / 600.0).abs() < 1e-12);
     assert!(matches!(
         cal.pulse(f64::NAN),
-        Err(Error::NotFinite {
+        Err(PololuError::NotFinite {
             field: "angle_rad",
             ..
         })
@@ -200,27 +200,27 @@ fn analytic_invalid_calibrations_are_errors() {
     let d = Direction::Normal;
     assert!(matches!(
         ChannelCalibration::new(1500.0, 0.0, d, 1000.0, 2000.0),
-        Err(Error::InvalidGain { .. })
+        Err(PololuError::InvalidGain { .. })
     ));
     assert!(matches!(
         ChannelCalibration::new(1500.0, 600.0, d, 2000.0, 1000.0),
-        Err(Error::InvalidTravel { .. })
+        Err(PololuError::InvalidTravel { .. })
     ));
     assert!(matches!(
         ChannelCalibration::new(1500.0, 600.0, d, 200.0, 2000.0),
-        Err(Error::InvalidTravel { hw_min_us, .. }) if hw_min_us == BOARD_MIN_US
+        Err(PololuError::InvalidTravel { hw_min_us, .. }) if hw_min_us == BOARD_MIN_US
     ));
     assert!(matches!(
         ChannelCalibration::new(1500.0, 600.0, d, 1000.0, 2800.0),
-        Err(Error::InvalidTravel { hw_max_us, .. }) if hw_max_us == BOARD_MAX_US
+        Err(PololuError::InvalidTravel { hw_max_us, .. }) if hw_max_us == BOARD_MAX_US
     ));
     assert!(matches!(
         ChannelCalibration::new(2100.0, 600.0, d, 1000.0, 2000.0),
-        Err(Error::NeutralOutsideTravel { .. })
+        Err(PololuError::NeutralOutsideTravel { .. })
     ));
     assert!(matches!(
         ChannelCalibration::new(f64::NAN, 600.0, d, 1000.0, 2000.0),
-        Err(Error::NotFinite { .. })
+        Err(PololuError::NotFinite { .. })
     ));
     // Travel wider than the narrow Mini SSC span cannot be encoded.
     let wide_travel = ChannelCalibration::new(1500.0, 600.0, d, 800.0, 2200.0).unwrap();
@@ -231,11 +231,11 @@ fn analytic_invalid_calibrations_are_errors() {
     };
     assert!(matches!(
         ServoChannel::new(0, narrow, wide_travel),
-        Err(Error::PulseOutOfRange { .. })
+        Err(PololuError::PulseOutOfRange { .. })
     ));
     assert!(matches!(
         ServoChannel::new(8, Addressing::Pololu { bank: 0 }, wide_travel),
-        Err(Error::OutOfRange {
+        Err(PololuError::OutOfRange {
             field: "channel",
             ..
         })
@@ -310,9 +310,9 @@ proptest! {
             prop_assert!(p.as_bytes()[1..].iter().all(|&b| b <= 0x7F), "{:?}", p);
             bytes.extend_from_slice(p.as_bytes());
         }
-        let mut d = CommandDecoder::new(Mode::Pololu);
-        let got: Vec<Command> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
-        let want: Vec<Command> = cmds.into_iter().map(Command::from).collect();
+        let mut d = CommandDecoder::new(Protocol::Pololu);
+        let got: Vec<ServoCommand> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
+        let want: Vec<ServoCommand> = cmds.into_iter().map(ServoCommand::from).collect();
         prop_assert_eq!(got, want);
     }
 
@@ -320,7 +320,7 @@ proptest! {
     fn prop_mini_ssc_round_trip_only_sync_is_ff(
         cmds in prop::collection::vec((0u8..=254, 0u8..=254), 1..30)
     ) {
-        let cmds: Vec<Command> = cmds.iter().map(|&(s, p)| MiniSscCommand::new(s, p).unwrap().into()).collect();
+        let cmds: Vec<ServoCommand> = cmds.iter().map(|&(s, p)| MiniSscCommand::new(s, p).unwrap().into()).collect();
         let mut bytes = Vec::new();
         for c in &cmds {
             let p = c.encode().unwrap();
@@ -328,14 +328,14 @@ proptest! {
             prop_assert!(p.as_bytes()[1..].iter().all(|&b| b != 0xFF));
             bytes.extend_from_slice(p.as_bytes());
         }
-        let mut d = CommandDecoder::new(Mode::MiniSsc);
-        let got: Vec<Command> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
+        let mut d = CommandDecoder::new(Protocol::MiniSsc);
+        let got: Vec<ServoCommand> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
         prop_assert_eq!(got, cmds);
     }
 
     #[test]
     fn prop_board_decoder_never_panics(bytes in prop::collection::vec(any::<u8>(), 0..500)) {
-        for mode in [Mode::MiniSsc, Mode::Pololu] {
+        for mode in [Protocol::MiniSsc, Protocol::Pololu] {
             let mut d = CommandDecoder::new(mode);
             for &b in &bytes {
                 if let Some(Ok(c)) = d.push(b) {

@@ -1,10 +1,12 @@
-//! Byte-exact checks of every worked example in protocols.md §1.3 (Mini SSC II) and §1.7
-//! (Pololu mode) (shared/reference/protocols.md). The bytes are re-declared here, not taken
-//! from the driver, and each is also decoded back by the board-side decoder.
+//! Byte-exact checks of every worked example in the crate README ("Worked examples": Mini
+//! SSC II and Pololu mode). The bytes are re-declared here, not taken from the driver, and
+//! each is also decoded back by the board-side decoder.
 
-use mav_hal_pololu::{Command, CommandDecoder, MiniSscCommand, MiniSscRange, Mode, PololuCommand};
+use mav_hal_pololu::{
+    CommandDecoder, MiniSscCommand, MiniSscRange, PololuCommand, Protocol, ServoCommand,
+};
 
-fn decode(mode: Mode, bytes: &[u8]) -> Vec<Command> {
+fn decode(mode: Protocol, bytes: &[u8]) -> Vec<ServoCommand> {
     let mut d = CommandDecoder::new(mode);
     bytes
         .iter()
@@ -13,9 +15,9 @@ fn decode(mode: Mode, bytes: &[u8]) -> Vec<Command> {
         .collect()
 }
 
-fn check(cmd: Command, expected: &[u8]) {
+fn check(cmd: ServoCommand, expected: &[u8]) {
     assert_eq!(cmd.encode().unwrap().as_bytes(), expected, "{cmd:?}");
-    assert_eq!(decode(cmd.mode(), expected), [cmd]);
+    assert_eq!(decode(cmd.protocol(), expected), [cmd]);
 }
 
 #[test]
@@ -160,7 +162,7 @@ fn val_protocols_md_1_7_pololu_examples() {
 
 #[test]
 fn val_protocols_md_1_8_command_sizes() {
-    // protocols.md §1.8: 5 bytes for cmds 0–2, 6 for cmds 3–5, 3 for the bank command.
+    // docs/model.md#i19: 5 bytes for cmds 0–2, 6 for cmds 3–5, 3 for the bank command.
     let sizes: Vec<usize> = [
         PololuCommand::SetParameters {
             servo: 0,

@@ -3,16 +3,16 @@
 //! (usually a `mav-trim` trim point).
 //!
 //! ```text
-//! qbar = rho V^2 / 2 and U_e = V (the thesis's convention, reference b; it is also the V of
+//! qbar = rho V^2 / 2 and U_e = V (the thesis's convention, docs/model.md#parameters; also the V of
 //! the model's rate incidences q l_HT / V, r l_VT / V)
 //! wing-body C_L, C_D, C_m and their alpha slopes: the model's curves and their analytic
 //!   slopes at alpha_e; C_y,beta, C_l,beta, C_n,beta: the slopes at beta_e
 //! tail: C_L,HT, dC_L,HT/d delta, dC_D,HT/d delta, dC_m,HT/d delta at delta_HT of the point
 //!   (no HT moment curve: dC_m/d delta = -l_HT/b dC_L/d delta); D_t = C_D,HT + C_D,VT + C_D,S
 //! stators: dC_l,S/d delta at delta_S
-//! N_d: TailFactor::ThesisTables = 1.52361 (every printed derivative, reference b)
+//! N_d: TailFactor::ThesisTables = 1.52361 (every printed derivative, docs/model.md#parameters)
 //!      TailFactor::Consistent   = n^2 = q_t / qbar of the point's duct flow (2.2182 at the
-//!                                 thesis level trim; reference c.1 item 2)
+//!                                 thesis level trim; docs/model.md#i2)
 //! ```
 //! The formulas have a single tail slope (HT lift = VT side force, eqs 3.4/3.7) and treat the
 //! vertical tail's yaw moment as `-l_VT F_y`: a model whose VT slope differs from its HT slope
@@ -27,14 +27,14 @@ use mav_trim::TrimPoint;
 use crate::error::{LinearError, Result, finite, positive};
 use crate::formulas::DerivativeInputs;
 
-/// The tail/stator dynamic-pressure factor `N_d` of the printed derivatives (reference b,
-/// `derivative_evaluation`; inferred, it equals |C_y,beta| to 5 digits).
+/// The tail/stator dynamic-pressure factor `N_d` of the printed derivatives (inferred; it
+/// equals |C_y,beta| to 5 digits; docs/model.md, "Reconstructed parameters" and I2).
 pub const THESIS_TABLES_TAIL_FACTOR: f64 = 1.52361;
 
 /// Which tail/stator dynamic-pressure factor the derivative formulas use.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum TailFactor {
-    /// `N_d = 1.52361`, as every derivative of the thesis's tables (reference c.1 item 2).
+    /// `N_d = 1.52361`, as every derivative of the thesis's tables (docs/model.md#i2).
     ThesisTables,
     /// `N_d = n^2 = q_t / qbar` of the operating point's duct flow: consistent with the trim
     /// and with the nonlinear model (2.2182 at the thesis level trim).

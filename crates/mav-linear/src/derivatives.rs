@@ -1,8 +1,9 @@
 //! Named stability and control derivatives, the axes they are expressed in, and the
 //! stability <-> body transformation (thesis eqs 4.7-4.23).
 //!
-//! Conventions (thesis a.4): forces are divided by the mass, moments by the moment of inertia
-//! of their own axis; `w` derivatives are per (m/s) of `w` (`X_w = X_alpha / U_e`, eq 4.11).
+//! Conventions (thesis eqs 4.1-4.6): forces are divided by the mass, moments by the moment of
+//! inertia of their own axis; `w` derivatives are per (m/s) of `w` (`X_w = X_alpha / U_e`,
+//! eq 4.11).
 //!
 //! ```text
 //! stability -> body (rotation by alpha_e about y, eqs 4.7-4.8, 4.16-4.17):
@@ -13,7 +14,7 @@
 //!   M_q, M_d unchanged
 //! ```
 //! The thesis's Table 4.2 prints `M_u,b = -0.0758`, which equals `X_w,s sin alpha_e`; the
-//! exact rotation gives `+1.1492` (reference c.1 item 1). [`MuConvention`] selects either.
+//! exact rotation gives `+1.1492` (docs/model.md#i1). [`MuConvention`] selects either.
 //!
 //! The axes are types: a stability-axis table cannot be passed where a body-axis one is
 //! expected.
@@ -136,7 +137,7 @@ pub struct LateralDerivatives {
     pub n_delta_s: f64,
 }
 
-/// How `M_u` is carried from stability to body axes (reference c.1 item 1).
+/// How `M_u` is carried from stability to body axes (docs/model.md#i1).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum MuConvention {
     /// The exact rotation, eq 4.23: `M_u,b = M_u,s c - M_w,s s` (+1.1492 for the thesis MAV).
@@ -255,7 +256,7 @@ impl Axes<Body, LongitudinalDerivatives> {
     }
 }
 
-/// The reference (trim) condition the linear models are built about (thesis a.8).
+/// The reference (trim) condition the linear models are built about (thesis eqs 4.37, 4.38).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceCondition {
     /// Reference airspeed `V` (m/s) (the `V beta'` term and `h' = V theta - w`).
@@ -268,7 +269,7 @@ pub struct ReferenceCondition {
     pub theta_e_rad: f64,
     /// Gravity (m/s^2).
     pub g_mps2: f64,
-    /// Product of inertia ratio `I_xz / I_xx` (0 in the thesis model, reference b).
+    /// Product of inertia ratio `I_xz / I_xx` (0 in the thesis model, docs/model.md#parameters).
     pub ixz_over_ixx: f64,
     /// Product of inertia ratio `I_xz / I_zz`.
     pub ixz_over_izz: f64,
@@ -276,7 +277,7 @@ pub struct ReferenceCondition {
 
 impl ReferenceCondition {
     /// Level flight at airspeed `V` and angle of attack `alpha_e`: `U_e = V cos alpha_e`,
-    /// `W_e = V sin alpha_e`, `Theta_e = alpha_e`, `I_xz = 0` (thesis a.8, reproduces 4.42).
+    /// `W_e = V sin alpha_e`, `Theta_e = alpha_e`, `I_xz = 0` (inferred: reproduces eq 4.42).
     ///
     /// # Errors
     /// [`crate::LinearError::InvalidParameter`] if `V <= 0` or `g <= 0`,

@@ -1,6 +1,6 @@
 //! The thesis's analytic stability and control derivatives (Table 4.1, App. C1.1,
 //! eqs 4.24-4.36) as functions of plain aerodynamic inputs, so that any aero model can feed
-//! them (reference a.6, a.7).
+//! them (docs/model.md#derivatives).
 //!
 //! ```text
 //! c = cos a_e, s = sin a_e, k = qS/(m U_e), rho = 2 qbar / U_e^2
@@ -26,7 +26,7 @@
 //! Y_dVT = C_La,VT N_d qS/m      N_dVT = -C_La,VT N_d qS l_VT/Izz      L_dS = C_ldS N_d qSb/Ixx
 //! ```
 //! `N_d` is the tail/stator dynamic-pressure factor. The thesis uses `N_d = 1.52361` in every
-//! derivative although its trims use `n^2 = 2.218` (reference c.1 item 2); the caller chooses.
+//! derivative although its trims use `n^2 = 2.218` (docs/model.md#i2); the caller chooses.
 
 use crate::derivatives::{Axes, Body, LateralDerivatives, LongitudinalDerivatives, Stability};
 use crate::error::{Result, finite, positive};

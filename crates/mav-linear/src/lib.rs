@@ -11,8 +11,6 @@ pub mod models;
 pub mod modes;
 #[cfg(feature = "nonlinear")]
 pub mod nonlinear;
-#[cfg(feature = "plot")]
-pub mod plot;
 pub mod quality;
 pub mod root_locus;
 mod small;
@@ -30,6 +28,6 @@ pub use derivatives::{
 pub use error::{LinearError, Result};
 pub use formulas::DerivativeInputs;
 pub use linalg::C64;
-pub use modes::{Mode, ModeKind, Modes, lateral_modes, longitudinal_modes};
+pub use modes::{DynamicMode, ModeKind, Modes, lateral_modes, longitudinal_modes};
 pub use state_space::{Eigen, StateSpace};
 pub use tf::{BodePoint, TransferFunction};

@@ -1,4 +1,5 @@
-//! The thesis's decoupled linear models (eqs 4.37, 4.38; reference a.8) as state space.
+//! The thesis's decoupled linear models (eqs 4.37, 4.38; docs/model.md#linear-models) as state
+//! space.
 //!
 //! ```text
 //! Longitudinal, x = [u, w, q, theta (, h)], u = [delta_HT]:

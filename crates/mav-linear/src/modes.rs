@@ -51,7 +51,7 @@ pub enum ModeKind {
 
 /// One mode: an eigenvalue (upper half plane for a pair) and its eigenvector.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Mode {
+pub struct DynamicMode {
     /// The mode's identity.
     pub kind: ModeKind,
     /// Eigenvalue (for a complex pair, the member with positive imaginary part).
@@ -61,7 +61,7 @@ pub struct Mode {
     pub eigenvector: Vec<C64>,
 }
 
-impl Mode {
+impl DynamicMode {
     /// `true` for a complex pair.
     pub fn is_oscillatory(&self) -> bool {
         self.eigenvalue.im != 0.0
@@ -100,16 +100,16 @@ impl Mode {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Modes {
     /// The modes (a complex pair appears once; two real roots of one mode appear twice).
-    pub modes: Vec<Mode>,
+    pub modes: Vec<DynamicMode>,
 }
 
 impl Modes {
     /// The first mode of a kind.
-    pub fn get(&self, kind: ModeKind) -> Option<&Mode> {
+    pub fn get(&self, kind: ModeKind) -> Option<&DynamicMode> {
         self.modes.iter().find(|m| m.kind == kind)
     }
     /// All modes of a kind.
-    pub fn all(&self, kind: ModeKind) -> impl Iterator<Item = &Mode> {
+    pub fn all(&self, kind: ModeKind) -> impl Iterator<Item = &DynamicMode> {
         self.modes.iter().filter(move |m| m.kind == kind)
     }
 }
@@ -158,7 +158,7 @@ pub fn longitudinal_modes(sys: &StateSpace) -> Result<Modes> {
         zero.push(rest.remove(0));
     }
     for &k in &zero {
-        modes.push(Mode {
+        modes.push(DynamicMode {
             kind: ModeKind::Altitude,
             eigenvalue: e.values[k],
             eigenvector: column(&e, k),
@@ -168,7 +168,7 @@ pub fn longitudinal_modes(sys: &StateSpace) -> Result<Modes> {
     let (ph, sp) = rest.split_at(rest.len().min(2));
     for (kind, set) in [(ModeKind::ShortPeriod, sp), (ModeKind::Phugoid, ph)] {
         for k in representatives(&e, set) {
-            modes.push(Mode {
+            modes.push(DynamicMode {
                 kind,
                 eigenvalue: e.values[k],
                 eigenvector: column(&e, k),
@@ -201,7 +201,7 @@ pub fn lateral_modes(sys: &StateSpace) -> Result<Modes> {
         zero.push(rest.remove(0));
     }
     let mut modes = Vec::new();
-    let mk = |kind, k: usize| Mode {
+    let mk = |kind, k: usize| DynamicMode {
         kind,
         eigenvalue: e.values[k],
         eigenvector: column(&e, k),

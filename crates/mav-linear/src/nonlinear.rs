@@ -1,6 +1,6 @@
 //! Numerical linearisation of a nonlinear 6-DOF model of `mav-dynamics` about an operating
 //! point (usually a `mav-trim` trim point), to the full state space and to the decoupled
-//! longitudinal and lateral-directional models of eqs 4.37 / 4.38 (reference a.8).
+//! longitudinal and lateral-directional models of eqs 4.37 / 4.38.
 //!
 //! ```text
 //! minimal state (12)  x = [u, v, w, p, q, r, phi, theta, psi, north, east, h]

@@ -8,7 +8,7 @@
 //! real-axis break-away / break-in points: dK/ds = 0 with K(s) = -D(s)/N(s)
 //!     D'(s) N(s) - D(s) N'(s) = 0,  s real,  K(s) > 0
 //! ```
-//! The thesis's convention (reference a.10): the servo and amplifier block is
+//! The thesis's convention (ch.4 §7; docs/model.md#control): the servo and amplifier block is
 //! `G_c = K_a/(s + 10)` (eq 4.58), `K_a > 0`, and because the plant gain is negative the loop
 //! is `1 + G_c(s)(-G(s)) = 0`, i.e. `L(s) = -G(s)/(s + 10)` with `K = K_a`
 //! ([`thesis_loop`]).
@@ -85,7 +85,7 @@ impl RootLocus {
 }
 
 /// The thesis's loop: `L(s) = -G(s) / (s + 10)`, so that `1 + K_a L = 1 + G_c (-G)` with
-/// `G_c = K_a/(s + 10)` (eq 4.58, reference a.10).
+/// `G_c = K_a/(s + 10)` (eq 4.58; docs/model.md#control).
 pub fn thesis_loop(plant: &TransferFunction) -> TransferFunction {
     let servo = TransferFunction::raw(1.0, Vec::new(), vec![C64::new(-10.0, 0.0)]);
     plant.negate().series(&servo)

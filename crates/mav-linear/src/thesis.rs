@@ -3,7 +3,8 @@
 //! Source: Nguyen H. Q., *Dynamic analysis, modeling and control of a versatile micro air
 //! vehicle*, M.Eng. thesis, NTU 2010, doi:10.32657/10356/35485. Equation and table numbers
 //! are the thesis's own. Values marked *inferred* were fitted to the thesis's numbers by the
-//! project's reconstruction (see `docs/validation.md`); the thesis does not state them.
+//! project's reconstruction (`docs/model.md`, "Reconstructed parameters"); the thesis does
+//! not state them.
 
 use crate::derivatives::{
     Axes, Body, LateralDerivatives, LongitudinalDerivatives, MuConvention, ReferenceCondition,
@@ -18,7 +19,7 @@ pub const ALPHA_E_RAD: f64 = 0.1677;
 /// Gravity (m/s^2) (thesis ch.3 sec.2.1).
 pub const G_MPS2: f64 = 9.81;
 /// Corrected body-axis `M_u` (rad/(s m)): `-M_w,s sin(alpha_e)` from the printed App. C1.1
-/// values (reference c.1 item 1; the thesis prints -0.0758).
+/// values (docs/model.md#i1; the thesis prints -0.0758).
 pub const M_U_CORRECTED: f64 = 1.14924;
 
 /// App. C1.1: longitudinal derivatives in stability axes as printed (`M_u = 0`).
@@ -41,7 +42,7 @@ pub fn c1_1() -> Axes<Stability, LongitudinalDerivatives> {
 
 /// Table 4.2: body-axis longitudinal derivatives, the values of the thesis's linear model.
 /// `MuConvention::AsPrinted` gives the printed `M_u = -0.0758`, `Corrected` gives
-/// [`M_U_CORRECTED`] (reference c.1 item 1).
+/// [`M_U_CORRECTED`] (docs/model.md#i1).
 pub fn table_4_2(mu: MuConvention) -> Axes<Body, LongitudinalDerivatives> {
     Axes::new(LongitudinalDerivatives {
         x_u: -0.3765,
@@ -100,8 +101,8 @@ pub fn reference_condition() -> ReferenceCondition {
     }
 }
 
-/// The inputs that reproduce App. C1.1 and Tables 4.2/4.3 "as printed" (reference b,
-/// `derivative_evaluation`, all inferred): `N_d = 1.52361`, `delta_HT = -0.0496`,
+/// The inputs that reproduce App. C1.1 and Tables 4.2/4.3 "as printed" (all inferred;
+/// docs/model.md, "Reconstructed parameters"): `N_d = 1.52361`, `delta_HT = -0.0496`,
 /// `D_t = 0.067693`, `U_e = 15`, `C_n,beta = 0.00805`, m = 0.4587 kg,
 /// `I = (0.00154, 0.0044, 0.00569)` kg m^2, `l_HT = 0.2579` m, `l_VT = 0.2503` m,
 /// `J = 4.98e-4` m^4, `C_y,beta = -1.52361`; wing-body coefficients from eqs 3.1-3.3 at alpha_e = 0.1677.

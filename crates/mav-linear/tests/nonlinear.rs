@@ -35,7 +35,7 @@ use mav_linear::{
     Axes, LateralDerivatives, LongitudinalDerivatives, ModeKind, MuConvention, longitudinal_modes,
     thesis,
 };
-use mav_trim::{Condition, TrimOptions, TrimPoint, trim};
+use mav_trim::{TrimCondition, TrimOptions, TrimPoint, trim};
 use proptest::prelude::*;
 
 type Craft = Aircraft<ComponentBuildUp, Calm, ConstantDensity>;
@@ -48,7 +48,7 @@ fn aircraft() -> Craft {
 fn trimmed(ac: &Craft, v: f64, climb: f64) -> TrimPoint {
     trim(
         ac,
-        &Condition::climb(v, 100.0, climb),
+        &TrimCondition::climb(v, 100.0, climb),
         &TrimOptions::default(),
     )
     .unwrap()
@@ -357,7 +357,7 @@ fn regress_lateral_linearisation_equals_the_cut_of_the_full_one() {
 /// The longitudinal eigenvalues of our model (numerical linearisation, and the analytic
 /// Consistent derivatives) beside the thesis-table model (Table 4.2, M_u as printed; eq 4.42).
 /// They are not equal: ours uses n^2 = 2.218 where the thesis tables used N_d = 1.52361
-/// (reference c.1 item 2) and keeps the terms the formulas neglect. What must hold: the same
+/// (docs/model.md#i2) and keeps the terms the formulas neglect. What must hold: the same
 /// modes exist, the short period is stable and faster with the larger tail factor, and the
 /// analytic Consistent model with the named terms added has the numerical model's poles.
 #[test]
@@ -433,9 +433,9 @@ fn analytic_longitudinal_eigenvalues_ours_vs_thesis_tables() {
 /// `TailFactor::ThesisTables` from our aero model at our 15 m/s level trim against the printed
 /// App. C1.1 / Table 4.3: the derivatives that depend only on N_d, the geometry, mass and the
 /// wing-body fits come out within one unit of the last printed digit (C1.1) or 1 % (Table 4.3,
-/// reference c.2). The others differ because the thesis evaluated them at another point
+/// docs/model.md#tolerances). The others differ because the thesis evaluated them at another point
 /// (delta_HT -0.0496 vs our -0.0520, D_t 0.0677 vs 0.0570, C_n,beta 0.00805 vs the cubic's
-/// 0.0153; reference c.1 items 3, 7); they are printed, not asserted.
+/// 0.0153; docs/model.md#i3, #i7); they are printed, not asserted.
 #[test]
 fn val_thesis_tables_option_from_our_aero_model() {
     let ac = aircraft();

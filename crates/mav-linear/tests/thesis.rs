@@ -1,6 +1,6 @@
 //! `val_thesis_*`: chapter 4 of Nguyen H. Q., M.Eng. thesis, NTU 2010. Each expected number
-//! is re-declared here beside its equation/table; the tolerances and their reasons follow the
-//! project's reference (c.2) and docs/validation.md.
+//! is re-declared here beside its equation/table; the tolerances and their reasons are those of
+//! docs/model.md, "Tolerances"; docs/validation.md lists ours beside the thesis's.
 
 use mav_linear::models::{LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model};
 use mav_linear::root_locus::{imaginary_axis_crossings, real_axis_break_points, thesis_loop};
@@ -111,8 +111,8 @@ fn val_thesis_eq_4_42_longitudinal_poles() {
 #[test]
 fn val_thesis_eq_4_44_longitudinal_modes() {
     // eq 4.44: zeta_sp 0.378, omega_sp 10.7521; zeta_ph 0.3117, omega_ph 0.5553
-    // tolerance 2e-4 relative (reference c.2: "longitudinal poles 4.42, modes 4.44 ... 2e-4
-    // relative", reproduced to 1e-5), zeta_sp included although it is printed with 3 figures:
+    // tolerance 2e-4 relative (docs/model.md, "Tolerances": eq 4.42 poles, eq 4.44 modes;
+    // reproduced to 1e-5), zeta_sp included although it is printed with 3 figures:
     // ours 0.378054 is 1.4e-4 from 0.378, so the rounding of the printed value does not bite
     let m = longitudinal_modes(&lon(false)).unwrap();
     let sp = m.get(ModeKind::ShortPeriod).unwrap();
@@ -129,7 +129,7 @@ fn val_thesis_eq_4_44_longitudinal_modes() {
 fn val_thesis_eq_4_62_altitude_transfer_function() {
     // eq 4.62: h/dHT = (8.7465 s^3 - 52.752 s^2 - 14610.1215 s - 4355.1375)
     //                / (s^5 + 8.4759 s^4 + 118.7294 s^3 + 42.5313 s^2 + 35.6487 s)
-    // tolerance 3e-4 relative per coefficient (reference c.2; reproduced to 1.4e-4)
+    // tolerance 3e-4 relative per coefficient (docs/model.md#tolerances; reproduced to 1.4e-4)
     let sys = lon(true);
     let tf = sys.transfer_function_by_label("delta_ht", "h").unwrap();
     let num = tf.numerator();
@@ -162,7 +162,7 @@ fn pair(tf: &TransferFunction) -> C64 {
 #[test]
 fn val_thesis_eqs_4_45_to_4_47_factored_transfer_functions() {
     // tolerance: 0.5 % relative (2-3 printed figures), abs 0.005 for zeros below 1
-    // (reference c.2; the u zero 1131.85 is reproduced as 1127.36, 0.40 %)
+    // (docs/model.md#tolerances; the u zero 1131.85 is reproduced as 1127.36, 0.40 %: #i13)
     let sys = lon(false);
     let zero_ok = |what: &str, got: f64, want: f64| {
         if want.abs() < 1.0 {
@@ -196,7 +196,7 @@ fn val_thesis_eqs_4_45_to_4_47_factored_transfer_functions() {
 #[test]
 fn val_thesis_eq_4_56_pitch_transfer_function() {
     // eq 4.56 differs from Table 4.2's characteristic polynomial by up to 1.52 % (s^0):
-    // a thesis inconsistency (docs/validation.md); tolerance 2 % per coefficient
+    // a thesis inconsistency (docs/model.md#i5); tolerance 2 % per coefficient
     let tf = lon(false)
         .transfer_function_by_label("delta_ht", "theta")
         .unwrap();
@@ -215,7 +215,8 @@ fn val_thesis_eq_4_56_pitch_transfer_function() {
 #[test]
 fn val_thesis_eq_4_48_lateral_poles() {
     // eq 4.48: Dutch roll -2.7156 +- 2.4513i (1 %), roll -15.0177, spiral -0.225 (0.2 %),
-    // heading 0. Tolerances: reference c.2 (Table 4.3 is not exactly consistent, c.1 item 6)
+    // heading 0. Tolerances: docs/model.md#tolerances (the lateral results do not quite
+    // follow from Table 4.3: docs/model.md#i6)
     let m = lateral_modes(&lat()).unwrap();
     let dr = m.get(ModeKind::DutchRoll).unwrap().eigenvalue;
     assert_rel("DR re", dr.re, -2.7156, 0.01);
@@ -238,7 +239,7 @@ fn val_thesis_eq_4_48_lateral_poles() {
 #[test]
 fn val_thesis_eq_4_52_lateral_modes() {
     // eq 4.52: zeta_dr 0.7423 (1 %), omega_dr 3.6583 (0.5 %), T_s 4.44 s (0.5 %),
-    // T_r 0.0666 s (0.2 %); T = -1/s. Tolerances: reference c.2
+    // T_r 0.0666 s (0.2 %); T = -1/s. Tolerances: docs/model.md#tolerances
     let m = lateral_modes(&lat()).unwrap();
     let dr = m.get(ModeKind::DutchRoll).unwrap();
     assert_rel("zeta_dr", dr.damping_ratio(), 0.7423, 0.01);
@@ -259,8 +260,9 @@ fn val_thesis_eq_4_52_lateral_modes() {
 
 #[test]
 fn val_thesis_eqs_4_53_to_4_55_lateral_transfer_functions() {
-    // gains 1.5 %, zeros 1 % (abs 0.01 below 1): reference c.2; phi/dS gain is 1.22 % off
-    // (c.1 item 6). The heading pole at 0 cancels in 4.53 and 4.55 as the thesis prints them.
+    // gains 1.5 %, zeros 1 % (abs 0.01 below 1): docs/model.md#tolerances; phi/dS gain is
+    // 1.22 % off (docs/model.md#i6). The heading pole at 0 cancels in 4.53 and 4.55 as the
+    // thesis prints them.
     let sys = lat();
     let zero_ok = |what: &str, got: f64, want: f64| {
         if want.abs() < 1.0 {
@@ -321,7 +323,8 @@ fn val_thesis_root_locus_pitch_loop() {
     assert_rel("K_a short-period crossing", cross[0].gain, 6.5, 0.02);
     let brk = real_axis_break_points(&l).unwrap();
     assert_rel("K_a phugoid on real axis", brk[0].gain, 2.5, 0.15);
-    // the same from Table 4.2 directly (c.1 item 5: the gains are insensitive to 4.56's error)
+    // the same from Table 4.2 directly (docs/model.md#i5: the gains are insensitive to 4.56's
+    // error)
     let g2 = lon(false)
         .transfer_function_by_label("delta_ht", "theta")
         .unwrap();
@@ -366,9 +369,9 @@ const U4: f64 = 1e-4;
 #[test]
 fn val_thesis_app_c1_1_and_table_4_2_from_formulas() {
     // App. C1.1 (stability axes) and Table 4.2 (body axes, M_u as printed) from the
-    // "derivative_evaluation" inputs; tolerance one unit in the last printed digit, except
-    // X_q (printed with 2-3 figures: 5e-5 abs, reference c.2) and M_d (printed with 7 figures,
-    // determined by N_d = 1.52361 (6 figures) and I_yy: 1e-5 relative)
+    // derivative-evaluation inputs (docs/model.md#parameters); tolerance one unit in the last
+    // printed digit, except X_q (printed with 2-3 figures: 5e-5 abs, docs/model.md#tolerances)
+    // and M_d (7 figures, determined by N_d = 1.52361 (6 figures) and I_yy: 1e-5 relative)
     let inp = thesis::derivative_inputs_printed();
     let s = inp.longitudinal().unwrap();
     let d = s.get();
@@ -409,7 +412,7 @@ fn val_thesis_app_c1_1_and_table_4_2_from_formulas() {
     ] {
         assert_abs(name, got, want, tol);
     }
-    // corrected M_u: eq 4.23 gives +1.1492 (reference c.1 item 1)
+    // corrected M_u: eq 4.23 gives +1.1492 (docs/model.md#i1)
     let c = s
         .to_body(thesis::ALPHA_E_RAD, MuConvention::Corrected)
         .unwrap();
@@ -419,7 +422,7 @@ fn val_thesis_app_c1_1_and_table_4_2_from_formulas() {
 #[test]
 fn val_thesis_table_4_2_from_printed_c1_1_rotation() {
     // Table 4.2 X and Z entries from the printed C1.1 values by eqs 4.21-4.23: 1.5 units in
-    // the last digit (the inputs are rounded; reference c.2)
+    // the last digit (the inputs are rounded; docs/model.md#tolerances)
     let b = thesis::c1_1()
         .to_body(thesis::ALPHA_E_RAD, MuConvention::AsPrinted)
         .unwrap();
@@ -442,8 +445,8 @@ fn val_thesis_table_4_2_from_printed_c1_1_rotation() {
 
 #[test]
 fn val_thesis_table_4_3_from_formulas() {
-    // Table 4.3 from eqs 4.24-4.36 and the "derivative_evaluation" inputs: 1 % relative
-    // (Table 4.3 is not exactly consistent with one parameter set: c.1 item 7), except Y_b,
+    // Table 4.3 from eqs 4.24-4.36 and the derivative-evaluation inputs: 1 % relative
+    // (Table 4.3 is not exactly consistent with one parameter set: docs/model.md#i7), except Y_b,
     // Y_dVT (one unit in the last digit) and L_dS (7 printed figures set by N_d and I_xx:
     // 1e-5 relative)
     let l = thesis::derivative_inputs_printed().lateral().unwrap();
@@ -468,7 +471,7 @@ fn val_thesis_table_4_3_from_formulas() {
 
 #[test]
 fn val_thesis_corrected_m_u_modes() {
-    // reference c.1 item 1: with M_u = +1.1492 the short period is -3.9877 +- 10.0585i and the
+    // docs/model.md#i1: with M_u = +1.1492 the short period is -3.9877 +- 10.0585i and the
     // phugoid -0.2502 +- 0.8092i (4 figures: 2e-4 relative, 5e-4 for the 4-digit phugoid re)
     let sys = longitudinal_model(
         &thesis::table_4_2(MuConvention::Corrected),
@@ -489,7 +492,7 @@ fn val_thesis_corrected_m_u_modes() {
 fn val_thesis_tables_4_5_4_6_this_mav_row() {
     // Tables 4.5/4.6, "this MAV" (2 decimals): omega_sp 10.75, zeta_sp 0.38, omega_ph 0.56,
     // zeta_ph 0.31, omega_dr 3.66, zeta_dr 0.74, T_s 4.44, T_r 0.07. Tolerance: half a unit of
-    // the last printed digit (0.005 abs), except T_s (1 %: our 4.448 vs 4.44, c.1 item 6)
+    // the last printed digit (0.005 abs), except T_s (1 %: our 4.448 vs 4.44, docs/model.md#i6)
     let lm = longitudinal_modes(&lon(false)).unwrap();
     let am = lateral_modes(&lat()).unwrap();
     let sp = lm.get(ModeKind::ShortPeriod).unwrap();

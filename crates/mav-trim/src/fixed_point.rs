@@ -10,7 +10,7 @@
 //! T_{k+1} = 10.4738 [n^2 D (1 - a^2/2) + (2.3422 a^2 - 0.0787 a + 0.034) + 0.2514 d_HT n^2 a] / (1 - a^2/2)  (3.35)
 //! ```
 //! The constants are the thesis's printed ones (qbar S = 10.4738, mg/qbar S = 0.4296,
-//! d_S = 0.0888 inside the drag; reference c.1 item 4).
+//! d_S = 0.0888 inside the drag; docs/model.md#i4).
 
 use crate::TrimError;
 

@@ -2,9 +2,11 @@
 
 mod fixed_point;
 mod solver;
+mod wind;
 
 pub use fixed_point::{FixedPointOptions, FixedPointReport, thesis_fixed_point};
 pub use solver::{
-    Condition, LateralConstraint, RESIDUAL_NAMES, TrimError, TrimLimits, TrimOptions, TrimPoint,
+    TrimCondition, LateralConstraint, RESIDUAL_NAMES, TrimError, TrimLimits, TrimOptions, TrimPoint,
     TrimReport, UNKNOWN_NAMES, trim,
 };
+pub use wind::{trim_in_wind, trimmed_in_wind, trimmed_in_wind_on_course};

@@ -43,7 +43,7 @@ pub const RESIDUAL_NAMES: [&str; 8] = [
 
 /// The flight condition to trim for.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Condition {
+pub struct TrimCondition {
     /// Airspeed, m/s.
     pub airspeed_mps: f64,
     /// Altitude, m.
@@ -54,10 +54,10 @@ pub struct Condition {
     pub turn_rate_radps: f64,
 }
 
-impl Condition {
+impl TrimCondition {
     /// Straight and level flight.
     pub fn level(airspeed_mps: f64, altitude_m: f64) -> Self {
-        Condition {
+        TrimCondition {
             airspeed_mps,
             altitude_m,
             climb_rate_mps: 0.0,
@@ -66,14 +66,14 @@ impl Condition {
     }
     /// A straight climb.
     pub fn climb(airspeed_mps: f64, altitude_m: f64, climb_rate_mps: f64) -> Self {
-        Condition {
+        TrimCondition {
             climb_rate_mps,
             ..Self::level(airspeed_mps, altitude_m)
         }
     }
     /// A level turn.
     pub fn turn(airspeed_mps: f64, altitude_m: f64, turn_rate_radps: f64) -> Self {
-        Condition {
+        TrimCondition {
             turn_rate_radps,
             ..Self::level(airspeed_mps, altitude_m)
         }
@@ -171,7 +171,7 @@ pub struct TrimReport {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrimPoint {
     /// The condition asked for.
-    pub condition: Condition,
+    pub condition: TrimCondition,
     /// The state (at the origin, heading north).
     pub state: State,
     /// The controls.
@@ -244,6 +244,17 @@ pub enum TrimError {
         /// Sideslip, rad.
         beta_rad: f64,
     },
+    /// A crosswind at least as fast as the horizontal airspeed: no heading holds the course.
+    #[error(
+        "crosswind {crosswind_mps} m/s is not below the horizontal airspeed \
+         {horizontal_airspeed_mps} m/s: no heading holds the course"
+    )]
+    CrosswindTooStrong {
+        /// The wind across the course, m/s (positive from the left).
+        crosswind_mps: f64,
+        /// The trim's horizontal airspeed, m/s.
+        horizontal_airspeed_mps: f64,
+    },
     /// The model failed to evaluate.
     #[error("model: {0}")]
     Model(#[from] DynamicsError),
@@ -251,7 +262,7 @@ pub enum TrimError {
 
 type Z = SVector<f64, 8>;
 
-fn build(c: &Condition, z: &Z) -> (State, Controls) {
+fn build(c: &TrimCondition, z: &Z) -> (State, Controls) {
     let (t, a, b, dht, dvt, ds, phi, theta) = (z[0], z[1], z[2], z[3], z[4], z[5], z[6], z[7]);
     let v = c.airspeed_mps;
     let w = c.turn_rate_radps;
@@ -282,7 +293,7 @@ fn build(c: &Condition, z: &Z) -> (State, Controls) {
 
 fn residual<A: AeroModel, E: Atmosphere>(
     ac: &Aircraft<A, Calm, E>,
-    c: &Condition,
+    c: &TrimCondition,
     lateral: LateralConstraint,
     z: &Z,
 ) -> Result<Z, TrimError> {
@@ -313,7 +324,7 @@ fn residual<A: AeroModel, E: Atmosphere>(
 /// its limit, a singular Jacobian, a result outside the aerodynamic envelope.
 pub fn trim<A: AeroModel, E: Atmosphere>(
     aircraft: &Aircraft<A, Calm, E>,
-    condition: &Condition,
+    condition: &TrimCondition,
     options: &TrimOptions,
 ) -> Result<TrimPoint, TrimError> {
     for (name, value) in [

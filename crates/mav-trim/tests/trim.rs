@@ -3,10 +3,10 @@
 use mav_aero::thesis::thesis_mav;
 use mav_aero::{ComponentBuildUp, Curve};
 use mav_dynamics::environment::{Calm, ConstantDensity};
-use mav_dynamics::sim::{Command, SimOptions, simulate};
+use mav_dynamics::sim::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State, System};
 use mav_trim::{
-    Condition, FixedPointOptions, LateralConstraint, TrimError, TrimOptions, thesis_fixed_point,
+    TrimCondition, FixedPointOptions, LateralConstraint, TrimError, TrimOptions, thesis_fixed_point,
     trim,
 };
 use proptest::prelude::*;
@@ -17,7 +17,7 @@ fn aircraft() -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
     Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL)
 }
 
-// Tolerances of the reference (thesis-mav reconstruction, c.2): thrust 5e-4 N, angles 2e-4 rad.
+// Tolerances (docs/model.md, "Tolerances"): thrust 5e-4 N, angles 2e-4 rad.
 const T_TOL: f64 = 5e-4;
 const A_TOL: f64 = 2e-4;
 
@@ -26,7 +26,7 @@ const A_TOL: f64 = 2e-4;
 fn val_thesis_level_trim() {
     let p = trim(
         &aircraft(),
-        &Condition::level(15.0, 100.0),
+        &TrimCondition::level(15.0, 100.0),
         &TrimOptions::default(),
     )
     .unwrap();
@@ -59,7 +59,7 @@ fn val_thesis_level_trim() {
 fn val_thesis_climb_trim() {
     let p = trim(
         &aircraft(),
-        &Condition::climb(15.0, 100.0, 1.0),
+        &TrimCondition::climb(15.0, 100.0, 1.0),
         &TrimOptions::default(),
     )
     .unwrap();
@@ -76,7 +76,7 @@ fn val_thesis_climb_trim() {
 }
 
 /// The turn of thesis eq 3.48 (T 2.3946, alpha 0.1836, beta -0.0055, d_HT -0.0544, d_VT -0.0002,
-/// d_S 0.0956 at psi_dot 0.2 rad/s) is known not to be reproducible (reference b, c.1 item 9).
+/// d_S 0.0956 at psi_dot 0.2 rad/s) is known not to be reproducible (docs/model.md#i9).
 /// Asserted here only what physics requires: R = V/psi_dot = 75 m (eq 3.46), bank consistent
 /// with eq 3.45 within 2 %, residual below tolerance; ours and the thesis's are printed.
 /// The radius comes from the trimmed state, not from the condition: the horizontal ground
@@ -86,7 +86,7 @@ fn val_thesis_climb_trim() {
 #[test]
 fn val_thesis_turn_trim_physics() {
     let ac = aircraft();
-    let c = Condition::turn(15.0, 100.0, 0.2);
+    let c = TrimCondition::turn(15.0, 100.0, 0.2);
     let p = trim(&ac, &c, &TrimOptions::default()).unwrap();
     let e = p.state.euler();
     let w = p.state.rates_body;
@@ -112,7 +112,7 @@ fn val_thesis_turn_trim_physics() {
     let rec = simulate(
         &ac,
         &p.state,
-        &mut |_: f64, _: &State, _: &Outputs| Command::Hold(p.controls),
+        &mut |_: f64, _: &State, _: &Outputs| ControlAction::Hold(p.controls),
         &opts,
     )
     .unwrap();
@@ -160,7 +160,8 @@ fn val_thesis_turn_trim_physics() {
         p.bank_rad
     );
     // The thesis's fixed bank of 0.3 rad (eq 3.47) as the closing equation instead of zero
-    // sideslip: also a valid trim, with the bank as given. Recorded, not compared (c.2).
+    // sideslip: also a valid trim, with the bank as given. Recorded, not compared
+    // (docs/model.md#tolerances).
     let o = TrimOptions {
         lateral: LateralConstraint::Bank(0.3),
         ..Default::default()
@@ -176,8 +177,8 @@ fn val_thesis_turn_trim_physics() {
 /// The thesis's fixed-point thrust iteration (Figure 3.5) over the printed small-angle
 /// equations 3.35-3.37 converges to T = 2.1941 N (eq 3.38) from 5 N and from 1 N in "about 15"
 /// iterations. With the printed d_S = 0.0888 inside the drag our duct law gives n^2 = 2.2173
-/// and T = 2.1915 (-0.12 %: the thesis's Maple evidently had n^2 = 2.2217, reference c.1 item
-/// 4), so that case is held to 0.2 %; with Table 3.1's consistent d_S = 0.0904 it is within the
+/// and T = 2.1915 (-0.12 %: the thesis's Maple evidently had n^2 = 2.2217, docs/model.md#i4),
+/// so that case is held to 0.2 %; with Table 3.1's consistent d_S = 0.0904 it is within the
 /// trim tolerance of 5e-4 N.
 #[test]
 fn val_thesis_fixed_point_iteration() {
@@ -229,7 +230,7 @@ fn val_thesis_fixed_point_iteration() {
 #[test]
 fn trim_holds_in_nonlinear_simulation() {
     let ac = aircraft();
-    let p = trim(&ac, &Condition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
+    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
     let opts = SimOptions {
         duration_s: 60.0,
         record_every: 10,
@@ -238,7 +239,7 @@ fn trim_holds_in_nonlinear_simulation() {
     let rec = simulate(
         &ac,
         &p.state,
-        &mut |_: f64, _: &State, _: &Outputs| Command::Hold(p.controls),
+        &mut |_: f64, _: &State, _: &Outputs| ControlAction::Hold(p.controls),
         &opts,
     )
     .unwrap();
@@ -263,18 +264,18 @@ fn bad_conditions_are_errors_with_numbers() {
     let ac = aircraft();
     let o = TrimOptions::default();
     assert_eq!(
-        trim(&ac, &Condition::level(0.0, 100.0), &o).unwrap_err(),
+        trim(&ac, &TrimCondition::level(0.0, 100.0), &o).unwrap_err(),
         TrimError::InvalidCondition {
             name: "airspeed_mps",
             value: 0.0
         }
     );
     assert!(matches!(
-        trim(&ac, &Condition::level(f64::NAN, 100.0), &o),
+        trim(&ac, &TrimCondition::level(f64::NAN, 100.0), &o),
         Err(TrimError::InvalidCondition { name: "airspeed_mps", value }) if value.is_nan()
     ));
     assert_eq!(
-        trim(&ac, &Condition::climb(15.0, 100.0, 15.0), &o).unwrap_err(),
+        trim(&ac, &TrimCondition::climb(15.0, 100.0, 15.0), &o).unwrap_err(),
         TrimError::InvalidCondition {
             name: "climb_rate_mps",
             value: 15.0
@@ -282,7 +283,7 @@ fn bad_conditions_are_errors_with_numbers() {
     );
     let e = trim(
         &ac,
-        &Condition::level(15.0, 100.0),
+        &TrimCondition::level(15.0, 100.0),
         &TrimOptions {
             max_iterations: 1,
             ..o
@@ -311,7 +312,7 @@ fn bad_conditions_are_errors_with_numbers() {
 #[test]
 fn outside_envelope_carries_alpha() {
     let ac = aircraft();
-    let c = Condition::level(10.0, 100.0);
+    let c = TrimCondition::level(10.0, 100.0);
     let e = trim(&ac, &c, &TrimOptions::default()).unwrap_err();
     let TrimError::OutsideEnvelope {
         ref inputs,
@@ -358,12 +359,12 @@ fn infeasible_names_control_required_and_limit() {
     };
     for (c, control, required, limit) in [
         (
-            Condition::level(8.0, 100.0),
+            TrimCondition::level(8.0, 100.0),
             "delta_s_rad",
             0.2369,
             0.174533,
         ),
-        (Condition::climb(15.0, 100.0, 14.5), "thrust_n", 7.0785, 6.0),
+        (TrimCondition::climb(15.0, 100.0, 14.5), "thrust_n", 7.0785, 6.0),
     ] {
         let e = trim(&ac, &c, &TrimOptions::default()).unwrap_err();
         let TrimError::Infeasible {
@@ -404,7 +405,7 @@ fn singular_jacobian_when_a_control_has_no_effect() {
         Calm,
         ConstantDensity::SEA_LEVEL,
     );
-    let e = trim(&ac, &Condition::level(15.0, 100.0), &TrimOptions::default()).unwrap_err();
+    let e = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap_err();
     assert_eq!(e, TrimError::SingularJacobian { iteration: 1 });
     assert_eq!(e.to_string(), "singular Jacobian at iteration 1");
 }
@@ -431,7 +432,7 @@ proptest! {
     #[test]
     fn converges_over_the_envelope(v in 12.0..20.0f64, climb in -1.0..2.0f64, turn in -0.3..0.3f64) {
         let ac = aircraft();
-        let c = Condition { airspeed_mps: v, altitude_m: 100.0, climb_rate_mps: climb, turn_rate_radps: turn };
+        let c = TrimCondition { airspeed_mps: v, altitude_m: 100.0, climb_rate_mps: climb, turn_rate_radps: turn };
         let p = trim(&ac, &c, &TrimOptions::default());
         prop_assert!(p.is_ok(), "{c:?}: {:?}", p.err());
         let p = p.unwrap();
@@ -448,11 +449,11 @@ proptest! {
     #[test]
     fn infeasible_conditions_fail(v in 3.0..9.0f64, climb in 3.5..6.0f64) {
         let ac = aircraft();
-        prop_assert!(trim(&ac, &Condition::level(v, 100.0), &TrimOptions::default()).is_err());
+        prop_assert!(trim(&ac, &TrimCondition::level(v, 100.0), &TrimOptions::default()).is_err());
         // With a 3 N motor a climb of 3.5 m/s or more needs more thrust than there is.
         let mut o = TrimOptions::default();
         o.limits.thrust_n = [0.0, 3.0];
-        let e = trim(&ac, &Condition::climb(15.0, 100.0, climb), &o);
+        let e = trim(&ac, &TrimCondition::climb(15.0, 100.0, climb), &o);
         prop_assert!(matches!(e, Err(TrimError::Infeasible { control: "thrust_n", limit: 3.0, .. })), "{e:?}");
     }
 }

@@ -4,7 +4,7 @@
 use mav_estimation::{EulerWaypoint, ImuErrorModel, Sinusoid};
 use nalgebra::{UnitQuaternion, Vector3};
 
-/// The thesis's decoder rate: 50 Hz (thesis-mav a.12).
+/// The thesis's decoder rate: 50 Hz (ch.5 sec. 1.2: one packet per 35 bytes).
 pub const DT_50HZ: f64 = 0.02;
 
 /// "Realistic" MEMS noise used in the scenarios: gyro white noise

@@ -6,7 +6,7 @@ Run once (CI needs no Python):
     python3 gen_filterpy.py
 
 Writes
-  filterpy_pitch.csv   the thesis pitch model (thesis-mav a.12, dt = 0.02 s) run
+  filterpy_pitch.csv   the thesis pitch model (ch.5 sec. 1.4, dt = 0.02 s) run
                        through filterpy.kalman.KalmanFilter (predict(u) then
                        update(z); filterpy's update uses the Joseph form), and the
                        thesis's Simon (2001) one-step-predictor recursion
@@ -40,7 +40,7 @@ def pitch():
     kf.Q = sw.copy()
     kf.P = sw.copy()
     kf.x = np.zeros((2, 1))
-    # Simon form (thesis-mav a.12)
+    # Simon form (docs/model.md, "Pitch Kalman filter")
     xs = np.zeros((2, 1))
     ps = sw.copy()
     rng = np.random.default_rng(20100601)
@@ -69,7 +69,7 @@ def pitch():
             "simon_angle,simon_bias,simon_p00,simon_p01,simon_p11,simon_k0,simon_k1")
     with open("filterpy_pitch.csv", "w") as f:
         f.write(HEADER)
-        f.write("# model: thesis-mav a.12, dt = 0.02, Sz = 0.012, Sw = P0 = [[0.00005, 0.00089], [0.00089, 0.01788]], x0 = 0\n")
+        f.write("# model: thesis ch.5 sec. 1.4, dt = 0.02, Sz = 0.012, Sw = P0 = [[0.00005, 0.00089], [0.00089, 0.01788]], x0 = 0\n")
         f.write(cols + "\n")
         for r in rows:
             f.write(",".join(repr(float(v)) if i else str(v) for i, v in enumerate(r)) + "\n")

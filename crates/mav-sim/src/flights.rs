@@ -15,14 +15,15 @@
 use mav_aero::thesis::thesis_mav;
 use mav_aero::{AeroModel, ComponentBuildUp, Surfaces};
 use mav_control::{
-    Autopilot, Condition as Exit, CourseHold, LoopSet, Measurements, Mode, PidGains, References,
-    Reset, SampleTime, Scheduler, SurfaceCommand, Track, TrackGuidance, TrimInputs,
+    Autopilot, CourseHold, ExitCondition, FlightMode, Lateral, LateralGuidance, LateralInputs,
+    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, SurfaceCommand,
+    TrackGuidance, TrimInputs,
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
-use mav_dynamics::sim::{Command, Recording, SimOptions, simulate};
+use mav_dynamics::sim::{ControlAction, Recording, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Controls, Outputs, State};
-use mav_trim::{Condition, TrimOptions, TrimPoint, trim};
+use mav_trim::{TrimCondition, TrimOptions, TrimPoint, trim, trim_in_wind, trimmed_in_wind};
 
 /// Errors of a flight: any crate's error, as text with its numbers.
 pub type FlightError = Box<dyn std::error::Error + Send + Sync>;
@@ -63,86 +64,46 @@ pub fn thesis_aircraft() -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
 ///
 /// # Errors
 /// A trim that fails.
-pub fn profile_trims(
-    aircraft: &Aircraft<ComponentBuildUp, Calm, ConstantDensity>,
+pub fn profile_trims<A: AeroModel, E: Atmosphere>(
+    aircraft: &Aircraft<A, Calm, E>,
     altitude_m: f64,
 ) -> Result<ProfileTrims, FlightError> {
     let o = TrimOptions::default();
     Ok(ProfileTrims {
-        level: trim(aircraft, &Condition::level(15.0, altitude_m), &o)?,
-        climb: trim(aircraft, &Condition::climb(15.0, altitude_m, 1.0), &o)?,
-        turn: trim(aircraft, &Condition::turn(15.0, altitude_m, 0.2), &o)?,
+        level: trim(aircraft, &TrimCondition::level(15.0, altitude_m), &o)?,
+        climb: trim(aircraft, &TrimCondition::climb(15.0, altitude_m, 1.0), &o)?,
+        turn: trim(aircraft, &TrimCondition::turn(15.0, altitude_m, 0.2), &o)?,
     })
 }
 
-/// The profile's trims flown in a constant wind: each trim is solved for the air-relative
-/// climb rate that gives the intended rate over the ground (a downdraft `w_d` (NED down
-/// component, m/s) asks `w_d` more climb through the air); the straight trims are turned into
-/// the wind to fly `course_rad` over the ground ([`trimmed_in_wind_on_course`]). In calm air
-/// this is [`profile_trims`]. A turn in a horizontal wind has no steady state, so the turn
-/// trim only carries the vertical part (moved into the wind with [`trimmed_in_wind`]).
+/// The profile's trims flown in a constant wind ([`mav_trim::trim_in_wind`]): each climb
+/// rate is over the ground (a downdraft `w_d` asks `w_d` more climb through the air); the
+/// straight trims crab along `course_rad` over the ground. In calm air this is
+/// [`profile_trims`]. A turn in a horizontal wind has no steady state, so the turn trim only
+/// carries the vertical part and is moved into the air mass.
 ///
 /// # Errors
 /// A trim that fails (a downdraft that needs more thrust or angle of attack than the
-/// aircraft has).
-pub fn profile_trims_in_wind(
-    aircraft: &Aircraft<ComponentBuildUp, Calm, ConstantDensity>,
+/// aircraft has, a crosswind faster than the airspeed).
+pub fn profile_trims_in_wind<A: AeroModel, E: Atmosphere>(
+    aircraft: &Aircraft<A, Calm, E>,
     altitude_m: f64,
     wind_ned: Vec3<Ned>,
     course_rad: f64,
 ) -> Result<ProfileTrims, FlightError> {
     let o = TrimOptions::default();
-    let w_d = wind_ned.down();
-    let straight = |climb_mps: f64| -> Result<TrimPoint, FlightError> {
-        let mut p = trim(aircraft, &Condition::climb(15.0, altitude_m, climb_mps), &o)?;
-        p.state = trimmed_in_wind_on_course(&p.state, wind_ned, course_rad)?;
-        Ok(p)
-    };
-    let mut turn = trim(
-        aircraft,
-        &Condition {
-            climb_rate_mps: w_d,
-            ..Condition::turn(15.0, altitude_m, 0.2)
-        },
-        &o,
-    )?;
-    turn.state = trimmed_in_wind(&turn.state, wind_ned);
+    let on_course = |c: TrimCondition| trim_in_wind(aircraft, &c, wind_ned, Some(course_rad), &o);
     Ok(ProfileTrims {
-        level: straight(w_d)?,
-        climb: straight(1.0 + w_d)?,
-        turn,
+        level: on_course(TrimCondition::level(15.0, altitude_m))?,
+        climb: on_course(TrimCondition::climb(15.0, altitude_m, 1.0))?,
+        turn: trim_in_wind(
+            aircraft,
+            &TrimCondition::turn(15.0, altitude_m, 0.2),
+            wind_ned,
+            None,
+            &o,
+        )?,
     })
-}
-
-/// A straight-flight trim `state` (solved in still air) turned about the vertical and moved
-/// into a constant wind so that its ground track is `course_rad`: the air-relative track
-/// `chi_a` solves `V_h sin(chi_a - chi) = -w_perp`, with `V_h` the horizontal airspeed and
-/// `w_perp = -w_N sin(chi) + w_E cos(chi)` the wind across the course (the crab angle is
-/// `chi_a - chi`).
-///
-/// # Errors
-/// A crosswind at least as fast as the horizontal airspeed (no heading holds the course).
-pub fn trimmed_in_wind_on_course(
-    state: &State,
-    wind_ned: Vec3<Ned>,
-    course_rad: f64,
-) -> Result<State, FlightError> {
-    let v_air = state.attitude * state.velocity_body;
-    let (n, e) = (v_air.north(), v_air.east());
-    let v_h = n.hypot(e);
-    let w_perp = -wind_ned.north() * course_rad.sin() + wind_ned.east() * course_rad.cos();
-    if !w_perp.is_finite() || !v_h.is_finite() || w_perp.abs() >= v_h {
-        return Err(format!(
-            "crosswind {w_perp} m/s is not below the horizontal airspeed {v_h} m/s"
-        )
-        .into());
-    }
-    let chi_a = course_rad + (-w_perp / v_h).asin();
-    let mut euler = state.euler();
-    euler.yaw_rad += chi_a - e.atan2(n);
-    let mut s = *state;
-    s.attitude = mav_dynamics::frames::Rot::from_euler(euler);
-    Ok(trimmed_in_wind(&s, wind_ned))
 }
 
 fn inputs(p: &TrimPoint) -> TrimInputs {
@@ -185,7 +146,7 @@ pub fn combined_schedule(
     top_m: f64,
     cruise_s: f64,
     return_s: f64,
-) -> Vec<Mode<ProfileMode>> {
+) -> Vec<FlightMode<ProfileMode>> {
     let hold = ALTITUDE_HEADING_BANK;
     let north = References {
         altitude_m: top_m,
@@ -193,21 +154,21 @@ pub fn combined_schedule(
         ..Default::default()
     };
     vec![
-        Mode::new(ProfileMode::Climb, inputs(&t.climb))
+        FlightMode::new(ProfileMode::Climb, inputs(&t.climb))
             .with_loops(hold)
             .with_references(north)
             .with_altitude_rate(1.0)
             .then(
-                Exit::AltitudeAbove {
+                ExitCondition::AltitudeAbove {
                     altitude_m: top_m - 0.05,
                 },
                 ProfileMode::Cruise,
             ),
-        Mode::new(ProfileMode::Cruise, inputs(&t.level))
+        FlightMode::new(ProfileMode::Cruise, inputs(&t.level))
             .with_loops(hold)
             .with_references(north)
-            .then(Exit::TimeInMode { seconds: cruise_s }, ProfileMode::Turn),
-        Mode::new(ProfileMode::Turn, inputs(&t.turn))
+            .then(ExitCondition::TimeInMode { seconds: cruise_s }, ProfileMode::Turn),
+        FlightMode::new(ProfileMode::Turn, inputs(&t.turn))
             .with_loops(LoopSet {
                 altitude: true,
                 bank: true,
@@ -219,19 +180,19 @@ pub fn combined_schedule(
                 ..Default::default()
             })
             .then(
-                Exit::TurnedThrough {
+                ExitCondition::TurnedThrough {
                     angle_rad: core::f64::consts::PI - 0.1,
                 },
                 ProfileMode::Return,
             ),
-        Mode::new(ProfileMode::Return, inputs(&t.level))
+        FlightMode::new(ProfileMode::Return, inputs(&t.level))
             .with_loops(hold)
             .with_references(References {
                 heading_rad: core::f64::consts::PI,
                 ..north
             })
-            .then(Exit::TimeInMode { seconds: return_s }, ProfileMode::Done),
-        Mode::new(ProfileMode::Done, inputs(&t.level))
+            .then(ExitCondition::TimeInMode { seconds: return_s }, ProfileMode::Done),
+        FlightMode::new(ProfileMode::Done, inputs(&t.level))
             .with_loops(hold)
             .with_references(References {
                 heading_rad: core::f64::consts::PI,
@@ -258,22 +219,6 @@ pub const BEYOND_ALTITUDE_GAINS: PidGains = PidGains {
 /// between the level and climb trims of thesis Table 3.1, (0.1001 − 0.0904)/(2.5663 − 2.1941)
 /// = 0.0261 rad/N.
 pub const THRUST_TO_STATOR_RAD_PER_N: f64 = (0.1001 - 0.0904) / (2.5663 - 2.1941);
-
-/// How the heading (vertical-tail) loop is used.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Lateral {
-    /// The thesis: the loop holds the yaw angle (heading).
-    Heading,
-    /// Beyond the thesis: the mode's heading reference is read as a course over ground,
-    /// held by adding the filtered crab angle to the heading loop's reference
-    /// ([`CourseHold`]).
-    Course(CourseHold),
-    /// Beyond the thesis: course hold with track guidance ([`TrackGuidance`]). In every mode
-    /// with the heading loop on, the aircraft holds the track along the mode's heading
-    /// reference through the point where it entered the mode; a mode that keeps the previous
-    /// mode's course keeps its track.
-    Track(TrackGuidance, CourseHold),
-}
 
 /// The control laws of a flight.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -317,7 +262,7 @@ impl Laws {
 
     /// Applies [`Laws::airspeed_hold_mps`] to a schedule (see [`with_airspeed_hold`]).
     #[must_use]
-    pub fn apply<M>(&self, modes: Vec<Mode<M>>) -> Vec<Mode<M>> {
+    pub fn apply<M>(&self, modes: Vec<FlightMode<M>>) -> Vec<FlightMode<M>> {
         match self.airspeed_hold_mps {
             Some(v) => with_airspeed_hold(modes, v),
             None => modes,
@@ -328,7 +273,7 @@ impl Laws {
 /// Switches the airspeed-on-thrust loop on in every mode, with reference `airspeed_mps`
 /// (beyond the thesis: the mode's trim thrust becomes a feed-forward).
 #[must_use]
-pub fn with_airspeed_hold<M>(modes: Vec<Mode<M>>, airspeed_mps: f64) -> Vec<Mode<M>> {
+pub fn with_airspeed_hold<M>(modes: Vec<FlightMode<M>>, airspeed_mps: f64) -> Vec<FlightMode<M>> {
     modes
         .into_iter()
         .map(|mut m| {
@@ -339,17 +284,9 @@ pub fn with_airspeed_hold<M>(modes: Vec<Mode<M>>, airspeed_mps: f64) -> Vec<Mode
         .collect()
 }
 
-/// The trim `state` moved into a constant wind: same attitude and air-relative velocity, the
-/// ground velocity shifted by the wind (so the flight starts trimmed in the air mass).
-#[must_use]
-pub fn trimmed_in_wind(state: &State, wind_ned: Vec3<Ned>) -> State {
-    let mut s = *state;
-    s.velocity_body = state.velocity_body + state.attitude.inverse() * wind_ned;
-    s
-}
-
 /// The `aircraft` moved into the constant wind `wind_ned` and the trim `start` moved into the
-/// same wind ([`trimmed_in_wind`]): the set-up of a flight that starts trimmed in the air mass.
+/// same wind ([`mav_trim::trimmed_in_wind`]): the set-up of a flight that starts trimmed in
+/// the air mass.
 #[must_use]
 pub fn in_constant_wind<A: AeroModel, W: WindField, E: Atmosphere>(
     aircraft: &Aircraft<A, W, E>,
@@ -379,7 +316,7 @@ pub struct Flight<M> {
     /// Distance right of the mode's track at each recorded sample, m (NaN in modes without
     /// the heading loop). The track is the line along the mode's heading reference through
     /// the point where the aircraft entered the mode (kept from the previous mode if the
-    /// course is the same), whatever [`Lateral`] is used.
+    /// course is the same), whatever [`Lateral`] law is used ([`LateralGuidance`]).
     pub cross_track_m: Vec<f64>,
 }
 
@@ -387,10 +324,10 @@ pub struct Flight<M> {
 ///
 /// # Errors
 /// Bad schedules, bad options, a diverging state.
-pub fn fly<A: AeroModel, W: WindField, M: Copy + PartialEq + core::fmt::Debug>(
-    aircraft: &Aircraft<A, W, ConstantDensity>,
+pub fn fly<A: AeroModel, W: WindField, E: Atmosphere, M: Copy + PartialEq + core::fmt::Debug>(
+    aircraft: &Aircraft<A, W, E>,
     start: &State,
-    modes: Vec<Mode<M>>,
+    modes: Vec<FlightMode<M>>,
     first: M,
     last: Option<M>,
     options: &SimOptions,
@@ -404,10 +341,15 @@ pub fn fly<A: AeroModel, W: WindField, M: Copy + PartialEq + core::fmt::Debug>(
 ///
 /// # Errors
 /// Bad schedules, bad options, a diverging state.
-pub fn fly_with<A: AeroModel, W: WindField, M: Copy + PartialEq + core::fmt::Debug>(
-    aircraft: &Aircraft<A, W, ConstantDensity>,
+pub fn fly_with<
+    A: AeroModel,
+    W: WindField,
+    E: Atmosphere,
+    M: Copy + PartialEq + core::fmt::Debug,
+>(
+    aircraft: &Aircraft<A, W, E>,
     start: &State,
-    modes: Vec<Mode<M>>,
+    modes: Vec<FlightMode<M>>,
     first: M,
     last: Option<M>,
     options: &SimOptions,
@@ -419,7 +361,6 @@ pub fn fly_with<A: AeroModel, W: WindField, M: Copy + PartialEq + core::fmt::Deb
         .find(|m| m.id == first)
         .map(|m| m.trim)
         .unwrap_or_default();
-    let heading_on: Vec<(M, bool)> = modes.iter().map(|m| (m.id, m.loops.heading)).collect();
     let autopilot = Autopilot::thesis(first_trim, LoopSet::NONE)?;
     let mut scheduler = Scheduler::new(autopilot, modes, first)?;
     scheduler
@@ -438,62 +379,31 @@ pub fn fly_with<A: AeroModel, W: WindField, M: Copy + PartialEq + core::fmt::Deb
     let mut mode_log = Vec::with_capacity(n_log);
     let mut ref_log = Vec::with_capacity(n_log);
     let mut xt_log = Vec::with_capacity(n_log);
-    let mut track: Option<(M, Track)> = None;
     let mut k = 0usize;
-    let mut lateral = laws.lateral;
+    let mut guidance = LateralGuidance::new(laws.lateral);
     let mut controller = |_t: f64, state: &State, outputs: &Outputs| {
         let y = measure(state, outputs);
-        let p = state.position_ned;
-        let course = state.ground_track_rad();
-        let mut xt = f64::NAN;
+        let lateral = LateralInputs {
+            north_m: state.position_ned.north(),
+            east_m: state.position_ned.east(),
+            heading_rad: y.heading_rad,
+            course_rad: state.ground_track_rad(),
+        };
+        let mut xt = None;
         let step = scheduler.update_with(dt, &y, |mode, r| {
-            let on = heading_on.iter().any(|&(id, h)| id == mode && h);
-            if !on {
-                // Re-prime the crab filter when the heading loop comes back (after a turn
-                // the crab angle has another sign).
-                track = None;
-                match &mut lateral {
-                    Lateral::Heading => {}
-                    Lateral::Course(hold) | Lateral::Track(_, hold) => hold.reset(),
-                }
-                return;
-            }
-            let keep = matches!(track, Some((_, t)) if
-                (mav_control::wrap_angle(t.course_rad() - r.heading_rad)).abs() < 1e-9);
-            if !keep {
-                track = Track::new(p.north(), p.east(), r.heading_rad)
-                    .ok()
-                    .map(|t| (mode, t));
-            }
-            if let Some((_, t)) = track {
-                xt = t.cross_track_m(p.north(), p.east());
-            }
-            match &mut lateral {
-                Lateral::Heading => {}
-                Lateral::Course(hold) => {
-                    r.heading_rad =
-                        hold.heading_reference(dt, r.heading_rad, y.heading_rad, course);
-                }
-                Lateral::Track(guide, hold) => {
-                    let chi = match track {
-                        Some((_, t)) => guide.course_command(&t, p.north(), p.east()),
-                        None => r.heading_rad,
-                    };
-                    r.heading_rad = hold.heading_reference(dt, chi, y.heading_rad, course);
-                }
-            }
+            xt = guidance.update(dt, mode.loops.heading, &mut r.heading_rad, &lateral);
         });
         if k % every == 0 {
             mode_log.push(step.mode);
             ref_log.push(step.references);
-            xt_log.push(xt);
+            xt_log.push(xt.unwrap_or(f64::NAN));
         }
         k += 1;
         if Some(step.mode) == last {
-            return Command::Stop;
+            return ControlAction::Stop;
         }
         let c = step.commands;
-        Command::Hold(Controls {
+        ControlAction::Hold(Controls {
             thrust_n: c.thrust_n,
             surfaces: Surfaces {
                 delta_ht_rad: c.surfaces.delta_ht_rad,
@@ -542,7 +452,7 @@ pub fn hold_schedule(
     altitude_m: f64,
     loops: LoopSet,
     step: Option<(f64, f64)>,
-) -> Vec<Mode<HoldMode>> {
+) -> Vec<FlightMode<HoldMode>> {
     let loops = LoopSet {
         altitude: true,
         ..loops
@@ -551,14 +461,14 @@ pub fn hold_schedule(
         altitude_m: h,
         ..Default::default()
     };
-    let hold = Mode::new(HoldMode::Hold, inputs(level))
+    let hold = FlightMode::new(HoldMode::Hold, inputs(level))
         .with_loops(loops)
         .with_references(at(altitude_m));
     match step {
         None => vec![hold],
         Some((t_s, h)) => vec![
-            hold.then(Exit::AtTime { t_s }, HoldMode::Stepped),
-            Mode::new(HoldMode::Stepped, inputs(level))
+            hold.then(ExitCondition::AtTime { t_s }, HoldMode::Stepped),
+            FlightMode::new(HoldMode::Stepped, inputs(level))
                 .with_loops(loops)
                 .with_references(at(h)),
         ],
@@ -585,28 +495,28 @@ pub fn climb_schedule(
     to_m: f64,
     rate_mps: f64,
     level_s: f64,
-) -> Vec<Mode<ClimbMode>> {
+) -> Vec<FlightMode<ClimbMode>> {
     let hold = ALTITUDE_HEADING_BANK;
     let at = |h| References {
         altitude_m: h,
         ..Default::default()
     };
     vec![
-        Mode::new(ClimbMode::Level, inputs(&t.level))
+        FlightMode::new(ClimbMode::Level, inputs(&t.level))
             .with_loops(hold)
             .with_references(at(from_m))
-            .then(Exit::TimeInMode { seconds: level_s }, ClimbMode::Climb),
-        Mode::new(ClimbMode::Climb, inputs(&t.climb))
+            .then(ExitCondition::TimeInMode { seconds: level_s }, ClimbMode::Climb),
+        FlightMode::new(ClimbMode::Climb, inputs(&t.climb))
             .with_loops(hold)
             .with_references(at(to_m))
             .with_altitude_rate(rate_mps)
             .then(
-                Exit::AltitudeAbove {
+                ExitCondition::AltitudeAbove {
                     altitude_m: to_m - 0.05,
                 },
                 ClimbMode::Top,
             ),
-        Mode::new(ClimbMode::Top, inputs(&t.level))
+        FlightMode::new(ClimbMode::Top, inputs(&t.level))
             .with_loops(hold)
             .with_references(at(to_m)),
     ]
@@ -624,7 +534,7 @@ pub enum TurnMode {
 /// `circles` circles at the turn trim (eq 3.48 / our trim), altitude and bank loops on, the
 /// bank reference at the trim bank.
 #[must_use]
-pub fn turn_schedule(turn: &TrimPoint, altitude_m: f64, circles: f64) -> Vec<Mode<TurnMode>> {
+pub fn turn_schedule(turn: &TrimPoint, altitude_m: f64, circles: f64) -> Vec<FlightMode<TurnMode>> {
     let loops = LoopSet {
         altitude: true,
         bank: true,
@@ -636,16 +546,16 @@ pub fn turn_schedule(turn: &TrimPoint, altitude_m: f64, circles: f64) -> Vec<Mod
         ..Default::default()
     };
     vec![
-        Mode::new(TurnMode::Circling, inputs(turn))
+        FlightMode::new(TurnMode::Circling, inputs(turn))
             .with_loops(loops)
             .with_references(refs)
             .then(
-                Exit::TurnedThrough {
+                ExitCondition::TurnedThrough {
                     angle_rad: circles * core::f64::consts::TAU,
                 },
                 TurnMode::Done,
             ),
-        Mode::new(TurnMode::Done, inputs(turn))
+        FlightMode::new(TurnMode::Done, inputs(turn))
             .with_loops(loops)
             .with_references(refs),
     ]

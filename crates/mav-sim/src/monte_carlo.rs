@@ -12,7 +12,7 @@
 //!                uniform in [0.9, 1.1] (14 factors, COEFFICIENTS): wing-body C_L, C_D, C_m,
 //!                C_y, C_l, C_n; each tail's lift, drag and own moment; stator drag and roll.
 //!                A polynomial's coefficients or a table's values are multiplied
-//!                (scaled_spec); the motor torque k_Q T is not an aerodynamic coefficient
+//!                (`AeroSpec::scaled`); the motor torque k_Q T is not an aerodynamic coefficient
 //!                and stays
 //!   inertias:    Ixx, Iyy, Izz each scaled by a factor in [0.9, 1.1]; a draw that breaks the
 //!                triangle inequality (Izz <= Ixx + Iyy is tight on the thesis MAV) is drawn
@@ -23,93 +23,25 @@
 //! and, in the cruise segments (10 s after entering them), keeps |h − h_ref| < 3 m and the
 //! cross-track distance < 20 m ([`SuccessCriteria`]).
 
-use mav_aero::{AeroError, AeroSpec, ComponentBuildUp, Curve, Inertia, MassProperties};
+use mav_aero::{ComponentBuildUp, Inertia, MassProperties};
 use mav_dynamics::Aircraft;
 use mav_dynamics::environment::{ConstantDensity, ConstantWind, Dryden, DrydenParameters, Sum};
 use mav_dynamics::frames::Vec3;
 use mav_dynamics::rng::Rng;
 use mav_dynamics::sim::{SimOptions, StopReason};
 
+use mav_trim::trimmed_in_wind;
+
 use crate::flights::{
     FlightError, Laws, ProfileMode, ProfileTrims, combined_schedule, fly_with, thesis_aircraft,
-    trimmed_in_wind,
 };
 
-/// The dispersed aerodynamic coefficient curves, in the order of [`Dispersion::aero`].
-pub const COEFFICIENTS: [&str; N_COEFFICIENTS] = [
-    "wing_body.lift",
-    "wing_body.drag",
-    "wing_body.pitch",
-    "wing_body.side",
-    "wing_body.roll",
-    "wing_body.yaw",
-    "horizontal_tail.lift",
-    "horizontal_tail.drag",
-    "horizontal_tail.moment",
-    "vertical_tail.lift",
-    "vertical_tail.drag",
-    "vertical_tail.moment",
-    "stators.drag",
-    "stators.roll",
-];
+/// The dispersed aerodynamic coefficient curves, in the order of [`Dispersion::aero`]: every
+/// coefficient curve of the spec ([`mav_aero::perturbation::COEFFICIENT_CURVES`]).
+pub const COEFFICIENTS: [&str; N_COEFFICIENTS] = mav_aero::perturbation::COEFFICIENT_CURVES;
 
 /// Number of dispersed coefficient curves.
-pub const N_COEFFICIENTS: usize = 14;
-
-/// `curve` times `factor` (a polynomial's coefficients or a table's values), through the
-/// public constructors: same range and out-of-range policy.
-///
-/// # Errors
-/// A non-finite factor (the constructors' check).
-pub fn scaled_curve(curve: &Curve, factor: f64) -> Result<Curve, AeroError> {
-    match curve {
-        Curve::Polynomial(p) => {
-            let c: Vec<f64> = p.coefficients().iter().map(|c| c * factor).collect();
-            Curve::polynomial(&c, curve.range(), curve.out_of_range())
-        }
-        Curve::Table(t) => {
-            let y: Vec<f64> = t.y().iter().map(|y| y * factor).collect();
-            Curve::table(t.x(), &y, curve.out_of_range())
-        }
-    }
-}
-
-/// The aero spec with each coefficient curve of [`COEFFICIENTS`] scaled by its factor (a
-/// surface without an own moment curve ignores its moment factor). The motor torque `k_Q T`
-/// is not an aerodynamic coefficient and stays; geometry, duct law and envelope stay.
-///
-/// # Errors
-/// A non-finite factor.
-pub fn scaled_spec(spec: &AeroSpec, f: &[f64; N_COEFFICIENTS]) -> Result<AeroSpec, AeroError> {
-    let mut s = spec.clone();
-    let wb = &mut s.wing_body;
-    for (c, k) in [
-        &mut wb.lift,
-        &mut wb.drag,
-        &mut wb.pitch,
-        &mut wb.side,
-        &mut wb.roll,
-        &mut wb.yaw,
-    ]
-    .into_iter()
-    .zip(&f[0..6])
-    {
-        *c = scaled_curve(c, *k)?;
-    }
-    for (t, k) in [&mut s.horizontal_tail, &mut s.vertical_tail]
-        .into_iter()
-        .zip([&f[6..9], &f[9..12]])
-    {
-        t.lift = scaled_curve(&t.lift, k[0])?;
-        t.drag = scaled_curve(&t.drag, k[1])?;
-        if let Some(m) = &t.moment {
-            t.moment = Some(scaled_curve(m, k[2])?);
-        }
-    }
-    s.stators.drag = scaled_curve(&s.stators.drag, f[12])?;
-    s.stators.roll = scaled_curve(&s.stators.roll, f[13])?;
-    Ok(s)
-}
+pub const N_COEFFICIENTS: usize = mav_aero::perturbation::N_COEFFICIENT_CURVES;
 
 /// The random draw of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -278,7 +210,7 @@ impl Setup {
             Err(e) => return fail(d, e.to_string()),
         };
         let w = Vec3::new(d.wind_ned[0], d.wind_ned[1], d.wind_ned[2]);
-        let aero = match scaled_spec(v.aero.spec(), &d.aero).and_then(ComponentBuildUp::new) {
+        let aero = match v.aero.spec().scaled(&d.aero).and_then(ComponentBuildUp::new) {
             Ok(a) => a,
             Err(e) => return fail(d, e.to_string()),
         };
@@ -304,7 +236,7 @@ impl Setup {
             Err(e) => return fail(d, e.to_string()),
         };
         let rec = &flight.recording;
-        let completed = rec.stop == StopReason::Controller;
+        let completed = rec.stop == StopReason::ControlLaw;
         let c = self.criteria;
         let (mut alt, mut bank, mut xt) = (0.0f64, 0.0f64, 0.0f64);
         let mut judged = 0usize;
@@ -341,6 +273,46 @@ impl Setup {
     }
 }
 
+/// Writes one CSV row per run ([`crate::csv`]): seed, wind, whether it completed and
+/// succeeded, and its cruise metrics.
+///
+/// # Errors
+/// The writer's.
+pub fn write_outcomes_csv<W: std::io::Write>(outcomes: &[Outcome], w: W) -> std::io::Result<()> {
+    use crate::csv::{Cell, CsvWriter};
+    let mut csv = CsvWriter::new(
+        w,
+        &[
+            "seed",
+            "wind_n_mps",
+            "wind_e_mps",
+            "wind_d_mps",
+            "completed",
+            "success",
+            "altitude_error_m",
+            "bank_rad",
+            "cross_track_m",
+            "duration_s",
+        ],
+    )?;
+    for o in outcomes {
+        let w = o.dispersion.wind_ned;
+        csv.row(&[
+            Cell::Unsigned(o.dispersion.seed),
+            w[0].into(),
+            w[1].into(),
+            w[2].into(),
+            Cell::Flag(o.completed),
+            Cell::Flag(o.success),
+            o.altitude_error_m.into(),
+            o.bank_rad.into(),
+            o.cross_track_m.into(),
+            o.duration_s.into(),
+        ])?;
+    }
+    csv.finish().map(drop)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -367,56 +339,5 @@ mod tests {
                 .is_ok()
             );
         }
-    }
-
-    #[test]
-    fn analytic_scaled_spec_scales_each_curve_alone() {
-        let v = mav_aero::thesis::thesis_mav();
-        let spec = v.aero.spec();
-        assert_eq!(&scaled_spec(spec, &[1.0; N_COEFFICIENTS]).unwrap(), spec);
-        // Factor 1.1 on one curve at a time: that curve's value is 1.1x the nominal at any
-        // argument in its range, every other curve is unchanged.
-        let curves = |s: &AeroSpec| -> Vec<Option<Curve>> {
-            let (wb, ht, vt) = (&s.wing_body, &s.horizontal_tail, &s.vertical_tail);
-            vec![
-                Some(wb.lift.clone()),
-                Some(wb.drag.clone()),
-                Some(wb.pitch.clone()),
-                Some(wb.side.clone()),
-                Some(wb.roll.clone()),
-                Some(wb.yaw.clone()),
-                Some(ht.lift.clone()),
-                Some(ht.drag.clone()),
-                ht.moment.clone(),
-                Some(vt.lift.clone()),
-                Some(vt.drag.clone()),
-                vt.moment.clone(),
-                Some(s.stators.drag.clone()),
-                Some(s.stators.roll.clone()),
-            ]
-        };
-        let nominal = curves(spec);
-        for i in 0..N_COEFFICIENTS {
-            let mut f = [1.0; N_COEFFICIENTS];
-            f[i] = 1.1;
-            let scaled = curves(&scaled_spec(spec, &f).unwrap());
-            for (j, (a, b)) in nominal.iter().zip(&scaled).enumerate() {
-                let (Some(a), Some(b)) = (a, b) else {
-                    assert!(a.is_none() && b.is_none());
-                    continue;
-                };
-                let [lo, hi] = a.range();
-                for x in [lo, 0.3 * lo + 0.7 * hi, hi] {
-                    let (ya, yb) = (a.eval(x).unwrap().value, b.eval(x).unwrap().value);
-                    let k = if i == j { 1.1 } else { 1.0 };
-                    assert!(
-                        (yb - k * ya).abs() <= 1e-12 * ya.abs().max(1.0),
-                        "{} at {x}: {yb} vs {k} x {ya}",
-                        COEFFICIENTS[j]
-                    );
-                }
-            }
-        }
-        assert!(scaled_spec(spec, &[f64::NAN; N_COEFFICIENTS]).is_err());
     }
 }

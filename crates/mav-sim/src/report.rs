@@ -1,7 +1,7 @@
 //! Output of the flight examples: CSV time histories, SVG plots that correspond to the
 //! thesis figures (altitude, alpha, beta, bank, ground track, airspeed, thrust), metrics, and
 //! histograms. One piece of code for every example; the SVGs come from the dependency-free
-//! writer of `mav-linear` (`mav_linear::plot`).
+//! writer of [`crate::plot`].
 //!
 //! Metric definitions (all over the recorded samples):
 //!
@@ -13,15 +13,16 @@
 //! ```
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use mav_linear::plot::Plot;
+use mav_dynamics::sim::Recording;
 use mav_linear::root_locus::{RootLocus, RootLocusOptions, root_locus, thesis_loop};
 use mav_linear::thesis::printed;
 use mav_linear::{LinearError, TransferFunction};
 
+use crate::csv::{Cell, CsvWriter};
 use crate::flights::Flight;
+use crate::plot::Plot;
 
 /// Colours of successive runs in a plot.
 pub const PALETTE: [&str; 6] = [
@@ -119,8 +120,8 @@ pub struct Run<'a, M> {
     pub flight: &'a Flight<M>,
 }
 
-/// Writes a flight as CSV: time, mode, position, altitude and its reference, air data,
-/// Euler angles, course, cross-track distance, thrust and surfaces.
+/// Writes a flight as CSV ([`crate::csv`]): time, mode, position, altitude and its
+/// reference, air data, Euler angles, course, cross-track distance, thrust and surfaces.
 ///
 /// # Errors
 /// The writer's.
@@ -128,13 +129,31 @@ pub fn write_csv<M: core::fmt::Debug, W: std::io::Write>(
     flight: &Flight<M>,
     w: W,
 ) -> std::io::Result<()> {
-    let mut w = std::io::BufWriter::new(w);
-    writeln!(
+    let mut csv = CsvWriter::new(
         w,
-        "t_s,mode,north_m,east_m,altitude_m,altitude_ref_m,airspeed_mps,alpha_rad,beta_rad,\
-         roll_rad,pitch_rad,yaw_rad,course_rad,heading_ref_rad,cross_track_m,thrust_n,\
-         delta_ht_rad,delta_vt_rad,delta_s_rad"
+        &[
+            "t_s",
+            "mode",
+            "north_m",
+            "east_m",
+            "altitude_m",
+            "altitude_ref_m",
+            "airspeed_mps",
+            "alpha_rad",
+            "beta_rad",
+            "roll_rad",
+            "pitch_rad",
+            "yaw_rad",
+            "course_rad",
+            "heading_ref_rad",
+            "cross_track_m",
+            "thrust_n",
+            "delta_ht_rad",
+            "delta_vt_rad",
+            "delta_s_rad",
+        ],
     )?;
+    let mut mode = String::new();
     for ((s, m), (r, xt)) in flight
         .recording
         .samples
@@ -145,31 +164,92 @@ pub fn write_csv<M: core::fmt::Debug, W: std::io::Write>(
         let x = &s.state;
         let e = x.euler();
         let c = &s.controls;
-        writeln!(
-            w,
-            "{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            s.t_s,
-            m,
-            x.position_ned.north(),
-            x.position_ned.east(),
-            x.altitude_m(),
-            r.altitude_m,
-            s.air.airspeed_mps,
-            s.air.alpha_rad,
-            s.air.beta_rad,
-            e.roll_rad,
-            e.pitch_rad,
-            e.yaw_rad,
-            x.ground_track_rad(),
-            r.heading_rad,
-            xt,
-            c.thrust_n,
-            c.surfaces.delta_ht_rad,
-            c.surfaces.delta_vt_rad,
-            c.surfaces.delta_s_rad
-        )?;
+        mode.clear();
+        write!(mode, "{m:?}").map_err(std::io::Error::other)?;
+        csv.row(&[
+            s.t_s.into(),
+            mode.as_str().into(),
+            x.position_ned.north().into(),
+            x.position_ned.east().into(),
+            x.altitude_m().into(),
+            r.altitude_m.into(),
+            s.air.airspeed_mps.into(),
+            s.air.alpha_rad.into(),
+            s.air.beta_rad.into(),
+            e.roll_rad.into(),
+            e.pitch_rad.into(),
+            e.yaw_rad.into(),
+            x.ground_track_rad().into(),
+            r.heading_rad.into(),
+            (*xt).into(),
+            c.thrust_n.into(),
+            c.surfaces.delta_ht_rad.into(),
+            c.surfaces.delta_vt_rad.into(),
+            c.surfaces.delta_s_rad.into(),
+        ])?;
     }
-    w.flush()
+    csv.finish().map(drop)
+}
+
+/// Writes a 6-DOF time history as CSV ([`crate::csv`]): time, position, altitude, body
+/// velocity, Euler angles, body rates, air data, thrust and surfaces.
+///
+/// # Errors
+/// The writer's.
+pub fn write_recording_csv<W: std::io::Write>(recording: &Recording, w: W) -> std::io::Result<()> {
+    let mut csv = CsvWriter::new(
+        w,
+        &[
+            "t_s",
+            "north_m",
+            "east_m",
+            "altitude_m",
+            "u_mps",
+            "v_mps",
+            "w_mps",
+            "roll_rad",
+            "pitch_rad",
+            "yaw_rad",
+            "p_radps",
+            "q_radps",
+            "r_radps",
+            "airspeed_mps",
+            "alpha_rad",
+            "beta_rad",
+            "thrust_n",
+            "delta_ht_rad",
+            "delta_vt_rad",
+            "delta_s_rad",
+        ],
+    )?;
+    for s in &recording.samples {
+        let x = &s.state;
+        let e = x.euler();
+        let c = &s.controls;
+        csv.row(&[
+            s.t_s.into(),
+            x.position_ned.north().into(),
+            x.position_ned.east().into(),
+            x.altitude_m().into(),
+            x.velocity_body.x().into(),
+            x.velocity_body.y().into(),
+            x.velocity_body.z().into(),
+            e.roll_rad.into(),
+            e.pitch_rad.into(),
+            e.yaw_rad.into(),
+            x.rates_body.x().into(),
+            x.rates_body.y().into(),
+            x.rates_body.z().into(),
+            s.air.airspeed_mps.into(),
+            s.air.alpha_rad.into(),
+            s.air.beta_rad.into(),
+            c.thrust_n.into(),
+            c.surfaces.delta_ht_rad.into(),
+            c.surfaces.delta_vt_rad.into(),
+            c.surfaces.delta_s_rad.into(),
+        ])?;
+    }
+    csv.finish().map(drop)
 }
 
 fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
@@ -416,7 +496,7 @@ pub fn root_locus_svg(
 #[must_use]
 pub fn out_dir(example: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("target/mav-out")
+        .join("../../target/mav-out")
         .join(example)
 }
 
@@ -665,22 +745,20 @@ pub fn write_series_csv<W: std::io::Write>(
     series: &[(&str, &[(f64, f64)])],
     w: W,
 ) -> std::io::Result<()> {
-    let mut w = std::io::BufWriter::new(w);
-    write!(w, "t_s")?;
-    for (name, _) in series {
-        write!(w, ",{name}")?;
-    }
-    writeln!(w)?;
+    let header: Vec<&str> = core::iter::once("t_s")
+        .chain(series.iter().map(|(name, _)| *name))
+        .collect();
+    let mut csv = CsvWriter::new(w, &header)?;
     let n = series.first().map_or(0, |s| s.1.len());
+    let mut row = Vec::with_capacity(header.len());
     for k in 0..n {
-        write!(w, "{}", series[0].1[k].0)?;
-        for (_, s) in series {
-            match s.get(k) {
-                Some(p) => write!(w, ",{}", p.1)?,
-                None => write!(w, ",")?,
-            }
-        }
-        writeln!(w)?;
+        row.clear();
+        row.push(Cell::Number(series[0].1[k].0));
+        row.extend(series.iter().map(|(_, s)| match s.get(k) {
+            Some(p) => Cell::Number(p.1),
+            None => Cell::Empty,
+        }));
+        csv.row(&row)?;
     }
-    w.flush()
+    csv.finish().map(drop)
 }

@@ -1,0 +1,8 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+
+pub mod csv;
+pub mod flights;
+pub mod monte_carlo;
+pub mod plot;
+pub mod report;
