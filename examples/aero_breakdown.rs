@@ -9,7 +9,12 @@ fn row(name: &str, w: &Wrench) {
     let (f, m) = (w.force_n, w.moment_nm);
     println!(
         "{name:<16} {:>9.5} {:>9.5} {:>9.5}   {:>9.5} {:>9.5} {:>9.5}",
-        f.x, f.y, f.z, m.x, m.y, m.z
+        f.x(),
+        f.y(),
+        f.z(),
+        m.x(),
+        m.y(),
+        m.z()
     );
 }
 
@@ -53,8 +58,8 @@ fn main() -> Result<(), mav::aero::AeroError> {
     let m = mav.mass.mass_kg();
     let g = 9.81;
     let thrust_and_gravity = Wrench {
-        force_n: mav::aero::BodyVector::new(thrust - m * g * alpha.sin(), 0.0, m * g * alpha.cos()),
-        moment_nm: mav::aero::BodyVector::ZERO,
+        force_n: mav::frames::Vec3::new(thrust - m * g * alpha.sin(), 0.0, m * g * alpha.cos()),
+        moment_nm: mav::frames::Vec3::ZERO,
     };
     row("thrust+gravity", &thrust_and_gravity);
     row("sum (residual)", &(total + thrust_and_gravity));

@@ -96,7 +96,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     );
     print_claim(
         "duration",
-        "about 200 s (issue 8)",
+        "about 200 s (our schedule)",
         &format!("{:.1} s", p.duration_s),
     );
     let dir = out_dir("combined_profile");

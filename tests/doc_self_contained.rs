@@ -64,7 +64,10 @@ fn label(text: &str, letter: char, max_digits: usize, digit_ok: impl Fn(char) ->
         if i > 0 && is_word(chars[i - 1]) {
             return false;
         }
-        let digits = chars[i + 2..].iter().take_while(|c| c.is_ascii_digit()).count();
+        let digits = chars[i + 2..]
+            .iter()
+            .take_while(|c| c.is_ascii_digit())
+            .count();
         let first_ok = chars.get(i + 2).is_some_and(|&c| digit_ok(c));
         let ends_word = chars.get(i + 2 + digits).is_none_or(|&c| !is_word(c));
         first_ok && (1..=max_digits).contains(&digits) && ends_word
@@ -174,7 +177,11 @@ fn offending_lines(root: &Path) -> (usize, Vec<String>) {
 fn doc_no_citation_outside_the_repository() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (scanned, bad) = offending_lines(root);
-    assert!(scanned > 100, "only {scanned} files scanned under {}", root.display());
+    assert!(
+        scanned > 100,
+        "only {scanned} files scanned under {}",
+        root.display()
+    );
     assert!(
         bad.is_empty(),
         "{} line(s) cite notes kept outside the repository; cite the thesis's own numbers or a \

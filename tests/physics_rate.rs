@@ -1,7 +1,6 @@
 //! The physics rate of the flight examples: the combined profile (thesis ch.4 §8.4) flown with
 //! RK4 physics at 1 kHz and at the 100 Hz control rate gives the same trajectory within 1 cm
-//! (issue 8: "physics at 1 kHz or at the coarsest rate you show gives the same trajectory
-//! within 1 cm"), so the examples and the bench integrate at 100 Hz. The controller runs at
+//! (the project's accuracy goal for the physics rate, docs/performance.md), so the examples and the bench integrate at 100 Hz. The controller runs at
 //! 100 Hz with a zero-order hold in both runs, so the samples line up one for one.
 
 use mav::dynamics::frames::Vec3;

@@ -15,7 +15,7 @@
 
 use crate::curve::Curve;
 use crate::error::AeroError;
-use crate::model::AeroSpec;
+use crate::spec::AeroSpec;
 
 /// How many coefficient curves a spec names ([`COEFFICIENT_CURVES`]).
 pub const N_COEFFICIENT_CURVES: usize = 14;

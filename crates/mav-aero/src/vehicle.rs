@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::AeroError;
-use crate::model::ComponentBuildUp;
+use crate::build_up::ComponentBuildUp;
 
 /// Where the inertia tensor sits in a vehicle's TOML (`[mass.inertia]`); the prefix of the
 /// `field` of every inertia validation error.

@@ -6,9 +6,10 @@
 
 use mav_aero::thesis::{CnBetaFit, ThesisMavOptions, appendix_a, thesis_mav, thesis_mav_with};
 use mav_aero::{
-    AeroError, AeroInput, AeroModel, AirData, BodyVector, DuctFlowLaw, Inertia, MassProperties,
-    OutOfRange, Surfaces, Vehicle, body_to_wind, fit_least_squares, wind_to_body,
+    AeroError, AeroInput, AeroModel, AirData, DuctFlowLaw, Inertia, MassProperties, OutOfRange,
+    Surfaces, Vehicle, body_to_wind, fit_least_squares, wind_to_body,
 };
+use mav_frames::{Body, Vec3, Wind};
 use proptest::prelude::*;
 
 const RHO: f64 = 1.225; // thesis ch.3 sec.2.1 (qbar = 137.8125 N/m^2 at 15 m/s)
@@ -46,13 +47,13 @@ fn straight_flight_residuals(
     let m = vehicle.mass.mass_kg();
     let theta = alpha + gamma;
     let f = out.wrench.force_n;
-    let x = thrust + f.x - m * G * theta.sin();
-    let z = f.z + m * G * theta.cos();
+    let x = thrust + f.x() - m * G * theta.sin();
+    let z = f.z() + m * G * theta.cos();
     [
         x / QS,
         z / QS,
-        out.wrench.moment_nm.x / QSB,
-        out.wrench.moment_nm.y / QSB,
+        out.wrench.moment_nm.x() / QSB,
+        out.wrench.moment_nm.y() / QSB,
     ]
 }
 
@@ -107,8 +108,8 @@ fn val_thesis_stators_cancel_motor_torque() {
             thrust_n: t,
         };
         let b = vehicle.aero.breakdown(&input).unwrap();
-        let stator = b.stators.moment_nm.x;
-        let motor = b.motor.moment_nm.x;
+        let stator = b.stators.moment_nm.x();
+        let motor = b.motor.moment_nm.x();
         assert!(motor > 0.0 && stator < 0.0);
         assert!(
             ((stator + motor) / QSB).abs() < 1e-4,
@@ -229,7 +230,7 @@ fn preset_parses_and_options_apply() {
     // eq 3.11 at beta = 0.1: linear 0.00218, cubic 0.2508e-3 + 0.00153 = 0.0017808 (stability axes)
     let cn = |w: mav_aero::Wrench| {
         let (s, c) = 0.1_f64.sin_cos();
-        (w.moment_nm.x * -s + w.moment_nm.z * c) / QSB
+        (w.moment_nm.x() * -s + w.moment_nm.z() * c) / QSB
     };
     assert!((cn(nl) - 0.00218).abs() < 1e-12 && (cn(nc) - 0.0017808).abs() < 1e-12);
 }
@@ -522,28 +523,28 @@ proptest! {
         mirrored.air.r_radps = -i.air.r_radps;
         let a = m.breakdown(&i).unwrap();
         let b = m.breakdown(&mirrored).unwrap();
-        let (wa, wb) = (a.total() + mav_aero::Wrench { force_n: BodyVector::ZERO, moment_nm: -a.motor.moment_nm - a.stators.moment_nm },
-                        b.total() + mav_aero::Wrench { force_n: BodyVector::ZERO, moment_nm: -b.motor.moment_nm - b.stators.moment_nm });
+        let (wa, wb) = (a.total() + mav_aero::Wrench { force_n: Vec3::ZERO, moment_nm: -a.motor.moment_nm - a.stators.moment_nm },
+                        b.total() + mav_aero::Wrench { force_n: Vec3::ZERO, moment_nm: -b.motor.moment_nm - b.stators.moment_nm });
         let tol = 1e-12 * (1.0 + wa.force_n.norm() + wa.moment_nm.norm());
-        prop_assert!((wa.force_n.x - wb.force_n.x).abs() < tol);
-        prop_assert!((wa.force_n.z - wb.force_n.z).abs() < tol);
-        prop_assert!((wa.moment_nm.y - wb.moment_nm.y).abs() < tol);
-        prop_assert!((wa.force_n.y + wb.force_n.y).abs() < tol);
-        prop_assert!((wa.moment_nm.x + wb.moment_nm.x).abs() < tol);
-        prop_assert!((wa.moment_nm.z + wb.moment_nm.z).abs() < tol);
+        prop_assert!((wa.force_n.x() - wb.force_n.x()).abs() < tol);
+        prop_assert!((wa.force_n.z() - wb.force_n.z()).abs() < tol);
+        prop_assert!((wa.moment_nm.y() - wb.moment_nm.y()).abs() < tol);
+        prop_assert!((wa.force_n.y() + wb.force_n.y()).abs() < tol);
+        prop_assert!((wa.moment_nm.x() + wb.moment_nm.x()).abs() < tol);
+        prop_assert!((wa.moment_nm.z() + wb.moment_nm.z()).abs() < tol);
     }
 
     /// Wind -> body is a rotation: it preserves the norm and its transpose inverts it.
     #[test]
     fn wind_to_body_is_a_rotation(a in -3.2..3.2f64, b in -1.6..1.6f64, x in -10.0..10.0f64, y in -10.0..10.0f64, z in -10.0..10.0f64) {
-        let w = BodyVector::new(x, y, z);
+        let w = Vec3::<Wind>::new(x, y, z);
         let body = wind_to_body(w, a.sin_cos(), b.sin_cos());
         prop_assert!((body.norm() - w.norm()).abs() < 1e-12 * (1.0 + w.norm()));
         let back = body_to_wind(body, a.sin_cos(), b.sin_cos());
         prop_assert!((back - w).norm() < 1e-12 * (1.0 + w.norm()));
         // The wind x axis is the air-relative velocity direction [ca cb, sb, sa cb].
-        let v = wind_to_body(BodyVector::new(1.0, 0.0, 0.0), a.sin_cos(), b.sin_cos());
-        prop_assert!((v - BodyVector::new(a.cos() * b.cos(), b.sin(), a.sin() * b.cos())).norm() < 1e-12);
+        let v = wind_to_body(Vec3::new(1.0, 0.0, 0.0), a.sin_cos(), b.sin_cos());
+        prop_assert!((v - Vec3::<Body>::new(a.cos() * b.cos(), b.sin(), a.sin() * b.cos())).norm() < 1e-12);
     }
 
     /// Forces and moments are Lipschitz in every input (Hölder-1/2 in thrust near zero): a

@@ -16,21 +16,12 @@
 //! limits shifted by the trim, so the anti-windup acts on the real saturation. An inactive
 //! loop contributes 0 (the channel sits at trim).
 
+use mav_frames::Surfaces;
+
 use crate::block::{Controller, Limits, Reset, SampleTime};
 use crate::error::{ControlError, Result};
 use crate::pid::{Pid, PidGains, PidOptions};
 use crate::thesis;
-
-/// Surface deflection commands, rad (same field names as `mav_aero::Surfaces`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SurfaceCommand {
-    /// Horizontal tail, rad.
-    pub delta_ht_rad: f64,
-    /// Vertical tail, rad.
-    pub delta_vt_rad: f64,
-    /// Stators (asymmetric deflection), rad.
-    pub delta_s_rad: f64,
-}
 
 /// The open-loop inputs of a trim point: thrust and surfaces (e.g. from `mav-trim` or
 /// Table 3.1).
@@ -38,8 +29,9 @@ pub struct SurfaceCommand {
 pub struct TrimInputs {
     /// Thrust, N.
     pub thrust_n: f64,
-    /// Surface deflections, rad.
-    pub surfaces: SurfaceCommand,
+    /// Surface deflections, rad (`mav_frames::Surfaces`, the type `mav-aero` and
+    /// `mav-dynamics` take).
+    pub surfaces: Surfaces,
 }
 
 /// Autopilot output: trim plus loop increments, clamped.
@@ -354,7 +346,7 @@ impl Autopilot {
         let cross = self.thrust_to_stator_rad_per_n * (thrust_n - t.thrust_n);
         self.last = Commands {
             thrust_n,
-            surfaces: SurfaceCommand {
+            surfaces: Surfaces {
                 delta_ht_rad: lim.delta_ht.clamp(ts.delta_ht_rad + ht),
                 delta_vt_rad: lim.delta_vt.clamp(ts.delta_vt_rad + vt),
                 delta_s_rad: lim.delta_s.clamp(ts.delta_s_rad + st + cross),
@@ -369,7 +361,7 @@ impl Autopilot {
         let (t, lim) = (self.trim, self.limits);
         Commands {
             thrust_n: lim.thrust.clamp(t.thrust_n),
-            surfaces: SurfaceCommand {
+            surfaces: Surfaces {
                 delta_ht_rad: lim.delta_ht.clamp(t.surfaces.delta_ht_rad),
                 delta_vt_rad: lim.delta_vt.clamp(t.surfaces.delta_vt_rad),
                 delta_s_rad: lim.delta_s.clamp(t.surfaces.delta_s_rad),

@@ -89,7 +89,7 @@ pub enum ControlError {
 }
 
 /// Short for `Result<T, ControlError>`.
-pub type Result<T> = core::result::Result<T, ControlError>;
+pub(crate) type Result<T> = core::result::Result<T, ControlError>;
 
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {

@@ -14,11 +14,14 @@ pub mod thesis;
 pub use crate::actuator::{Actuator, ActuatorOptions, THESIS_SERVO_TIME_CONSTANT_S};
 pub use crate::autopilot::{
     Autopilot, AutopilotLoops, ChannelLimits, Commands, LoopSet, Measurements, References,
-    SurfaceCommand, Transfer, TrimInputs,
+    Transfer, TrimInputs,
 };
+/// The surface deflections the autopilot commands (`mav_frames::Surfaces`, one type for the
+/// workspace: what `mav_aero` and `mav_dynamics::Controls` take).
+pub use mav_frames::Surfaces;
 pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;
-pub use crate::error::{ControlError, Result};
+pub use crate::error::ControlError;
 pub use crate::guidance::{
     CourseHold, Lateral, LateralGuidance, LateralInputs, Track, TrackGuidance, TrackGuidanceOptions,
 };

@@ -10,16 +10,25 @@
 //! ```
 
 use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, MassProperties, Surfaces};
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use crate::DynamicsError;
 use crate::environment::{Atmosphere, WindField, WindSample};
-use crate::frames::{Body, Vec3};
+use crate::frames::{Body, Ned, Vec3};
 use crate::integrate::System;
 use crate::state::{AirRelative, State, StateVector};
 
 /// Standard gravity used by the thesis, m/s^2 (ch.3 sec.2.1).
 pub const THESIS_GRAVITY_MPS2: f64 = 9.81;
+
+// `Aircraft::evaluate` writes the derivative as one array in this layout.
+const _: () = assert!(
+    State::POSITION == 0
+        && State::VELOCITY == 3
+        && State::ATTITUDE == 6
+        && State::RATES == 10
+        && State::LEN == 13
+);
 
 /// The aircraft's inputs, held over a step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -133,7 +142,8 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
     ) -> Result<(StateVector, Outputs), DynamicsError> {
         // The quaternion is used as stored (body -> NED, scalar first); the kinematics keep it
         // close to unit length and the driver can renormalise between steps.
-        let (qw, qx, qy, qz) = (x[6], x[7], x[8], x[9]);
+        let (p0, v0, q0, w0) = (State::POSITION, State::VELOCITY, State::ATTITUDE, State::RATES);
+        let (qw, qx, qy, qz) = (x[q0], x[q0 + 1], x[q0 + 2], x[q0 + 3]);
         let n2 = qw * qw + qx * qx + qy * qy + qz * qz;
         let s = if n2 > 0.0 { 1.0 / n2 } else { 1.0 };
         // C_nb = I + s K of a (possibly slightly non-unit) quaternion, normalised in the formula
@@ -150,16 +160,16 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             -2.0 * (qx * qx + qy * qy),
         );
         let c_nb = Matrix3::identity() + k * s;
-        let position = Vec3::new(x[0], x[1], x[2]);
-        let v = Vector3::new(x[3], x[4], x[5]);
-        let w = Vector3::new(x[10], x[11], x[12]);
+        let position = Vec3::<Ned>::new(x[p0], x[p0 + 1], x[p0 + 2]);
+        let v = Vector3::new(x[v0], x[v0 + 1], x[v0 + 2]);
+        let w = Vector3::new(x[w0], x[w0 + 1], x[w0 + 2]);
         let wind = self.wind.sample(t_s, &position);
         let wind_ned = wind.mean_ned.vector();
         let v_rel = v - (wind_ned + k.tr_mul(wind_ned) * s) - wind.gust_body.vector();
         let w_rel = w - wind.gust_rates_body.vector();
         // alpha, beta and their sines and cosines from the velocity (no trigonometric calls).
         let (air, angles) = AirRelative::with_flow_angles(Vec3::<Body>::from_vector(v_rel));
-        let density = self.atmosphere.density_kgpm3(-x[2]);
+        let density = self.atmosphere.density_kgpm3(-position.down());
         let input = AeroInput {
             air: AirData {
                 airspeed_mps: air.airspeed_mps,
@@ -180,13 +190,13 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
                 time_s: t_s,
                 source,
             })?;
-        let f = aero.wrench.force_n;
+        let f = aero.wrench.force_n.vector();
         // Gravity in body axes: g times the third row of C_nb (off the aerodynamic path).
         let g = self.gravity_mps2;
         let gravity_body = Vector3::new(g * c_nb[(2, 0)], g * c_nb[(2, 1)], g * c_nb[(2, 2)]);
         // The aerodynamic force last: the thrust, gravity and w x v terms do not wait for it.
         let other = Vector3::new(u.thrust_n * self.inv_mass, 0.0, 0.0) + gravity_body - w.cross(&v);
-        let v_dot = Vector3::new(f.x, f.y, f.z) * self.inv_mass + other;
+        let v_dot = f * self.inv_mass + other;
         let w_dot = self.rates.rate_derivative(&w, &aero.wrench.moment_nm);
         let p_dot = c_nb * v;
         // q' = 1/2 q (x) [0, w]
@@ -196,7 +206,8 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             0.5 * (qw * w.y - qx * w.z + qz * w.x),
             0.5 * (qw * w.z + qx * w.y - qy * w.x),
         ];
-        let dx = SVector::<f64, 13>::from_column_slice(&[
+        // In the order of the state's index constants (checked at compile time below).
+        let dx = StateVector::from_column_slice(&[
             p_dot.x, p_dot.y, p_dot.z, v_dot.x, v_dot.y, v_dot.z, q_dot[0], q_dot[1], q_dot[2],
             q_dot[3], w_dot.x, w_dot.y, w_dot.z,
         ]);
@@ -260,10 +271,10 @@ impl RateEquations {
 
     /// `[p', q', r']` from the body rates and the moment `[L, M, N]`.
     #[inline(always)]
-    fn rate_derivative(&self, w: &Vector3<f64>, moment: &mav_aero::BodyVector) -> Vector3<f64> {
+    fn rate_derivative(&self, w: &Vector3<f64>, moment: &Vec3<Body>) -> Vector3<f64> {
         let c = &self.c;
         let (p, q, r) = (w.x, w.y, w.z);
-        let (l, m, n) = (moment.x, moment.y, moment.z);
+        let (l, m, n) = (moment.x(), moment.y(), moment.z());
         // The gyroscopic terms do not wait for the moment.
         Vector3::new(
             (c[0] * r + c[1] * p) * q + (c[2] * l + c[3] * n),
@@ -310,7 +321,7 @@ mod tests {
             let w = Vector3::new(p, q, r);
             let want = t.try_inverse().unwrap() * (Vector3::new(l, m, n) - w.cross(&(t * w)));
             let got = RateEquations::new(&inertia)
-                .rate_derivative(&w, &mav_aero::BodyVector::new(l, m, n));
+                .rate_derivative(&w, &Vec3::new(l, m, n));
             let scale = 1.0 + want.norm();
             proptest::prop_assert!((got - want).norm() <= 1e-12 * scale, "{got} vs {want}");
         }

@@ -11,7 +11,6 @@
 //! Scheduled inputs: [`Schedule`] (piecewise-constant or piecewise-linear controls over
 //! time, e.g. [`Schedule::doublet`]) is a [`ControlLaw`].
 
-
 use mav_aero::AeroModel;
 
 use crate::DynamicsError;
@@ -135,14 +134,15 @@ pub struct Recording {
     pub final_time_s: f64,
 }
 
-/// Scales the quaternion `x[6..10]` to unit length. Within 1e-8 of it (every step of a
+/// Scales the quaternion (the four elements from [`State::ATTITUDE`]) to unit length. Within 1e-8 of it (every step of a
 /// flight: one RK4 step moves `|q|^2` by ~1e-12), one Newton step of `1 / sqrt(n2)`,
 /// `(3 - n2) / 2`, leaves `|q|^2 - 1` at `~3/4 (n2 - 1)^2 < 1e-16` (below rounding) without a
 /// square root and a division on the integrator's critical path; farther away, the exact
 /// quotient.
 #[inline]
 fn renormalize(x: &mut StateVector) {
-    let n2 = x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9];
+    let q = State::ATTITUDE;
+    let n2 = x[q] * x[q] + x[q + 1] * x[q + 1] + x[q + 2] * x[q + 2] + x[q + 3] * x[q + 3];
     let scale = if (n2 - 1.0).abs() <= 1e-8 {
         0.5 * (3.0 - n2)
     } else if n2 > 0.0 {
@@ -150,7 +150,7 @@ fn renormalize(x: &mut StateVector) {
     } else {
         return;
     };
-    for i in 6..10 {
+    for i in q..q + 4 {
         x[i] *= scale;
     }
 }
@@ -536,7 +536,7 @@ mod tests {
         let q = [0.5f64, -0.5, 0.7, 0.1];
         let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
         for (i, c) in q.iter().enumerate() {
-            x[6 + i] = c / norm * n2.sqrt();
+            x[State::ATTITUDE + i] = c / norm * n2.sqrt();
         }
         x
     }
@@ -555,7 +555,8 @@ mod tests {
         ] {
             let mut x = quaternion_with_norm2(n2);
             renormalize(&mut x);
-            let got: f64 = (6..10).map(|i| x[i] * x[i]).sum();
+            let q = State::ATTITUDE;
+            let got: f64 = (q..q + 4).map(|i| x[i] * x[i]).sum();
             assert!((got - 1.0).abs() <= 1e-15, "|q|^2 = {n2} -> {got}");
         }
         let mut zero = StateVector::zeros();

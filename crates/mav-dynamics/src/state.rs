@@ -71,11 +71,12 @@ impl State {
 
     /// The state of a vector; the quaternion is normalised.
     pub fn from_vector(x: &StateVector) -> Self {
+        let q = Self::ATTITUDE;
         State {
-            position_ned: Vec3::new(x[0], x[1], x[2]),
-            velocity_body: Vec3::new(x[3], x[4], x[5]),
-            attitude: Rot::from_wxyz(x[6], x[7], x[8], x[9]),
-            rates_body: Vec3::new(x[10], x[11], x[12]),
+            position_ned: xyz(x, Self::POSITION),
+            velocity_body: xyz(x, Self::VELOCITY),
+            attitude: Rot::from_wxyz(x[q], x[q + 1], x[q + 2], x[q + 3]),
+            rates_body: xyz(x, Self::RATES),
         }
     }
 
@@ -112,6 +113,12 @@ impl State {
     }
 }
 
+/// The three elements of `x` from index `k`, as a vector of frame `F`.
+#[inline]
+fn xyz<F>(x: &StateVector, k: usize) -> Vec3<F> {
+    Vec3::new(x[k], x[k + 1], x[k + 2])
+}
+
 /// Air-relative quantities of a state in a wind.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AirRelative {
@@ -135,7 +142,7 @@ impl AirRelative {
     /// (see [`AirAngles::from_body_velocity`]).
     #[inline(always)]
     pub fn with_flow_angles(v: Vec3<Body>) -> (Self, FlowAngles) {
-        let a = AirAngles::from_body_velocity([v.x(), v.y(), v.z()]);
+        let a = AirAngles::from_body_velocity(v);
         let air = AirRelative {
             airspeed_mps: a.airspeed_mps,
             alpha_rad: a.alpha_rad,

@@ -14,11 +14,25 @@ use crate::vec3::Vec3;
 
 /// A rotation taking vectors in frame `From` to frame `To` (a unit quaternion inside,
 /// `repr(transparent)`): `Rot<A, B> * Vec3<A> -> Vec3<B>`, `Rot<B, C> * Rot<A, B> -> Rot<A, C>`.
-#[derive(Clone, Copy, PartialEq)]
 #[repr(transparent)]
 pub struct Rot<From, To> {
     q: UnitQuaternion<f64>,
     frames: PhantomData<(From, To)>,
+}
+
+// By hand: a derive would ask `Clone + Copy + PartialEq` of the markers.
+impl<A, B> Clone for Rot<A, B> {
+    #[inline]
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<A, B> Copy for Rot<A, B> {}
+impl<A, B> PartialEq for Rot<A, B> {
+    #[inline]
+    fn eq(&self, o: &Self) -> bool {
+        self.q == o.q
+    }
 }
 
 impl<A: Frame, B: Frame> fmt::Debug for Rot<A, B> {

@@ -15,11 +15,25 @@ use crate::frame::{Body, Frame, Ned};
 /// Arithmetic is component by component (`a + b = [a.x + b.x, a.y + b.y, a.z + b.z]`), only
 /// between vectors of the same frame; a rotation [`Rot<F, G>`](crate::Rot) takes it to
 /// another frame.
-#[derive(Clone, Copy, PartialEq)]
 #[repr(transparent)]
 pub struct Vec3<F> {
     v: Vector3<f64>,
     frame: PhantomData<F>,
+}
+
+// By hand: a derive would ask `F: Clone + Copy + PartialEq` of the marker.
+impl<F> Clone for Vec3<F> {
+    #[inline]
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<F> Copy for Vec3<F> {}
+impl<F> PartialEq for Vec3<F> {
+    #[inline]
+    fn eq(&self, o: &Self) -> bool {
+        self.v == o.v
+    }
 }
 
 impl<F: Frame> fmt::Debug for Vec3<F> {

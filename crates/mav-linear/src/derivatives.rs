@@ -41,30 +41,21 @@
 use crate::error::{Result, finite};
 use core::marker::PhantomData;
 
+pub use mav_frames::{Body, Stability};
+
 mod sealed {
     pub trait Sealed {}
+    impl Sealed for mav_frames::Stability {}
+    impl Sealed for mav_frames::Body {}
 }
 
-/// Marker trait of an axis system.
-pub trait AxisSystem: sealed::Sealed + Copy + core::fmt::Debug + Default + PartialEq {
-    /// Name for messages.
-    const NAME: &'static str;
-}
+/// The axes a derivative table can be expressed in: `mav_frames`'s [`Stability`] and [`Body`]
+/// markers (sealed: no other frame). The name for messages is the frame's
+/// [`Frame::NAME`](mav_frames::Frame::NAME).
+pub trait AxisSystem: sealed::Sealed + mav_frames::Frame + Default {}
 
-/// Stability axes: body axes rotated by `alpha_e` about y (x along the reference airspeed).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Stability;
-/// Body axes: x forward along the duct axis, y right, z down.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Body;
-impl sealed::Sealed for Stability {}
-impl sealed::Sealed for Body {}
-impl AxisSystem for Stability {
-    const NAME: &'static str = "stability";
-}
-impl AxisSystem for Body {
-    const NAME: &'static str = "body";
-}
+impl AxisSystem for Stability {}
+impl AxisSystem for Body {}
 
 /// A value (a derivative table) tagged with the axes it is expressed in.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

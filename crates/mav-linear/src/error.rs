@@ -113,7 +113,7 @@ pub enum LinearError {
 }
 
 /// Result alias of the crate.
-pub type Result<T> = core::result::Result<T, LinearError>;
+pub(crate) type Result<T> = core::result::Result<T, LinearError>;
 
 /// Checks that a scalar is finite.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {

@@ -25,7 +25,7 @@ pub use derivatives::{
     Axes, AxisSystem, Body, LateralDerivatives, LongitudinalDerivatives, MuConvention,
     ReferenceCondition, Stability,
 };
-pub use error::{LinearError, Result};
+pub use error::LinearError;
 pub use formulas::DerivativeInputs;
 pub use linalg::C64;
 pub use modes::{DynamicMode, ModeKind, Modes, lateral_modes, longitudinal_modes};

@@ -1,8 +1,8 @@
-//! `cargo bench -p mav --bench flights`: the thesis's combined profile (ch.4 §8.4) flown on
+//! `cargo bench -p mav-sim --bench flights`: the thesis's combined profile (ch.4 §8.4) flown on
 //! the nonlinear 6-DOF model with the Table 4.7 loops at 100 Hz, physics by RK4 at 100 Hz
 //! (the production rate, shown by `tests/physics_rate.rs` to give the 1 kHz trajectory within
-//! 1 cm) and at 1 kHz. Goal (issue 8): <= 50 ms for the profile, i.e. >= 4000x real time.
-//! Also the Monte Carlo criterion (`mav::monte_carlo`, as `examples/monte_carlo.rs` flies it:
+//! 1 cm) and at 1 kHz. Goal: <= 50 ms for the profile, i.e. >= 4000x real time.
+//! Also the Monte Carlo criterion (`mav_sim::monte_carlo`, as `examples/monte_carlo.rs` flies it:
 //! physics 200 Hz, rayon over the cores): 20 runs (seeds 1-20), whose time x 25 estimates
 //! the 500 runs of the goal (<= 30 s on 2 cores).
 

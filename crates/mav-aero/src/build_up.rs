@@ -1,0 +1,524 @@
+//! The component build-up model of the thesis (ch.3 §2, eqs 3.1-3.16, 4.29-4.36, App. B).
+//!
+//! ```text
+//! qbar = rho V^2 / 2,  q_t = rho V_exit^2 / 2 = n^2 qbar        (duct-exit dynamic pressure)
+//! V_exit = V cos(alpha) + sqrt(T / (rho A))   (eq 3.14, first form: the one that fits the trims)
+//!
+//! wing-body (wind axes):   [-D, C, -L] = qbar S [-C_D(a), C_y(b), -C_L(a)]
+//!   moments (stability):   [l, m, n]   = qbar S b [C_l(b), C_m(a), C_n(b)]
+//!   strip-theory damping:  l_s += rho V J [-(C_La + C_D) p_s + 2 C_L r_s]          (App. B3)
+//!                          n_s += rho V J [ (C_Da - C_L) p_s - 2 C_D r_s]
+//! horizontal tail, in the duct flow along body x (incidence a_h = d_HT + q l_HT / V):
+//!   F = q_t S [-C_D,HT(a_h), 0, -C_L,HT(a_h)]
+//!   M = q_t S b C_m,HT(d_HT) - l_HT q_t S [C_L,HT(a_h) - C_L,HT(d_HT)]          (rate damping)
+//! vertical tail (incidence a_v = d_VT + r l_VT / V):
+//!   F = q_t S [-C_D,VT(a_v), C_Y,VT(a_v), 0],  N = -l_VT F_y  (or a moment curve like the HT)
+//! stators: F = q_t S [-C_D,S(d_S), 0, 0],  L = q_t S b C_l,S(d_S)
+//! motor reaction torque: L = k_Q T
+//! ```
+//! Every moment coefficient, pitch included, is normalised with `qbar S b` (thesis eq 3.37).
+
+use mav_frames::{Stability, Vec3, Wind};
+use serde::{Deserialize, Serialize};
+
+use crate::AeroError;
+use crate::axes::{Wrench, stability_to_body, wind_to_body};
+use crate::compiled::{Compiled, CurveSet, SurfaceCurves};
+use crate::curve::{CurveValue, Eval, RangeError};
+use crate::input::{AeroInput, EnvelopeFlags, FlowAngles};
+use crate::model::{AeroModel, AeroOutput};
+use crate::spec::{AeroSpec, DuctFlowLaw, ReferenceGeometry, positive};
+
+/// The duct-exit flow at one evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct DuctFlow {
+    /// Induced velocity `sqrt(T/(rho A))`, m/s.
+    pub induced_mps: f64,
+    /// Exit velocity, m/s (for the constant-factor law: `sqrt(factor) V`).
+    pub exit_mps: f64,
+    /// Dynamic pressure acting on tails and stators, Pa (`n^2 qbar`).
+    pub dynamic_pressure_pa: f64,
+    /// Free-stream dynamic pressure `qbar`, Pa.
+    pub freestream_dynamic_pressure_pa: f64,
+}
+
+impl DuctFlow {
+    /// The dynamic-pressure factor `q_t / qbar` (= n^2), `None` at zero airspeed.
+    pub fn factor(&self) -> Option<f64> {
+        (self.freestream_dynamic_pressure_pa > 0.0)
+            .then(|| self.dynamic_pressure_pa / self.freestream_dynamic_pressure_pa)
+    }
+
+    /// The velocity ratio `n = V_exit / V` of eq 3.16, `None` at zero airspeed.
+    pub fn n(&self) -> Option<f64> {
+        self.factor().map(f64::sqrt)
+    }
+}
+
+/// Per-component contributions of one evaluation, body axes about the c.g.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Breakdown {
+    /// Wing and duct.
+    pub wing_body: Wrench,
+    /// Horizontal tail.
+    pub horizontal_tail: Wrench,
+    /// Vertical tail.
+    pub vertical_tail: Wrench,
+    /// Stators.
+    pub stators: Wrench,
+    /// Motor reaction torque.
+    pub motor: Wrench,
+    /// The duct-exit flow that acted on tails and stators.
+    pub duct: DuctFlow,
+    /// Inputs that were outside the envelope.
+    pub envelope: EnvelopeFlags,
+}
+
+impl Breakdown {
+    /// The sum of all components.
+    pub fn total(&self) -> Wrench {
+        // The wing-body last: it waits on alpha and beta, the others do not.
+        self.wing_body + ((self.horizontal_tail + self.vertical_tail) + (self.stators + self.motor))
+    }
+}
+
+/// The thesis's component build-up: wing-body, horizontal and vertical tails and stators in
+/// the duct-exit flow, and the motor reaction torque. Validated on construction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "AeroSpec", into = "AeroSpec")]
+pub struct ComponentBuildUp {
+    spec: AeroSpec,
+    /// The spec's curves compiled for the hot path.
+    compiled: Compiled,
+}
+
+impl TryFrom<AeroSpec> for ComponentBuildUp {
+    type Error = AeroError;
+    fn try_from(spec: AeroSpec) -> Result<Self, AeroError> {
+        ComponentBuildUp::new(spec)
+    }
+}
+
+impl From<ComponentBuildUp> for AeroSpec {
+    fn from(m: ComponentBuildUp) -> Self {
+        m.spec
+    }
+}
+
+#[inline]
+fn outside(r: [f64; 2], x: f64) -> bool {
+    x < r[0] || x > r[1]
+}
+
+/// The error of a build-up input set that failed the hot path's one test: the first non-finite
+/// value (in [`AirData`](crate::AirData), surfaces, thrust order), else a negative airspeed, else a
+/// non-positive density.
+#[cold]
+#[inline(never)]
+fn input_error(values: &[f64; 11]) -> AeroError {
+    const NAMES: [&str; 11] = [
+        "airspeed_mps",
+        "alpha_rad",
+        "beta_rad",
+        "density_kgpm3",
+        "p_radps",
+        "q_radps",
+        "r_radps",
+        "delta_ht_rad",
+        "delta_vt_rad",
+        "delta_s_rad",
+        "thrust_n",
+    ];
+    let positive = |k: usize| AeroError::OutOfRange {
+        quantity: NAMES[k],
+        value: values[k],
+        lo: 0.0,
+        hi: f64::INFINITY,
+    };
+    const AIRSPEED: usize = 0;
+    const DENSITY: usize = 3;
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(k) => AeroError::NonFiniteInput {
+            quantity: NAMES[k],
+            value: values[k],
+        },
+        None if values[AIRSPEED] < 0.0 => positive(AIRSPEED),
+        None => positive(DENSITY),
+    }
+}
+
+#[inline(always)]
+fn eval<C: Eval>(curve: &C, x: f64, quantity: &'static str) -> Result<CurveValue, AeroError> {
+    curve.eval(x).map_err(|e: RangeError| e.named(quantity))
+}
+
+impl ComponentBuildUp {
+    /// Validates a description into a model.
+    ///
+    /// # Errors
+    /// Non-positive or non-finite geometry, a non-finite arm, strip integral, motor constant
+    /// or duct factor, a negative strip integral, unordered envelope ranges, invalid curves.
+    pub fn new(spec: AeroSpec) -> Result<Self, AeroError> {
+        spec.validate()?;
+        let compiled = Compiled::of(&spec);
+        Ok(ComponentBuildUp { spec, compiled })
+    }
+
+    /// The description this model was built from.
+    pub fn spec(&self) -> &AeroSpec {
+        &self.spec
+    }
+
+    /// The reference geometry.
+    pub fn geometry(&self) -> &ReferenceGeometry {
+        &self.spec.geometry
+    }
+
+    /// The duct-exit velocity law in use.
+    pub fn duct_law(&self) -> DuctFlowLaw {
+        self.spec.duct_law
+    }
+
+    /// The same model with another duct-exit velocity law.
+    ///
+    /// # Errors
+    /// A constant factor that is not positive and finite.
+    pub fn with_duct_law(mut self, law: DuctFlowLaw) -> Result<Self, AeroError> {
+        if let DuctFlowLaw::ConstantFactor { factor } = law {
+            positive("aero.duct_law.factor", factor)?;
+        }
+        self.spec.duct_law = law;
+        Ok(self)
+    }
+
+    /// The duct-exit flow for an airspeed, angle of attack, density and thrust (eqs 3.14-3.16).
+    #[inline]
+    pub fn duct_flow(
+        &self,
+        airspeed_mps: f64,
+        alpha_rad: f64,
+        density_kgpm3: f64,
+        thrust_n: f64,
+    ) -> DuctFlow {
+        self.duct_flow_cos(airspeed_mps, alpha_rad.cos(), density_kgpm3, thrust_n)
+    }
+
+    #[inline]
+    fn duct_flow_cos(
+        &self,
+        airspeed_mps: f64,
+        cos_alpha: f64,
+        density_kgpm3: f64,
+        thrust_n: f64,
+    ) -> DuctFlow {
+        let qbar = 0.5 * density_kgpm3 * airspeed_mps * airspeed_mps;
+        let induced =
+            (thrust_n.max(0.0) / (density_kgpm3 * self.spec.geometry.duct_exit_area_m2)).sqrt();
+        let exit = match self.spec.duct_law {
+            DuctFlowLaw::CosAlphaPlusInduced => airspeed_mps * cos_alpha + induced,
+            DuctFlowLaw::OnePlusInduced => airspeed_mps + induced,
+            DuctFlowLaw::ConstantFactor { factor } => factor.sqrt() * airspeed_mps,
+        };
+        let dynamic_pressure_pa = match self.spec.duct_law {
+            DuctFlowLaw::ConstantFactor { factor } => factor * qbar,
+            _ => 0.5 * density_kgpm3 * exit * exit,
+        };
+        DuctFlow {
+            induced_mps: induced,
+            exit_mps: exit,
+            dynamic_pressure_pa,
+            freestream_dynamic_pressure_pa: qbar,
+        }
+    }
+
+    /// Evaluates the model component by component.
+    ///
+    /// # Errors
+    /// Non-finite inputs, negative airspeed or non-positive density, or a curve with the
+    /// `Error` policy evaluated outside its range.
+    pub fn breakdown(&self, input: &AeroInput) -> Result<Breakdown, AeroError> {
+        self.breakdown_with_angles(
+            input,
+            &FlowAngles::from_angles(input.air.alpha_rad, input.air.beta_rad),
+        )
+    }
+
+    /// [`ComponentBuildUp::breakdown`] with the sines and cosines of alpha and beta given
+    /// (see [`FlowAngles`]).
+    ///
+    /// # Errors
+    /// As [`ComponentBuildUp::breakdown`].
+    #[inline(always)]
+    pub fn breakdown_with_angles(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<Breakdown, AeroError> {
+        match &self.compiled {
+            Compiled::Extrapolating(curves) => self.build_up(curves, input, angles),
+            _ => self.build_up_cold(input, angles),
+        }
+    }
+
+    /// The build-up on curves with range policies or beyond cubics, kept out of line so that
+    /// the hot path's code and registers are the extrapolating cubics' alone.
+    #[inline(never)]
+    fn build_up_cold(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<Breakdown, AeroError> {
+        match &self.compiled {
+            Compiled::Cubic(curves) => self.build_up(curves, input, angles),
+            _ => self.build_up(&CurveSet::of(&self.spec), input, angles),
+        }
+    }
+
+    /// The build-up on a set of the spec's curves (as they are, or compiled).
+    #[inline(always)]
+    fn build_up<C: Eval>(
+        &self,
+        curves: &CurveSet<C>,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<Breakdown, AeroError> {
+        let AeroInput {
+            air,
+            surfaces: d,
+            thrust_n,
+        } = *input;
+        let values = [
+            air.airspeed_mps,
+            air.alpha_rad,
+            air.beta_rad,
+            air.density_kgpm3,
+            air.p_radps,
+            air.q_radps,
+            air.r_radps,
+            d.delta_ht_rad,
+            d.delta_vt_rad,
+            d.delta_s_rad,
+            thrust_n,
+        ];
+        // One branch for all; the error is built out of line.
+        let finite = values.iter().fold(true, |all, v| all & v.is_finite());
+        if !finite | (air.airspeed_mps < 0.0) | (air.density_kgpm3 <= 0.0) {
+            return Err(input_error(&values));
+        }
+        let s = &self.spec;
+        let (area, span) = (s.geometry.wing_area_m2, s.geometry.span_m);
+        let v = air.airspeed_mps;
+        let (alpha, beta) = (air.alpha_rad, air.beta_rad);
+        let (sca, scb) = (angles.alpha, angles.beta);
+        let duct = self.duct_flow_cos(v, sca.1, air.density_kgpm3, thrust_n);
+        let qs = duct.freestream_dynamic_pressure_pa * area;
+        let qsb = qs * span;
+
+        // Wing-body: forces in wind axes, moments in stability axes (eqs 3.1-3.3, 3.9-3.11).
+        let wb = &s.wing_body;
+        let [c_lift, c_drag, c_pitch, c_side, c_roll, c_yaw] = &curves.wing_body;
+        let cl = eval(c_lift, alpha, "alpha")?;
+        let cd = eval(c_drag, alpha, "alpha")?;
+        let cm = eval(c_pitch, alpha, "alpha")?;
+        let cy = eval(c_side, beta, "beta")?;
+        let croll = eval(c_roll, beta, "beta")?;
+        let cn = eval(c_yaw, beta, "beta")?;
+        let force_wind = Vec3::<Wind>::new(-cd.value * qs, cy.value * qs, -cl.value * qs);
+        // Strip-theory roll and yaw damping in stability axes (App. B3, eqs B.50-B.55).
+        let (sa, ca) = sca;
+        let p_s = air.p_radps * ca + air.r_radps * sa;
+        let r_s = -air.p_radps * sa + air.r_radps * ca;
+        let k = air.density_kgpm3 * v * wb.strip_integral_m4;
+        // k p_s and 2 k r_s are formed while the coefficients of alpha are computed.
+        let (kp, kr) = (k * p_s, 2.0 * k * r_s);
+        let l_damp = kr * cl.value - kp * (cl.slope + cd.value);
+        let n_damp = kp * (cd.slope - cl.value) - kr * cd.value;
+        let moment_stab = Vec3::<Stability>::new(
+            croll.value * qsb + l_damp,
+            cm.value * qsb,
+            cn.value * qsb + n_damp,
+        );
+        let wing_body = Wrench {
+            force_n: wind_to_body(force_wind, sca, scb),
+            moment_nm: stability_to_body(moment_stab, sca),
+        };
+
+        // Tails and stators in the duct-exit flow along body x (eqs 3.4-3.8, 3.12, 3.14-3.16).
+        let qt_s = duct.dynamic_pressure_pa * area;
+        let inv_v_rate = 1.0 / v.max(s.rate_min_airspeed_mps);
+        let tails = DuctExit {
+            inv_v_rate,
+            qt_s,
+            span,
+        };
+        let (a_h, ht_lift, ht_drag, ht_moment) = tails.surface(
+            &curves.horizontal_tail,
+            s.horizontal_tail.arm_m,
+            d.delta_ht_rad,
+            air.q_radps,
+            "delta_ht",
+        )?;
+        let horizontal_tail = Wrench {
+            force_n: Vec3::new(-ht_drag, 0.0, -ht_lift),
+            moment_nm: Vec3::new(0.0, ht_moment, 0.0),
+        };
+        let (a_v, vt_side, vt_drag, vt_moment) = tails.surface(
+            &curves.vertical_tail,
+            s.vertical_tail.arm_m,
+            d.delta_vt_rad,
+            air.r_radps,
+            "delta_vt",
+        )?;
+        let vertical_tail = Wrench {
+            force_n: Vec3::new(-vt_drag, vt_side, 0.0),
+            moment_nm: Vec3::new(0.0, 0.0, vt_moment),
+        };
+        let st_drag = eval(&curves.stators[0], d.delta_s_rad, "delta_s")?;
+        let st_roll = eval(&curves.stators[1], d.delta_s_rad, "delta_s")?;
+        let stators = Wrench {
+            force_n: Vec3::new(-st_drag.value * qt_s, 0.0, 0.0),
+            moment_nm: Vec3::new(st_roll.value * qt_s * span, 0.0, 0.0),
+        };
+        let motor = Wrench {
+            force_n: Vec3::ZERO,
+            moment_nm: Vec3::new(s.motor.torque_per_thrust_m * thrust_n, 0.0, 0.0),
+        };
+
+        let e = &s.envelope;
+        let mut envelope = EnvelopeFlags::default();
+        envelope.set_if(EnvelopeFlags::ALPHA, outside(e.alpha_rad, alpha));
+        envelope.set_if(EnvelopeFlags::BETA, outside(e.beta_rad, beta));
+        envelope.set_if(EnvelopeFlags::DELTA_HT, outside(e.delta_ht_rad, a_h));
+        envelope.set_if(EnvelopeFlags::DELTA_VT, outside(e.delta_vt_rad, a_v));
+        envelope.set_if(
+            EnvelopeFlags::DELTA_S,
+            outside(e.delta_s_rad, d.delta_s_rad),
+        );
+        envelope.set_if(EnvelopeFlags::THRUST, thrust_n < 0.0);
+        Ok(Breakdown {
+            wing_body,
+            horizontal_tail,
+            vertical_tail,
+            stators,
+            motor,
+            duct,
+            envelope,
+        })
+    }
+}
+
+/// The duct-exit flow over the tails: `q_t S`, the span, `1 / max(V, V_min)`.
+struct DuctExit {
+    inv_v_rate: f64,
+    qt_s: f64,
+    span: f64,
+}
+
+impl DuctExit {
+    /// Incidence `deflection + rate arm / V` (the rate-induced part, eqs 3.4-3.7), and force
+    /// along the surface normal, drag and moment of a duct surface (see the module docs).
+    #[inline(always)]
+    fn surface<C: Eval>(
+        &self,
+        s: &SurfaceCurves<C>,
+        arm_m: f64,
+        deflection: f64,
+        rate_radps: f64,
+        quantity: &'static str,
+    ) -> Result<(f64, f64, f64, f64), AeroError> {
+        let DuctExit {
+            inv_v_rate,
+            qt_s,
+            span,
+        } = *self;
+        let incidence = deflection + rate_radps * arm_m * inv_v_rate;
+        let lift = eval(&s.lift, incidence, quantity)?.value * qt_s;
+        let drag = eval(&s.drag, incidence, quantity)?.value * qt_s;
+        let moment = match &s.moment {
+            Some(cm) => {
+                let static_lift = eval(&s.lift, deflection, quantity)?.value * qt_s;
+                eval(cm, deflection, quantity)?.value * qt_s * span - arm_m * (lift - static_lift)
+            }
+            None => -arm_m * lift,
+        };
+        Ok((incidence, lift, drag, moment))
+    }
+}
+
+impl AeroModel for ComponentBuildUp {
+    #[inline]
+    fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError> {
+        self.evaluate_with_angles(
+            input,
+            &FlowAngles::from_angles(input.air.alpha_rad, input.air.beta_rad),
+        )
+    }
+    #[inline(always)]
+    fn evaluate_with_angles(
+        &self,
+        input: &AeroInput,
+        angles: &FlowAngles,
+    ) -> Result<AeroOutput, AeroError> {
+        let b = self.breakdown_with_angles(input, angles)?;
+        Ok(AeroOutput {
+            wrench: b.total(),
+            envelope: b.envelope,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::Cubic;
+    use crate::input::AirData;
+    use mav_frames::Surfaces;
+
+    proptest::proptest! {
+        /// The compiled curves give the model of the spec's curves: the thesis model with and
+        /// without compilation agree to rounding on every component, inside the envelope and
+        /// beyond it.
+        #[test]
+        fn compiled_model_is_the_spec_model(
+            speed in 0.0f64..30.0, alpha in -0.6f64..1.6, beta in -0.5f64..0.5,
+            p in -2.0f64..2.0, q in -2.0f64..2.0, r in -2.0f64..2.0,
+            dht in -0.5f64..0.5, dvt in -0.5f64..0.5, ds in -0.3f64..0.3, thrust_n in 0.0f64..6.0,
+        ) {
+            let compiled = crate::thesis::thesis_mav().aero;
+            proptest::prop_assert!(matches!(compiled.compiled, Compiled::Extrapolating(_)));
+            let general = ComponentBuildUp { spec: compiled.spec.clone(), compiled: Compiled::None };
+            let mut ranged = general.clone();
+            ranged.compiled = match CurveSet::of(&ranged.spec).map(|c| Cubic::compile(c)) {
+                Some(c) => Compiled::Cubic(c),
+                None => Compiled::None,
+            };
+            proptest::prop_assert!(matches!(ranged.compiled, Compiled::Cubic(_)));
+            let input = AeroInput {
+                air: AirData {
+                    airspeed_mps: speed, alpha_rad: alpha, beta_rad: beta, density_kgpm3: 1.225,
+                    p_radps: p, q_radps: q, r_radps: r,
+                },
+                surfaces: Surfaces { delta_ht_rad: dht, delta_vt_rad: dvt, delta_s_rad: ds },
+                thrust_n,
+            };
+            let want = general.breakdown(&input).unwrap();
+            for got in [compiled.breakdown(&input).unwrap(), ranged.breakdown(&input).unwrap()] {
+            proptest::prop_assert_eq!(got.envelope, want.envelope);
+            let scale = 1.0 + 0.5 * 1.225 * (speed + 10.0).powi(2);
+            for (g, w) in [
+                (got.wing_body, want.wing_body), (got.horizontal_tail, want.horizontal_tail),
+                (got.vertical_tail, want.vertical_tail), (got.stators, want.stators),
+                (got.motor, want.motor),
+            ] {
+                for (x, y) in [
+                    (g.force_n.x(), w.force_n.x()), (g.force_n.y(), w.force_n.y()),
+                    (g.force_n.z(), w.force_n.z()), (g.moment_nm.x(), w.moment_nm.x()),
+                    (g.moment_nm.y(), w.moment_nm.y()), (g.moment_nm.z(), w.moment_nm.z()),
+                ] {
+                    proptest::prop_assert!((x - y).abs() <= 1e-13 * scale, "{} vs {}", x, y);
+                }
+            }
+            }
+        }
+    }
+}

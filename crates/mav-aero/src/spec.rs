@@ -1,0 +1,241 @@
+//! The description of a component build-up model: plain data (what a vehicle TOML holds),
+//! and its validation.
+//!
+//! ```text
+//! AeroSpec = geometry (S, b, A_exit) + duct law + envelope + V_rate,min
+//!          + wing_body { C_L, C_D, C_m (alpha); C_y, C_l, C_n (beta); J }
+//!          + horizontal_tail, vertical_tail { lift, drag, moment?, arm }
+//!          + stators { C_D,S, C_l,S } + motor { k_Q }
+//! ```
+//! Checked when a [`ComponentBuildUp`](crate::ComponentBuildUp) is built: positive finite
+//! geometry, ordered envelope ranges, finite arms and constants, valid curves.
+
+use serde::{Deserialize, Serialize};
+
+use crate::AeroError;
+use crate::curve::Curve;
+
+/// The duct-exit velocity law (thesis eqs 3.14-3.16), a run-time choice.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum DuctFlowLaw {
+    /// `V_exit = V cos(alpha) + sqrt(T/(rho A))`: the only form that reproduces both Table 3.1
+    /// trims with one exit area (reference b).
+    CosAlphaPlusInduced,
+    /// `V_exit = V + sqrt(T/(rho A))`: the small-angle form of eq 3.14.
+    OnePlusInduced,
+    /// `q_t = factor * qbar` with a constant factor: the thesis's derivatives used 1.52361
+    /// (reference b, c.1 item 2).
+    ConstantFactor {
+        /// The dynamic-pressure factor (takes the place of `n^2`).
+        factor: f64,
+    },
+}
+
+/// Validity envelope of the fits; evaluations outside are flagged in [`EnvelopeFlags`](crate::EnvelopeFlags).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Envelope {
+    /// Angle of attack range, rad.
+    pub alpha_rad: [f64; 2],
+    /// Sideslip range, rad.
+    pub beta_rad: [f64; 2],
+    /// Horizontal-tail incidence range, rad.
+    pub delta_ht_rad: [f64; 2],
+    /// Vertical-tail incidence range, rad.
+    pub delta_vt_rad: [f64; 2],
+    /// Stator deflection range, rad.
+    pub delta_s_rad: [f64; 2],
+}
+
+/// Reference geometry.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceGeometry {
+    /// Wing reference area S, m^2.
+    pub wing_area_m2: f64,
+    /// Span b (the length of every moment normalisation), m.
+    pub span_m: f64,
+    /// Duct exit area A of eq 3.14, m^2.
+    pub duct_exit_area_m2: f64,
+}
+
+/// Wing and duct together (thesis eqs 3.1-3.3, 3.9-3.11), coefficients of `qbar S` and
+/// `qbar S b`. Lift, drag and side force act in wind axes; the moments are stability-axis
+/// moments (eqs 4.25-4.26 rotate them to body axes).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WingBody {
+    /// Lift coefficient C_L(alpha).
+    pub lift: Curve,
+    /// Drag coefficient C_D(alpha).
+    pub drag: Curve,
+    /// Pitching-moment coefficient C_m(alpha).
+    pub pitch: Curve,
+    /// Side-force coefficient C_y(beta).
+    pub side: Curve,
+    /// Rolling-moment coefficient C_l(beta).
+    pub roll: Curve,
+    /// Yawing-moment coefficient C_n(beta).
+    pub yaw: Curve,
+    /// Strip integral `J = integral_0^{b/2} c(y) y^2 dy`, m^4, for roll and yaw damping
+    /// (thesis eqs 4.30-4.33, App. B).
+    pub strip_integral_m4: f64,
+}
+
+/// A tail surface in the duct-exit flow (the thesis's HT and VT, eqs 3.4-3.7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DuctSurface {
+    /// Lift (HT, up) or side-force (VT, right) coefficient of the incidence.
+    pub lift: Curve,
+    /// Drag coefficient of the incidence.
+    pub drag: Curve,
+    /// Own moment coefficient of the deflection about the c.g. (`qbar S b`), if the data has
+    /// one (the HT: eq 3.6). Without it the moment is `-arm x force`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment: Option<Curve>,
+    /// Distance from the c.g. back to the surface's aerodynamic centre, m (l_HT, l_VT): the
+    /// arm of the rate-induced incidence and of its force.
+    pub arm_m: f64,
+}
+
+/// The stators in the duct exit (eqs 3.8, 3.12): drag and rolling moment only.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stators {
+    /// Drag coefficient C_D,S(delta_S).
+    pub drag: Curve,
+    /// Rolling-moment coefficient C_l,S(delta_S) (`qbar S b`).
+    pub roll: Curve,
+}
+
+/// The motor's reaction torque on the airframe, `L = k_Q T` about body x.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Motor {
+    /// k_Q, m (negative for the opposite sense of rotation).
+    pub torque_per_thrust_m: f64,
+}
+
+/// The description of a component build-up model: plain data, checked by
+/// [`ComponentBuildUp::new`](crate::ComponentBuildUp::new).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSpec {
+    /// Reference geometry.
+    pub geometry: ReferenceGeometry,
+    /// Duct-exit velocity law.
+    pub duct_law: DuctFlowLaw,
+    /// Validity envelope of the fits.
+    pub envelope: Envelope,
+    /// Airspeed floor, m/s, of the rate-induced tail incidences `q l / V` (keeps hover finite).
+    pub rate_min_airspeed_mps: f64,
+    /// Wing and duct.
+    pub wing_body: WingBody,
+    /// Horizontal tail.
+    pub horizontal_tail: DuctSurface,
+    /// Vertical tail.
+    pub vertical_tail: DuctSurface,
+    /// Stators.
+    pub stators: Stators,
+    /// Motor reaction torque.
+    pub motor: Motor,
+}
+
+impl AeroSpec {
+    /// Checks the description (the checks of [`ComponentBuildUp::new`](crate::ComponentBuildUp::new),
+    /// in this order).
+    pub(crate) fn validate(&self) -> Result<(), AeroError> {
+        let g = &self.geometry;
+        positive("aero.geometry.wing_area_m2", g.wing_area_m2)?;
+        positive("aero.geometry.span_m", g.span_m)?;
+        positive("aero.geometry.duct_exit_area_m2", g.duct_exit_area_m2)?;
+        if let DuctFlowLaw::ConstantFactor { factor } = self.duct_law {
+            positive("aero.duct_law.factor", factor)?;
+        }
+        let e = &self.envelope;
+        ordered("aero.envelope.alpha_rad", e.alpha_rad)?;
+        ordered("aero.envelope.beta_rad", e.beta_rad)?;
+        ordered("aero.envelope.delta_ht_rad", e.delta_ht_rad)?;
+        ordered("aero.envelope.delta_vt_rad", e.delta_vt_rad)?;
+        ordered("aero.envelope.delta_s_rad", e.delta_s_rad)?;
+        positive("aero.rate_min_airspeed_mps", self.rate_min_airspeed_mps)?;
+        let wb = &self.wing_body;
+        finite("aero.wing_body.strip_integral_m4", wb.strip_integral_m4)?;
+        if wb.strip_integral_m4 < 0.0 {
+            return Err(AeroError::NonPositive {
+                field: "aero.wing_body.strip_integral_m4".into(),
+                value: wb.strip_integral_m4,
+            });
+        }
+        for (name, c) in [
+            ("lift", &wb.lift),
+            ("drag", &wb.drag),
+            ("pitch", &wb.pitch),
+            ("side", &wb.side),
+            ("roll", &wb.roll),
+            ("yaw", &wb.yaw),
+        ] {
+            c.validate(&format!("aero.wing_body.{name}"))?;
+        }
+        for (name, s) in [
+            ("horizontal_tail", &self.horizontal_tail),
+            ("vertical_tail", &self.vertical_tail),
+        ] {
+            finite(&format!("aero.{name}.arm_m"), s.arm_m)?;
+            s.lift.validate(&format!("aero.{name}.lift"))?;
+            s.drag.validate(&format!("aero.{name}.drag"))?;
+            if let Some(m) = &s.moment {
+                m.validate(&format!("aero.{name}.moment"))?;
+            }
+        }
+        self.stators.drag.validate("aero.stators.drag")?;
+        self.stators.roll.validate("aero.stators.roll")?;
+        finite(
+            "aero.motor.torque_per_thrust_m",
+            self.motor.torque_per_thrust_m,
+        )?;
+        Ok(())
+    }
+}
+
+pub(crate) fn positive(field: &str, value: f64) -> Result<(), AeroError> {
+    if !value.is_finite() {
+        Err(AeroError::NonFinite {
+            field: field.to_owned(),
+            value,
+        })
+    } else if value <= 0.0 {
+        Err(AeroError::NonPositive {
+            field: field.to_owned(),
+            value,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<(), AeroError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(AeroError::NonFinite {
+            field: field.to_owned(),
+            value,
+        })
+    }
+}
+
+fn ordered(field: &str, r: [f64; 2]) -> Result<(), AeroError> {
+    finite(&format!("{field}[0]"), r[0])?;
+    finite(&format!("{field}[1]"), r[1])?;
+    if r[0] < r[1] {
+        Ok(())
+    } else {
+        Err(AeroError::InvalidCurve {
+            field: field.to_owned(),
+            reason: "range must be [lo, hi] with lo < hi",
+        })
+    }
+}
