@@ -211,24 +211,40 @@ fn regress_decoded_imu_feeds_the_estimator_pitch_at_0_45_90_120_deg() {
             rate_body_rps: w_imu,
             ..at_rest(f_imu)
         };
-        assert_eq!(wire_bytes(&cfg, via_imu, FRAMES), bytes, "{theta_deg}°");
+        let imu_bytes = wire_bytes(&cfg, via_imu, FRAMES);
+        assert!(
+            imu_bytes == bytes,
+            "{theta_deg}°: frame 0 {:02x?} vs {:02x?}",
+            &imu_bytes[..18],
+            &bytes[..18]
+        );
         // And they are what the device would send (the thesis eq 5.1 sign on the wire).
-        assert_eq!(device_bytes_at_rest(f, FRAMES), bytes, "{theta_deg}°");
+        let device = device_bytes_at_rest(f, FRAMES);
+        assert!(
+            device == bytes,
+            "{theta_deg}°: device frame 0 {:02x?}, simulator {:02x?}",
+            &device[..18],
+            &bytes[..18]
+        );
 
         let samples = decode(&cfg, &bytes);
         assert_eq!(samples.len(), FRAMES);
         for s in &samples {
-            for i in 0..3 {
-                assert!((s.accel_body_mps2[i] - f[i]).abs() <= half_accel_lsb_mps2(&cfg));
-                assert_eq!(s.rate_body_rps[i], 0.0, "at rest: 0 counts");
-            }
-            assert_eq!(s.accel_body_mps2[1], 0.0, "rotation about y: no y force");
             let pitch = pitch_full_range_rad(&s.accel_body_mps2.into());
             let err = wrapped(pitch - theta);
             assert!(
                 err.abs() <= tol_tilt,
                 "{theta_deg}°: tilt off by {err:e} rad"
             );
+            for (i, (got, want)) in s.accel_body_mps2.iter().zip(f).enumerate() {
+                let d = got - want;
+                assert!(
+                    d.abs() <= half_accel_lsb_mps2(&cfg),
+                    "{theta_deg}°: f[{i}] off by {d}"
+                );
+            }
+            assert_eq!(s.rate_body_rps, [0.0; 3], "at rest: 0 counts");
+            assert_eq!(s.accel_body_mps2[1], 0.0, "rotation about y: no y force");
         }
         // The wire keeps the thesis eq 5.1 sign: nose level reads +1000 counts on z.
         if theta_deg == 0.0 {
@@ -255,6 +271,74 @@ fn regress_decoded_imu_feeds_the_estimator_pitch_at_0_45_90_120_deg() {
         assert!(
             err.abs() <= tol_estimator,
             "{theta_deg}°: pitch off by {err:e} rad"
+        );
+    }
+}
+
+/// The gyro's sign and scale go through the same path: the vehicle pitches up from level to
+/// 45°, 90° and 120° (minimum-jerk moves of 1 s, holds of 1–2 s, peak rate 112.5 °/s), the
+/// synthetic IMU's specific force and body rate go through the frames and the decoder, and
+/// the quaternion estimator, started from the first second at rest, ends each hold at the
+/// scripted pitch. Tolerance: the tilt bound of the accelerometer plus half a gyro LSB
+/// integrated over the whole run (8 s: 7.0e-4 rad), 1.4e-3 rad (0.08°) in all.
+#[test]
+fn analytic_decoded_imu_pitch_up_from_level_to_120_deg_tracked_by_the_estimator() {
+    let cfg = Config::default();
+    let script = [
+        EulerWaypoint::deg(1.0, 0.0, 0.0, 0.0),
+        EulerWaypoint::deg(2.0, 0.0, 45.0, 0.0),
+        EulerWaypoint::deg(3.0, 0.0, 45.0, 0.0),
+        EulerWaypoint::deg(4.0, 0.0, 90.0, 0.0),
+        EulerWaypoint::deg(5.0, 0.0, 90.0, 0.0),
+        EulerWaypoint::deg(6.0, 0.0, 120.0, 0.0),
+        EulerWaypoint::deg(8.0, 0.0, 120.0, 0.0),
+    ];
+    let checks = [(3.0, 45.0_f64), (5.0, 90.0), (8.0, 120.0)];
+    let n = (8.0 * RATE_HZ) as usize + 1;
+    let traj = ScriptedAttitude::new(&script).unwrap();
+    let records: Vec<_> = SyntheticImu::new(traj, ImuErrorModel::default(), 1.0 / RATE_HZ, 1)
+        .unwrap()
+        .take(n)
+        .collect();
+    let motion = |t: f64| {
+        let r = &records[((t * RATE_HZ).round() as usize).min(n - 1)];
+        let (w, f) = (r.sample.gyro_rps, r.sample.specific_force_mps2);
+        Motion {
+            rate_body_rps: [w.x, w.y, w.z],
+            accel_body_mps2: [f.x, f.y, f.z],
+            temperature_c: 25.0,
+        }
+    };
+    let mut sim = SimulatedLm10::new(&cfg, motion)
+        .unwrap()
+        .with_rate_hz(RATE_HZ)
+        .unwrap();
+    let bytes: Vec<u8> = (0..n).flat_map(|_| sim.next_frame()).collect();
+    let samples = decode(&cfg, &bytes);
+    assert_eq!(samples.len(), n);
+    let imu: Vec<ImuSample> = samples.iter().map(to_imu).collect();
+
+    let tol = tilt_tolerance_rad(&cfg) + half_gyro_lsb_rps(&cfg) * (n - 1) as f64 / RATE_HZ;
+    let still = (1.0 * RATE_HZ) as usize;
+    let mut est =
+        AttitudeEstimator::from_static(&imu[..still], AttitudeOptions::default()).unwrap();
+    let mut k = still;
+    for (t_check, theta_deg) in checks {
+        let until = (t_check * RATE_HZ) as usize;
+        while k < until {
+            est.step(&imu[k], 1.0 / RATE_HZ).unwrap();
+            k += 1;
+        }
+        let truth = records[k - 1].truth.attitude;
+        let err = est.attitude().angle_to(&truth);
+        assert!(
+            err <= tol,
+            "t = {t_check} s, {theta_deg}°: attitude off by {err:e} rad"
+        );
+        let pitch_err = wrapped(full_range_pitch_of(&est) - theta_deg.to_radians());
+        assert!(
+            pitch_err.abs() <= tol,
+            "t = {t_check} s: pitch off by {pitch_err:e} rad"
         );
     }
 }

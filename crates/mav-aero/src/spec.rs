@@ -20,12 +20,12 @@ use crate::curve::Curve;
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DuctFlowLaw {
     /// `V_exit = V cos(alpha) + sqrt(T/(rho A))`: the only form that reproduces both Table 3.1
-    /// trims with one exit area (reference b).
+    /// trims with one exit area (docs/model.md, "Parameters").
     CosAlphaPlusInduced,
     /// `V_exit = V + sqrt(T/(rho A))`: the small-angle form of eq 3.14.
     OnePlusInduced,
     /// `q_t = factor * qbar` with a constant factor: the thesis's derivatives used 1.52361
-    /// (reference b, c.1 item 2).
+    /// (docs/model.md, inconsistency I2).
     ConstantFactor {
         /// The dynamic-pressure factor (takes the place of `n^2`).
         factor: f64,

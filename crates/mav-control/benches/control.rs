@@ -4,14 +4,14 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use mav_control::{
     Actuator, ActuatorOptions, Autopilot, ExitCondition, Controller, Limits, LoopSet, Measurements,
-    FlightMode, References, SampleTime, Scheduler, Siso, SurfaceCommand, TrimInputs, thesis,
+    FlightMode, References, SampleTime, Scheduler, Siso, Surfaces, TrimInputs, thesis,
 };
 use std::hint::black_box;
 
 // thesis Table 3.1 (altitude hold)
 const LEVEL: TrimInputs = TrimInputs {
     thrust_n: 2.1941,
-    surfaces: SurfaceCommand {
+    surfaces: Surfaces {
         delta_ht_rad: -0.052,
         delta_vt_rad: 0.0,
         delta_s_rad: 0.0904,

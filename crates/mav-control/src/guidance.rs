@@ -361,6 +361,57 @@ mod tests {
     use super::*;
     use core::f64::consts::{FRAC_PI_2, PI};
 
+    fn at(north_m: f64, east_m: f64, heading_rad: f64, course_rad: f64) -> LateralInputs {
+        LateralInputs {
+            north_m,
+            east_m,
+            heading_rad,
+            course_rad,
+        }
+    }
+
+    /// Heading law: the reference is left alone; the leg's track starts where the heading
+    /// loop came on and is kept while the course stays; a new course starts a new track;
+    /// the loop off forgets it.
+    #[test]
+    fn analytic_lateral_guidance_tracks_legs_and_forgets_them_in_turns() {
+        let dt = SampleTime::new(0.01).unwrap();
+        let mut g = LateralGuidance::new(Lateral::Heading);
+        let mut r = 0.0;
+        assert_eq!(g.update(dt, true, &mut r, &at(0.0, 0.0, 0.0, 0.0)), Some(0.0));
+        // 100 m north, 5 m east of the northbound track: 5 m right.
+        let xt = g.update(dt, true, &mut r, &at(100.0, 5.0, 0.0, 0.0)).unwrap();
+        assert!((xt - 5.0).abs() < 1e-12 && r == 0.0, "{xt} {r}");
+        // A new course (east) starts a track through the present point.
+        let mut r = FRAC_PI_2;
+        assert_eq!(g.update(dt, true, &mut r, &at(100.0, 5.0, 0.0, 0.0)), Some(0.0));
+        let t = g.track().unwrap();
+        assert!((t.course_rad() - FRAC_PI_2).abs() < 1e-15);
+        // Heading loop off: no track, no cross-track error.
+        assert_eq!(g.update(dt, false, &mut r, &at(200.0, 5.0, 0.0, 0.0)), None);
+        assert!(g.track().is_none());
+    }
+
+    /// Track law: the heading reference is the crab-corrected lookahead command. Primed on
+    /// its first sample, the crab filter holds heading minus course exactly, so
+    /// `psi_ref = chi_t - atan(d / L) + (psi - chi)`.
+    #[test]
+    fn analytic_lateral_guidance_track_command() {
+        let dt = SampleTime::new(0.01).unwrap();
+        let guide = TrackGuidance::default();
+        let l = guide.options().lookahead_m;
+        let mut g2 = LateralGuidance::new(Lateral::Track(guide, CourseHold::default()));
+        // Enter the leg on the track, then (next call, same course) 20 m right of it.
+        let (psi, chi) = (0.1, 0.04);
+        let mut r = 0.0;
+        let _ = g2.update(dt, true, &mut r, &at(0.0, 0.0, psi, chi));
+        let mut r = 0.0;
+        let xt = g2.update(dt, true, &mut r, &at(50.0, 20.0, psi, chi)).unwrap();
+        assert!((xt - 20.0).abs() < 1e-12);
+        let want = wrap_angle(-(20.0f64 / l).atan() + (psi - chi));
+        assert!((r - want).abs() < 1e-12, "{r} vs {want}");
+    }
+
     #[test]
     fn analytic_cross_and_along_track() {
         // Track east through (10, 20): a point 5 m north of it is 5 m left (negative).

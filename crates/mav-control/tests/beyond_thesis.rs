@@ -3,14 +3,14 @@
 
 use mav_control::{
     Autopilot, ControlError, CourseHold, LoopSet, Measurements, FlightMode, References, SampleTime,
-    Scheduler, SurfaceCommand, Track, TrackGuidance, TrackGuidanceOptions, TrimInputs,
+    Scheduler, Surfaces, Track, TrackGuidance, TrackGuidanceOptions, TrimInputs,
 };
 use proptest::prelude::*;
 
 // thesis Table 3.1, level flight.
 const LEVEL: TrimInputs = TrimInputs {
     thrust_n: 2.1941,
-    surfaces: SurfaceCommand {
+    surfaces: Surfaces {
         delta_ht_rad: -0.052,
         delta_vt_rad: 0.0,
         delta_s_rad: 0.0904,

@@ -4,14 +4,14 @@
 use approx::assert_abs_diff_eq;
 use mav_control::{
     Autopilot, ExitCondition, Controller, LoopSet, Measurements, FlightMode, Pid, PidOptions, References,
-    SampleTime, Scheduler, SurfaceCommand, Transfer, TrimInputs, thesis,
+    SampleTime, Scheduler, Surfaces, Transfer, TrimInputs, thesis,
 };
 
 // thesis Table 3.1 (altitude hold and climb) and eq. 3.48 (turn); delta_VT,trim of the level
 // and climb cases is 0 (wing-level, symmetric).
 const LEVEL: TrimInputs = TrimInputs {
     thrust_n: 2.1941,
-    surfaces: SurfaceCommand {
+    surfaces: Surfaces {
         delta_ht_rad: -0.052,
         delta_vt_rad: 0.0,
         delta_s_rad: 0.0904,
@@ -19,7 +19,7 @@ const LEVEL: TrimInputs = TrimInputs {
 };
 const CLIMB: TrimInputs = TrimInputs {
     thrust_n: 2.5663,
-    surfaces: SurfaceCommand {
+    surfaces: Surfaces {
         delta_ht_rad: -0.0486,
         delta_vt_rad: 0.0,
         delta_s_rad: 0.1001,
@@ -27,7 +27,7 @@ const CLIMB: TrimInputs = TrimInputs {
 };
 const TURN: TrimInputs = TrimInputs {
     thrust_n: 2.3946,
-    surfaces: SurfaceCommand {
+    surfaces: Surfaces {
         delta_ht_rad: -0.0544,
         delta_vt_rad: -0.0002,
         delta_s_rad: 0.0956,

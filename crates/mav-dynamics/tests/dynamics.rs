@@ -14,7 +14,7 @@ use mav_dynamics::sim::{
     Channel, ControlAction, Interpolation, Propulsion, Schedule, SimOptions, StopReason, simulate,
 };
 use mav_dynamics::{Aircraft, Controls, DynamicsError, Integrator, State, StateVector, System};
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{SVector, Vector3};
 use proptest::prelude::*;
 
 const G: f64 = 9.81; // thesis ch.3 sec.2.1

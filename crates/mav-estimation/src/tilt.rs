@@ -1,8 +1,10 @@
 //! Attitude from the accelerometer (thesis eqs 5.1–5.4).
 //!
-//! Convention: the accelerometer measures the **specific force** `f`
-//! (m/s², body axes x forward, y right, z down), `f = Dᵀ(a − g)` with
-//! `g = [0, 0, 9.81]` in NED. At rest, with the 3-2-1 Euler angles (φ, θ, ψ):
+//! Convention (the crate README's, and `mav-hal-landmark10`'s decoded
+//! samples): the accelerometer measures the **specific force** `f`
+//! (m/s², body axes x forward, y right, z down; −g on z at rest and level),
+//! `f = Dᵀ(a − g)` with `g = [0, 0, 9.81]` in NED. At rest, with the 3-2-1
+//! Euler angles (φ, θ, ψ):
 //!
 //! ```text
 //! f = −D(φ, θ, ψ) [0, 0, g]ᵀ = [ g sinθ, −g sinφ cosθ, −g cosφ cosθ ]ᵀ

@@ -13,11 +13,11 @@
 //! from the left) and 2.75 m/s down (a downdraft).
 
 use mav_aero::thesis::thesis_mav;
-use mav_aero::{AeroModel, ComponentBuildUp, Surfaces};
+use mav_aero::{AeroModel, ComponentBuildUp};
 use mav_control::{
     Autopilot, CourseHold, ExitCondition, FlightMode, Lateral, LateralGuidance, LateralInputs,
-    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, SurfaceCommand,
-    TrackGuidance, TrimInputs,
+    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, TrackGuidance,
+    TrimInputs,
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
@@ -107,14 +107,9 @@ pub fn profile_trims_in_wind<A: AeroModel, E: Atmosphere>(
 }
 
 fn inputs(p: &TrimPoint) -> TrimInputs {
-    let s = p.controls.surfaces;
     TrimInputs {
         thrust_n: p.controls.thrust_n,
-        surfaces: SurfaceCommand {
-            delta_ht_rad: s.delta_ht_rad,
-            delta_vt_rad: s.delta_vt_rad,
-            delta_s_rad: s.delta_s_rad,
-        },
+        surfaces: p.controls.surfaces,
     }
 }
 
@@ -405,11 +400,7 @@ pub fn fly_with<
         let c = step.commands;
         ControlAction::Hold(Controls {
             thrust_n: c.thrust_n,
-            surfaces: Surfaces {
-                delta_ht_rad: c.surfaces.delta_ht_rad,
-                delta_vt_rad: c.surfaces.delta_vt_rad,
-                delta_s_rad: c.surfaces.delta_s_rad,
-            },
+            surfaces: c.surfaces,
         })
     };
     let recording = simulate(aircraft, start, &mut controller, options)?;

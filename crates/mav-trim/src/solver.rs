@@ -29,6 +29,17 @@ pub const UNKNOWN_NAMES: [&str; 8] = [
     "pitch_rad",
 ];
 
+// Indices of the unknowns in `z` (the order of `UNKNOWN_NAMES` and
+// `TrimOptions::initial_guess`).
+const THRUST: usize = 0;
+const ALPHA: usize = 1;
+const BETA: usize = 2;
+const DELTA_HT: usize = 3;
+const DELTA_VT: usize = 4;
+const DELTA_S: usize = 5;
+const BANK: usize = 6;
+const PITCH: usize = 7;
+
 /// Names of the residual equations, in order.
 pub const RESIDUAL_NAMES: [&str; 8] = [
     "u_dot",
@@ -263,7 +274,9 @@ pub enum TrimError {
 type Z = SVector<f64, 8>;
 
 fn build(c: &TrimCondition, z: &Z) -> (State, Controls) {
-    let (t, a, b, dht, dvt, ds, phi, theta) = (z[0], z[1], z[2], z[3], z[4], z[5], z[6], z[7]);
+    let (t, a, b) = (z[THRUST], z[ALPHA], z[BETA]);
+    let (dht, dvt, ds) = (z[DELTA_HT], z[DELTA_VT], z[DELTA_S]);
+    let (phi, theta) = (z[BANK], z[PITCH]);
     let v = c.airspeed_mps;
     let w = c.turn_rate_radps;
     let state = State {
@@ -299,19 +312,20 @@ fn residual<A: AeroModel, E: Atmosphere>(
 ) -> Result<Z, TrimError> {
     let (state, controls) = build(c, z);
     let out = ac.outputs(0.0, &state, &controls)?;
-    let a = out.accelerations;
+    let [u_dot, v_dot, w_dot, p_dot, q_dot, r_dot] = out.accelerations;
     let v_down = state.velocity_ned().down();
     let closing = match lateral {
-        LateralConstraint::ZeroSideslip => z[2],
-        LateralConstraint::Bank(phi) => z[6] - phi,
+        LateralConstraint::ZeroSideslip => z[BETA],
+        LateralConstraint::Bank(phi) => z[BANK] - phi,
     };
+    // In the order of RESIDUAL_NAMES.
     Ok(Z::from_column_slice(&[
-        a[0],
-        a[1],
-        a[2],
-        a[3],
-        a[4],
-        a[5],
+        u_dot,
+        v_dot,
+        w_dot,
+        p_dot,
+        q_dot,
+        r_dot,
         v_down + c.climb_rate_mps,
         closing,
     ]))
@@ -352,11 +366,11 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
     let lateral = options.lateral;
     let mut z = Z::from_column_slice(&options.initial_guess);
     // Start from the kinematics: theta = alpha + gamma.
-    z[7] = z[1] + (condition.climb_rate_mps / condition.airspeed_mps).asin();
+    z[PITCH] = z[ALPHA] + (condition.climb_rate_mps / condition.airspeed_mps).asin();
     if let LateralConstraint::Bank(phi) = lateral {
-        z[6] = phi;
+        z[BANK] = phi;
     } else {
-        z[6] = (condition.turn_rate_radps * condition.airspeed_mps
+        z[BANK] = (condition.turn_rate_radps * condition.airspeed_mps
             / mav_dynamics::THESIS_GRAVITY_MPS2)
             .atan();
     }
@@ -367,7 +381,7 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
     while norm > options.tolerance && iterations < options.max_iterations {
         iterations += 1;
         let mut jac = SMatrix::<f64, 8, 8>::zeros();
-        for j in 0..8 {
+        for j in 0..UNKNOWN_NAMES.len() {
             let h = options.jacobian_step * (1.0 + z[j].abs());
             let mut zp = z;
             zp[j] += h;
@@ -387,10 +401,9 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
         loop {
             let mut zn = z + dz * step;
             // Keep the angles physical while searching.
-            zn[1] = zn[1].clamp(-1.5, 1.5);
-            zn[2] = zn[2].clamp(-1.5, 1.5);
-            zn[6] = zn[6].clamp(-1.5, 1.5);
-            zn[7] = zn[7].clamp(-1.5, 1.5);
+            for k in [ALPHA, BETA, BANK, PITCH] {
+                zn[k] = zn[k].clamp(-1.5, 1.5);
+            }
             let rn = residual(aircraft, condition, lateral, &zn)?;
             evaluations += 1;
             if rn.norm() < norm || step < 1e-4 {
@@ -426,10 +439,10 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
     }
     let l = &options.limits;
     for (k, range) in [
-        (0usize, l.thrust_n),
-        (3, l.delta_ht_rad),
-        (4, l.delta_vt_rad),
-        (5, l.delta_s_rad),
+        (THRUST, l.thrust_n),
+        (DELTA_HT, l.delta_ht_rad),
+        (DELTA_VT, l.delta_vt_rad),
+        (DELTA_S, l.delta_s_rad),
     ] {
         if z[k] < range[0] {
             return Err(TrimError::Infeasible {
@@ -451,18 +464,40 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
     if options.require_envelope && !out.aero.envelope.is_inside() {
         return Err(TrimError::OutsideEnvelope {
             inputs: out.aero.envelope.names().collect::<Vec<_>>().join(", "),
-            alpha_rad: z[1],
-            beta_rad: z[2],
+            alpha_rad: z[ALPHA],
+            beta_rad: z[BETA],
         });
     }
     Ok(TrimPoint {
         condition: *condition,
         state,
         controls,
-        alpha_rad: z[1],
-        beta_rad: z[2],
-        bank_rad: z[6],
-        pitch_rad: z[7],
+        alpha_rad: z[ALPHA],
+        beta_rad: z[BETA],
+        bank_rad: z[BANK],
+        pitch_rad: z[PITCH],
         report,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The index constants name the unknowns they index.
+    #[test]
+    fn unknown_indices_match_the_names() {
+        for (k, name) in [
+            (THRUST, "thrust_n"),
+            (ALPHA, "alpha_rad"),
+            (BETA, "beta_rad"),
+            (DELTA_HT, "delta_ht_rad"),
+            (DELTA_VT, "delta_vt_rad"),
+            (DELTA_S, "delta_s_rad"),
+            (BANK, "bank_rad"),
+            (PITCH, "pitch_rad"),
+        ] {
+            assert_eq!(UNKNOWN_NAMES[k], name);
+        }
+    }
 }
