@@ -22,8 +22,8 @@
 
 use mav::hal_pololu::transport::MINI_SSC_BAUD;
 use mav::hal_pololu::{
-    Addressing, ChannelCalibration, Direction, MiniSscRange, MiniSscSpan, PololuError, Protocol,
-    ServoChannel, ServoCommand, ServoLink, SimulatedBoard,
+    Addressing, ChannelCalibration, Command, Direction, MiniSscRange, MiniSscSpan, PololuError,
+    Protocol, ServoChannel, ServoLink, SimulatedBoard,
 };
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
@@ -250,7 +250,7 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let safe: Vec<ServoCommand> = chans
+    let safe: Vec<Command> = chans
         .iter()
         .filter_map(|c| c.command(0.0).ok())
         .map(|(c, _)| c)

@@ -24,7 +24,7 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 use mav::aero::thesis::{appendix_a, thesis_mav};
-use mav::aero::{AeroInput, ComponentBuildUp, DuctFlowLaw, OutOfRange, Table1D, fit_least_squares};
+use mav::aero::{AeroInput, AeroModel, ComponentBuildUp, DuctFlowLaw, OutOfRange, Table1D, fit_least_squares};
 use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
 use mav::linear::aero_derivatives::{TailFactor, derivative_inputs_at_trim};
@@ -65,6 +65,18 @@ const TABLES: &[(&str, &str)] = &[
 /// reason). Each must exist in the document (a row that disappears fails).
 const NOT_CHECKED: &[(&str, &str)] = &[];
 
+/// Columns of round-off numbers, checked as a bound only: (section heading, column, bound,
+/// reason). Every printed and every computed value of the column must be below the bound.
+const ROUND_OFF_COLUMNS: &[(&str, &str, f64, &str)] = &[(
+    "Our model against the thesis tables",
+    "num. vs C + terms",
+    1e-8,
+    "|num. - (C + terms)| / |num.| is the finite-difference error of the Jacobian: its digits \
+     change with any change of rounding in the model (or in the platform's libm), so only its \
+     claim is checked, agreement to finite-difference accuracy (the 1e-8 relative of \
+     crates/mav-linear/tests/nonlinear.rs)",
+)];
+
 // ------------------------------------------------------------------------------------------
 // The document: sections, tables, rows.
 
@@ -85,17 +97,21 @@ fn headings() -> Vec<&'static str> {
         .collect()
 }
 
-/// The full heading that starts with `prefix` (exactly one must) and the lines under it, up
-/// to the next heading.
+/// The full heading that is `prefix`, or else starts with it (exactly one must), and the
+/// lines under it, up to the next heading.
 fn section(prefix: &str) -> (&'static str, Vec<&'static str>) {
     let lines: Vec<&'static str> = doc().lines().collect();
-    let starts: Vec<usize> = (0..lines.len())
-        .filter(|&i| {
-            lines[i]
-                .strip_prefix("### ")
-                .is_some_and(|h| h.trim().starts_with(prefix))
-        })
+    let heading = |i: usize| lines[i].strip_prefix("### ").map(str::trim);
+    let exact: Vec<usize> = (0..lines.len())
+        .filter(|&i| heading(i) == Some(prefix))
         .collect();
+    let starts: Vec<usize> = if exact.is_empty() {
+        (0..lines.len())
+            .filter(|&i| heading(i).is_some_and(|h| h.starts_with(prefix)))
+            .collect()
+    } else {
+        exact
+    };
     assert_eq!(
         starts.len(),
         1,
@@ -211,8 +227,10 @@ enum Form {
 }
 
 /// A number as printed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 struct Num {
+    /// The printed text (sign and form included).
+    token: String,
     value: f64,
     /// Half a unit of the last printed digit.
     half_unit: f64,
@@ -298,7 +316,12 @@ fn numbers(text: &str) -> Vec<Num> {
         if form == Form::Digits && mantissa == "0" && exponent == 0 {
             form = Form::Zero;
         }
+        let start = match form {
+            Form::Digits | Form::Zero => before,
+            _ => k - 1,
+        };
         out.push(Num {
+            token: c[start..j].iter().collect::<String>().trim().to_owned(),
             value: if negative { -magnitude } else { magnitude },
             half_unit: 0.5 * 10f64.powi(exponent - decimals),
             form,
@@ -450,11 +473,10 @@ impl Check {
                 self.fail(
                     row,
                     format!(
-                        "[{column}] number {} of \"{text}\": printed {} ({:?}), computed {x:.9e} \
+                        "[{column}] number {} of \"{text}\": printed {}, computed {x:.9e} \
                          (allowed {tol:.1e})",
                         k + 1,
-                        n.value,
-                        n.form
+                        n.token,
                     ),
                 );
             }
@@ -489,6 +511,33 @@ impl Check {
             .unwrap_or_default()
     }
 
+    /// A column of [`ROUND_OFF_COLUMNS`]: one printed number, it and the computed value
+    /// below the column's bound.
+    fn round_off(&mut self, row: &str, column: &str, computed: f64) {
+        let section = self.table.section;
+        let Some(&(_, _, bound, _)) = ROUND_OFF_COLUMNS
+            .iter()
+            .find(|(s, c, _, _)| section.starts_with(s) && *c == column)
+        else {
+            self.fail(row, format!("[{column}] is not in ROUND_OFF_COLUMNS"));
+            return;
+        };
+        let Some(text) = self.cell(row, column) else {
+            return;
+        };
+        let n = numbers(&text);
+        self.compared += 1;
+        if n.len() != 1 || n[0].value.abs() >= bound || computed.abs() >= bound {
+            self.fail(
+                row,
+                format!(
+                    "[{column}] \"{text}\": round-off expected, printed and computed \
+                     ({computed:.1e}) below {bound:e}"
+                ),
+            );
+        }
+    }
+
     /// A cell that must say `what` (and so hold no number of its own).
     fn says(&mut self, row: &str, column: &str, what: &str) {
         if let Some(text) = self.cell(row, column)
@@ -510,11 +559,11 @@ impl Check {
     /// Fails with every disagreement, an unchecked row that is not in [`NOT_CHECKED`], or a
     /// listed row that is gone.
     fn finish(mut self) {
-        let section = self.table.section;
+        let heading = self.table.section;
         let listed: Vec<(&str, &str)> = NOT_CHECKED
             .iter()
             .filter_map(|(k, why)| {
-                k.strip_prefix(section)
+                k.strip_prefix(heading)
                     .and_then(|r| r.strip_prefix(" / "))
                     .map(|r| (r, *why))
             })
@@ -530,7 +579,7 @@ impl Check {
             }
         }
         // a listed row must exist in one of the section's tables
-        let (_, lines) = section(section);
+        let (_, lines) = section(heading);
         let all: Vec<String> = tables_in(&lines)
             .into_iter()
             .flat_map(|(_, rows)| rows.into_iter().map(|r| r[0].clone()))
@@ -544,6 +593,14 @@ impl Check {
         if self.compared == 0 {
             self.fail("-", "no number compared".into());
         }
+        println!(
+            "{DOC}, \"{heading}\" ({} | ...): {} numbers compared in {} rows, {} rows listed \
+             as not checked",
+            self.table.header[0],
+            self.compared,
+            self.seen.len(),
+            keys.len() - self.seen.len()
+        );
         assert!(
             self.failures.is_empty(),
             "{} disagreement(s) between the document and the code:\n{}",
@@ -851,12 +908,14 @@ fn doc_validation_trims() {
     c.finish();
 }
 
-/// The contraction of the fixed-point iteration: the geometric mean of the ratios of
-/// successive thrust changes.
+/// The contraction of the fixed-point iteration: the median ratio of successive thrust
+/// changes (the ratios settle at the slope of the map at the fixed point).
 fn contraction(r: &FixedPointReport) -> f64 {
     let h = &r.history_n;
     let d: Vec<f64> = h.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
-    (d[d.len() - 1] / d[0]).powf(1.0 / (d.len() - 1) as f64)
+    let mut ratios: Vec<f64> = d.windows(2).map(|w| w[1] / w[0]).collect();
+    ratios.sort_by(f64::total_cmp);
+    ratios[ratios.len() / 2]
 }
 
 #[test]
@@ -1283,7 +1342,7 @@ fn doc_validation_our_model() {
                     c.fail(row, format!("\"-\" printed, but num. = {x}"));
                 }
             } else {
-                c.all(row, "num. vs C + terms", &[(x - y).abs() / x.abs()]);
+                c.round_off(row, "num. vs C + terms", (x - y).abs() / x.abs());
             }
         }
     }
@@ -1337,4 +1396,17 @@ fn doc_validation_our_model() {
         c.all(row, "num. vs thesis", &[rel_pct(n.time_constant(), t.time_constant())]);
     }
     c.finish();
+}
+#[test]
+fn tmp_debug() {
+    let m = lateral_modes(&lat()).unwrap();
+    eprintln!("DEBUG heading {:e}", mode(&m, ModeKind::Heading).eigenvalue.norm());
+    let h = lon(true).transfer_function_by_label("delta_ht", "h").unwrap();
+    eprintln!("DEBUG den {:?}", h.denominator());
+    let p = trimmed(&aircraft(), &TrimCondition::turn(V, 100.0, 0.2), &TrimOptions::default());
+    eprintln!("DEBUG beta {:e}", p.beta_rad);
+    let a = appendix_a(OutOfRange::Extrapolate).unwrap();
+    let f = fit_least_squares(a.tail_drag.x(), a.tail_drag.y(), &[0, 2]).unwrap();
+    let g = fit_least_squares(a.stator_drag.x(), a.stator_drag.y(), &[0, 2]).unwrap();
+    eprintln!("DEBUG held-to {} {} {}", rel_pct(f[1], 0.1629), rel_pct(f[0], 0.0087), rel_pct(g[1], 0.2557));
 }

@@ -15,7 +15,7 @@ fn wrap(a: f64) -> f64 {
 /// the return leg (0.5 deg 10 s later); altitude within 1 m of the commanded value in each
 /// cruise segment from its entry on.
 #[test]
-fn combined_profile_completes_and_holds() {
+fn req_combined_profile_completes_and_holds() {
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let mut start = trims.climb.state;
@@ -93,17 +93,13 @@ fn combined_profile_completes_and_holds() {
 /// Turn without wind (thesis sec.8.3, Fig 4.22: 75 m, 0.185 rad/s, 34 s a circle): radius
 /// 75 m within 5 %, turn rate within 0.175-0.21 rad/s, successive circles within 2 m.
 #[test]
-fn turning_flight_three_circles() {
+fn val_thesis_fig_4_22_turning_flight_three_circles() {
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let t = &trims.turn;
     let inputs = mav::control::TrimInputs {
         thrust_n: t.controls.thrust_n,
-        surfaces: mav::control::SurfaceCommand {
-            delta_ht_rad: t.controls.surfaces.delta_ht_rad,
-            delta_vt_rad: t.controls.surfaces.delta_vt_rad,
-            delta_s_rad: t.controls.surfaces.delta_s_rad,
-        },
+        surfaces: t.controls.surfaces,
     };
     let modes = vec![
         FlightMode::new(0u8, inputs)

@@ -6,7 +6,7 @@
 //! Wind: NED air velocity over ground, `THESIS_WIND_NED` = (2, 3.5, 2.75) m/s (thesis Fig 4.16:
 //! "2, 3.5, 2.75 m/s along X, Y, Z"): 2 m/s north, 3.5 m/s east, 2.75 m/s down (a downdraft).
 //! The aircraft starts trimmed in still air, moved into the wind (`trimmed_in_wind`), except
-//! in `beyond_thesis_climb_in_full_wind`, which starts from the trims solved in the wind
+//! in `req_beyond_thesis_climb_in_full_wind`, which starts from the trims solved in the wind
 //! (`profile_trims_in_wind`).
 
 use mav::control::{Lateral, LoopSet};
@@ -69,7 +69,7 @@ fn options(duration_s: f64) -> SimOptions {
 /// trim) and is checked against the closed form `m g sin(gamma)`, gamma = asin(2.75/15)
 /// (0.825 N); the elevator alone trades airspeed for height until the MAV stalls and falls.
 #[test]
-fn fact_fixed_thrust_cannot_hold_a_downdraft() {
+fn req_thesis_laws_fixed_thrust_cannot_hold_a_downdraft() {
     use mav::trim::{TrimCondition, TrimOptions, trim};
     let closed_form = MASS_KG * G * (2.75 / V); // sin(gamma) = climb rate / airspeed
     let ac0 = thesis_aircraft();
@@ -124,7 +124,7 @@ fn fact_fixed_thrust_cannot_hold_a_downdraft() {
 /// Fact (2): a pure heading hold in a 3.5 m/s crosswind drifts sideways with the wind:
 /// 350 m in the 100 s it takes to fly 1500 m through the air.
 #[test]
-fn fact_heading_hold_drifts_in_crosswind() {
+fn req_thesis_laws_heading_hold_drifts_in_crosswind() {
     let w = [0.0, 3.5, 0.0];
     let f = hold_in_wind(w, 100.0, &Laws::THESIS);
     let m = metrics(&f, 0.0);
@@ -144,7 +144,7 @@ fn fact_heading_hold_drifts_in_crosswind() {
 /// with track guidance. |h - h_ref| < 1 m after the initial transient (20 s) and cross-track
 /// < 10 m over 1500 m (thesis Fig 4.19: "within 10 m over 1500 m").
 #[test]
-fn beyond_thesis_altitude_and_track_hold_in_full_wind() {
+fn req_beyond_thesis_altitude_and_track_hold_in_full_wind() {
     let w = THESIS_WIND_NED;
     let f = hold_in_wind(w, 100.0, &Laws::beyond_thesis());
     let m = metrics(&f, 20.0);
@@ -179,7 +179,7 @@ fn beyond_thesis_altitude_and_track_hold_in_full_wind() {
 /// and holds it; |bank| < 0.05 rad throughout the climb and its two mode switches (which
 /// change thrust, hence motor torque, and the stator trim together).
 #[test]
-fn beyond_thesis_climb_in_full_wind() {
+fn req_beyond_thesis_climb_in_full_wind() {
     let ac = thesis_aircraft();
     let w = THESIS_WIND_NED;
     // Trimmed in the wind: level over the ground is a 2.75 m/s climb through the air.
@@ -231,7 +231,7 @@ fn beyond_thesis_climb_in_full_wind() {
 /// wind-onset transient (to t = 15 s) |bank| < 0.05 rad through the climb and both mode
 /// switches; 150 +- 1 m at the end.
 #[test]
-fn beyond_thesis_climb_from_still_air_trim_in_full_wind() {
+fn req_beyond_thesis_climb_from_still_air_trim_in_full_wind() {
     let ac = thesis_aircraft();
     let w = THESIS_WIND_NED;
     let trims = profile_trims(&ac, 100.0).unwrap();
@@ -279,7 +279,7 @@ fn beyond_thesis_climb_from_still_air_trim_in_full_wind() {
 /// beyond-thesis laws; over the ground the circles drift with the horizontal wind, by
 /// |(2, 3.5)| m/s x one period each.
 #[test]
-fn turning_flight_in_wind_runs_and_drifts_with_the_wind() {
+fn req_turning_flight_in_wind_runs_and_drifts_with_the_wind() {
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let w = THESIS_WIND_NED;
@@ -331,7 +331,7 @@ fn turning_flight_in_wind_runs_and_drifts_with_the_wind() {
 /// profile in the thesis wind with the beyond-thesis laws, the trajectory differs by less
 /// than 1 cm at every recorded sample (the controller still runs at 100 Hz).
 #[test]
-fn regress_physics_at_200_hz_matches_1_khz_within_1_cm() {
+fn req_physics_at_200_hz_matches_1_khz_within_1_cm() {
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let w = THESIS_WIND_NED;
@@ -431,7 +431,7 @@ fn regress_track_guidance_lookahead_in_crosswind() {
 
 /// Bad laws are errors carrying the values, before anything is flown.
 #[test]
-fn bad_laws_are_errors_with_the_values() {
+fn bad_input_laws_are_errors_with_the_values() {
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let fly = |laws: Laws| {

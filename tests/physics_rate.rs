@@ -29,7 +29,7 @@ fn profile(physics_dt_s: f64) -> Flight<ProfileMode> {
 }
 
 #[test]
-fn combined_profile_at_100_hz_physics_matches_1_khz_within_1_cm() {
+fn req_physics_at_100_hz_matches_1_khz_within_1_cm() {
     let fine = profile(0.001);
     let coarse = profile(0.01);
     let (a, b) = (&fine.recording.samples, &coarse.recording.samples);

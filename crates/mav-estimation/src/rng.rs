@@ -108,7 +108,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn val_reference_xoshiro256plusplus_first_outputs() {
+    fn val_vigna_xoshiro256plusplus_first_outputs() {
         // Reference: the xoshiro256++ C code of Blackman & Vigna with the
         // state s = [1, 2, 3, 4]: first outputs 41943041, 58720359,
         // 3588806011781223 (the rand_xoshiro crate tests the same values).
@@ -119,7 +119,7 @@ mod tests {
     }
 
     #[test]
-    fn val_reference_splitmix64_first_output() {
+    fn val_vigna_splitmix64_first_output() {
         // Reference: Vigna's splitmix64.c with seed 0 starts 0xE220A8397B1DCDAF.
         let mut s = 0;
         assert_eq!(splitmix64(&mut s), 0xE220_A839_7B1D_CDAF);

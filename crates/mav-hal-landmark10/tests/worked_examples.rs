@@ -50,7 +50,7 @@ fn decode_all(cfg: &Config, bytes: &[u8]) -> Vec<RawFrame> {
 }
 
 #[test]
-fn val_protocols_md_2_3_plain_frame_encodes_byte_exact() {
+fn val_worked_example_plain_frame_encodes_byte_exact() {
     let raw = RawFrame {
         counter: 5,
         gyro: [100, -50, 0],
@@ -68,7 +68,7 @@ fn val_protocols_md_2_3_plain_frame_encodes_byte_exact() {
 }
 
 #[test]
-fn val_protocols_md_2_3_plain_frame_decodes_to_si() {
+fn val_worked_example_plain_frame_decodes_to_si() {
     // Two copies (counters 5, 6) so the decoder can confirm lock.
     let mut second = PLAIN_3E;
     second[1] = 0x06;
@@ -110,7 +110,7 @@ fn val_protocols_md_2_3_plain_frame_decodes_to_si() {
 }
 
 #[test]
-fn val_protocols_md_2_3_alias_frames_sum_to_zero() {
+fn val_worked_example_alias_frames_sum_to_zero() {
     assert_eq!(sum(&FRAME_A), 0);
     assert_eq!(sum(&FRAME_B), 0);
     // The 35-byte read is A's bytes 1..17 followed by all of B.
@@ -124,7 +124,7 @@ fn val_protocols_md_2_3_alias_frames_sum_to_zero() {
 }
 
 #[test]
-fn val_protocols_md_2_3_thesis_exception_finds_byte_18() {
+fn val_worked_example_thesis_exception_finds_byte_18() {
     assert_eq!(READ_35.len(), THESIS_WINDOW);
     // The exception rule picks 1-based byte 18, i.e. offset 17.
     assert_eq!(find_packet(&READ_35, THESIS_START), Some(17));
@@ -139,7 +139,7 @@ fn val_protocols_md_2_3_thesis_exception_finds_byte_18() {
 }
 
 #[test]
-fn val_protocols_md_2_3_decoder_rejects_alias_in_the_35_byte_read() {
+fn val_worked_example_decoder_rejects_alias_in_the_35_byte_read() {
     // Feed the read followed by one more frame (counter 0x40) so B can be confirmed.
     let mut next = FRAME_B;
     next[1] = 0x40;
@@ -157,7 +157,7 @@ fn val_protocols_md_2_3_decoder_rejects_alias_in_the_35_byte_read() {
 }
 
 #[test]
-fn val_protocols_md_2_3_thesis_accepts_alias_after_pps_reset() {
+fn val_worked_example_thesis_accepts_alias_after_pps_reset() {
     // Frame B with its counter reset to 0 by the 1 pps input (README, "Sources"); checksum
     // adjusted by hand: 0x77 + 0x3F = 0xB6.
     const FRAME_B_RESET: [u8; 18] = [
@@ -186,7 +186,7 @@ fn val_protocols_md_2_3_thesis_accepts_alias_after_pps_reset() {
 }
 
 #[test]
-fn val_protocols_md_2_3_sum_rule_alone_takes_the_alias() {
+fn val_worked_example_sum_rule_alone_takes_the_alias() {
     // Without the thesis's exception, "a 62 starts a packet iff the 18-byte sum is divisible
     // by 256" (thesis ch. 5 sec. 1.2; also the 2012 AHRS guide's GLAMR parser, steps A–E)
     // picks byte 1 of the 35-byte read: the +1 alias. This is why the thesis needed the exception.

@@ -3,14 +3,14 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mav_hal_pololu::{
-    Addressing, ChannelCalibration, CommandDecoder, MiniSscCommand, MiniSscRange, MiniSscSpan,
-    PololuCommand, Protocol, ServoChannel, ServoCommand,
+    Addressing, ChannelCalibration, Command, CommandDecoder, MiniSscCommand, MiniSscRange,
+    MiniSscSpan, PololuCommand, Protocol, ServoChannel,
 };
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
     use PololuCommand as P;
-    let cases: [(&str, ServoCommand); 9] = [
+    let cases: [(&str, Command); 9] = [
         ("mini_ssc", MiniSscCommand::new(0x0A, 0x7F).unwrap().into()),
         (
             "pololu_set_parameters",
@@ -87,7 +87,7 @@ fn benches(c: &mut Criterion) {
 
     let stream: Vec<u8> = (0..10_000u32)
         .flat_map(|k| {
-            let c: ServoCommand = P::SetPositionAbsolute {
+            let c: Command = P::SetPositionAbsolute {
                 servo: (k % 8) as u8,
                 position: 1000 + (k % 4000) as u16,
             }

@@ -10,7 +10,7 @@
 //! a channel's `min_us..=max_us` is where its surface may go, and commands beyond it are
 //! clamped (and flagged as saturated), never sent.
 
-use crate::command::ServoCommand;
+use crate::command::Command;
 use crate::error::PololuError;
 use crate::mini_ssc::{self, MiniSscCommand, MiniSscRange};
 use crate::pololu_mode::{ABSOLUTE_MAX, ABSOLUTE_MIN, PololuCommand};
@@ -342,7 +342,7 @@ impl ServoChannel {
     ///
     /// # Errors
     /// Out-of-range channel/bank, or a pulse outside what the protocol can express.
-    pub fn command_for_pulse(&self, pulse: PulseUs) -> Result<ServoCommand, PololuError> {
+    pub fn command_for_pulse(&self, pulse: PulseUs) -> Result<Command, PololuError> {
         crate::error::check("channel", self.channel.into(), 0, 7)?;
         match self.addressing {
             Addressing::MiniSsc { bank, range, span } => {
@@ -365,7 +365,7 @@ impl ServoChannel {
     ///
     /// # Errors
     /// [`PololuError::NotFinite`] for a NaN or infinite angle.
-    pub fn command(&self, angle_rad: f64) -> Result<(ServoCommand, Pulse), PololuError> {
+    pub fn command(&self, angle_rad: f64) -> Result<(Command, Pulse), PololuError> {
         let p = self.calibration.pulse(angle_rad)?;
         Ok((self.command_for_pulse(p.pulse)?, p))
     }

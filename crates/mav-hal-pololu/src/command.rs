@@ -1,4 +1,4 @@
-//! Either protocol as one [`ServoCommand`], its encoded [`Packet`], and the board-side
+//! Either protocol as one [`Command`], its encoded [`Packet`], and the board-side
 //! [`CommandDecoder`] (used by the simulated board and the round-trip tests).
 
 use crate::error::PololuError;
@@ -51,26 +51,26 @@ pub enum Protocol {
 
 /// A command in either protocol.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ServoCommand {
+pub enum Command {
     /// Mini SSC II.
     MiniSsc(MiniSscCommand),
     /// Pololu mode.
     Pololu(PololuCommand),
 }
 
-impl From<MiniSscCommand> for ServoCommand {
+impl From<MiniSscCommand> for Command {
     fn from(c: MiniSscCommand) -> Self {
         Self::MiniSsc(c)
     }
 }
 
-impl From<PololuCommand> for ServoCommand {
+impl From<PololuCommand> for Command {
     fn from(c: PololuCommand) -> Self {
         Self::Pololu(c)
     }
 }
 
-impl ServoCommand {
+impl Command {
     /// Which protocol the command belongs to.
     #[must_use]
     pub fn protocol(&self) -> Protocol {
@@ -99,7 +99,7 @@ impl ServoCommand {
     ///
     /// # Errors
     /// [`PololuError::BufferTooSmall`] if `out` is too short, or whatever
-    /// [`ServoCommand::encode`] rejects.
+    /// [`Command::encode`] rejects.
     pub fn encode_into(&self, out: &mut [u8]) -> Result<usize, PololuError> {
         let p = self.encode()?;
         let got = out.len();
@@ -144,7 +144,7 @@ impl CommandDecoder {
         byte: u8,
         offset: usize,
         mode: &'static str,
-    ) -> Option<Result<ServoCommand, PololuError>> {
+    ) -> Option<Result<Command, PololuError>> {
         self.len = 0;
         Some(Err(PololuError::UnexpectedByte {
             byte,
@@ -160,14 +160,14 @@ impl CommandDecoder {
     /// An item is [`PololuError::UnexpectedByte`] for a malformed stream, or
     /// [`PololuError::OutOfRange`] for a well-formed Pololu command with an invalid absolute
     /// position.
-    pub fn push(&mut self, byte: u8) -> Option<Result<ServoCommand, PololuError>> {
+    pub fn push(&mut self, byte: u8) -> Option<Result<Command, PololuError>> {
         match self.mode {
             Protocol::MiniSsc => self.push_mini_ssc(byte),
             Protocol::Pololu => self.push_pololu(byte),
         }
     }
 
-    fn push_mini_ssc(&mut self, byte: u8) -> Option<Result<ServoCommand, PololuError>> {
+    fn push_mini_ssc(&mut self, byte: u8) -> Option<Result<Command, PololuError>> {
         const M: &str = "mini ssc";
         let offset = self.len;
         if offset == 0 {
@@ -191,10 +191,10 @@ impl CommandDecoder {
             return None;
         }
         self.len = 0;
-        Some(MiniSscCommand::new(self.buf[1], self.buf[2]).map(ServoCommand::MiniSsc))
+        Some(MiniSscCommand::new(self.buf[1], self.buf[2]).map(Command::MiniSsc))
     }
 
-    fn push_pololu(&mut self, byte: u8) -> Option<Result<ServoCommand, PololuError>> {
+    fn push_pololu(&mut self, byte: u8) -> Option<Result<Command, PololuError>> {
         const M: &str = "pololu";
         let offset = self.len;
         if byte == pololu_mode::START {
@@ -217,12 +217,8 @@ impl CommandDecoder {
             (pololu_mode::DEVICE_BANK, 3) => {
                 self.len = 0;
                 match b[2] {
-                    0..=15 => Some(Ok(ServoCommand::Pololu(PololuCommand::SetBank {
-                        bank: b[2],
-                    }))),
-                    pololu_mode::BANK_QUERY => {
-                        Some(Ok(ServoCommand::Pololu(PololuCommand::QueryBank)))
-                    }
+                    0..=15 => Some(Ok(Command::Pololu(PololuCommand::SetBank { bank: b[2] }))),
+                    pololu_mode::BANK_QUERY => Some(Ok(Command::Pololu(PololuCommand::QueryBank))),
                     other => self.fail(other, 2, M),
                 }
             }
@@ -270,7 +266,7 @@ impl CommandDecoder {
                         position: wide,
                     },
                 };
-                Some(c.validate().map(|()| ServoCommand::Pololu(c)))
+                Some(c.validate().map(|()| Command::Pololu(c)))
             }
             (other, _) => self.fail(other, 1, M),
         }

@@ -15,7 +15,7 @@ pub mod transport;
 pub use calibration::{
     Addressing, ChannelCalibration, Direction, MiniSscSpan, Pulse, PulseUs, ServoChannel,
 };
-pub use command::{CommandDecoder, Packet, Protocol, ServoCommand};
+pub use command::{Command, CommandDecoder, Packet, Protocol};
 pub use error::PololuError;
 pub use mini_ssc::{MiniSscCommand, MiniSscRange};
 pub use pololu_mode::PololuCommand;

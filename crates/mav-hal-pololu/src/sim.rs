@@ -13,7 +13,7 @@
 //!   until a power cycle, like the real board.
 
 use crate::calibration::{BOARD_MAX_US, BOARD_MIN_US, MiniSscSpan};
-use crate::command::{CommandDecoder, Protocol, ServoCommand};
+use crate::command::{Command, CommandDecoder, Protocol};
 use crate::error::PololuError;
 use crate::mini_ssc::MiniSscRange;
 use crate::pololu_mode::PololuCommand;
@@ -68,7 +68,7 @@ pub struct SimulatedBoard {
     fatal: Option<PololuError>,
     history: Vec<PulseEvent>,
     received: Vec<u8>,
-    commands: Vec<ServoCommand>,
+    commands: Vec<Command>,
 }
 
 impl SimulatedBoard {
@@ -187,7 +187,7 @@ impl SimulatedBoard {
 
     /// Every command decoded.
     #[must_use]
-    pub fn commands(&self) -> &[ServoCommand] {
+    pub fn commands(&self) -> &[Command] {
         &self.commands
     }
 
@@ -207,9 +207,9 @@ impl SimulatedBoard {
         });
     }
 
-    fn apply(&mut self, cmd: ServoCommand) {
+    fn apply(&mut self, cmd: Command) {
         match cmd {
-            ServoCommand::MiniSsc(c) => {
+            Command::MiniSsc(c) => {
                 if c.bank() != self.bank {
                     return;
                 }
@@ -219,7 +219,7 @@ impl SimulatedBoard {
                 };
                 self.set_target(usize::from(c.channel()), span.pulse_us(c.position()));
             }
-            ServoCommand::Pololu(c) => self.apply_pololu(c),
+            Command::Pololu(c) => self.apply_pololu(c),
         }
     }
 

@@ -10,7 +10,7 @@
 //! - [`ServoLink::go_safe`] writes them on demand (e.g. when the upstream IMU link is lost),
 //!   and [`ServoLink::shutdown`] before giving the port back.
 
-use crate::command::{Protocol, ServoCommand};
+use crate::command::{Command, Protocol};
 use crate::error::PololuError;
 use std::io::{ErrorKind, Write};
 use std::time::Duration;
@@ -29,7 +29,7 @@ pub struct ServoLink<W> {
     bytes_written: u64,
 }
 
-fn encode_all(cmds: &[ServoCommand]) -> Result<Vec<u8>, PololuError> {
+fn encode_all(cmds: &[Command]) -> Result<Vec<u8>, PololuError> {
     let mut out = Vec::with_capacity(6 * cmds.len());
     for c in cmds {
         out.extend_from_slice(c.encode()?.as_bytes());
@@ -41,8 +41,8 @@ impl<W: Write> ServoLink<W> {
     /// Wraps a byte sink with the given safe positions (nothing is written yet).
     ///
     /// # Errors
-    /// Whatever [`ServoCommand::encode`] rejects in `safe_positions`.
-    pub fn new(port: W, safe_positions: &[ServoCommand]) -> Result<Self, PololuError> {
+    /// Whatever [`Command::encode`] rejects in `safe_positions`.
+    pub fn new(port: W, safe_positions: &[Command]) -> Result<Self, PololuError> {
         Ok(Self {
             port: Some(port),
             safe: encode_all(safe_positions)?,
@@ -76,7 +76,7 @@ impl<W: Write> ServoLink<W> {
     ///
     /// # Errors
     /// Validation errors (nothing is written), or [`PololuError::PortLost`].
-    pub fn send(&mut self, cmd: &ServoCommand) -> Result<(), PololuError> {
+    pub fn send(&mut self, cmd: &Command) -> Result<(), PololuError> {
         let p = cmd.encode()?;
         self.write(p.as_bytes())
     }
@@ -85,7 +85,7 @@ impl<W: Write> ServoLink<W> {
     ///
     /// # Errors
     /// Validation errors (nothing is written), or [`PololuError::PortLost`].
-    pub fn send_all(&mut self, cmds: &[ServoCommand]) -> Result<(), PololuError> {
+    pub fn send_all(&mut self, cmds: &[Command]) -> Result<(), PololuError> {
         let bytes = encode_all(cmds)?;
         self.write(&bytes)
     }
@@ -176,7 +176,7 @@ impl ServoLink<Box<dyn serialport::SerialPort>> {
         protocol: Protocol,
         baud: u32,
         write_timeout: Duration,
-        safe_positions: &[ServoCommand],
+        safe_positions: &[Command],
     ) -> Result<Self, PololuError> {
         let (min, max) = match protocol {
             Protocol::MiniSsc => (MINI_SSC_BAUD, MINI_SSC_BAUD),

@@ -3,14 +3,14 @@
 #![allow(clippy::float_cmp)]
 
 use mav_hal_pololu::{
-    Addressing, ChannelCalibration, Direction, MiniSscCommand, MiniSscRange, MiniSscSpan,
-    PololuCommand, PololuError, Protocol, ServoChannel, ServoCommand, ServoLink, SimulatedBoard,
+    Addressing, ChannelCalibration, Command, Direction, MiniSscCommand, MiniSscRange, MiniSscSpan,
+    PololuCommand, PololuError, Protocol, ServoChannel, ServoLink, SimulatedBoard,
 };
 use serialport::{SerialPort, TTYPort};
 use std::io::{Read, Write};
 use std::time::Duration;
 
-fn bytes_of(cmds: &[ServoCommand]) -> Vec<u8> {
+fn bytes_of(cmds: &[Command]) -> Vec<u8> {
     cmds.iter()
         .flat_map(|c| c.encode().unwrap().as_bytes().to_vec())
         .collect()
@@ -46,7 +46,7 @@ fn val_pololu_forum_8_bit_pulse_arithmetic() {
             position: 2000,
         },
     ];
-    let cmds: Vec<ServoCommand> = cmds.into_iter().map(ServoCommand::from).collect();
+    let cmds: Vec<Command> = cmds.into_iter().map(Command::from).collect();
     b.feed(0.0, &bytes_of(&cmds));
     assert!(b.fatal().is_none());
     assert_eq!(b.pulse_us(0), Some(570.0));
@@ -60,13 +60,13 @@ fn analytic_mini_ssc_board_spans_banks_and_power_up() {
     let mut b = SimulatedBoard::new(Protocol::MiniSsc).with_bank(1);
     // README, "Protocol facts": Mini SSC mode sets all servos to neutral at power-up.
     assert_eq!(b.pulse_us(5), Some(1500.0));
-    let cmds: Vec<ServoCommand> = [
+    let cmds: Vec<Command> = [
         MiniSscCommand::new(0x1A, 0xFE).unwrap(), // bank 1, wide, channel 2 → 2500 µs
         MiniSscCommand::new(0x13, 0x00).unwrap(), // bank 1, narrow, channel 3 → 1000 µs
         MiniSscCommand::new(0x02, 0x00).unwrap(), // bank 0: another board's
     ]
     .into_iter()
-    .map(ServoCommand::from)
+    .map(Command::from)
     .collect();
     b.feed(0.5, &bytes_of(&cmds));
     assert_eq!(b.pulse_us(2), Some(2500.0));
@@ -78,7 +78,7 @@ fn analytic_mini_ssc_board_spans_banks_and_power_up() {
 #[test]
 fn analytic_speed_ramps_at_50_us_per_s_per_unit() {
     let mut b = SimulatedBoard::new(Protocol::Pololu);
-    let set = |p: u16| -> ServoCommand {
+    let set = |p: u16| -> Command {
         PololuCommand::SetPositionAbsolute {
             servo: 0,
             position: p,
@@ -141,7 +141,7 @@ impl Write for FailingWriter {
 
 #[test]
 fn analytic_link_validates_first_and_goes_safe_on_loss() {
-    let neutral: ServoCommand = MiniSscCommand::new(8, 127).unwrap().into();
+    let neutral: Command = MiniSscCommand::new(8, 127).unwrap().into();
     let mut link = ServoLink::new(
         FailingWriter {
             fail: false,
@@ -151,12 +151,12 @@ fn analytic_link_validates_first_and_goes_safe_on_loss() {
     )
     .unwrap();
     // Invalid commands never reach the wire, not even part of a batch.
-    let bad: ServoCommand = PololuCommand::SetSpeed {
+    let bad: Command = PololuCommand::SetSpeed {
         servo: 0,
         speed: 200,
     }
     .into();
-    let good: ServoCommand = MiniSscCommand::new(8, 10).unwrap().into();
+    let good: Command = MiniSscCommand::new(8, 10).unwrap().into();
     assert!(link.send_all(&[good, bad]).is_err());
     assert_eq!(link.bytes_written(), 0);
     link.send(&good).unwrap();
@@ -300,7 +300,7 @@ fn regress_open_by_path_on_a_pty() {
     let path = slave.name().expect("slave name");
     drop(slave);
     master.set_timeout(Duration::from_millis(300)).unwrap();
-    let neutral: ServoCommand = MiniSscCommand::new(8, 127).unwrap().into();
+    let neutral: Command = MiniSscCommand::new(8, 127).unwrap().into();
     assert!(matches!(
         ServoLink::open(
             &path,

@@ -4,8 +4,8 @@
 
 use mav_hal_pololu::calibration::{BOARD_MAX_US, BOARD_MIN_US};
 use mav_hal_pololu::{
-    Addressing, ChannelCalibration, CommandDecoder, Direction, MiniSscCommand, MiniSscRange,
-    MiniSscSpan, PololuCommand, PololuError, Protocol, PulseUs, ServoChannel, ServoCommand,
+    Addressing, ChannelCalibration, Command, CommandDecoder, Direction, MiniSscCommand,
+    MiniSscRange, MiniSscSpan, PololuCommand, PololuError, Protocol, PulseUs, ServoChannel,
 };
 use proptest::prelude::*;
 
@@ -119,7 +119,7 @@ fn analytic_invalid_fields_never_encode() {
         .is_ok()
     );
     // A short buffer is an error, not a panic.
-    let cmd: ServoCommand = P::SetPositionAbsolute {
+    let cmd: Command = P::SetPositionAbsolute {
         servo: 0,
         position: 3000,
     }
@@ -311,8 +311,8 @@ proptest! {
             bytes.extend_from_slice(p.as_bytes());
         }
         let mut d = CommandDecoder::new(Protocol::Pololu);
-        let got: Vec<ServoCommand> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
-        let want: Vec<ServoCommand> = cmds.into_iter().map(ServoCommand::from).collect();
+        let got: Vec<Command> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
+        let want: Vec<Command> = cmds.into_iter().map(Command::from).collect();
         prop_assert_eq!(got, want);
     }
 
@@ -320,7 +320,7 @@ proptest! {
     fn prop_mini_ssc_round_trip_only_sync_is_ff(
         cmds in prop::collection::vec((0u8..=254, 0u8..=254), 1..30)
     ) {
-        let cmds: Vec<ServoCommand> = cmds.iter().map(|&(s, p)| MiniSscCommand::new(s, p).unwrap().into()).collect();
+        let cmds: Vec<Command> = cmds.iter().map(|&(s, p)| MiniSscCommand::new(s, p).unwrap().into()).collect();
         let mut bytes = Vec::new();
         for c in &cmds {
             let p = c.encode().unwrap();
@@ -329,7 +329,7 @@ proptest! {
             bytes.extend_from_slice(p.as_bytes());
         }
         let mut d = CommandDecoder::new(Protocol::MiniSsc);
-        let got: Vec<ServoCommand> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
+        let got: Vec<Command> = bytes.iter().filter_map(|&b| d.push(b)).map(|r| r.unwrap()).collect();
         prop_assert_eq!(got, cmds);
     }
 

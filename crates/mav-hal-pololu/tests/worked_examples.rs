@@ -3,10 +3,10 @@
 //! each is also decoded back by the board-side decoder.
 
 use mav_hal_pololu::{
-    CommandDecoder, MiniSscCommand, MiniSscRange, PololuCommand, Protocol, ServoCommand,
+    Command, CommandDecoder, MiniSscCommand, MiniSscRange, PololuCommand, Protocol,
 };
 
-fn decode(mode: Protocol, bytes: &[u8]) -> Vec<ServoCommand> {
+fn decode(mode: Protocol, bytes: &[u8]) -> Vec<Command> {
     let mut d = CommandDecoder::new(mode);
     bytes
         .iter()
@@ -15,13 +15,13 @@ fn decode(mode: Protocol, bytes: &[u8]) -> Vec<ServoCommand> {
         .collect()
 }
 
-fn check(cmd: ServoCommand, expected: &[u8]) {
+fn check(cmd: Command, expected: &[u8]) {
     assert_eq!(cmd.encode().unwrap().as_bytes(), expected, "{cmd:?}");
     assert_eq!(decode(cmd.protocol(), expected), [cmd]);
 }
 
 #[test]
-fn val_protocols_md_1_3_mini_ssc_examples() {
+fn val_datasheet_mini_ssc_examples() {
     // Servo 2 to centre, narrow range: FF 02 7F
     check(
         MiniSscCommand::for_channel(0, 2, MiniSscRange::Narrow, 127)
@@ -60,7 +60,7 @@ fn val_protocols_md_1_3_mini_ssc_examples() {
 }
 
 #[test]
-fn val_protocols_md_1_7_pololu_examples() {
+fn val_datasheet_pololu_mode_examples() {
     use PololuCommand as P;
     let cases: [(P, &[u8]); 12] = [
         // Servo 0: on, forward, range 15
@@ -161,7 +161,7 @@ fn val_protocols_md_1_7_pololu_examples() {
 }
 
 #[test]
-fn val_protocols_md_1_8_command_sizes() {
+fn val_datasheet_command_sizes() {
     // docs/model.md#i19: 5 bytes for cmds 0–2, 6 for cmds 3–5, 3 for the bank command.
     let sizes: Vec<usize> = [
         PololuCommand::SetParameters {
