@@ -14,6 +14,15 @@
 //! exact zero (|computed| <= 1e-12), `~3e-13` is a round-off-level number (|computed| at
 //! most ten times it), and `< 1e-9` (or `≤`) is a bound (|computed| below it).
 //!
+//! The columns of round-off numbers ([`ROUND_OFF_COLUMNS`]) are checked as a bound only.
+//!
+//! Also compared where the code computes them: the error column of the Table 3.1 trims, the
+//! bounds and percentages printed in parentheses beside an "ours" number, the "thesis" column
+//! of the modes of our model (the modes of the thesis's printed tables) and the "num. vs
+//! thesis" column there. Not compared: the thesis's numbers and the tolerances (the thesis's
+//! and the project's choices), the error columns of the chapter 4 tables (their forms differ
+//! row by row), the reconstruction column of the turn table, and the prose.
+//!
 //! Coverage cannot drop silently: every table of the document must be listed in [`TABLES`],
 //! and in a covered table every row must be checked or listed in [`NOT_CHECKED`] with its
 //! reason; a listed row that disappears, or a new row that is not checked, fails the test of
@@ -24,7 +33,9 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 use mav::aero::thesis::{appendix_a, thesis_mav};
-use mav::aero::{AeroInput, AeroModel, ComponentBuildUp, DuctFlowLaw, OutOfRange, Table1D, fit_least_squares};
+use mav::aero::{
+    AeroInput, AeroModel, ComponentBuildUp, DuctFlowLaw, OutOfRange, Table1D, fit_least_squares,
+};
 use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
 use mav::linear::aero_derivatives::{TailFactor, derivative_inputs_at_trim};
@@ -33,12 +44,12 @@ use mav::linear::nonlinear::{LinearizeOptions, linearize_trim};
 use mav::linear::root_locus::{imaginary_axis_crossings, real_axis_break_points, thesis_loop};
 use mav::linear::thesis::{self, printed};
 use mav::linear::{
-    Axes, DynamicMode, LateralDerivatives, LongitudinalDerivatives, ModeKind, Modes,
-    MuConvention, StateSpace, TransferFunction, lateral_modes, longitudinal_modes,
+    Axes, DynamicMode, LateralDerivatives, LongitudinalDerivatives, ModeKind, Modes, MuConvention,
+    StateSpace, TransferFunction, lateral_modes, longitudinal_modes,
 };
 use mav::trim::{
-    FixedPointOptions, FixedPointReport, LateralConstraint, TrimCondition, TrimOptions,
-    TrimPoint, thesis_fixed_point, trim,
+    FixedPointOptions, FixedPointReport, LateralConstraint, TrimCondition, TrimOptions, TrimPoint,
+    thesis_fixed_point, trim,
 };
 
 const DOC: &str = "docs/validation.md";
@@ -264,8 +275,7 @@ fn numbers(text: &str) -> Vec<Num> {
         if i >= 1 && is_sign(c[i - 1]) && (i < 2 || !c[i - 2].is_alphanumeric()) {
             negative = matches!(c[i - 1], '-' | '−');
             before = i - 1;
-        } else if i >= 2 && c[i - 1] == ' ' && is_sign(c[i - 2]) && (i < 3 || c[i - 3] == ' ')
-        {
+        } else if i >= 2 && c[i - 1] == ' ' && is_sign(c[i - 2]) && (i < 3 || c[i - 3] == ' ') {
             negative = matches!(c[i - 2], '-' | '−');
             before = i - 2;
         }
@@ -415,8 +425,10 @@ impl Check {
     }
 
     fn fail(&mut self, row: &str, msg: String) {
-        self.failures
-            .push(format!("{DOC}, \"{}\" / \"{row}\": {msg}", self.table.section));
+        self.failures.push(format!(
+            "{DOC}, \"{}\" / \"{row}\": {msg}",
+            self.table.section
+        ));
     }
 
     /// The key of the one row whose first cell starts with `prefix`.
@@ -493,14 +505,26 @@ impl Check {
     /// The numbers outside the parentheses of a cell.
     fn outside(&mut self, row: &str, column: &str, computed: &[f64]) {
         if let Some(text) = self.cell(row, column) {
-            self.compare(row, column, &text, &numbers(&outside_parens(&text)), computed);
+            self.compare(
+                row,
+                column,
+                &text,
+                &numbers(&outside_parens(&text)),
+                computed,
+            );
         }
     }
 
     /// The numbers inside the parentheses of a cell.
     fn inside(&mut self, row: &str, column: &str, computed: &[f64]) {
         if let Some(text) = self.cell(row, column) {
-            self.compare(row, column, &text, &numbers(&inside_parens(&text)), computed);
+            self.compare(
+                row,
+                column,
+                &text,
+                &numbers(&inside_parens(&text)),
+                computed,
+            );
         }
     }
 
@@ -552,15 +576,23 @@ impl Check {
         if let Some(text) = self.cell(row, column)
             && !numbers(&text).is_empty()
         {
-            self.fail(row, format!("[{column}] \"{text}\" has numbers the test does not check"));
+            self.fail(
+                row,
+                format!("[{column}] \"{text}\" has numbers the test does not check"),
+            );
         }
     }
 
     /// Fails with every disagreement, an unchecked row that is not in [`NOT_CHECKED`], or a
     /// listed row that is gone.
-    fn finish(mut self) {
+    fn finish(self) {
+        self.finish_with(NOT_CHECKED);
+    }
+
+    /// [`Check::finish`] with another list of rows not checked.
+    fn finish_with(mut self, not_checked: &[(&str, &str)]) {
         let heading = self.table.section;
-        let listed: Vec<(&str, &str)> = NOT_CHECKED
+        let listed: Vec<(&str, &str)> = not_checked
             .iter()
             .filter_map(|(k, why)| {
                 k.strip_prefix(heading)
@@ -587,7 +619,10 @@ impl Check {
         for (r, why) in listed {
             let base = r.split(" #").next().unwrap_or(r);
             if !all.iter().any(|k| k == base) {
-                self.fail(r, format!("listed in NOT_CHECKED ({why}) but not in the document"));
+                self.fail(
+                    r,
+                    format!("listed in NOT_CHECKED ({why}) but not in the document"),
+                );
             }
         }
         if self.compared == 0 {
@@ -599,7 +634,7 @@ impl Check {
             self.table.header[0],
             self.compared,
             self.seen.len(),
-            keys.len() - self.seen.len()
+            keys.len().saturating_sub(self.seen.len())
         );
         assert!(
             self.failures.is_empty(),
@@ -694,9 +729,18 @@ fn doc_validation_number_parser() {
     assert_eq!(v("2.19422 N"), [2.19422]);
     assert_eq!(v("1.7e-7"), [1.7e-7]);
     assert_eq!(v("-4.064846 ± 9.954060i"), [-4.064846, 9.954060]);
-    assert_eq!(v("-1127.356; -3.4925 ± 1.6499i"), [-1127.356, -3.4925, 1.6499]);
-    assert_eq!(v("2.342182 a² - 0.078730 a + 0.033998"), [2.342182, -0.078730, 0.033998]);
-    assert_eq!(v("-0.038378 vs +0.038379 N m (1.7e-7 qSb)"), [-0.038378, 0.038379, 1.7e-7]);
+    assert_eq!(
+        v("-1127.356; -3.4925 ± 1.6499i"),
+        [-1127.356, -3.4925, 1.6499]
+    );
+    assert_eq!(
+        v("2.342182 a² - 0.078730 a + 0.033998"),
+        [2.342182, -0.078730, 0.033998]
+    );
+    assert_eq!(
+        v("-0.038378 vs +0.038379 N m (1.7e-7 qSb)"),
+        [-0.038378, 0.038379, 1.7e-7]
+    );
     assert_eq!(v("6.54107 (at s = ±12.4786i)"), [6.54107, 12.4786]);
     assert_eq!(v("A.1's C_m row, s^3, X_q,b 0.00964"), [0.00964]);
     assert_eq!(v("12-20 m/s"), [12.0, 20.0]);
@@ -705,17 +749,78 @@ fn doc_validation_number_parser() {
     let n = numbers("2.194229, 12, 0, ~3e-13, < 1e-9, 9.9i");
     assert_eq!(
         n.iter().map(|n| n.form).collect::<Vec<_>>(),
-        [Form::Digits, Form::Digits, Form::Zero, Form::Approx, Form::Below, Form::Digits]
+        [
+            Form::Digits,
+            Form::Digits,
+            Form::Zero,
+            Form::Approx,
+            Form::Below,
+            Form::Digits
+        ]
     );
     assert!((n[0].half_unit - 5e-7).abs() < 1e-18 && n[1].half_unit == 0.5);
     assert!(n[5].imaginary && !n[0].imaginary);
     assert_eq!(outside_parens("0.251390 d ({d}, A.3)").trim(), "0.251390 d");
     assert_eq!(inside_parens("2.27496 N (-5.0 %)"), "-5.0 %");
-    assert_eq!(cells("| a | 12 to \\|dT\\| < 1 | b |"), ["a", "12 to |dT| < 1", "b"]);
+    assert_eq!(
+        cells("| a | 12 to \\|dT\\| < 1 | b |"),
+        ["a", "12 to |dT| < 1", "b"]
+    );
     // the comparison: half a unit of the last digit
     assert!(agrees(&numbers("2.194229")[0], 2.19422949).0);
     assert!(!agrees(&numbers("2.194229")[0], 2.19422951).0);
     assert!(agrees(&numbers("0")[0], 0.0).0 && !agrees(&numbers("0")[0], 1e-9).0);
+}
+
+/// The checks can fail: a changed digit, an unchecked row, a listed row that is gone or is
+/// checked (on the root-locus table, its printed numbers compared with themselves).
+#[test]
+fn doc_validation_checks_can_fail() {
+    use std::panic::{AssertUnwindSafe, catch_unwind};
+    let col = "ours (exact)";
+    let section = table("Root locus", "quantity").section;
+    // check the rows (all, or all but the last), one number off by `shift` half-units
+    let run = |all_rows: bool, shift: f64, not_checked: &[(&str, &str)]| {
+        let mut c = Check::new("Root locus", "quantity");
+        let keys: Vec<String> = c.table.rows.iter().map(|(k, _)| k.clone()).collect();
+        let n = if all_rows { keys.len() } else { keys.len() - 1 };
+        for (i, k) in keys[..n].iter().enumerate() {
+            let text = c.cell(k, col).unwrap();
+            let mut x: Vec<f64> = numbers(&text).iter().map(|n| n.value).collect();
+            if i == 0 {
+                x[0] += shift * numbers(&text)[0].half_unit;
+            }
+            c.all(k, col, &x);
+        }
+        catch_unwind(AssertUnwindSafe(|| c.finish_with(not_checked))).is_ok()
+    };
+    let last = table("Root locus", "quantity")
+        .rows
+        .last()
+        .unwrap()
+        .0
+        .clone();
+    let last_listed = format!("{section} / {last}");
+    let gone = format!("{section} / no such row");
+    assert!(
+        run(true, 0.0, &[]),
+        "the printed numbers agree with themselves"
+    );
+    assert!(run(true, 0.9, &[]), "within half a unit");
+    assert!(!run(true, 1.1, &[]), "half a unit off fails");
+    assert!(!run(false, 0.0, &[]), "an unchecked row fails");
+    assert!(
+        run(false, 0.0, &[(&last_listed, "listed")]),
+        "a listed row is fine"
+    );
+    assert!(
+        !run(true, 0.0, &[(&last_listed, "listed")]),
+        "listed and checked fails"
+    );
+    assert!(
+        !run(true, 0.0, &[(&gone, "gone")]),
+        "a listed row that is gone fails"
+    );
 }
 
 /// Every table of the document is one this file covers.
@@ -730,16 +835,16 @@ fn doc_validation_every_table_is_covered() {
     }
     for (h, first) in &found {
         assert!(
-            TABLES
-                .iter()
-                .any(|(p, f)| h.starts_with(p) && f == first),
+            TABLES.iter().any(|(p, f)| h.starts_with(p) && f == first),
             "{DOC}: the table \"{first} | ...\" of \"{h}\" is not covered by {}",
             file!()
         );
     }
     for (p, f) in TABLES {
         assert!(
-            found.iter().any(|(h, first)| h.starts_with(p) && first == f),
+            found
+                .iter()
+                .any(|(h, first)| h.starts_with(p) && first == f),
             "{DOC}: no table \"{f} | ...\" in a section \"{p}...\" any more"
         );
     }
@@ -801,9 +906,16 @@ fn doc_validation_reconstructed_parameters() {
     c.all("duct exit area A", col, &[(area / PI).sqrt(), area]);
     c.no_numbers("exit-velocity law", col);
     if !matches!(spec.duct_law, DuctFlowLaw::CosAlphaPlusInduced) {
-        c.fail("exit-velocity law", format!("the preset's law is {:?}", spec.duct_law));
+        c.fail(
+            "exit-velocity law",
+            format!("the preset's law is {:?}", spec.duct_law),
+        );
     }
-    c.all("k_Q (motor torque / thrust)", col, &[spec.motor.torque_per_thrust_m]);
+    c.all(
+        "k_Q (motor torque / thrust)",
+        col,
+        &[spec.motor.torque_per_thrust_m],
+    );
     c.all("rate floor", col, &[spec.rate_min_airspeed_mps]);
     c.finish();
 }
@@ -847,20 +959,35 @@ fn doc_validation_trim_balance() {
 
     let mut c = Check::new("Trim balance with the preset", "quantity");
     assert_eq!(inputs.len(), 2, "the level and climb inputs");
-    for (row, x) in [("stator roll vs motor torque, level", &inputs[0]), ("same, climb", &inputs[1])]
-    {
-        let b = veh.aero.breakdown(&aero_input(x[0], x[1], x[2], x[3])).unwrap();
+    for (row, x) in [
+        ("stator roll vs motor torque, level", &inputs[0]),
+        ("same, climb", &inputs[1]),
+    ] {
+        let b = veh
+            .aero
+            .breakdown(&aero_input(x[0], x[1], x[2], x[3]))
+            .unwrap();
         let (s, mo) = (b.stators.moment_nm.x(), b.motor.moment_nm.x());
         c.all(row, "ours", &[s, mo, (s + mo) / qsb]);
     }
-    for (row, x) in [("duct factor n, level", &inputs[0]), ("duct factor n, climb", &inputs[1])] {
+    for (row, x) in [
+        ("duct factor n, level", &inputs[0]),
+        ("duct factor n, climb", &inputs[1]),
+    ] {
         let n = veh.aero.duct_flow(V, x[1], RHO, x[0]).n().unwrap();
         c.all(row, "ours", &[n]);
     }
     let row = c.key("qbar, qbar S, qbar S b");
-    let q = veh.aero.duct_flow(V, 0.0, RHO, 0.0).freestream_dynamic_pressure_pa;
+    let q = veh
+        .aero
+        .duct_flow(V, 0.0, RHO, 0.0)
+        .freestream_dynamic_pressure_pa;
     c.says(&row, "ours", "the same");
-    c.all(&row, "reference", &[q, q * g.wing_area_m2, q * g.wing_area_m2 * g.span_m]);
+    c.all(
+        &row,
+        "reference",
+        &[q, q * g.wing_area_m2, q * g.wing_area_m2 * g.span_m],
+    );
     let row = c.key("mg / (qbar S)");
     c.all(&row, "ours", &[m * G / qs]);
     c.finish();
@@ -976,7 +1103,10 @@ fn doc_validation_fixed_point() {
     if let Some(text) = c.cell(&row, "ours") {
         let n = numbers(&inside_parens(&text));
         if n.len() != 2 || (r.thrust_n - n[1].value).abs() >= n[0].value {
-            c.fail(&row, format!("\"{text}\": T = {} is not within the bound", r.thrust_n));
+            c.fail(
+                &row,
+                format!("\"{text}\": T = {} is not within the bound", r.thrust_n),
+            );
         }
     }
     // "0.16766, -0.05203 (2e-4)" against "0.1677, -0.052"
@@ -988,7 +1118,10 @@ fn doc_validation_fixed_point() {
         let n = numbers(&inside_parens(&text));
         let errs = [r.alpha_rad - thesis[0], r.delta_ht_rad - thesis[1]];
         if n.len() != 1 || errs.iter().any(|e| e.abs() >= n[0].value) {
-            c.fail(row, format!("\"{text}\": errors {errs:?} not within the bound"));
+            c.fail(
+                row,
+                format!("\"{text}\": errors {errs:?} not within the bound"),
+            );
         }
     }
     c.finish();
@@ -1028,7 +1161,9 @@ fn doc_validation_turn() {
         for (row, x) in values(p) {
             c.outside(row, col, &[x]);
             // "(-5.0 %)": against the thesis's eq 3.48 value
-            let Some(text) = c.cell(row, col) else { continue };
+            let Some(text) = c.cell(row, col) else {
+                continue;
+            };
             if inside_parens(&text).contains('%') {
                 let t = numbers(&outside_parens(&c.cell(row, "thesis eq 3.48").unwrap()));
                 c.inside(row, col, &[rel_pct(x, t[0].value)]);
@@ -1051,10 +1186,20 @@ fn doc_validation_linear_longitudinal() {
     let u = sys.transfer_function_by_label("delta_ht", "u").unwrap();
     let w = sys.transfer_function_by_label("delta_ht", "w").unwrap();
     let th = sys.transfer_function_by_label("delta_ht", "theta").unwrap();
-    let h = lon(true).transfer_function_by_label("delta_ht", "h").unwrap();
+    let h = lon(true)
+        .transfer_function_by_label("delta_ht", "h")
+        .unwrap();
     let mut c = Check::new("Longitudinal (Table 4.2)", "quantity");
-    c.all("short period, eq 4.42", "ours", &[sp.eigenvalue.re, sp.eigenvalue.im]);
-    c.all("phugoid, eq 4.42", "ours", &[ph.eigenvalue.re, ph.eigenvalue.im]);
+    c.all(
+        "short period, eq 4.42",
+        "ours",
+        &[sp.eigenvalue.re, sp.eigenvalue.im],
+    );
+    c.all(
+        "phugoid, eq 4.42",
+        "ours",
+        &[ph.eigenvalue.re, ph.eigenvalue.im],
+    );
     c.all("zeta_sp, eq 4.44", "ours", &[sp.damping_ratio()]);
     c.all("omega_n,sp", "ours", &[sp.natural_frequency()]);
     c.all("zeta_ph", "ours", &[ph.damping_ratio()]);
@@ -1063,7 +1208,11 @@ fn doc_validation_linear_longitudinal() {
     for (name, tf, eq) in [("u", &u, "4.45"), ("w", &w, "4.46")] {
         c.all(&format!("{name}/dHT gain, eq {eq}"), "ours", &[tf.gain()]);
         let [re, im] = zero_pair(tf);
-        c.all(&format!("{name}/dHT zeros"), "ours", &[real_zeros(tf)[0], re, im]);
+        c.all(
+            &format!("{name}/dHT zeros"),
+            "ours",
+            &[real_zeros(tf)[0], re, im],
+        );
     }
     c.all("theta/dHT gain, eq 4.47", "ours", &[th.gain()]);
     c.all("theta/dHT zeros", "ours", &real_zeros(&th));
@@ -1097,14 +1246,31 @@ fn doc_validation_linear_lateral() {
     let m = lateral_modes(&sys).unwrap();
     let dr = mode(&m, ModeKind::DutchRoll);
     let (roll, spiral) = (mode(&m, ModeKind::Roll), mode(&m, ModeKind::Spiral));
-    let b = sys.transfer_function_by_label("delta_vt", "beta").unwrap().cancel(1e-8);
-    let p = sys.transfer_function_by_label("delta_vt", "psi").unwrap().cancel(1e-8);
-    let f = sys.transfer_function_by_label("delta_s", "phi").unwrap().cancel(1e-8);
+    let b = sys
+        .transfer_function_by_label("delta_vt", "beta")
+        .unwrap()
+        .cancel(1e-8);
+    let p = sys
+        .transfer_function_by_label("delta_vt", "psi")
+        .unwrap()
+        .cancel(1e-8);
+    let f = sys
+        .transfer_function_by_label("delta_s", "phi")
+        .unwrap()
+        .cancel(1e-8);
     let mut c = Check::new("Lateral-directional (Table 4.3)", "quantity");
-    c.all("Dutch roll, eq 4.48", "ours", &[dr.eigenvalue.re, dr.eigenvalue.im]);
+    c.all(
+        "Dutch roll, eq 4.48",
+        "ours",
+        &[dr.eigenvalue.re, dr.eigenvalue.im],
+    );
     c.all("roll", "ours", &[roll.eigenvalue.re]);
     c.all("spiral", "ours", &[spiral.eigenvalue.re]);
-    c.all("heading", "ours", &[mode(&m, ModeKind::Heading).eigenvalue.norm()]);
+    c.all(
+        "heading",
+        "ours",
+        &[mode(&m, ModeKind::Heading).eigenvalue.norm()],
+    );
     c.all("zeta_dr, eq 4.52", "ours", &[dr.damping_ratio()]);
     c.all("omega_n,dr", "ours", &[dr.natural_frequency()]);
     c.all("T_s (= -1/s)", "ours", &[spiral.time_constant()]);
@@ -1124,7 +1290,9 @@ fn doc_validation_root_locus() {
         TransferFunction::from_coefficients(&printed::EQ_4_56_NUM, &printed::EQ_4_56_DEN).unwrap();
     let g462 =
         TransferFunction::from_coefficients(&printed::EQ_4_62_NUM, &printed::EQ_4_62_DEN).unwrap();
-    let g42 = lon(false).transfer_function_by_label("delta_ht", "theta").unwrap();
+    let g42 = lon(false)
+        .transfer_function_by_label("delta_ht", "theta")
+        .unwrap();
     let (l456, l42, l462) = (thesis_loop(&g456), thesis_loop(&g42), thesis_loop(&g462));
     let cross = |l: &TransferFunction| imaginary_axis_crossings(l).unwrap()[0];
     let brk = |l: &TransferFunction| real_axis_break_points(l).unwrap()[0];
@@ -1149,8 +1317,14 @@ fn doc_validation_derivative_formulas() {
     let inp = thesis::derivative_inputs_printed();
     let s = inp.longitudinal().unwrap();
     let d = *s.get();
-    let b = *s.to_body(thesis::ALPHA_E_RAD, MuConvention::AsPrinted).unwrap().get();
-    let bc = *s.to_body(thesis::ALPHA_E_RAD, MuConvention::Corrected).unwrap().get();
+    let b = *s
+        .to_body(thesis::ALPHA_E_RAD, MuConvention::AsPrinted)
+        .unwrap()
+        .get();
+    let bc = *s
+        .to_body(thesis::ALPHA_E_RAD, MuConvention::Corrected)
+        .unwrap()
+        .get();
     let l = *inp.lateral().unwrap().get();
     let r = *thesis::c1_1()
         .to_body(thesis::ALPHA_E_RAD, MuConvention::AsPrinted)
@@ -1158,20 +1332,38 @@ fn doc_validation_derivative_formulas() {
         .get();
     let mut c = Check::new("Derivative formulas", "derivative");
     let rows: [(&str, Vec<f64>); 13] = [
-        ("C1.1 X_u, Z_u, X_w, Z_w, M_w", vec![d.x_u, d.z_u, d.x_w, d.z_w, d.m_w]),
+        (
+            "C1.1 X_u, Z_u, X_w, Z_w, M_w",
+            vec![d.x_u, d.z_u, d.x_w, d.z_w, d.m_w],
+        ),
         ("C1.1 X_q, Z_q, M_q", vec![d.x_q, d.z_q, d.m_q]),
         ("C1.1 X_d, Z_d", vec![d.x_delta_ht, d.z_delta_ht]),
         ("C1.1 M_d", vec![d.m_delta_ht]),
-        ("Table 4.2 X_u, X_w, X_q, X_d", vec![b.x_u, b.x_w, b.x_q, b.x_delta_ht]),
-        ("Table 4.2 Z_u, Z_w, Z_q, Z_d", vec![b.z_u, b.z_w, b.z_q, b.z_delta_ht]),
+        (
+            "Table 4.2 X_u, X_w, X_q, X_d",
+            vec![b.x_u, b.x_w, b.x_q, b.x_delta_ht],
+        ),
+        (
+            "Table 4.2 Z_u, Z_w, Z_q, Z_d",
+            vec![b.z_u, b.z_w, b.z_q, b.z_delta_ht],
+        ),
         ("Table 4.2 M_u as printed / corrected", vec![b.m_u, bc.m_u]),
         ("Table 4.2 M_w, M_q", vec![b.m_w, b.m_q]),
         ("Table 4.3 Y_beta, Y_dVT", vec![l.y_beta, l.y_delta_vt]),
         ("Table 4.3 L_dS", vec![l.l_delta_s]),
-        ("Table 4.3 Y_r, L_b, L_p, L_r", vec![l.y_r, l.l_beta, l.l_p, l.l_r]),
-        ("Table 4.3 N_b, N_p, N_r, N_dVT", vec![l.n_beta, l.n_p, l.n_r, l.n_delta_vt]),
+        (
+            "Table 4.3 Y_r, L_b, L_p, L_r",
+            vec![l.y_r, l.l_beta, l.l_p, l.l_r],
+        ),
+        (
+            "Table 4.3 N_b, N_p, N_r, N_dVT",
+            vec![l.n_beta, l.n_p, l.n_r, l.n_delta_vt],
+        ),
         // "X_q,b 0.00964, X_d,b 0.56213, ..."
-        ("Table 4.2 from the printed C1.1 by the exact rotation", vec![r.x_q, r.x_delta_ht]),
+        (
+            "Table 4.2 from the printed C1.1 by the exact rotation",
+            vec![r.x_q, r.x_delta_ht],
+        ),
     ];
     for (row, values) in rows {
         c.all(row, "ours", &values);
@@ -1287,7 +1479,11 @@ fn with_named_terms(
 #[test]
 fn doc_validation_our_model() {
     let ac = aircraft();
-    let p = trimmed(&ac, &TrimCondition::level(V, 100.0), &TrimOptions::default());
+    let p = trimmed(
+        &ac,
+        &TrimCondition::level(V, 100.0),
+        &TrimOptions::default(),
+    );
     let lin = linearize_trim(&ac, &p, &LinearizeOptions::default()).unwrap();
     let num_lon = *lin
         .longitudinal_derivatives()
@@ -1298,7 +1494,10 @@ fn doc_validation_our_model() {
     let num_lat = *lin.lateral_derivatives().unwrap().get();
     let formulas = |tail| {
         let di = derivative_inputs_at_trim(&ac, &p, tail).unwrap();
-        (*di.longitudinal().unwrap().get(), *di.lateral().unwrap().get())
+        (
+            *di.longitudinal().unwrap().get(),
+            *di.lateral().unwrap().get(),
+        )
     };
     let (tt_lon, tt_lat) = formulas(TailFactor::ThesisTables);
     let (c_lon, c_lat) = formulas(TailFactor::Consistent);
@@ -1351,10 +1550,12 @@ fn doc_validation_our_model() {
     // the modes
     let th_lon = longitudinal_modes(&lon(false)).unwrap();
     let th_lat = lateral_modes(&lat()).unwrap();
-    let n_lon = longitudinal_modes(&lin.longitudinal(LongitudinalOptions::default()).unwrap())
-        .unwrap();
+    let n_lon =
+        longitudinal_modes(&lin.longitudinal(LongitudinalOptions::default()).unwrap()).unwrap();
     let n_lat = lateral_modes(&lin.lateral().unwrap()).unwrap();
-    let c_body = Axes::new(c_lon).to_body(p.alpha_rad, MuConvention::Corrected).unwrap();
+    let c_body = Axes::new(c_lon)
+        .to_body(p.alpha_rad, MuConvention::Corrected)
+        .unwrap();
     let a_lon = longitudinal_modes(
         &longitudinal_model(&c_body, &lin.reference, LongitudinalOptions::default()).unwrap(),
     )
@@ -1372,10 +1573,21 @@ fn doc_validation_our_model() {
     .unwrap();
     let mut c = Check::new("Our model against the thesis tables", "mode");
     let oscillatory = |m: &DynamicMode| {
-        [m.eigenvalue.re, m.eigenvalue.im, m.damping_ratio(), m.natural_frequency()]
+        [
+            m.eigenvalue.re,
+            m.eigenvalue.im,
+            m.damping_ratio(),
+            m.natural_frequency(),
+        ]
     };
     for (row, k, th, nm, an) in [
-        ("short period", ModeKind::ShortPeriod, &th_lon, &n_lon, &a_lon),
+        (
+            "short period",
+            ModeKind::ShortPeriod,
+            &th_lon,
+            &n_lon,
+            &a_lon,
+        ),
         ("phugoid", ModeKind::Phugoid, &th_lon, &n_lon, &a_lon),
         ("Dutch roll", ModeKind::DutchRoll, &th_lat, &n_lat, &a_lat),
     ] {
@@ -1393,20 +1605,11 @@ fn doc_validation_our_model() {
         c.all(row, "thesis", &real(t));
         c.all(row, "ours num.", &real(n));
         c.all(row, "ours C", &real(a));
-        c.all(row, "num. vs thesis", &[rel_pct(n.time_constant(), t.time_constant())]);
+        c.all(
+            row,
+            "num. vs thesis",
+            &[rel_pct(n.time_constant(), t.time_constant())],
+        );
     }
     c.finish();
-}
-#[test]
-fn tmp_debug() {
-    let m = lateral_modes(&lat()).unwrap();
-    eprintln!("DEBUG heading {:e}", mode(&m, ModeKind::Heading).eigenvalue.norm());
-    let h = lon(true).transfer_function_by_label("delta_ht", "h").unwrap();
-    eprintln!("DEBUG den {:?}", h.denominator());
-    let p = trimmed(&aircraft(), &TrimCondition::turn(V, 100.0, 0.2), &TrimOptions::default());
-    eprintln!("DEBUG beta {:e}", p.beta_rad);
-    let a = appendix_a(OutOfRange::Extrapolate).unwrap();
-    let f = fit_least_squares(a.tail_drag.x(), a.tail_drag.y(), &[0, 2]).unwrap();
-    let g = fit_least_squares(a.stator_drag.x(), a.stator_drag.y(), &[0, 2]).unwrap();
-    eprintln!("DEBUG held-to {} {} {}", rel_pct(f[1], 0.1629), rel_pct(f[0], 0.0087), rel_pct(g[1], 0.2557));
 }
