@@ -11,14 +11,14 @@
 use mav::control::{LoopSet, PidGains};
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
-use mav::sim::flights::{
-    FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, in_constant_wind,
-    profile_trims, thesis_aircraft,
-};
 use mav::linear::C64;
 use mav::linear::TransferFunction;
 use mav::linear::root_locus::{closed_loop, thesis_loop};
 use mav::linear::thesis::printed;
+use mav::sim::flights::{
+    FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, in_constant_wind,
+    profile_trims, thesis_aircraft,
+};
 use mav::sim::report::{Run, metrics, out_dir, print_claim, settling_time_s, write_group};
 
 fn main() -> Result<(), FlightError> {

@@ -7,7 +7,6 @@
 //! ```
 
 use mav::linear::models::{LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model};
-use mav::sim::plot::Plot;
 use mav::linear::quality::{Category, mil_f_8785c_class_i};
 use mav::linear::root_locus::closed_loop;
 use mav::linear::thesis::{self, printed};
@@ -15,6 +14,7 @@ use mav::linear::{
     C64, LinearError, ModeKind, Modes, MuConvention, StateSpace, TransferFunction, lateral_modes,
     longitudinal_modes,
 };
+use mav::sim::plot::Plot;
 use mav::sim::report::{ThesisLoci, out_dir, root_locus_svg, thesis_loci};
 
 fn row(name: &str, thesis: f64, ours: f64) {
@@ -478,7 +478,11 @@ fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Err
 
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default())?;
+    let p = trim(
+        &ac,
+        &TrimCondition::level(15.0, 100.0),
+        &TrimOptions::default(),
+    )?;
     let lin = linearize_trim(&ac, &p, &LinearizeOptions::default())?;
     let num_lon = longitudinal_modes(&lin.longitudinal(LongitudinalOptions::default())?)?;
     let num_lat = lateral_modes(&lin.lateral()?)?;

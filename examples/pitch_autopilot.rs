@@ -9,10 +9,10 @@
 //! `cargo run --release --example pitch_autopilot`
 
 use mav::control::thesis::{ALTITUDE_GAINS, PITCH_GAINS};
-use mav::sim::plot::Plot;
 use mav::linear::root_locus::{closed_loop, closed_loop_poles};
 use mav::linear::thesis::printed;
 use mav::linear::{C64, TransferFunction};
+use mav::sim::plot::Plot;
 use mav::sim::report::{
     PALETTE, ThesisLoci, out_dir, print_claim, root_locus_svg, settling_time_s, thesis_loci,
     write_series_csv,

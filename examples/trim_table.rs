@@ -5,7 +5,9 @@
 use mav::aero::thesis::thesis_mav;
 use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
-use mav::trim::{TrimCondition, FixedPointOptions, TrimOptions, TrimPoint, thesis_fixed_point, trim};
+use mav::trim::{
+    FixedPointOptions, TrimCondition, TrimOptions, TrimPoint, thesis_fixed_point, trim,
+};
 
 fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
     let s = &p.controls.surfaces;

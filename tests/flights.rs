@@ -2,7 +2,7 @@
 //! assert, not just run. Thesis claims: Figs 4.22-4.26 and sec.8.3-8.4 (75 m, 0.185 rad/s,
 //! 34 s a circle; the combined profile climbs, cruises, turns back).
 
-use mav::control::{ExitCondition, LoopSet, FlightMode, References};
+use mav::control::{ExitCondition, FlightMode, LoopSet, References};
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
 use mav::sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};

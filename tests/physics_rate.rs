@@ -5,7 +5,9 @@
 
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::sim::SimOptions;
-use mav::sim::flights::{Flight, ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav::sim::flights::{
+    Flight, ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft,
+};
 
 fn profile(physics_dt_s: f64) -> Flight<ProfileMode> {
     let aircraft = thesis_aircraft();

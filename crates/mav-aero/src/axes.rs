@@ -35,6 +35,9 @@ impl Wrench {
 
 impl Add for Wrench {
     type Output = Wrench;
+    // `#[inline]`: dependents inline `evaluate` and with it `Breakdown::total`; a `Vec3` sum is
+    // no longer the leaf that rustc makes cross-crate inlinable on its own.
+    #[inline]
     fn add(self, o: Wrench) -> Wrench {
         Wrench {
             force_n: self.force_n + o.force_n,
@@ -44,6 +47,7 @@ impl Add for Wrench {
 }
 
 impl AddAssign for Wrench {
+    #[inline]
     fn add_assign(&mut self, o: Wrench) {
         *self = *self + o;
     }
@@ -92,4 +96,25 @@ pub fn stability_to_body(s: Vec3<Stability>, (sa, ca): (f64, f64)) -> Vec3<Body>
 pub fn body_to_stability(b: Vec3<Body>, (sa, ca): (f64, f64)) -> Vec3<Stability> {
     let (x, y, z) = (b.x(), b.y(), b.z());
     Vec3::new(x * ca + z * sa, y, -x * sa + z * ca)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wrench serialises as it did when its vectors were `BodyVector { x, y, z }`: tables
+    /// of `x`, `y`, `z` (the frame is the type's, not the data's), and reads back the same.
+    #[test]
+    fn regress_wrench_serialises_as_xyz_tables() {
+        let w = Wrench {
+            force_n: Vec3::new(1.5, -2.0, 0.25),
+            moment_nm: Vec3::new(0.0, 0.125, -3.0),
+        };
+        let text = toml::to_string(&w).unwrap();
+        assert_eq!(
+            text,
+            "[force_n]\nx = 1.5\ny = -2.0\nz = 0.25\n\n[moment_nm]\nx = 0.0\ny = 0.125\nz = -3.0\n"
+        );
+        assert_eq!(toml::from_str::<Wrench>(&text).unwrap(), w);
+    }
 }

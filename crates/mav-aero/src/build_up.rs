@@ -76,6 +76,9 @@ pub struct Breakdown {
 
 impl Breakdown {
     /// The sum of all components.
+    // `#[inline]`: `evaluate` (inlined into dependents) calls it; out of line, a dependent's
+    // `evaluate` took 100-140 ns instead of 60-66 ns (the wrench comes back through memory).
+    #[inline]
     pub fn total(&self) -> Wrench {
         // The wing-body last: it waits on alpha and beta, the others do not.
         self.wing_body + ((self.horizontal_tail + self.vertical_tail) + (self.stators + self.motor))

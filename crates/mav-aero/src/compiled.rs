@@ -4,7 +4,8 @@
 //! CurveSet<C> = wing_body [C_L, C_D, C_m, C_y, C_l, C_n], horizontal_tail, vertical_tail
 //!               { lift, drag, moment? }, stators [C_D,S, C_l,S]
 //! Compiled:  every curve a polynomial of degree <= 3  -> CurveSet<Cubic> (zero-padded)
-//!            ... and every one extrapolates           -> CurveSet<Extrapolating> (no policy branch)
+//!            ... and every one extrapolates           -> CurveSet<Extrapolating> (no branch
+//!                                                        on the out-of-range policy)
 //!            otherwise                                -> None (the spec's curves as they are)
 //! ```
 

@@ -77,6 +77,7 @@ impl EnvelopeFlags {
             .map(|k| Self::NAMES[k])
     }
 
+    #[inline]
     pub(crate) fn set_if(&mut self, flag: EnvelopeFlags, outside: bool) {
         if outside {
             self.0 |= flag.0;

@@ -199,6 +199,11 @@ mod tests {
     #[test]
     fn bad_input_non_finite_factor_is_rejected() {
         let v = crate::thesis::thesis_mav();
-        assert!(v.aero.spec().scaled(&[f64::NAN; N_COEFFICIENT_CURVES]).is_err());
+        assert!(
+            v.aero
+                .spec()
+                .scaled(&[f64::NAN; N_COEFFICIENT_CURVES])
+                .is_err()
+        );
     }
 }

@@ -32,7 +32,8 @@ pub enum DuctFlowLaw {
     },
 }
 
-/// Validity envelope of the fits; evaluations outside are flagged in [`EnvelopeFlags`](crate::EnvelopeFlags).
+/// Validity envelope of the fits; evaluations outside are flagged in
+/// [`EnvelopeFlags`](crate::EnvelopeFlags).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Envelope {
@@ -144,8 +145,8 @@ pub struct AeroSpec {
 }
 
 impl AeroSpec {
-    /// Checks the description (the checks of [`ComponentBuildUp::new`](crate::ComponentBuildUp::new),
-    /// in this order).
+    /// Checks the description: the checks of
+    /// [`ComponentBuildUp::new`](crate::ComponentBuildUp::new), in this order.
     pub(crate) fn validate(&self) -> Result<(), AeroError> {
         let g = &self.geometry;
         positive("aero.geometry.wing_area_m2", g.wing_area_m2)?;

@@ -3,8 +3,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mav_control::{
-    Actuator, ActuatorOptions, Autopilot, ExitCondition, Controller, Limits, LoopSet, Measurements,
-    FlightMode, References, SampleTime, Scheduler, Siso, Surfaces, TrimInputs, thesis,
+    Actuator, ActuatorOptions, Autopilot, Controller, ExitCondition, FlightMode, Limits, LoopSet,
+    Measurements, References, SampleTime, Scheduler, Siso, Surfaces, TrimInputs, thesis,
 };
 use std::hint::black_box;
 

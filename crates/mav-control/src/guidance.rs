@@ -378,13 +378,21 @@ mod tests {
         let dt = SampleTime::new(0.01).unwrap();
         let mut g = LateralGuidance::new(Lateral::Heading);
         let mut r = 0.0;
-        assert_eq!(g.update(dt, true, &mut r, &at(0.0, 0.0, 0.0, 0.0)), Some(0.0));
+        assert_eq!(
+            g.update(dt, true, &mut r, &at(0.0, 0.0, 0.0, 0.0)),
+            Some(0.0)
+        );
         // 100 m north, 5 m east of the northbound track: 5 m right.
-        let xt = g.update(dt, true, &mut r, &at(100.0, 5.0, 0.0, 0.0)).unwrap();
+        let xt = g
+            .update(dt, true, &mut r, &at(100.0, 5.0, 0.0, 0.0))
+            .unwrap();
         assert!((xt - 5.0).abs() < 1e-12 && r == 0.0, "{xt} {r}");
         // A new course (east) starts a track through the present point.
         let mut r = FRAC_PI_2;
-        assert_eq!(g.update(dt, true, &mut r, &at(100.0, 5.0, 0.0, 0.0)), Some(0.0));
+        assert_eq!(
+            g.update(dt, true, &mut r, &at(100.0, 5.0, 0.0, 0.0)),
+            Some(0.0)
+        );
         let t = g.track().unwrap();
         assert!((t.course_rad() - FRAC_PI_2).abs() < 1e-15);
         // Heading loop off: no track, no cross-track error.
@@ -406,7 +414,9 @@ mod tests {
         let mut r = 0.0;
         let _ = g2.update(dt, true, &mut r, &at(0.0, 0.0, psi, chi));
         let mut r = 0.0;
-        let xt = g2.update(dt, true, &mut r, &at(50.0, 20.0, psi, chi)).unwrap();
+        let xt = g2
+            .update(dt, true, &mut r, &at(50.0, 20.0, psi, chi))
+            .unwrap();
         assert!((xt - 20.0).abs() < 1e-12);
         let want = wrap_angle(-(20.0f64 / l).atan() + (psi - chi));
         assert!((r - want).abs() < 1e-12, "{r} vs {want}");

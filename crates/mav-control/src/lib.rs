@@ -16,9 +16,6 @@ pub use crate::autopilot::{
     Autopilot, AutopilotLoops, ChannelLimits, Commands, LoopSet, Measurements, References,
     Transfer, TrimInputs,
 };
-/// The surface deflections the autopilot commands (`mav_frames::Surfaces`, one type for the
-/// workspace: what `mav_aero` and `mav_dynamics::Controls` take).
-pub use mav_frames::Surfaces;
 pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;
 pub use crate::error::ControlError;
@@ -27,3 +24,6 @@ pub use crate::guidance::{
 };
 pub use crate::pid::{AntiWindup, DerivativeFilter, ErrorKind, Pid, PidGains, PidOptions};
 pub use crate::scheduler::{ExitCondition, FlightMode, Scheduler, Step, Transition};
+/// The surface deflections the autopilot commands (`mav_frames::Surfaces`, one type for the
+/// workspace: what `mav_aero` and `mav_dynamics::Controls` take).
+pub use mav_frames::Surfaces;

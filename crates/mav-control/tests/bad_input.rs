@@ -1,9 +1,9 @@
 //! Bad input gives errors that carry the offending values.
 
 use mav_control::{
-    Actuator, ActuatorOptions, AntiWindup, Autopilot, ExitCondition, ControlError, DerivativeFilter,
-    DisplacementAutopilot, Limits, LoopSet, FlightMode, Pid, PidGains, PidOptions, SampleTime, Scheduler,
-    TrimInputs,
+    Actuator, ActuatorOptions, AntiWindup, Autopilot, ControlError, DerivativeFilter,
+    DisplacementAutopilot, ExitCondition, FlightMode, Limits, LoopSet, Pid, PidGains, PidOptions,
+    SampleTime, Scheduler, TrimInputs,
 };
 
 #[test]

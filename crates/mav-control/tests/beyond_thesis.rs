@@ -2,7 +2,7 @@
 //! hook, and course hold with track guidance closed around a kinematic model in a crosswind.
 
 use mav_control::{
-    Autopilot, ControlError, CourseHold, LoopSet, Measurements, FlightMode, References, SampleTime,
+    Autopilot, ControlError, CourseHold, FlightMode, LoopSet, Measurements, References, SampleTime,
     Scheduler, Surfaces, Track, TrackGuidance, TrackGuidanceOptions, TrimInputs,
 };
 use proptest::prelude::*;

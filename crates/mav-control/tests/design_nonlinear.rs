@@ -28,7 +28,12 @@ use common::{H, THETA, continuous_step, max_re, simulate, worst_gap};
 fn our_model(altitude: bool) -> StateSpace {
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
+    let p = trim(
+        &ac,
+        &TrimCondition::level(15.0, 100.0),
+        &TrimOptions::default(),
+    )
+    .unwrap();
     linearize_trim(&ac, &p, &LinearizeOptions::default())
         .unwrap()
         .longitudinal(LongitudinalOptions { altitude })

@@ -3,8 +3,8 @@
 
 use approx::assert_abs_diff_eq;
 use mav_control::{
-    Autopilot, ExitCondition, Controller, LoopSet, Measurements, FlightMode, Pid, PidOptions, References,
-    SampleTime, Scheduler, Surfaces, Transfer, TrimInputs, thesis,
+    Autopilot, Controller, ExitCondition, FlightMode, LoopSet, Measurements, Pid, PidOptions,
+    References, SampleTime, Scheduler, Surfaces, Transfer, TrimInputs, thesis,
 };
 
 // thesis Table 3.1 (altitude hold and climb) and eq. 3.48 (turn); delta_VT,trim of the level

@@ -142,7 +142,12 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
     ) -> Result<(StateVector, Outputs), DynamicsError> {
         // The quaternion is used as stored (body -> NED, scalar first); the kinematics keep it
         // close to unit length and the driver can renormalise between steps.
-        let (p0, v0, q0, w0) = (State::POSITION, State::VELOCITY, State::ATTITUDE, State::RATES);
+        let (p0, v0, q0, w0) = (
+            State::POSITION,
+            State::VELOCITY,
+            State::ATTITUDE,
+            State::RATES,
+        );
         let (qw, qx, qy, qz) = (x[q0], x[q0 + 1], x[q0 + 2], x[q0 + 3]);
         let n2 = qw * qw + qx * qx + qy * qy + qz * qz;
         let s = if n2 > 0.0 { 1.0 / n2 } else { 1.0 };

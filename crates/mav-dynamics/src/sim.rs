@@ -134,11 +134,11 @@ pub struct Recording {
     pub final_time_s: f64,
 }
 
-/// Scales the quaternion (the four elements from [`State::ATTITUDE`]) to unit length. Within 1e-8 of it (every step of a
-/// flight: one RK4 step moves `|q|^2` by ~1e-12), one Newton step of `1 / sqrt(n2)`,
-/// `(3 - n2) / 2`, leaves `|q|^2 - 1` at `~3/4 (n2 - 1)^2 < 1e-16` (below rounding) without a
-/// square root and a division on the integrator's critical path; farther away, the exact
-/// quotient.
+/// Scales the quaternion (the four elements from [`State::ATTITUDE`]) to unit length. Within
+/// 1e-8 of it (every step of a flight: one RK4 step moves `|q|^2` by ~1e-12), one Newton step
+/// of `1 / sqrt(n2)`, `(3 - n2) / 2`, leaves `|q|^2 - 1` at `~3/4 (n2 - 1)^2 < 1e-16` (below
+/// rounding) without a square root and a division on the integrator's critical path; farther
+/// away, the exact quotient.
 #[inline]
 fn renormalize(x: &mut StateVector) {
     let q = State::ATTITUDE;

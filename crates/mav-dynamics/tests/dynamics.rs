@@ -41,7 +41,9 @@ fn analytic_free_fall() {
     let rec = simulate(
         &ac,
         &at_rest(1000.0),
-        &mut |_t: f64, _s: &State, _o: &mav_dynamics::Outputs| ControlAction::Hold(Controls::default()),
+        &mut |_t: f64, _s: &State, _o: &mav_dynamics::Outputs| {
+            ControlAction::Hold(Controls::default())
+        },
         &opts,
     )
     .unwrap();
@@ -562,13 +564,16 @@ fn stop_conditions() {
         duration_s: 100.0,
         ..Default::default()
     };
-    let rec = simulate(
-        &ac,
-        &at_rest(10.0),
-        &mut |_: f64, _: &State, _: &mav_dynamics::Outputs| ControlAction::Hold(Controls::default()),
-        &o,
-    )
-    .unwrap();
+    let rec =
+        simulate(
+            &ac,
+            &at_rest(10.0),
+            &mut |_: f64, _: &State, _: &mav_dynamics::Outputs| {
+                ControlAction::Hold(Controls::default())
+            },
+            &o,
+        )
+        .unwrap();
     assert_eq!(rec.stop, StopReason::GroundContact);
     // sqrt(2 h / g) = 1.428 s, detected at the next control instant.
     assert!(

@@ -84,7 +84,12 @@ fn nonlinear(c: &mut Criterion) {
     use mav_trim::{TrimCondition, TrimOptions, trim};
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
+    let p = trim(
+        &ac,
+        &TrimCondition::level(15.0, 100.0),
+        &TrimOptions::default(),
+    )
+    .unwrap();
     let o = LinearizeOptions::default();
     c.bench_function(
         "nonlinear: linearise 6-DOF at trim (12 states, 4 inputs)",

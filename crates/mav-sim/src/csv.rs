@@ -83,14 +83,13 @@ impl<W: Write> CsvWriter<W> {
     /// # Errors
     /// The writer's.
     pub fn finish(self) -> io::Result<W> {
-        self.out.into_inner().map_err(io::IntoInnerError::into_error)
+        self.out
+            .into_inner()
+            .map_err(io::IntoInnerError::into_error)
     }
 }
 
-fn write_line<'a, W: Write>(
-    out: &mut W,
-    cells: impl Iterator<Item = Cell<'a>>,
-) -> io::Result<()> {
+fn write_line<'a, W: Write>(out: &mut W, cells: impl Iterator<Item = Cell<'a>>) -> io::Result<()> {
     for (i, c) in cells.enumerate() {
         if i > 0 {
             out.write_all(b",")?;
@@ -116,7 +115,8 @@ mod tests {
         w.row(&[0.1.into(), "Climb".into()]).unwrap();
         w.row(&[Cell::Number(-2.5e-20), Cell::Text("x")]).unwrap();
         w.row(&[Cell::Empty, Cell::Number(3.0)]).unwrap();
-        w.row(&[Cell::Unsigned(u64::MAX), Cell::Flag(true)]).unwrap();
+        w.row(&[Cell::Unsigned(u64::MAX), Cell::Flag(true)])
+            .unwrap();
         let text = String::from_utf8(w.finish().unwrap()).unwrap();
         assert_eq!(
             text,

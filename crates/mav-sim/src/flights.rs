@@ -16,8 +16,7 @@ use mav_aero::thesis::thesis_mav;
 use mav_aero::{AeroModel, ComponentBuildUp};
 use mav_control::{
     Autopilot, CourseHold, ExitCondition, FlightMode, Lateral, LateralGuidance, LateralInputs,
-    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, TrackGuidance,
-    TrimInputs,
+    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, TrackGuidance, TrimInputs,
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
@@ -162,7 +161,10 @@ pub fn combined_schedule(
         FlightMode::new(ProfileMode::Cruise, inputs(&t.level))
             .with_loops(hold)
             .with_references(north)
-            .then(ExitCondition::TimeInMode { seconds: cruise_s }, ProfileMode::Turn),
+            .then(
+                ExitCondition::TimeInMode { seconds: cruise_s },
+                ProfileMode::Turn,
+            ),
         FlightMode::new(ProfileMode::Turn, inputs(&t.turn))
             .with_loops(LoopSet {
                 altitude: true,
@@ -186,7 +188,10 @@ pub fn combined_schedule(
                 heading_rad: core::f64::consts::PI,
                 ..north
             })
-            .then(ExitCondition::TimeInMode { seconds: return_s }, ProfileMode::Done),
+            .then(
+                ExitCondition::TimeInMode { seconds: return_s },
+                ProfileMode::Done,
+            ),
         FlightMode::new(ProfileMode::Done, inputs(&t.level))
             .with_loops(hold)
             .with_references(References {
@@ -496,7 +501,10 @@ pub fn climb_schedule(
         FlightMode::new(ClimbMode::Level, inputs(&t.level))
             .with_loops(hold)
             .with_references(at(from_m))
-            .then(ExitCondition::TimeInMode { seconds: level_s }, ClimbMode::Climb),
+            .then(
+                ExitCondition::TimeInMode { seconds: level_s },
+                ClimbMode::Climb,
+            ),
         FlightMode::new(ClimbMode::Climb, inputs(&t.climb))
             .with_loops(hold)
             .with_references(at(to_m))

@@ -210,7 +210,12 @@ impl Setup {
             Err(e) => return fail(d, e.to_string()),
         };
         let w = Vec3::new(d.wind_ned[0], d.wind_ned[1], d.wind_ned[2]);
-        let aero = match v.aero.spec().scaled(&d.aero).and_then(ComponentBuildUp::new) {
+        let aero = match v
+            .aero
+            .spec()
+            .scaled(&d.aero)
+            .and_then(ComponentBuildUp::new)
+        {
             Ok(a) => a,
             Err(e) => return fail(d, e.to_string()),
         };

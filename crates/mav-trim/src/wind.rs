@@ -34,7 +34,7 @@ pub fn trimmed_in_wind(state: &State, wind_ned: Vec3<Ned>) -> State {
 
 /// A straight-flight trim `state` (solved in still air) turned about the vertical and moved
 /// into a constant wind so that its ground track is `course_rad` (see the
-/// [module docs](self) for the crab angle).
+/// module docs for the crab angle).
 ///
 /// # Errors
 /// [`TrimError::CrosswindTooStrong`] for a crosswind at least as fast as the horizontal

@@ -6,8 +6,8 @@ use mav_dynamics::environment::{Calm, ConstantDensity};
 use mav_dynamics::sim::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State, System};
 use mav_trim::{
-    TrimCondition, FixedPointOptions, LateralConstraint, TrimError, TrimOptions, thesis_fixed_point,
-    trim,
+    FixedPointOptions, LateralConstraint, TrimCondition, TrimError, TrimOptions,
+    thesis_fixed_point, trim,
 };
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -230,7 +230,12 @@ fn val_thesis_fixed_point_iteration() {
 #[test]
 fn trim_holds_in_nonlinear_simulation() {
     let ac = aircraft();
-    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
+    let p = trim(
+        &ac,
+        &TrimCondition::level(15.0, 100.0),
+        &TrimOptions::default(),
+    )
+    .unwrap();
     let opts = SimOptions {
         duration_s: 60.0,
         record_every: 10,
@@ -364,7 +369,12 @@ fn infeasible_names_control_required_and_limit() {
             0.2369,
             0.174533,
         ),
-        (TrimCondition::climb(15.0, 100.0, 14.5), "thrust_n", 7.0785, 6.0),
+        (
+            TrimCondition::climb(15.0, 100.0, 14.5),
+            "thrust_n",
+            7.0785,
+            6.0,
+        ),
     ] {
         let e = trim(&ac, &c, &TrimOptions::default()).unwrap_err();
         let TrimError::Infeasible {
@@ -405,7 +415,12 @@ fn singular_jacobian_when_a_control_has_no_effect() {
         Calm,
         ConstantDensity::SEA_LEVEL,
     );
-    let e = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap_err();
+    let e = trim(
+        &ac,
+        &TrimCondition::level(15.0, 100.0),
+        &TrimOptions::default(),
+    )
+    .unwrap_err();
     assert_eq!(e, TrimError::SingularJacobian { iteration: 1 });
     assert_eq!(e.to_string(), "singular Jacobian at iteration 1");
 }

@@ -41,8 +41,16 @@ fn analytic_climb_on_course_in_wind_meets_the_ground_condition() {
     )
     .unwrap();
     let v_g = p.state.velocity_ned();
-    assert!((p.state.ground_track_rad() - chi).abs() < 1e-12, "{}", p.state.ground_track_rad());
-    assert!((-v_g.down() - 1.0).abs() < 1e-9, "climb over ground {}", -v_g.down());
+    assert!(
+        (p.state.ground_track_rad() - chi).abs() < 1e-12,
+        "{}",
+        p.state.ground_track_rad()
+    );
+    assert!(
+        (-v_g.down() - 1.0).abs() < 1e-9,
+        "climb over ground {}",
+        -v_g.down()
+    );
     // The air-relative velocity is the still-air trim's at the air-relative climb rate.
     let still = trim(&ac, &TrimCondition::climb(15.0, 100.0, 3.75), &o).unwrap();
     let v_air = v_g - thesis_wind();
@@ -84,10 +92,18 @@ fn analytic_trim_in_wind_is_a_steady_state_of_the_windy_model() {
     )
     .unwrap();
     let end = rec.samples.last().unwrap();
-    assert!((end.air.airspeed_mps - 15.0).abs() < 1e-3, "{}", end.air.airspeed_mps);
+    assert!(
+        (end.air.airspeed_mps - 15.0).abs() < 1e-3,
+        "{}",
+        end.air.airspeed_mps
+    );
     assert!((end.state.ground_track_rad() - chi).abs() < 1e-3);
     assert!((end.state.euler().pitch_rad - p.state.euler().pitch_rad).abs() < 1e-3);
-    assert!((end.state.altitude_m() - 100.0).abs() < 5e-3, "{}", end.state.altitude_m());
+    assert!(
+        (end.state.altitude_m() - 100.0).abs() < 5e-3,
+        "{}",
+        end.state.altitude_m()
+    );
 }
 
 /// In calm air `trim_in_wind` is `trim`, and `trimmed_in_wind` leaves the state alone.
@@ -105,7 +121,12 @@ fn analytic_calm_air_is_the_still_air_trim() {
 #[test]
 fn bad_input_crosswind_faster_than_the_airspeed_is_an_error_with_the_numbers() {
     let ac = aircraft();
-    let p = trim(&ac, &TrimCondition::level(15.0, 100.0), &TrimOptions::default()).unwrap();
+    let p = trim(
+        &ac,
+        &TrimCondition::level(15.0, 100.0),
+        &TrimOptions::default(),
+    )
+    .unwrap();
     // 20 m/s from the west across a northbound course.
     let e = trimmed_in_wind_on_course(&p.state, Vec3::new(0.0, 20.0, 0.0), 0.0).unwrap_err();
     match e {
@@ -132,7 +153,10 @@ fn bad_input_course_of_a_turn_and_non_finite_wind_are_rejected() {
     let level = TrimCondition::level(15.0, 100.0);
     assert!(matches!(
         trim_in_wind(&ac, &level, Vec3::new(f64::NAN, 0.0, 0.0), None, &o),
-        Err(TrimError::InvalidCondition { name: "wind_north_mps", .. })
+        Err(TrimError::InvalidCondition {
+            name: "wind_north_mps",
+            ..
+        })
     ));
     assert!(matches!(
         trim_in_wind(&ac, &level, Vec3::ZERO, Some(f64::INFINITY), &o),
