@@ -101,7 +101,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     );
     let dir = out_dir("combined_profile");
     fs::create_dir_all(&dir)?;
-    mav::sim::report::write_recording_csv(&rec, fs::File::create(dir.join("history.csv"))?)?;
+    mav::sim::report::write_recording_csv(rec, fs::File::create(dir.join("history.csv"))?)?;
     println!("  wrote {}", dir.join("history.csv").display());
     mav::sim::report::write_group(
         &dir,

@@ -97,10 +97,7 @@ fn val_thesis_fig_4_22_turning_flight_three_circles() {
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let t = &trims.turn;
-    let inputs = mav::control::TrimInputs {
-        thrust_n: t.controls.thrust_n,
-        surfaces: t.controls.surfaces,
-    };
+    let inputs = t.controls;
     let modes = vec![
         FlightMode::new(0u8, inputs)
             .with_loops(LoopSet {

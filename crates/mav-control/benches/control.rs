@@ -3,13 +3,13 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mav_control::{
-    Actuator, ActuatorOptions, Autopilot, Controller, ExitCondition, FlightMode, Limits, LoopSet,
-    Measurements, References, SampleTime, Scheduler, Siso, Surfaces, TrimInputs, thesis,
+    Actuator, ActuatorOptions, Autopilot, Controller, Controls, ExitCondition, FlightMode, Limits,
+    LoopSet, Measurements, References, SampleTime, Scheduler, Siso, Surfaces, thesis,
 };
 use std::hint::black_box;
 
 // thesis Table 3.1 (altitude hold)
-const LEVEL: TrimInputs = TrimInputs {
+const LEVEL: Controls = Controls {
     thrust_n: 2.1941,
     surfaces: Surfaces {
         delta_ht_rad: -0.052,

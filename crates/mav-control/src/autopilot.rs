@@ -23,19 +23,10 @@ use crate::error::{ControlError, Result};
 use crate::pid::{Pid, PidGains, PidOptions};
 use crate::thesis;
 
-/// The open-loop inputs of a trim point: thrust and surfaces (e.g. from `mav-trim` or
-/// Table 3.1).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TrimInputs {
-    /// Thrust, N.
-    pub thrust_n: f64,
-    /// Surface deflections, rad (`mav_frames::Surfaces`, the type `mav-aero` and
-    /// `mav-dynamics` take).
-    pub surfaces: Surfaces,
-}
-
-/// Autopilot output: trim plus loop increments, clamped.
-pub type Commands = TrimInputs;
+/// Thrust and surfaces: the open-loop inputs of a trim point (from `mav-trim` or
+/// Table 3.1) and the autopilot's output (trim plus loop increments, clamped). The one
+/// control-input type of the workspace, the one `mav-dynamics` holds over a step.
+pub use mav_frames::Controls;
 
 /// Which loops run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -173,11 +164,11 @@ pub enum Transfer {
 pub struct Autopilot {
     loops: AutopilotLoops,
     limits: ChannelLimits,
-    trim: TrimInputs,
+    trim: Controls,
     active: LoopSet,
     pending: LoopSet,
     transfer: Transfer,
-    last: Commands,
+    last: Controls,
     thrust_to_stator_rad_per_n: f64,
 }
 
@@ -190,13 +181,13 @@ impl Autopilot {
     pub fn new(
         loops: AutopilotLoops,
         limits: ChannelLimits,
-        trim: TrimInputs,
+        trim: Controls,
         active: LoopSet,
     ) -> Result<Self> {
         let mut ap = Self {
             loops,
             limits,
-            trim: TrimInputs::default(),
+            trim: Controls::default(),
             active: LoopSet::NONE,
             pending: LoopSet::NONE,
             transfer: Transfer::Reset,
@@ -212,7 +203,7 @@ impl Autopilot {
     ///
     /// # Errors
     /// As [`Autopilot::new`].
-    pub fn thesis(trim: TrimInputs, active: LoopSet) -> Result<Self> {
+    pub fn thesis(trim: Controls, active: LoopSet) -> Result<Self> {
         Self::new(
             AutopilotLoops::thesis(),
             ChannelLimits::default(),
@@ -228,12 +219,7 @@ impl Autopilot {
     /// # Errors
     /// [`ControlError::ConflictingLoops`] (mode index 0) if altitude and pitch are both
     /// active, [`ControlError::NonFinite`] for a non-finite trim value. Nothing changes then.
-    pub fn set_mode(
-        &mut self,
-        trim: TrimInputs,
-        active: LoopSet,
-        transfer: Transfer,
-    ) -> Result<()> {
+    pub fn set_mode(&mut self, trim: Controls, active: LoopSet, transfer: Transfer) -> Result<()> {
         check_mode(&trim, &active, 0)?;
         let was = self.active;
         // Newly active, or still waiting for its first update after an earlier switch.
@@ -269,7 +255,7 @@ impl Autopilot {
         dt: SampleTime,
         references: &References,
         measurements: &Measurements,
-    ) -> Commands {
+    ) -> Controls {
         let (r, y, t, last) = (references, measurements, self.trim, self.last);
         let ts = t.surfaces;
         let ls = last.surfaces;
@@ -344,7 +330,7 @@ impl Autopilot {
         let lim = self.limits;
         let thrust_n = lim.thrust.clamp(t.thrust_n + th);
         let cross = self.thrust_to_stator_rad_per_n * (thrust_n - t.thrust_n);
-        self.last = Commands {
+        self.last = Controls {
             thrust_n,
             surfaces: Surfaces {
                 delta_ht_rad: lim.delta_ht.clamp(ts.delta_ht_rad + ht),
@@ -357,9 +343,9 @@ impl Autopilot {
 
     /// The commands with every loop output at zero (trim clamped into the limits).
     #[must_use]
-    pub fn open_loop(&self) -> Commands {
+    pub fn open_loop(&self) -> Controls {
         let (t, lim) = (self.trim, self.limits);
-        Commands {
+        Controls {
             thrust_n: lim.thrust.clamp(t.thrust_n),
             surfaces: Surfaces {
                 delta_ht_rad: lim.delta_ht.clamp(t.surfaces.delta_ht_rad),
@@ -371,13 +357,13 @@ impl Autopilot {
 
     /// The last commands (the trim before the first update).
     #[must_use]
-    pub fn last_commands(&self) -> Commands {
+    pub fn last_commands(&self) -> Controls {
         self.last
     }
 
     /// The current trim.
     #[must_use]
-    pub fn trim(&self) -> TrimInputs {
+    pub fn trim(&self) -> Controls {
         self.trim
     }
 
@@ -455,7 +441,7 @@ fn run(
     pid.update(dt, r, y)
 }
 
-pub(crate) fn check_mode(trim: &TrimInputs, active: &LoopSet, mode_index: usize) -> Result<()> {
+pub(crate) fn check_mode(trim: &Controls, active: &LoopSet, mode_index: usize) -> Result<()> {
     if active.altitude && active.pitch {
         return Err(ControlError::ConflictingLoops { mode_index });
     }

@@ -13,8 +13,7 @@ pub mod thesis;
 
 pub use crate::actuator::{Actuator, ActuatorOptions, THESIS_SERVO_TIME_CONSTANT_S};
 pub use crate::autopilot::{
-    Autopilot, AutopilotLoops, ChannelLimits, Commands, LoopSet, Measurements, References,
-    Transfer, TrimInputs,
+    Autopilot, AutopilotLoops, ChannelLimits, Controls, LoopSet, Measurements, References, Transfer,
 };
 pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;

@@ -12,7 +12,7 @@
 //! ```
 
 use crate::autopilot::{
-    Autopilot, Commands, LoopSet, Measurements, References, Transfer, TrimInputs, check_mode,
+    Autopilot, Controls, LoopSet, Measurements, References, Transfer, check_mode,
 };
 use crate::block::{SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite};
@@ -105,7 +105,7 @@ pub struct FlightMode<M> {
     /// The caller's name for the mode.
     pub id: M,
     /// Open-loop inputs (thrust and surfaces) of this mode's trim point.
-    pub trim: TrimInputs,
+    pub trim: Controls,
     /// Loops running in this mode.
     pub loops: LoopSet,
     /// References (only those of active loops matter).
@@ -120,7 +120,7 @@ pub struct FlightMode<M> {
 
 impl<M> FlightMode<M> {
     /// A mode with no loops, zero references, no ramp, bumpless transfer and no exits.
-    pub fn new(id: M, trim: TrimInputs) -> Self {
+    pub fn new(id: M, trim: Controls) -> Self {
         Self {
             id,
             trim,
@@ -178,7 +178,7 @@ pub struct Step<M> {
     /// The references used (after the altitude ramp).
     pub references: References,
     /// Thrust and surface commands.
-    pub commands: Commands,
+    pub commands: Controls,
 }
 
 /// The scheduler; see the [module docs](self).

@@ -1,9 +1,9 @@
 //! Bad input gives errors that carry the offending values.
 
 use mav_control::{
-    Actuator, ActuatorOptions, AntiWindup, Autopilot, ControlError, DerivativeFilter,
+    Actuator, ActuatorOptions, AntiWindup, Autopilot, ControlError, Controls, DerivativeFilter,
     DisplacementAutopilot, ExitCondition, FlightMode, Limits, LoopSet, Pid, PidGains, PidOptions,
-    SampleTime, Scheduler, TrimInputs,
+    SampleTime, Scheduler,
 };
 
 #[test]
@@ -195,21 +195,21 @@ fn bad_servo_parameters_are_rejected_with_their_values() {
 
 #[test]
 fn bad_schedules_are_rejected() {
-    let ap = || Autopilot::thesis(TrimInputs::default(), LoopSet::NONE).unwrap();
+    let ap = || Autopilot::thesis(Controls::default(), LoopSet::NONE).unwrap();
     let both = LoopSet {
         altitude: true,
         pitch: true,
         ..LoopSet::NONE
     };
     assert_eq!(
-        Autopilot::thesis(TrimInputs::default(), both),
+        Autopilot::thesis(Controls::default(), both),
         Err(ControlError::ConflictingLoops { mode_index: 0 })
     );
     assert_eq!(
         Scheduler::<u8>::new(ap(), vec![], 0).unwrap_err(),
         ControlError::EmptySchedule
     );
-    let m = |id: u8| FlightMode::new(id, TrimInputs::default());
+    let m = |id: u8| FlightMode::new(id, Controls::default());
     assert!(matches!(
         Scheduler::new(ap(), vec![m(0), m(0)], 0),
         Err(ControlError::BadSchedule { mode_index: 1, .. })
@@ -250,7 +250,7 @@ fn bad_schedules_are_rejected() {
         Scheduler::new(ap(), vec![m(0).with_altitude_rate(-1.0)], 0),
         Err(ControlError::BadSchedule { mode_index: 0, .. })
     ));
-    let bad_trim = TrimInputs {
+    let bad_trim = Controls {
         thrust_n: f64::NAN,
         ..Default::default()
     };

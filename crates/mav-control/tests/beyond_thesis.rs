@@ -2,13 +2,13 @@
 //! hook, and course hold with track guidance closed around a kinematic model in a crosswind.
 
 use mav_control::{
-    Autopilot, ControlError, CourseHold, FlightMode, LoopSet, Measurements, References, SampleTime,
-    Scheduler, Surfaces, Track, TrackGuidance, TrackGuidanceOptions, TrimInputs,
+    Autopilot, ControlError, Controls, CourseHold, FlightMode, LoopSet, Measurements, References,
+    SampleTime, Scheduler, Surfaces, Track, TrackGuidance, TrackGuidanceOptions,
 };
 use proptest::prelude::*;
 
 // thesis Table 3.1, level flight.
-const LEVEL: TrimInputs = TrimInputs {
+const LEVEL: Controls = Controls {
     thrust_n: 2.1941,
     surfaces: Surfaces {
         delta_ht_rad: -0.052,

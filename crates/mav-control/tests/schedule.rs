@@ -3,13 +3,13 @@
 
 use approx::assert_abs_diff_eq;
 use mav_control::{
-    Autopilot, Controller, ExitCondition, FlightMode, LoopSet, Measurements, Pid, PidOptions,
-    References, SampleTime, Scheduler, Surfaces, Transfer, TrimInputs, thesis,
+    Autopilot, Controller, Controls, ExitCondition, FlightMode, LoopSet, Measurements, Pid,
+    PidOptions, References, SampleTime, Scheduler, Surfaces, Transfer, thesis,
 };
 
 // thesis Table 3.1 (altitude hold and climb) and eq. 3.48 (turn); delta_VT,trim of the level
 // and climb cases is 0 (wing-level, symmetric).
-const LEVEL: TrimInputs = TrimInputs {
+const LEVEL: Controls = Controls {
     thrust_n: 2.1941,
     surfaces: Surfaces {
         delta_ht_rad: -0.052,
@@ -17,7 +17,7 @@ const LEVEL: TrimInputs = TrimInputs {
         delta_s_rad: 0.0904,
     },
 };
-const CLIMB: TrimInputs = TrimInputs {
+const CLIMB: Controls = Controls {
     thrust_n: 2.5663,
     surfaces: Surfaces {
         delta_ht_rad: -0.0486,
@@ -25,7 +25,7 @@ const CLIMB: TrimInputs = TrimInputs {
         delta_s_rad: 0.1001,
     },
 };
-const TURN: TrimInputs = TrimInputs {
+const TURN: Controls = Controls {
     thrust_n: 2.3946,
     surfaces: Surfaces {
         delta_ht_rad: -0.0544,

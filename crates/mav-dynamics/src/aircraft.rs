@@ -9,7 +9,7 @@
 //! thrust: T along body x
 //! ```
 
-use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, MassProperties, Surfaces};
+use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, MassProperties};
 use nalgebra::{Matrix3, Vector3};
 
 use crate::DynamicsError;
@@ -30,14 +30,8 @@ const _: () = assert!(
         && State::LEN == 13
 );
 
-/// The aircraft's inputs, held over a step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Controls {
-    /// Surface deflections.
-    pub surfaces: Surfaces,
-    /// Thrust along body x, N.
-    pub thrust_n: f64,
-}
+/// The aircraft's inputs, held over a step (the workspace's one control-input type).
+pub use mav_frames::Controls;
 
 /// Everything the model computes at one state besides the derivative.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

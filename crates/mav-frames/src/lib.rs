@@ -14,5 +14,5 @@ pub use error::FrameError;
 pub use euler::{Euler321, GIMBAL_LOCK_EPS};
 pub use frame::{Body, Frame, Ned, Stability, Wind};
 pub use rot::{DCM_ORTHONORMALITY_TOL, Rot};
-pub use surfaces::Surfaces;
+pub use surfaces::{Controls, Surfaces};
 pub use vec3::Vec3;

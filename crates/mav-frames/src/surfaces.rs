@@ -1,4 +1,4 @@
-//! Control-surface deflections.
+//! Control-surface deflections and the vehicle's control inputs.
 
 /// Control-surface deflections, rad: what the aerodynamics take, the 6-DOF model holds over a
 /// step and the autopilot commands.
@@ -19,4 +19,14 @@ pub struct Surfaces {
     pub delta_vt_rad: f64,
     /// Stators (asymmetric deflection), rad.
     pub delta_s_rad: f64,
+}
+
+/// The vehicle's control inputs: surface deflections and thrust. What the 6-DOF model holds
+/// over a step, what a trim solves for and what the autopilot commands.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Controls {
+    /// Surface deflections.
+    pub surfaces: Surfaces,
+    /// Thrust along body x, N.
+    pub thrust_n: f64,
 }

@@ -16,12 +16,12 @@ use mav_aero::thesis::thesis_mav;
 use mav_aero::{AeroModel, ComponentBuildUp};
 use mav_control::{
     Autopilot, CourseHold, ExitCondition, FlightMode, Lateral, LateralGuidance, LateralInputs,
-    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, TrackGuidance, TrimInputs,
+    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, TrackGuidance,
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
 use mav_dynamics::sim::{ControlAction, Recording, SimOptions, simulate};
-use mav_dynamics::{Aircraft, Controls, Outputs, State};
+use mav_dynamics::{Aircraft, Outputs, State};
 use mav_trim::{TrimCondition, TrimOptions, TrimPoint, trim, trim_in_wind, trimmed_in_wind};
 
 /// Errors of a flight: any crate's error, as text with its numbers.
@@ -105,13 +105,6 @@ pub fn profile_trims_in_wind<A: AeroModel, E: Atmosphere>(
     })
 }
 
-fn inputs(p: &TrimPoint) -> TrimInputs {
-    TrimInputs {
-        thrust_n: p.controls.thrust_n,
-        surfaces: p.controls.surfaces,
-    }
-}
-
 /// Unity-feedback measurements of a state.
 pub fn measure(state: &State, outputs: &Outputs) -> Measurements {
     let e = state.euler();
@@ -148,7 +141,7 @@ pub fn combined_schedule(
         ..Default::default()
     };
     vec![
-        FlightMode::new(ProfileMode::Climb, inputs(&t.climb))
+        FlightMode::new(ProfileMode::Climb, t.climb.controls)
             .with_loops(hold)
             .with_references(north)
             .with_altitude_rate(1.0)
@@ -158,14 +151,14 @@ pub fn combined_schedule(
                 },
                 ProfileMode::Cruise,
             ),
-        FlightMode::new(ProfileMode::Cruise, inputs(&t.level))
+        FlightMode::new(ProfileMode::Cruise, t.level.controls)
             .with_loops(hold)
             .with_references(north)
             .then(
                 ExitCondition::TimeInMode { seconds: cruise_s },
                 ProfileMode::Turn,
             ),
-        FlightMode::new(ProfileMode::Turn, inputs(&t.turn))
+        FlightMode::new(ProfileMode::Turn, t.turn.controls)
             .with_loops(LoopSet {
                 altitude: true,
                 bank: true,
@@ -182,7 +175,7 @@ pub fn combined_schedule(
                 },
                 ProfileMode::Return,
             ),
-        FlightMode::new(ProfileMode::Return, inputs(&t.level))
+        FlightMode::new(ProfileMode::Return, t.level.controls)
             .with_loops(hold)
             .with_references(References {
                 heading_rad: core::f64::consts::PI,
@@ -192,7 +185,7 @@ pub fn combined_schedule(
                 ExitCondition::TimeInMode { seconds: return_s },
                 ProfileMode::Done,
             ),
-        FlightMode::new(ProfileMode::Done, inputs(&t.level))
+        FlightMode::new(ProfileMode::Done, t.level.controls)
             .with_loops(hold)
             .with_references(References {
                 heading_rad: core::f64::consts::PI,
@@ -402,11 +395,7 @@ pub fn fly_with<
         if Some(step.mode) == last {
             return ControlAction::Stop;
         }
-        let c = step.commands;
-        ControlAction::Hold(Controls {
-            thrust_n: c.thrust_n,
-            surfaces: c.surfaces,
-        })
+        ControlAction::Hold(step.commands)
     };
     let recording = simulate(aircraft, start, &mut controller, options)?;
     let n = recording.samples.len();
@@ -457,14 +446,14 @@ pub fn hold_schedule(
         altitude_m: h,
         ..Default::default()
     };
-    let hold = FlightMode::new(HoldMode::Hold, inputs(level))
+    let hold = FlightMode::new(HoldMode::Hold, level.controls)
         .with_loops(loops)
         .with_references(at(altitude_m));
     match step {
         None => vec![hold],
         Some((t_s, h)) => vec![
             hold.then(ExitCondition::AtTime { t_s }, HoldMode::Stepped),
-            FlightMode::new(HoldMode::Stepped, inputs(level))
+            FlightMode::new(HoldMode::Stepped, level.controls)
                 .with_loops(loops)
                 .with_references(at(h)),
         ],
@@ -498,14 +487,14 @@ pub fn climb_schedule(
         ..Default::default()
     };
     vec![
-        FlightMode::new(ClimbMode::Level, inputs(&t.level))
+        FlightMode::new(ClimbMode::Level, t.level.controls)
             .with_loops(hold)
             .with_references(at(from_m))
             .then(
                 ExitCondition::TimeInMode { seconds: level_s },
                 ClimbMode::Climb,
             ),
-        FlightMode::new(ClimbMode::Climb, inputs(&t.climb))
+        FlightMode::new(ClimbMode::Climb, t.climb.controls)
             .with_loops(hold)
             .with_references(at(to_m))
             .with_altitude_rate(rate_mps)
@@ -515,7 +504,7 @@ pub fn climb_schedule(
                 },
                 ClimbMode::Top,
             ),
-        FlightMode::new(ClimbMode::Top, inputs(&t.level))
+        FlightMode::new(ClimbMode::Top, t.level.controls)
             .with_loops(hold)
             .with_references(at(to_m)),
     ]
@@ -545,7 +534,7 @@ pub fn turn_schedule(turn: &TrimPoint, altitude_m: f64, circles: f64) -> Vec<Fli
         ..Default::default()
     };
     vec![
-        FlightMode::new(TurnMode::Circling, inputs(turn))
+        FlightMode::new(TurnMode::Circling, turn.controls)
             .with_loops(loops)
             .with_references(refs)
             .then(
@@ -554,7 +543,7 @@ pub fn turn_schedule(turn: &TrimPoint, altitude_m: f64, circles: f64) -> Vec<Fli
                 },
                 TurnMode::Done,
             ),
-        FlightMode::new(TurnMode::Done, inputs(turn))
+        FlightMode::new(TurnMode::Done, turn.controls)
             .with_loops(loops)
             .with_references(refs),
     ]
