@@ -1375,40 +1375,11 @@ fn doc_validation_derivative_formulas() {
 // Our model against the thesis tables.
 
 fn lon_terms(d: &LongitudinalDerivatives) -> [(&'static str, f64); 12] {
-    [
-        ("X_u", d.x_u),
-        ("X_w", d.x_w),
-        ("X_q", d.x_q),
-        ("X_dHT", d.x_delta_ht),
-        ("Z_u", d.z_u),
-        ("Z_w", d.z_w),
-        ("Z_q", d.z_q),
-        ("Z_dHT", d.z_delta_ht),
-        ("M_u", d.m_u),
-        ("M_w", d.m_w),
-        ("M_q", d.m_q),
-        ("M_dHT", d.m_delta_ht),
-    ]
+    d.named()
 }
 
 fn lat_terms(d: &LateralDerivatives) -> [(&'static str, f64); 15] {
-    [
-        ("Y_beta", d.y_beta),
-        ("Y_p", d.y_p),
-        ("Y_r", d.y_r),
-        ("Y_dVT", d.y_delta_vt),
-        ("Y_dS", d.y_delta_s),
-        ("L_beta", d.l_beta),
-        ("L_p", d.l_p),
-        ("L_r", d.l_r),
-        ("L_dVT", d.l_delta_vt),
-        ("L_dS", d.l_delta_s),
-        ("N_beta", d.n_beta),
-        ("N_p", d.n_p),
-        ("N_r", d.n_r),
-        ("N_dVT", d.n_delta_vt),
-        ("N_dS", d.n_delta_s),
-    ]
+    d.named()
 }
 
 /// Derivatives by name: longitudinal in stability axes, lateral in body axes.

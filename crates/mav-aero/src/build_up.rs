@@ -482,7 +482,7 @@ mod tests {
         /// without compilation agree to rounding on every component, inside the envelope and
         /// beyond it.
         #[test]
-        fn compiled_model_is_the_spec_model(
+        fn prop_compiled_model_is_the_spec_model(
             speed in 0.0f64..30.0, alpha in -0.6f64..1.6, beta in -0.5f64..0.5,
             p in -2.0f64..2.0, q in -2.0f64..2.0, r in -2.0f64..2.0,
             dht in -0.5f64..0.5, dvt in -0.5f64..0.5, ds in -0.3f64..0.3, thrust_n in 0.0f64..6.0,

@@ -573,7 +573,7 @@ mod tests {
         /// The unrolled low degrees and the general Horner loop agree with the power sums
         /// `sum a_k x^k` and `sum k a_k x^(k-1)` for every degree up to 6.
         #[test]
-        fn analytic_polynomial_matches_power_sum(
+        fn prop_polynomial_matches_power_sum(
             a in proptest::collection::vec(-10.0f64..10.0, 1..8),
             x in -2.0f64..2.0,
         ) {
@@ -591,7 +591,7 @@ mod tests {
         /// A compiled cubic is its polynomial, with the same range handling under each policy
         /// (value to rounding, slope, in-range flag, the same error).
         #[test]
-        fn compiled_cubic_is_the_curve(
+        fn prop_compiled_cubic_is_the_curve(
             a in proptest::collection::vec(-10.0f64..10.0, 1..5),
             x in -3.0f64..3.0,
             policy in proptest::sample::select(vec![
@@ -621,7 +621,7 @@ mod tests {
     }
 
     #[test]
-    fn only_polynomials_up_to_cubics_compile() {
+    fn analytic_only_polynomials_up_to_cubics_compile() {
         let quartic = Curve::polynomial(&[1.0; 5], [0.0, 1.0], OutOfRange::Clamp).unwrap();
         let table = Curve::table(&[0.0, 1.0], &[0.0, 2.0], OutOfRange::Clamp).unwrap();
         assert!(Cubic::compile(&quartic).is_none() && Cubic::compile(&table).is_none());
@@ -668,7 +668,7 @@ mod tests {
     }
 
     #[test]
-    fn bad_curves_are_rejected_with_the_values() {
+    fn bad_input_curves_are_rejected_with_the_values() {
         assert_eq!(
             Table1D::new(vec![0.0, 0.2, 0.2], vec![1.0, 2.0, 3.0], OutOfRange::Clamp),
             Err(AeroError::NonIncreasingAbscissa {

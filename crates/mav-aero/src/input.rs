@@ -178,7 +178,7 @@ mod tests {
         /// their sines and cosines give the model of the angles themselves:
         /// `evaluate_with_angles(from_body_velocity)` equals `evaluate` to rounding.
         #[test]
-        fn analytic_flow_angles_from_velocity_match_the_angles(
+        fn prop_flow_angles_from_velocity_match_the_angles(
             u in -5.0f64..25.0, v in -5.0f64..5.0, w in -5.0f64..8.0,
             p in -1.0f64..1.0, q in -1.0f64..1.0, r in -1.0f64..1.0,
             thrust_n in 0.0f64..4.0,

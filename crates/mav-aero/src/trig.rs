@@ -195,7 +195,7 @@ mod tests {
 
     proptest::proptest! {
         #[test]
-        fn atan2_matches_the_platform(y in -1e3f64..1e3, x in -1e3f64..1e3) {
+        fn prop_atan2_matches_the_platform(y in -1e3f64..1e3, x in -1e3f64..1e3) {
             let e = ulps(y, x);
             proptest::prop_assert!(e <= 2.0, "atan2({}, {}): {} ulp", y, x, e);
         }

@@ -208,7 +208,7 @@ fn val_thesis_appendix_a_quadratic_and_cubic_fits() {
 }
 
 #[test]
-fn preset_parses_and_options_apply() {
+fn analytic_preset_parses_and_options_apply() {
     let cubic = thesis_mav();
     let linear = thesis_mav_with(ThesisMavOptions {
         cn_beta: CnBetaFit::Linear,
@@ -237,7 +237,7 @@ fn preset_parses_and_options_apply() {
 
 /// The exit-velocity law is a run-time choice: the constant factor is the thesis's N_d.
 #[test]
-fn duct_law_is_a_runtime_choice() {
+fn analytic_duct_law_is_a_runtime_choice() {
     let m = thesis_mav().aero;
     let c = m
         .clone()
@@ -259,7 +259,7 @@ fn duct_law_is_a_runtime_choice() {
 }
 
 #[test]
-fn envelope_is_reported_not_panicked() {
+fn bad_input_envelope_is_reported_not_panicked() {
     let m = thesis_mav().aero;
     let input = AeroInput {
         air: AirData {
@@ -305,7 +305,7 @@ fn envelope_is_reported_not_panicked() {
 // Bad input: each validation error has a test.
 
 #[test]
-fn bad_air_data_names_the_first_offending_input() {
+fn bad_input_air_data_names_the_first_offending_input() {
     let m = thesis_mav().aero;
     let good = AeroInput {
         air: AirData {
@@ -362,7 +362,7 @@ fn bad_air_data_names_the_first_offending_input() {
 }
 
 #[test]
-fn bad_mass_and_inertia() {
+fn bad_input_mass_and_inertia() {
     let i = Inertia::new(0.00154, 0.0044, 0.00569, 0.0).unwrap();
     assert_eq!(
         MassProperties::new(-0.5, i),
@@ -422,7 +422,7 @@ fn bad_mass_and_inertia() {
 }
 
 #[test]
-fn bad_toml_names_the_field_and_value() {
+fn bad_input_toml_names_the_field_and_value() {
     let text = mav_aero::thesis::THESIS_MAV_TOML.replace("mass_kg = 0.4587", "mass_kg = -0.4587");
     let err = Vehicle::from_toml_str(&text).unwrap_err().to_string();
     assert!(
@@ -512,7 +512,7 @@ proptest! {
     /// mirror-symmetric (they roll), so they are switched off (delta_S = 0, thrust's k_Q term
     /// is removed by comparing without the motor component).
     #[test]
-    fn mirror_symmetry(input in input_strategy()) {
+    fn prop_mirror_symmetry(input in input_strategy()) {
         let m = thesis_mav().aero;
         let mut i = input;
         i.surfaces.delta_s_rad = 0.0;
@@ -536,7 +536,7 @@ proptest! {
 
     /// Wind -> body is a rotation: it preserves the norm and its transpose inverts it.
     #[test]
-    fn wind_to_body_is_a_rotation(a in -3.2..3.2f64, b in -1.6..1.6f64, x in -10.0..10.0f64, y in -10.0..10.0f64, z in -10.0..10.0f64) {
+    fn prop_wind_to_body_is_a_rotation(a in -3.2..3.2f64, b in -1.6..1.6f64, x in -10.0..10.0f64, y in -10.0..10.0f64, z in -10.0..10.0f64) {
         let w = Vec3::<Wind>::new(x, y, z);
         let body = wind_to_body(w, a.sin_cos(), b.sin_cos());
         prop_assert!((body.norm() - w.norm()).abs() < 1e-12 * (1.0 + w.norm()));
@@ -553,7 +553,7 @@ proptest! {
     /// larger than the fits allow, fails. Over 4e6 nudges of the same box the largest change
     /// seen was 0.29-0.92 of the force bound and 0.07-0.80 of the moment bound, per input.
     #[test]
-    fn continuous_in_every_input(input in input_strategy(), which in 0usize..10, sign in prop::bool::ANY) {
+    fn prop_continuous_in_every_input(input in input_strategy(), which in 0usize..10, sign in prop::bool::ANY) {
         let m = thesis_mav().aero;
         let h = if sign { 1e-7 } else { -1e-7 };
         let mut j = input;
@@ -600,7 +600,7 @@ const KAPPA_T: f64 = 0.3;
 const C_T_MAX: f64 = 0.3;
 
 /// `(L_force * |h|, L_moment * |h|)`: how far force (N) and moment (N m) may move when input
-/// `which` goes from `x` to `y` (the order of `continuous_in_every_input`), from the scales of
+/// `which` goes from `x` to `y` (the order of `prop_continuous_in_every_input`), from the scales of
 /// the model: the free-stream and duct-exit dynamic pressures at the sample, the coefficient
 /// slope bounds above, the arms, the strip integral J, and `k_Q`.
 fn lipschitz_bound(
@@ -688,7 +688,7 @@ fn lipschitz_bound(
 
 /// The TOML preset round-trips: save -> load gives an identical model.
 #[test]
-fn preset_toml_round_trips() {
+fn analytic_preset_toml_round_trips() {
     for v in [
         thesis_mav(),
         thesis_mav_with(ThesisMavOptions {

@@ -476,7 +476,7 @@ mod tests {
     }
 
     #[test]
-    fn bad_options_carry_the_values() {
+    fn bad_input_options_carry_the_values() {
         let e = TrackGuidance::new(TrackGuidanceOptions {
             lookahead_m: -1.0,
             ..Default::default()

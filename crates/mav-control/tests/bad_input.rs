@@ -7,7 +7,7 @@ use mav_control::{
 };
 
 #[test]
-fn non_finite_gains_are_rejected_with_their_value() {
+fn bad_input_non_finite_gains_are_rejected_with_their_value() {
     for (g, name) in [
         (
             PidGains {
@@ -46,7 +46,7 @@ fn non_finite_gains_are_rejected_with_their_value() {
 }
 
 #[test]
-fn bad_limits_are_rejected_with_their_values() {
+fn bad_input_limits_are_rejected_with_their_values() {
     assert_eq!(
         Limits::new(0.5, -0.5),
         Err(ControlError::InvertedLimits {
@@ -74,7 +74,7 @@ fn bad_limits_are_rejected_with_their_values() {
 }
 
 #[test]
-fn bad_sample_times_are_rejected_with_their_value() {
+fn bad_input_sample_times_are_rejected_with_their_value() {
     for dt_s in [0.0, -0.01, f64::NAN, f64::INFINITY] {
         match SampleTime::new(dt_s) {
             Err(ControlError::InvalidSampleTime { dt_s: got }) => {
@@ -94,7 +94,7 @@ fn bad_sample_times_are_rejected_with_their_value() {
 }
 
 #[test]
-fn bad_filter_and_tracking_parameters_are_rejected() {
+fn bad_input_filter_and_tracking_parameters_are_rejected() {
     let g = PidGains {
         kp: 1.0,
         ki: 1.0,
@@ -148,7 +148,7 @@ fn bad_filter_and_tracking_parameters_are_rejected() {
 }
 
 #[test]
-fn bad_servo_parameters_are_rejected_with_their_values() {
+fn bad_input_servo_parameters_are_rejected_with_their_values() {
     let o = |tau, rate| ActuatorOptions {
         time_constant_s: tau,
         rate_limit_per_s: rate,
@@ -194,7 +194,7 @@ fn bad_servo_parameters_are_rejected_with_their_values() {
 }
 
 #[test]
-fn bad_schedules_are_rejected() {
+fn bad_input_schedules_are_rejected() {
     let ap = || Autopilot::thesis(Controls::default(), LoopSet::NONE).unwrap();
     let both = LoopSet {
         altitude: true,
@@ -264,7 +264,7 @@ fn bad_schedules_are_rejected() {
 }
 
 #[test]
-fn bad_gain_updates_are_rejected_and_leave_the_loop_unchanged() {
+fn bad_input_gain_updates_are_rejected_and_leave_the_loop_unchanged() {
     let mut pid = mav_control::thesis::altitude_loop();
     let before = pid.clone();
     assert_eq!(

@@ -11,7 +11,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn wrap_angle_is_in_range_and_congruent(a in -100.0f64..100.0) {
+    fn prop_wrap_angle_is_in_range_and_congruent(a in -100.0f64..100.0) {
         let w = wrap_angle(a);
         prop_assert!(w > -PI && w <= PI);
         let turns = (a - w) / TAU;
@@ -19,7 +19,7 @@ proptest! {
     }
 
     #[test]
-    fn actuator_respects_position_and_rate_limits(
+    fn prop_actuator_respects_position_and_rate_limits(
         tau in 0.0f64..0.3,
         rate in 0.1f64..5.0,
         h in 0.001f64..0.05,
@@ -39,7 +39,7 @@ proptest! {
     }
 
     #[test]
-    fn pid_output_stays_within_limits_and_engage_is_bumpless(
+    fn prop_pid_output_stays_within_limits_and_engage_is_bumpless(
         kp in -1.0f64..1.0, ki in -1.0f64..1.0, kd in -0.5f64..0.5,
         tt in 0.01f64..1.0,
         which in 0usize..3,

@@ -307,7 +307,7 @@ mod tests {
     proptest::proptest! {
         /// The c1..c9 form is `I^-1 (M - w x I w)` with the full tensor (Ixz of either sign).
         #[test]
-        fn analytic_rate_equations_are_the_inverse_inertia_form(
+        fn prop_rate_equations_are_the_inverse_inertia_form(
             ixx in 0.01f64..1.0, iyy in 0.01f64..1.0, izz in 0.01f64..1.0, k in -0.9f64..0.9,
             p in -5.0f64..5.0, q in -5.0f64..5.0, r in -5.0f64..5.0,
             l in -2.0f64..2.0, m in -2.0f64..2.0, n in -2.0f64..2.0,

@@ -242,7 +242,7 @@ fn val_thesis_level_trim_is_an_equilibrium() {
 /// The wind acts through the air-relative velocity: flying with the trim airspeed relative to
 /// a constant wind is the same equilibrium.
 #[test]
-fn wind_acts_on_air_relative_velocity() {
+fn analytic_wind_acts_on_air_relative_velocity() {
     let ac = thesis_aircraft();
     let wind = Vec3::<Ned>::new(2.0, 3.5, 2.75); // thesis Fig 4.16 components
     let ac = ac.with_wind(ConstantWind { velocity_ned: wind });
@@ -413,7 +413,7 @@ fn analytic_dryden_rate_gusts_rms() {
 // Bad input.
 
 #[test]
-fn bad_steps_are_rejected() {
+fn bad_input_steps_are_rejected() {
     let ac = thesis_aircraft();
     let (s, c) = level_trim_state(100.0);
     for dt in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
@@ -470,7 +470,7 @@ fn bad_steps_are_rejected() {
 }
 
 #[test]
-fn non_finite_state_names_time_and_field() {
+fn bad_input_non_finite_state_names_time_and_field() {
     let ac = thesis_aircraft();
     let (mut s, c) = level_trim_state(100.0);
     s.rates_body = Vec3::new(0.0, f64::NAN, 0.0);
@@ -497,7 +497,7 @@ fn non_finite_state_names_time_and_field() {
 /// A controller that commands NaN thrust from t = 0.5 s: the first physics step after it
 /// (0.5 -> 0.501 s) makes u' = T/m NaN, and the run stops naming that time and the field.
 #[test]
-fn non_finite_state_mid_run_names_time_and_field() {
+fn bad_input_non_finite_state_mid_run_names_time_and_field() {
     let nan_from_half = |t: f64, _: &State, _: &mav_dynamics::Outputs| {
         ControlAction::Hold(Controls {
             thrust_n: if t >= 0.5 - 1e-12 { f64::NAN } else { 1.0 },
@@ -557,7 +557,7 @@ fn non_finite_state_mid_run_names_time_and_field() {
 
 /// Ground contact stops the run; the thesis trim held without control stays level for a while.
 #[test]
-fn stop_conditions() {
+fn analytic_stop_conditions() {
     let mass = MassProperties::new(0.5, Inertia::new(0.01, 0.01, 0.01, 0.0).unwrap()).unwrap();
     let ac = Aircraft::new(NoAero, mass, Calm, ConstantDensity::SEA_LEVEL);
     let o = SimOptions {
@@ -767,7 +767,7 @@ fn analytic_thrust_limits_clamp() {
 /// controller), and pitches the nose down first (positive delta_HT: nose-down moment, thesis
 /// sign convention).
 #[test]
-fn schedule_doublet_on_delta_ht_at_the_control_ticks() {
+fn analytic_schedule_doublet_on_delta_ht_at_the_control_ticks() {
     let ac = thesis_aircraft();
     let (s0, trim) = level_trim_state(100.0);
     let amp = 0.05;
@@ -820,7 +820,7 @@ fn schedule_doublet_on_delta_ht_at_the_control_ticks() {
 /// Piecewise-linear interpolation, holds outside the points, jumps at repeated times, and the
 /// validation errors carry the offending point.
 #[test]
-fn schedule_linear_and_bad_input() {
+fn analytic_schedule_linear_and_its_bad_input() {
     let c = |t: f64, ht: f64| Controls {
         thrust_n: t,
         surfaces: Surfaces {
@@ -898,7 +898,7 @@ fn aircraft_from_toml(
 }
 
 #[test]
-fn bad_inertia_in_the_vehicle_description_is_an_error_with_the_values() {
+fn bad_input_inertia_in_the_vehicle_description_is_an_error_with_the_values() {
     // The unmodified description builds (thesis preset values, Ixx 0.00154, Iyy 0.0044,
     // Izz 0.00569, Ixz 0).
     let good = thesis_toml_with_inertia(0.00154, 0.0044, 0.00569, 0.0);
@@ -958,7 +958,7 @@ proptest! {
 
     /// State <-> vector round trip.
     #[test]
-    fn state_vector_round_trip(v in prop::array::uniform13(-50.0..50.0f64)) {
+    fn prop_state_vector_round_trip(v in prop::array::uniform13(-50.0..50.0f64)) {
         let mut x = StateVector::from_column_slice(&v);
         let n = (x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]).sqrt();
         prop_assume!(n > 1e-3);
@@ -971,7 +971,7 @@ proptest! {
 
     /// The derivative is finite for every finite state in the aerodynamic envelope.
     #[test]
-    fn derivative_finite_in_envelope(v in 8.0..25.0f64, a in 0.0..0.34f64, b in -0.17..0.17f64,
+    fn prop_derivative_finite_in_envelope(v in 8.0..25.0f64, a in 0.0..0.34f64, b in -0.17..0.17f64,
                                      e in euler_strategy(), rates in prop::array::uniform3(-2.0..2.0f64),
                                      dht in -0.3..0.3f64, dvt in -0.3..0.3f64, ds in 0.0..0.17f64, t in 0.0..5.0f64) {
         let ac = thesis_aircraft();

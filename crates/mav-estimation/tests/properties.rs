@@ -20,7 +20,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn analytic_textbook_pitch_filter_equals_generic_filter(
+    fn prop_textbook_pitch_filter_equals_generic_filter(
         dt in 0.005f64..0.05,
         data in proptest::collection::vec((-2.0f64..2.0, -1.5f64..1.5), 1..60),
     ) {
@@ -49,7 +49,7 @@ proptest! {
     }
 
     #[test]
-    fn analytic_roll_pitch_round_trip(roll in -179.0f64..179.0, pitch in -89.0f64..89.0, yaw in -180.0f64..180.0) {
+    fn prop_roll_pitch_round_trip(roll in -179.0f64..179.0, pitch in -89.0f64..89.0, yaw in -180.0f64..180.0) {
         let q = UnitQuaternion::from_euler_angles(roll.to_radians(), pitch.to_radians(), yaw.to_radians());
         let (r, p) = roll_pitch_rad(&specific_force(&q));
         prop_assert!((r - roll.to_radians()).abs() < 1e-12);
@@ -57,7 +57,7 @@ proptest! {
     }
 
     #[test]
-    fn analytic_full_range_pitch_and_thesis_fold(alpha in -179.9f64..179.9) {
+    fn prop_full_range_pitch_and_thesis_fold(alpha in -179.9f64..179.9) {
         // pure rotation α about body y
         let a = alpha.to_radians();
         let q = UnitQuaternion::from_euler_angles(0.0, a, 0.0);
@@ -75,7 +75,7 @@ proptest! {
     }
 
     #[test]
-    fn analytic_tilt_quaternion_matches_down_direction(
+    fn prop_tilt_quaternion_matches_down_direction(
         roll in -179.0f64..179.0, pitch in -89.9f64..89.9, yaw in -180.0f64..180.0, scale in 0.5f64..2.0,
     ) {
         let q = UnitQuaternion::from_euler_angles(roll.to_radians(), pitch.to_radians(), yaw.to_radians());
@@ -88,14 +88,14 @@ proptest! {
     }
 
     #[test]
-    fn analytic_tilt_quaternion_exact_for_pure_pitch(alpha in -179.0f64..179.0) {
+    fn prop_tilt_quaternion_exact_for_pure_pitch(alpha in -179.0f64..179.0) {
         let q = UnitQuaternion::from_euler_angles(0.0, alpha.to_radians(), 0.0);
         let t = tilt_quaternion(&specific_force(&q)).unwrap();
         prop_assert!((q.inverse() * t).angle() < 1e-7);
     }
 
     #[test]
-    fn regress_filters_never_panic_on_arbitrary_floats(
+    fn prop_filters_never_panic_on_arbitrary_floats(
         u in proptest::num::f64::ANY, y in proptest::num::f64::ANY,
     ) {
         let mut f = PitchFilter::new(PitchFilterConfig::thesis(0.02), 0.0, 0.0).unwrap();

@@ -9,7 +9,7 @@ use proptest::prelude::*;
 /// column and value), a matrix scaled by 1.01 (`max |C^T C - I| = 1.01^2 - 1 = 0.0201`), a
 /// reflection (`det = -1`); it accepts rounding-level noise and the 180 deg rotations.
 #[test]
-fn dcm_to_quaternion_bad_input_and_edge_cases() {
+fn bad_input_dcm_to_quaternion_and_its_edge_cases() {
     let mut c = Matrix3::identity();
     c[(1, 2)] = f64::NAN;
     assert!(matches!(
@@ -91,7 +91,7 @@ proptest! {
     /// Euler -> quaternion -> DCM -> Euler gives the same rotation (at gimbal lock the angles
     /// are not unique, the rotation is), and the same angles away from it.
     #[test]
-    fn euler_quaternion_dcm_round_trip(e in euler_strategy()) {
+    fn prop_euler_quaternion_dcm_round_trip(e in euler_strategy()) {
         let q: Rot<Body, Ned> = Rot::from_euler(e);
         prop_assert!((q.dcm() - e.to_dcm()).norm() < 1e-12);
         let back = q.to_euler();
@@ -118,7 +118,7 @@ proptest! {
     /// (w ~ 0, where a trace-only formula divides by ~0 and Shepperd's branch on the largest
     /// diagonal element is needed): the same rotation (q or -q) to rounding.
     #[test]
-    fn quaternion_dcm_quaternion_round_trip(w in prop_oneof![-1.0..1.0f64, Just(0.0), Just(1e-9)],
+    fn prop_quaternion_dcm_quaternion_round_trip(w in prop_oneof![-1.0..1.0f64, Just(0.0), Just(1e-9)],
                                             x in -1.0..1.0f64, y in -1.0..1.0f64, z in -1.0..1.0f64) {
         prop_assume!(w * w + x * x + y * y + z * z > 1e-3);
         let r: Rot<Body, Ned> = Rot::from_wxyz(w, x, y, z);
@@ -130,7 +130,7 @@ proptest! {
 
     /// Frame A -> B -> A is the identity, and rotations preserve norms.
     #[test]
-    fn frame_round_trip(w in -1.0..1.0f64, x in -1.0..1.0f64, y in -1.0..1.0f64, z in -1.0..1.0f64,
+    fn prop_frame_round_trip(w in -1.0..1.0f64, x in -1.0..1.0f64, y in -1.0..1.0f64, z in -1.0..1.0f64,
                         v in prop::array::uniform3(-100.0..100.0f64)) {
         prop_assume!(w * w + x * x + y * y + z * z > 1e-3);
         let r: Rot<Body, Ned> = Rot::from_wxyz(w, x, y, z);

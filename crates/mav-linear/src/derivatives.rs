@@ -128,6 +128,67 @@ pub struct LateralDerivatives {
     pub n_delta_s: f64,
 }
 
+impl LongitudinalDerivatives {
+    /// The thesis's symbols (Tables 4.1/4.2), in the order of the fields and of
+    /// [`named`](Self::named).
+    pub const SYMBOLS: [&'static str; 12] = [
+        "X_u", "X_w", "X_q", "X_dHT", "Z_u", "Z_w", "Z_q", "Z_dHT", "M_u", "M_w", "M_q", "M_dHT",
+    ];
+
+    /// Every derivative with its thesis symbol ([`SYMBOLS`](Self::SYMBOLS) order): what a
+    /// table printer or a comparison loops over.
+    #[must_use]
+    pub fn named(&self) -> [(&'static str, f64); 12] {
+        let v = [
+            self.x_u,
+            self.x_w,
+            self.x_q,
+            self.x_delta_ht,
+            self.z_u,
+            self.z_w,
+            self.z_q,
+            self.z_delta_ht,
+            self.m_u,
+            self.m_w,
+            self.m_q,
+            self.m_delta_ht,
+        ];
+        core::array::from_fn(|k| (Self::SYMBOLS[k], v[k]))
+    }
+}
+
+impl LateralDerivatives {
+    /// The thesis's symbols (Table 4.3), in the order of the fields and of
+    /// [`named`](Self::named).
+    pub const SYMBOLS: [&'static str; 15] = [
+        "Y_beta", "Y_p", "Y_r", "Y_dVT", "Y_dS", "L_beta", "L_p", "L_r", "L_dVT", "L_dS", "N_beta",
+        "N_p", "N_r", "N_dVT", "N_dS",
+    ];
+
+    /// Every derivative with its thesis symbol ([`SYMBOLS`](Self::SYMBOLS) order).
+    #[must_use]
+    pub fn named(&self) -> [(&'static str, f64); 15] {
+        let v = [
+            self.y_beta,
+            self.y_p,
+            self.y_r,
+            self.y_delta_vt,
+            self.y_delta_s,
+            self.l_beta,
+            self.l_p,
+            self.l_r,
+            self.l_delta_vt,
+            self.l_delta_s,
+            self.n_beta,
+            self.n_p,
+            self.n_r,
+            self.n_delta_vt,
+            self.n_delta_s,
+        ];
+        core::array::from_fn(|k| (Self::SYMBOLS[k], v[k]))
+    }
+}
+
 /// How `M_u` is carried from stability to body axes (docs/model.md#i1).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum MuConvention {
@@ -330,5 +391,60 @@ impl ReferenceCondition {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod named_tests {
+    use super::*;
+
+    /// Each symbol names its own field: fields set to 1, 2, 3, ... in declaration order come
+    /// back in that order under the symbol spelled from the field's name.
+    #[test]
+    fn analytic_named_derivatives_follow_the_fields() {
+        let lon = LongitudinalDerivatives {
+            x_u: 1.0,
+            x_w: 2.0,
+            x_q: 3.0,
+            x_delta_ht: 4.0,
+            z_u: 5.0,
+            z_w: 6.0,
+            z_q: 7.0,
+            z_delta_ht: 8.0,
+            m_u: 9.0,
+            m_w: 10.0,
+            m_q: 11.0,
+            m_delta_ht: 12.0,
+        };
+        let got = lon.named();
+        assert_eq!(got[3], ("X_dHT", 4.0));
+        assert_eq!(got[8], ("M_u", 9.0));
+        for (k, (_, v)) in got.iter().enumerate() {
+            assert_eq!(*v, (k + 1) as f64);
+        }
+        let lat = LateralDerivatives {
+            y_beta: 1.0,
+            y_p: 2.0,
+            y_r: 3.0,
+            y_delta_vt: 4.0,
+            y_delta_s: 5.0,
+            l_beta: 6.0,
+            l_p: 7.0,
+            l_r: 8.0,
+            l_delta_vt: 9.0,
+            l_delta_s: 10.0,
+            n_beta: 11.0,
+            n_p: 12.0,
+            n_r: 13.0,
+            n_delta_vt: 14.0,
+            n_delta_s: 15.0,
+        };
+        let got = lat.named();
+        assert_eq!(got[4], ("Y_dS", 5.0));
+        assert_eq!(got[9], ("L_dS", 10.0));
+        assert_eq!(got[14], ("N_dS", 15.0));
+        for (k, (_, v)) in got.iter().enumerate() {
+            assert_eq!(*v, (k + 1) as f64);
+        }
     }
 }

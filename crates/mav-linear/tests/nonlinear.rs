@@ -136,40 +136,11 @@ fn compare(ac: &Craft, p: &TrimPoint) -> (Lon, Lat, Linearization) {
 }
 
 fn lon_terms(d: &LongitudinalDerivatives) -> [(&'static str, f64); 12] {
-    [
-        ("X_u", d.x_u),
-        ("X_w", d.x_w),
-        ("X_q", d.x_q),
-        ("X_dHT", d.x_delta_ht),
-        ("Z_u", d.z_u),
-        ("Z_w", d.z_w),
-        ("Z_q", d.z_q),
-        ("Z_dHT", d.z_delta_ht),
-        ("M_u", d.m_u),
-        ("M_w", d.m_w),
-        ("M_q", d.m_q),
-        ("M_dHT", d.m_delta_ht),
-    ]
+    d.named()
 }
 
 fn lat_terms(d: &LateralDerivatives) -> [(&'static str, f64); 15] {
-    [
-        ("Y_beta", d.y_beta),
-        ("Y_p", d.y_p),
-        ("Y_r", d.y_r),
-        ("Y_dVT", d.y_delta_vt),
-        ("Y_dS", d.y_delta_s),
-        ("L_beta", d.l_beta),
-        ("L_p", d.l_p),
-        ("L_r", d.l_r),
-        ("L_dVT", d.l_delta_vt),
-        ("L_dS", d.l_delta_s),
-        ("N_beta", d.n_beta),
-        ("N_p", d.n_p),
-        ("N_r", d.n_r),
-        ("N_dVT", d.n_delta_vt),
-        ("N_dS", d.n_delta_s),
-    ]
+    d.named()
 }
 
 /// Agreement of the numerical Jacobian (central differences, eps^(1/3) steps: about 1e-9
@@ -496,7 +467,7 @@ proptest! {
     /// model and the analytic derivatives (Consistent) with the named neglected terms agree
     /// within 1e-8 relative + 1e-7 absolute, derivative by derivative.
     #[test]
-    fn numerical_jacobian_matches_analytic_derivatives(v in 12.0f64..20.0, climb in -1.0f64..1.0) {
+    fn prop_numerical_jacobian_matches_analytic_derivatives(v in 12.0f64..20.0, climb in -1.0f64..1.0) {
         let ac = aircraft();
         let p = trimmed(&ac, v, climb);
         let (lon, lat, _) = compare(&ac, &p);
@@ -509,7 +480,7 @@ proptest! {
     /// state scale as qbar (density), force derivatives as 1/m and moment derivatives as 1/I
     /// (I scaled on every axis), exactly up to the finite-difference error.
     #[test]
-    fn numerical_derivatives_scale_with_qbar_mass_and_inertia(k in 0.5f64..2.0) {
+    fn prop_numerical_derivatives_scale_with_qbar_mass_and_inertia(k in 0.5f64..2.0) {
         use mav_aero::{DuctFlowLaw, Inertia, MassProperties};
         let veh = thesis_mav();
         let aero = veh.aero.clone().with_duct_law(DuctFlowLaw::ConstantFactor { factor: 2.2 }).unwrap();

@@ -35,7 +35,7 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     #[test]
-    fn stability_body_round_trip(d in derivs(), alpha in -0.6f64..0.6) {
+    fn prop_stability_body_round_trip(d in derivs(), alpha in -0.6f64..0.6) {
         let s = Axes::<Stability, _>::new(d);
         let back = s.to_body(alpha, MuConvention::Corrected).unwrap().to_stability(alpha).unwrap();
         let (a, b) = (s.get(), back.get());
@@ -49,7 +49,7 @@ proptest! {
     /// The model in stability axes (U_e = V, W_e = 0, Theta_e = 0) and the model in body axes
     /// (U_e = V cos a, W_e = V sin a, Theta_e = a) are similar matrices: same eigenvalues.
     #[test]
-    fn stability_body_preserves_eigenvalues(d in derivs(), alpha in -0.5f64..0.5, v in 5.0f64..40.0) {
+    fn prop_stability_body_preserves_eigenvalues(d in derivs(), alpha in -0.5f64..0.5, v in 5.0f64..40.0) {
         let s = Axes::<Stability, _>::new(d);
         let b = s.to_body(alpha, MuConvention::Corrected).unwrap();
         let rs = ReferenceCondition::level(v, 0.0, 9.81).unwrap();
@@ -67,7 +67,7 @@ proptest! {
     /// Every derivative is proportional to qbar S (at fixed U_e and rho scaling with qbar),
     /// force derivatives scale as 1/m and moment derivatives as 1/I of their axis.
     #[test]
-    fn formulas_scale_with_qbar_mass_and_inertia(k in 0.3f64..3.0) {
+    fn prop_formulas_scale_with_qbar_mass_and_inertia(k in 0.3f64..3.0) {
         let base = thesis::derivative_inputs_printed();
         let lon0 = *base.longitudinal().unwrap().get();
         let lat0 = *base.lateral().unwrap().get();
@@ -106,7 +106,7 @@ proptest! {
 
     /// The factored TF equals C (sI - A)^-1 B + D at random points (two independent routes).
     #[test]
-    fn transfer_function_matches_resolvent(seed in prop::array::uniform32(-1.0f64..1.0), w in 0.05f64..20.0) {
+    fn prop_transfer_function_matches_resolvent(seed in prop::array::uniform32(-1.0f64..1.0), w in 0.05f64..20.0) {
         let n = 4;
         let a = DMatrix::from_fn(n, n, |i, j| seed[i * n + j] * 2.0 - if i == j { 1.5 } else { 0.0 });
         let b = DMatrix::from_fn(n, 1, |i, _| seed[16 + i]);
@@ -149,7 +149,7 @@ proptest! {
     /// with a product of inertia), so a numerical Jacobian can be compared derivative by
     /// derivative.
     #[test]
-    fn model_derivative_round_trip(d in derivs(), l in lat_derivs(), alpha in -0.4f64..0.4, ixz in -0.5f64..0.5) {
+    fn prop_model_derivative_round_trip(d in derivs(), l in lat_derivs(), alpha in -0.4f64..0.4, ixz in -0.5f64..0.5) {
         use mav_linear::models::{LateralOptions, lateral_derivatives, lateral_model, longitudinal_derivatives};
         let r = ReferenceCondition::level(15.0, alpha, 9.81).unwrap().with_inertia(1.0, 1.3, ixz).unwrap();
         let sys = longitudinal_model(&Axes::new(d), &r, LongitudinalOptions { altitude: true }).unwrap();
@@ -169,7 +169,7 @@ proptest! {
 
     /// Eigenvectors are checked by their residual |A v - lambda v| (faer).
     #[test]
-    fn eigenvector_residuals(seed in prop::array::uniform25(-1.0f64..1.0)) {
+    fn prop_eigenvector_residuals(seed in prop::array::uniform25(-1.0f64..1.0)) {
         let n = 5;
         let a = DMatrix::from_fn(n, n, |i, j| seed[i * n + j] * 3.0);
         let sys = StateSpace::new(a.clone(), DMatrix::zeros(n, 1), DMatrix::zeros(1, n), DMatrix::zeros(1, 1)).unwrap();

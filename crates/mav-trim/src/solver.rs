@@ -486,7 +486,7 @@ mod tests {
 
     /// The index constants name the unknowns they index.
     #[test]
-    fn unknown_indices_match_the_names() {
+    fn analytic_unknown_indices_match_the_names() {
         for (k, name) in [
             (THRUST, "thrust_n"),
             (ALPHA, "alpha_rad"),

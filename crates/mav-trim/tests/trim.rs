@@ -228,7 +228,7 @@ fn val_thesis_fixed_point_iteration() {
 /// A trim holds in the nonlinear simulation: level trim flown 60 s without a controller,
 /// altitude changes < 0.1 m and airspeed < 0.01 m/s.
 #[test]
-fn trim_holds_in_nonlinear_simulation() {
+fn analytic_trim_holds_in_nonlinear_simulation() {
     let ac = aircraft();
     let p = trim(
         &ac,
@@ -265,7 +265,7 @@ fn trim_holds_in_nonlinear_simulation() {
 }
 
 #[test]
-fn bad_conditions_are_errors_with_numbers() {
+fn bad_input_conditions_are_errors_with_numbers() {
     let ac = aircraft();
     let o = TrimOptions::default();
     assert_eq!(
@@ -315,7 +315,7 @@ fn bad_conditions_are_errors_with_numbers() {
 /// (0.349066 rad) of the CFD data (thesis App. A), with every control within its limits.
 /// The error carries alpha and beta; without the envelope check the same trim is returned.
 #[test]
-fn outside_envelope_carries_alpha() {
+fn bad_input_outside_envelope_carries_alpha() {
     let ac = aircraft();
     let c = TrimCondition::level(10.0, 100.0);
     let e = trim(&ac, &c, &TrimOptions::default()).unwrap_err();
@@ -351,7 +351,7 @@ fn outside_envelope_carries_alpha() {
 /// thesis Table A.4; a 14.5 m/s climb at 15 m/s needs 7.0785 N against the default 6 N. The
 /// required values are the trims found with the limits widened (regress, 4 figures).
 #[test]
-fn infeasible_names_control_required_and_limit() {
+fn bad_input_infeasible_names_control_required_and_limit() {
     let ac = aircraft();
     let wide = TrimOptions {
         limits: mav_trim::TrimLimits {
@@ -402,7 +402,7 @@ fn infeasible_names_control_required_and_limit() {
 /// does not depend on delta_VT) has a zero delta_VT column in the trim Jacobian: the lateral
 /// problem has no yaw control, and the first Newton step reports it.
 #[test]
-fn singular_jacobian_when_a_control_has_no_effect() {
+fn bad_input_singular_jacobian_when_a_control_has_no_effect() {
     let v = thesis_mav();
     let mut spec = v.aero.spec().clone();
     let range = spec.vertical_tail.lift.range();
@@ -445,7 +445,7 @@ proptest! {
     /// Random conditions in V [12, 20] m/s, climb [-1, 2] m/s, turn rate [-0.3, 0.3] rad/s: the
     /// solver converges and the model's derivative at the result is below 1e-8.
     #[test]
-    fn converges_over_the_envelope(v in 12.0..20.0f64, climb in -1.0..2.0f64, turn in -0.3..0.3f64) {
+    fn prop_converges_over_the_envelope(v in 12.0..20.0f64, climb in -1.0..2.0f64, turn in -0.3..0.3f64) {
         let ac = aircraft();
         let c = TrimCondition { airspeed_mps: v, altitude_m: 100.0, climb_rate_mps: climb, turn_rate_radps: turn };
         let p = trim(&ac, &c, &TrimOptions::default());
@@ -462,7 +462,7 @@ proptest! {
 
     /// Outside the feasible set the solver returns an error, never a wrong success.
     #[test]
-    fn infeasible_conditions_fail(v in 3.0..9.0f64, climb in 3.5..6.0f64) {
+    fn prop_infeasible_conditions_fail(v in 3.0..9.0f64, climb in 3.5..6.0f64) {
         let ac = aircraft();
         prop_assert!(trim(&ac, &TrimCondition::level(v, 100.0), &TrimOptions::default()).is_err());
         // With a 3 N motor a climb of 3.5 m/s or more needs more thrust than there is.
