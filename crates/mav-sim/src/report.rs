@@ -492,12 +492,15 @@ pub fn root_locus_svg(
     p.to_svg()
 }
 
-/// The output directory of an example: `target/mav-out/<example>/` under the facade's root.
+/// The output directory of an example: `target/mav-out/<example>/` under the workspace root.
 #[must_use]
 pub fn out_dir(example: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../target/mav-out")
-        .join(example)
+    // crates/mav-sim -> the workspace root.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .nth(2)
+        .unwrap_or(Path::new("."));
+    root.join("target/mav-out").join(example)
 }
 
 #[cfg(test)]
