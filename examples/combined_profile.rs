@@ -76,13 +76,13 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     for (k, leg) in ["cruise (north)", "return (south)"].iter().enumerate() {
         print_claim(
             &format!("{leg}: max |h - h_ref| from entry"),
-            "altitude held (issue: < 1 m)",
+            "altitude held (goal < 1 m)",
             &format!("{:.3} m", p.cruise_altitude_error_m[k]),
         );
     }
     print_claim(
         "heading reversal: error at return entry / end",
-        "reversed (issue: < 10 deg)",
+        "reversed (goal < 10 deg)",
         &format!(
             "{:.2} / {:.3} deg",
             p.reversal_error_rad[0].to_degrees(),

@@ -59,7 +59,7 @@ fn straight_flight_residuals(
 
 /// thesis eqs 3.32-3.34 close at the reconstructed level trim (Table 3.1: T 2.1941 N, alpha 0.1677,
 /// delta_HT -0.052, delta_S 0.0904; reconstructed to more digits: 2.19422, 0.167697, -0.052021,
-/// 0.090391). Tolerance 1e-4 of qbar S / qbar S b (issue: the trim digits are 5-6 figures).
+/// 0.090391). Tolerance 1e-4 of qbar S / qbar S b (the trim digits are 5-6 figures).
 #[test]
 fn val_thesis_level_trim_balance_closes() {
     let r = straight_flight_residuals(2.19422, 0.167697, -0.052021, 0.090391, 0.0);

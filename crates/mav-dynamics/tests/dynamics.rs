@@ -85,7 +85,8 @@ fn energy_and_momentum(
 }
 
 /// A torque-free rigid body with Ixz != 0 conserves rotational kinetic energy and inertial
-/// angular momentum: RK4, dt = 1 ms, 20 s, relative drift <= 1e-9 (issue requirement).
+/// angular momentum: RK4, dt = 1 ms, 20 s, relative drift <= 1e-9 (our accuracy requirement
+/// for the integrator).
 #[test]
 fn analytic_torque_free_body_conserves_energy_and_momentum() {
     let (ac, mut x) = torque_free();

@@ -14,7 +14,7 @@ pub const GYRO_NOISE_DENSITY: f64 = 7e-4;
 /// See [`GYRO_NOISE_DENSITY`].
 pub const ACCEL_NOISE_DENSITY: f64 = 7e-3;
 
-/// The drift experiment (thesis Figs 5.5–5.6, issue 6): gyro bias 0.02 rad/s.
+/// The drift experiment (thesis Figs 5.5–5.6): gyro bias 0.02 rad/s.
 pub const DRIFT_BIAS_RPS: f64 = 0.02;
 
 /// At rest at 90° pitch.
