@@ -10,7 +10,7 @@
 
 use mav::control::{LoopSet, PidGains};
 use mav::dynamics::frames::Vec3;
-use mav::dynamics::sim::SimOptions;
+use mav::dynamics::simulation::SimOptions;
 use mav::linear::C64;
 use mav::linear::TransferFunction;
 use mav::linear::root_locus::{closed_loop, thesis_loop};
@@ -202,7 +202,7 @@ fn main() -> Result<(), FlightError> {
             what,
             "-",
             &format!(
-                "{:?} at {:.0} s, V min {:.2} m/s, alpha max {:.2} rad, end h {:.1} m",
+                "{} at {:.0} s, V min {:.2} m/s, alpha max {:.2} rad, end h {:.1} m",
                 f.recording.stop,
                 m.duration_s,
                 m.airspeed_range_mps.0,
@@ -255,7 +255,7 @@ fn main() -> Result<(), FlightError> {
             what,
             thesis,
             &format!(
-                "{:?} at {:.0} s: h min {:.1} m, |h-100| after 20 s {:.2} m, V {:.1}-{:.1} m/s, end N {:.0} E {:.0} m",
+                "{} at {:.0} s: h min {:.1} m, |h-100| after 20 s {:.2} m, V {:.1}-{:.1} m/s, end N {:.0} E {:.0} m",
                 f.recording.stop,
                 m.duration_s,
                 h_min,

@@ -8,7 +8,7 @@
 //! `cargo run --release --example climb`
 
 use mav::dynamics::frames::Vec3;
-use mav::dynamics::sim::SimOptions;
+use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{
     ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with,
     in_constant_wind, profile_trims, profile_trims_in_wind, thesis_aircraft,
@@ -83,7 +83,7 @@ fn main() -> Result<(), FlightError> {
             what,
             thesis,
             &format!(
-                "{:?} at {:.0} s: 150 m at t {:.1} s, end h {:.2} m, |bank| max {:.3} rad ({:.3} after 20 s), max cross-track {:.1} m, end E {:.0} m",
+                "{} at {:.0} s: 150 m at t {:.1} s, end h {:.2} m, |bank| max {:.3} rad ({:.3} after 20 s), max cross-track {:.1} m, end E {:.0} m",
                 f.recording.stop,
                 m.duration_s,
                 top,

@@ -9,7 +9,7 @@
 use std::fs;
 use std::time::Instant;
 
-use mav::dynamics::sim::SimOptions;
+use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
 use mav::sim::report::{out_dir, print_claim, profile_figures};
 
@@ -64,7 +64,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     }
     let f = rec.final_state;
     println!(
-        "  end: h = {:.2} m, heading = {:.1} deg, position N {:.1} E {:.1}, stop: {:?}",
+        "  end: h = {:.2} m, heading = {:.1} deg, position N {:.1} E {:.1}, stop: {}",
         f.altitude_m(),
         f.euler().yaw_rad.to_degrees(),
         f.position_ned.north(),

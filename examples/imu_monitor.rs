@@ -20,7 +20,7 @@
 //! z down): level and at rest they read `[0, 0, −9.81]` m/s².
 
 use mav::estimation::tilt::roll_pitch_rad;
-use mav::hal_landmark10::sim::{Lm10Stream, Pacing};
+use mav::hal_landmark10::simulator::{Lm10Stream, Pacing};
 use mav::hal_landmark10::{
     AccelSign, ByteOrder, Config, Lm10Error, Lm10Port, Motion, Parity, PortOptions, SimulatedLm10,
     StopBits,

@@ -12,7 +12,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use mav::dynamics::sim::SimOptions;
+use mav::dynamics::simulation::SimOptions;
 use mav::sim::monte_carlo::{Outcome, Setup};
 use mav::sim::report::{histogram_svg, out_dir, quantiles};
 use rayon::prelude::*;

@@ -6,7 +6,7 @@
 //! `cargo run --release --example turning_flight`
 
 use mav::dynamics::frames::Vec3;
-use mav::dynamics::sim::SimOptions;
+use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{
     FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, in_constant_wind, profile_trims,
     thesis_aircraft, turn_schedule,
@@ -94,7 +94,7 @@ fn main() -> Result<(), FlightError> {
             what,
             "circular pattern",
             &format!(
-                "{:?} at {:.0} s, h min {:.1} m; in the air mass: radius {:.1} m, {:.3} rad/s; |h-100| after 20 s {:.2} m; end N {:.0} E {:.0} m",
+                "{} at {:.0} s, h min {:.1} m; in the air mass: radius {:.1} m, {:.3} rad/s; |h-100| after 20 s {:.2} m; end N {:.0} E {:.0} m",
                 fl.recording.stop,
                 m.duration_s,
                 fl.recording

@@ -11,9 +11,18 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// What is scanned, relative to the workspace root.
-const ROOTS: [&str; 6] = ["crates", "src", "examples", "tests", "docs", "README.md"];
-/// The file types that carry prose.
-const EXTENSIONS: [&str; 4] = ["rs", "md", "toml", "py"];
+const ROOTS: [&str; 8] = [
+    "crates",
+    "src",
+    "examples",
+    "tests",
+    "docs",
+    "README.md",
+    "CONTRIBUTING.md",
+    ".ci",
+];
+/// The file types that carry prose (and data files, whose comment headers do).
+const EXTENSIONS: [&str; 6] = ["rs", "md", "toml", "py", "txt", "csv"];
 /// Directories never scanned (build output, fuzz build output, proptest's failure seeds).
 const SKIPPED_DIRS: [&str; 3] = ["target", "proptest-regressions", ".git"];
 
@@ -144,6 +153,8 @@ fn collect(path: &Path, out: &mut Vec<PathBuf>) {
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| EXTENSIONS.contains(&e))
+        // the CI scripts have no extension
+        || path.parent().is_some_and(|p| p.ends_with(".ci"))
     {
         out.push(path.to_path_buf());
     }

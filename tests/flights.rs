@@ -4,7 +4,7 @@
 
 use mav::control::{ExitCondition, FlightMode, LoopSet, References};
 use mav::dynamics::frames::Vec3;
-use mav::dynamics::sim::SimOptions;
+use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
 
 fn wrap(a: f64) -> f64 {
@@ -44,7 +44,7 @@ fn req_combined_profile_completes_and_holds() {
     }
     assert_eq!(
         rec.stop,
-        mav::dynamics::sim::StopReason::ControlLaw,
+        mav::dynamics::simulation::StopReason::ControlLaw,
         "profile did not finish"
     );
     let entered = |m: ProfileMode| rec.samples[f.modes.iter().position(|x| *x == m).unwrap()].t_s;

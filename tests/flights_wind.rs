@@ -12,7 +12,7 @@
 use mav::control::{Lateral, LoopSet};
 use mav::dynamics::environment::ConstantWind;
 use mav::dynamics::frames::Vec3;
-use mav::dynamics::sim::{SimOptions, StopReason};
+use mav::dynamics::simulation::{SimOptions, StopReason};
 use mav::sim::flights::*;
 use mav::sim::report::metrics;
 use mav::trim::trimmed_in_wind;

@@ -4,7 +4,7 @@
 //! 100 Hz with a zero-order hold in both runs, so the samples line up one for one.
 
 use mav::dynamics::frames::Vec3;
-use mav::dynamics::sim::SimOptions;
+use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{
     Flight, ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft,
 };

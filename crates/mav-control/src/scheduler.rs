@@ -93,7 +93,7 @@ impl ExitCondition {
 /// A transition: when `condition` holds, go to `next`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transition<M> {
-    /// ExitCondition.
+    /// When the mode ends.
     pub condition: ExitCondition,
     /// Target mode.
     pub next: M,

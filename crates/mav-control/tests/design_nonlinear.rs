@@ -84,7 +84,7 @@ const OUR_ALTITUDE_GAINS: PidGains = PidGains {
 /// discrete 0.1 rad step: stable, no RHP crossing at any loop gain, settles to 2 % within
 /// 30 s, overshoot < 5 %, no steady-state error.
 #[test]
-fn regress_our_model_pitch_loop_poles_and_step() {
+fn req_our_model_pitch_loop_poles_and_step() {
     let l = thesis_loop(&plant_tf("theta"));
     // The short period enters the RHP at K_a = 6.14 on our model (thesis model: 6.54).
     let crossing = imaginary_axis_crossings(&l).unwrap()[0].gain;
@@ -131,7 +131,7 @@ fn regress_our_model_pitch_loop_poles_and_step() {
 /// designed on our model ([`OUR_ALTITUDE_GAINS`]). Table 4.7 stays stable with a wide margin
 /// but settles about twice as slowly as on the thesis's model (35.6 s against 17.7 s).
 #[test]
-fn regress_our_model_altitude_loop_table_4_7_and_our_design() {
+fn req_our_model_altitude_loop_table_4_7_and_our_design() {
     let l = thesis_loop(&plant_tf("h"));
     // The phugoid goes unstable at K_a = 0.087 on our model (thesis model: 0.0604).
     let crossing = imaginary_axis_crossings(&l).unwrap()[0].gain;

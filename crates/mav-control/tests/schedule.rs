@@ -356,7 +356,7 @@ fn analytic_altitude_reference_ramps_at_the_mode_rate() {
 }
 
 #[test]
-fn regress_scheduler_heading_within_and_time_conditions() {
+fn analytic_scheduler_heading_within_and_time_conditions() {
     let modes = vec![
         FlightMode::new('a', LEVEL).then(
             ExitCondition::HeadingWithin {

@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use mav_dynamics::environment::ConstantWind;
 use mav_dynamics::frames::Vec3;
 use mav_dynamics::integrate::{DormandPrinceOptions, dormand_prince_attempt};
-use mav_dynamics::sim::{ControlAction, SimOptions, simulate};
+use mav_dynamics::simulation::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Integrator, Outputs, State, System};
 
 #[path = "../tests/common/mod.rs"]

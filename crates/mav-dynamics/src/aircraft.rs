@@ -205,7 +205,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             0.5 * (qw * w.y - qx * w.z + qz * w.x),
             0.5 * (qw * w.z + qx * w.y - qy * w.x),
         ];
-        // In the order of the state's index constants (checked at compile time below).
+        // In the order of the state's index constants (checked at compile time at the top of this file).
         let dx = StateVector::from_column_slice(&[
             p_dot.x, p_dot.y, p_dot.z, v_dot.x, v_dot.y, v_dot.z, q_dot[0], q_dot[1], q_dot[2],
             q_dot[3], w_dot.x, w_dot.y, w_dot.z,

@@ -5,7 +5,7 @@ pub mod environment;
 mod error;
 pub mod integrate;
 pub mod rng;
-pub mod sim;
+pub mod simulation;
 mod state;
 
 /// The typed frames, [`mav_frames`] under its old path (`mav_dynamics::frames::Vec3`, ...).

@@ -10,7 +10,7 @@ use mav_dynamics::environment::{
 };
 use mav_dynamics::frames::{Body, Euler321, Ned, Rot, Vec3};
 use mav_dynamics::integrate::{DormandPrinceOptions, dormand_prince};
-use mav_dynamics::sim::{
+use mav_dynamics::simulation::{
     Channel, ControlAction, Interpolation, Propulsion, Schedule, SimOptions, StopReason, simulate,
 };
 use mav_dynamics::{Aircraft, Controls, DynamicsError, Integrator, State, StateVector, System};
@@ -605,7 +605,7 @@ fn thrust_rig(
     control_dt_s: f64,
     duration_s: f64,
     command: f64,
-) -> (mav_dynamics::sim::Recording, SimOptions) {
+) -> (mav_dynamics::simulation::Recording, SimOptions) {
     let mass = MassProperties::new(0.5, Inertia::new(0.01, 0.01, 0.01, 0.0).unwrap()).unwrap();
     let ac = Aircraft::new(NoAero, mass, Calm, ConstantDensity::SEA_LEVEL)
         .with_gravity(0.0)
@@ -754,7 +754,7 @@ fn analytic_thrust_limits_clamp() {
         ..Default::default()
     };
     assert!(matches!(
-        mav_dynamics::sim::validate_options(&bad),
+        mav_dynamics::simulation::validate_options(&bad),
         Err(DynamicsError::BadParameter { value, .. }) if value == 2.0
     ));
 }

@@ -148,7 +148,7 @@ mod tests {
     }
 
     #[test]
-    fn regress_same_seed_same_stream() {
+    fn analytic_same_seed_same_stream() {
         let mut a = Gaussian::new(42);
         let mut b = Gaussian::new(42);
         let mut c = Gaussian::new(43);

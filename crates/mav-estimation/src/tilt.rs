@@ -3,7 +3,8 @@
 //! Convention (the crate README's, and `mav-hal-landmark10`'s decoded
 //! samples): the accelerometer measures the **specific force** `f`
 //! (m/s², body axes x forward, y right, z down; −g on z at rest and level),
-//! `f = Dᵀ(a − g)` with `g = [0, 0, 9.81]` in NED. At rest, with the 3-2-1
+//! `f = D(a − g)` with `g = [0, 0, 9.81]` in NED and `D` the NED-to-body
+//! direction-cosine matrix (the thesis's `D` of eq 5.1). At rest, with the 3-2-1
 //! Euler angles (φ, θ, ψ):
 //!
 //! ```text

@@ -25,7 +25,7 @@ fn warmed_pitch_filter(form: PitchForm) -> PitchFilter {
 }
 
 #[test]
-fn regress_pitch_filter_rejects_non_finite_and_keeps_state() {
+fn bad_input_pitch_filter_rejects_non_finite_and_keeps_state() {
     for form in [PitchForm::Simon, PitchForm::Textbook] {
         let mut f = warmed_pitch_filter(form);
         let before = f;
@@ -43,7 +43,7 @@ fn regress_pitch_filter_rejects_non_finite_and_keeps_state() {
 }
 
 #[test]
-fn regress_pitch_filter_config_validation() {
+fn bad_input_pitch_filter_config_validation() {
     let ok = PitchFilterConfig::thesis(0.02);
     let cases = [
         PitchFilterConfig { dt_s: 0.0, ..ok },
@@ -104,7 +104,7 @@ fn pitch_model() -> LinearModel<2, 1, 1> {
 }
 
 #[test]
-fn regress_generic_filter_rejects_non_finite_and_keeps_state() {
+fn bad_input_generic_filter_rejects_non_finite_and_keeps_state() {
     let m = pitch_model();
     let mut kf = KalmanFilter::new(m, Vector2::zeros(), m.q, KalmanOptions::default()).unwrap();
     kf.step(&Vector1::new(0.1), &Vector1::new(0.0)).unwrap();
@@ -124,7 +124,7 @@ fn regress_generic_filter_rejects_non_finite_and_keeps_state() {
 }
 
 #[test]
-fn regress_generic_filter_constructor_validation() {
+fn bad_input_generic_filter_constructor_validation() {
     let m = pitch_model();
     let o = KalmanOptions::default();
     let x0 = Vector2::zeros();
@@ -205,7 +205,7 @@ fn analytic_standard_form_loses_positive_definiteness_joseph_does_not() {
 }
 
 #[test]
-fn regress_overflowing_prediction_is_rejected() {
+fn bad_input_overflowing_prediction_is_rejected() {
     // A = 2 I: P⁻ = 4 P overflows
     let m = LinearModel {
         a: Matrix2::identity() * 2.0,
@@ -220,7 +220,7 @@ fn regress_overflowing_prediction_is_rejected() {
 }
 
 #[test]
-fn regress_attitude_estimator_rejects_bad_input_and_keeps_state() {
+fn bad_input_attitude_estimator_rejects_bad_input_and_keeps_state() {
     let mut est = AttitudeEstimator::new(
         UnitQuaternion::identity(),
         Vector3::zeros(),
@@ -277,7 +277,7 @@ fn regress_attitude_estimator_rejects_bad_input_and_keeps_state() {
 }
 
 #[test]
-fn regress_gated_accelerometer_is_not_used() {
+fn bad_input_gated_accelerometer_is_not_used() {
     let mut est = AttitudeEstimator::new(
         UnitQuaternion::identity(),
         Vector3::zeros(),
@@ -294,7 +294,7 @@ fn regress_gated_accelerometer_is_not_used() {
 }
 
 #[test]
-fn regress_tilt_and_noise_helpers_reject_bad_input() {
+fn bad_input_tilt_and_noise_helpers_reject_bad_input() {
     assert!(matches!(
         tilt_quaternion(&Vector3::new(0.0, 0.0, 1e-6)),
         Err(EstimationError::NoGravity { .. })
@@ -328,7 +328,7 @@ fn regress_tilt_and_noise_helpers_reject_bad_input() {
 }
 
 #[test]
-fn regress_imu_and_script_validation() {
+fn bad_input_imu_and_script_validation() {
     assert!(ScriptedAttitude::new(&[]).is_err());
     let w = [
         EulerWaypoint::deg(1.0, 0.0, 0.0, 0.0),

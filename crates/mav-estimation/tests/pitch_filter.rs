@@ -8,24 +8,42 @@ use mav_estimation::pitch::steady_state;
 use mav_estimation::tilt::{pitch_full_range_rad, pitch_thesis_rad};
 use mav_estimation::{PitchFilter, PitchFilterConfig, PitchForm, ScriptedAttitude, SyntheticImu};
 
-/// The gains are our computed Simon recursion (the thesis prints none), quoted to 5 decimals
-/// in docs/model.md#kalman; the issue asks for 1e-4.
-const GAIN_TOL: f64 = 1e-4;
+/// The steady-state gains against scipy's discrete algebraic Riccati solver
+/// (`tests/reference/gen_scipy_dare.py`, scipy 1.14.1; the thesis prints no gains). The
+/// recursion is iterated to a 1e-13 change, and scipy's solution is accurate to ~1e-15,
+/// so 1e-9 leaves room for the recursion's stopping point and nothing else.
+const GAIN_TOL: f64 = 1e-9;
 
 #[test]
-fn val_thesis_steady_state_gain_dt_0_01() {
-    // docs/model.md#kalman: dt = 0.01 s, K = [0.16862, -1.12047]
+fn val_scipy_steady_state_gain_dt_0_01() {
+    // gen_scipy_dare.txt: dt = 0.01 s, K = [0.168624923146, -1.120465888032]
     let ss = steady_state(&PitchFilterConfig::thesis(0.01), 1e-13, 100_000).unwrap();
-    assert!((ss.gain[0] - 0.16862).abs() < GAIN_TOL, "{:?}", ss.gain);
-    assert!((ss.gain[1] - -1.12047).abs() < GAIN_TOL, "{:?}", ss.gain);
+    assert!(
+        (ss.gain[0] - 0.168624923146).abs() < GAIN_TOL,
+        "{:?}",
+        ss.gain
+    );
+    assert!(
+        (ss.gain[1] - -1.120465888032).abs() < GAIN_TOL,
+        "{:?}",
+        ss.gain
+    );
 }
 
 #[test]
-fn val_thesis_steady_state_gain_dt_0_02() {
-    // docs/model.md#kalman: dt = 0.02 s, K = [0.23003, -1.08610]
+fn val_scipy_steady_state_gain_dt_0_02() {
+    // gen_scipy_dare.txt: dt = 0.02 s, K = [0.230030283766, -1.086103476091]
     let ss = steady_state(&PitchFilterConfig::thesis(0.02), 1e-13, 100_000).unwrap();
-    assert!((ss.gain[0] - 0.23003).abs() < GAIN_TOL, "{:?}", ss.gain);
-    assert!((ss.gain[1] - -1.08610).abs() < GAIN_TOL, "{:?}", ss.gain);
+    assert!(
+        (ss.gain[0] - 0.230030283766).abs() < GAIN_TOL,
+        "{:?}",
+        ss.gain
+    );
+    assert!(
+        (ss.gain[1] - -1.086103476091).abs() < GAIN_TOL,
+        "{:?}",
+        ss.gain
+    );
 }
 
 #[test]

@@ -6,7 +6,7 @@ pub mod config;
 pub mod decoder;
 mod error;
 pub mod frame;
-pub mod sim;
+pub mod simulator;
 pub mod thesis;
 #[cfg(feature = "std")]
 pub mod transport;
@@ -15,6 +15,6 @@ pub use config::{AccelSign, ByteOrder, Config, Mounting, Parity, SerialSettings,
 pub use decoder::{Decoder, Lm10Sample, Stats};
 pub use error::Lm10Error;
 pub use frame::{FRAME_LEN, RawFrame};
-pub use sim::{Encoder, Motion, SampleSource, SimulatedLm10};
+pub use simulator::{Encoder, Motion, SampleSource, SimulatedLm10};
 #[cfg(feature = "std")]
 pub use transport::{Lm10Port, PortOptions, Received};

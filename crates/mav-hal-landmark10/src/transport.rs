@@ -1,6 +1,6 @@
 //! A transport that owns a byte stream and turns it into samples (`std` only).
 //!
-//! Any `std::io::Read` works (a file, a pty, the simulator's [`crate::sim::Lm10Stream`]);
+//! Any `std::io::Read` works (a file, a pty, the simulator's [`crate::simulator::Lm10Stream`]);
 //! [`Lm10Port::open`] opens a real port with `serialport`. Timeouts and a lost port are errors:
 //!
 //! - the port's own read timeout (`TimedOut`/`WouldBlock`) is retried until

@@ -1,7 +1,7 @@
 //! The transport over `std::io::Read`: through a real pseudo-terminal (the termios path of
 //! `serialport`), and failure modes (timeouts, lost port).
 
-use mav_hal_landmark10::sim::{Lm10Stream, Pacing};
+use mav_hal_landmark10::simulator::{Lm10Stream, Pacing};
 use mav_hal_landmark10::{Config, Lm10Error, Lm10Port, Motion, PortOptions, SimulatedLm10};
 use serialport::{SerialPort, TTYPort};
 use std::io::{Read, Write};
@@ -18,7 +18,7 @@ fn at_rest(t: f64) -> Motion {
 /// 10 s of 100 Hz frames (1000 frames) through a pty, none lost, paced in real time as the
 /// device sends them (the test takes 10 s of wall time, sleeping).
 #[test]
-fn regress_pty_ten_seconds_at_100_hz_none_lost() {
+fn req_pty_ten_seconds_at_100_hz_none_lost() {
     const FRAMES: u64 = 1000; // 10 s × 100 Hz (thesis ch. 5 sec. 1.2)
     let (mut master, mut slave) = TTYPort::pair().expect("pty pair");
     master.set_timeout(Duration::from_secs(2)).unwrap();
@@ -78,7 +78,7 @@ fn regress_pty_ten_seconds_at_100_hz_none_lost() {
 
 /// Real-time pacing through the pty: 30 frames at 100 Hz arrive over ≈ 0.29 s.
 #[test]
-fn regress_pty_real_time_pacing() {
+fn req_pty_real_time_pacing() {
     let (mut master, slave) = TTYPort::pair().expect("pty pair");
     master.set_timeout(Duration::from_secs(1)).unwrap();
     let cfg = Config::default();
@@ -166,7 +166,7 @@ fn analytic_end_of_stream_is_a_lost_port() {
 }
 
 #[test]
-fn regress_simulated_corruption_shows_in_statistics() {
+fn analytic_simulated_corruption_shows_in_statistics() {
     let cfg = Config::default();
     let sim = SimulatedLm10::new(&cfg, at_rest).unwrap();
     let stream = Lm10Stream::new(sim, Pacing::Unpaced, Some(100)).with_corruption_every(10);
@@ -185,7 +185,7 @@ fn regress_simulated_corruption_shows_in_statistics() {
 }
 
 #[test]
-fn regress_pps_reset_in_simulator() {
+fn analytic_pps_reset_in_simulator() {
     let cfg = Config::default();
     let sim = SimulatedLm10::new(&cfg, at_rest)
         .unwrap()
@@ -217,7 +217,7 @@ fn analytic_open_missing_port_is_an_error() {
 /// The real-port path: `Lm10Port::open` by device name (termios with 8E2 and a read timeout)
 /// on the slave side of a pty.
 #[test]
-fn regress_open_by_path_on_a_pty() {
+fn req_open_by_path_on_a_pty() {
     let (mut master, slave) = TTYPort::pair().expect("pty pair");
     let path = slave.name().expect("slave name");
     drop(slave); // reopen it by name below, as a user would

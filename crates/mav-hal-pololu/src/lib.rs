@@ -8,7 +8,7 @@ mod error;
 pub mod mini_ssc;
 pub mod pololu_mode;
 #[cfg(feature = "std")]
-pub mod sim;
+pub mod simulator;
 #[cfg(feature = "std")]
 pub mod transport;
 
@@ -20,6 +20,6 @@ pub use error::PololuError;
 pub use mini_ssc::{MiniSscCommand, MiniSscRange};
 pub use pololu_mode::PololuCommand;
 #[cfg(feature = "std")]
-pub use sim::{PulseEvent, SimulatedBoard};
+pub use simulator::{PulseEvent, SimulatedBoard};
 #[cfg(feature = "std")]
 pub use transport::ServoLink;

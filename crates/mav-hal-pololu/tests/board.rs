@@ -201,7 +201,7 @@ fn analytic_link_validates_first_and_goes_safe_on_loss() {
 
 /// A servo sweep written through a pty arrives byte-exact at the simulated board.
 #[test]
-fn regress_pty_servo_sweep_arrives_byte_exact() {
+fn req_pty_servo_sweep_arrives_byte_exact() {
     let (master, mut slave) = TTYPort::pair().expect("pty pair");
     slave.set_timeout(Duration::from_millis(500)).unwrap();
     let mut master = master;
@@ -295,7 +295,7 @@ fn regress_pty_servo_sweep_arrives_byte_exact() {
 /// The real-port path: `ServoLink::open` by device name (8N1, 9600 baud) on a pty slave; the
 /// master side reads what the board would receive.
 #[test]
-fn regress_open_by_path_on_a_pty() {
+fn req_open_by_path_on_a_pty() {
     let (mut master, slave) = TTYPort::pair().expect("pty pair");
     let path = slave.name().expect("slave name");
     drop(slave);

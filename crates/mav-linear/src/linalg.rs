@@ -269,7 +269,7 @@ mod tests {
     /// The insertion sort on precomputed moduli orders like a stable `sort_by` with the
     /// same rule, including ties (equal moduli, equal real parts, conjugate pairs, -0.0).
     #[test]
-    fn regress_sort_roots_equals_stable_sort_by() {
+    fn analytic_sort_roots_equals_stable_sort_by() {
         let mut seed = 3u64;
         let mut next = || {
             seed = seed
@@ -302,7 +302,7 @@ mod tests {
     /// The adjacent-exact-conjugate shortcut leaves pairs as the general search would, and
     /// near-conjugates are still averaged.
     #[test]
-    fn regress_symmetrize_pairs() {
+    fn analytic_symmetrize_pairs() {
         let mut r = vec![
             C64::new(-1.0, 2.0),
             C64::new(-1.0, -2.0),

@@ -551,7 +551,7 @@ mod tests {
     /// `Point::with` (one element of the model state moved) gives exactly the point that
     /// `Point::new` builds from scratch, for every state.
     #[test]
-    fn regress_perturbed_point_equals_rebuilt_point() {
+    fn analytic_perturbed_point_equals_rebuilt_point() {
         let x = [
             14.8, 0.3, 2.1, 0.05, -0.02, 0.01, 0.2, 0.15, 1.1, 12.0, -4.0, 100.0,
         ];

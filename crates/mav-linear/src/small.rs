@@ -674,7 +674,7 @@ mod tests {
     /// The kernels give the same numbers in every buffer size that holds the matrix (the
     /// arithmetic does not depend on `N`).
     #[test]
-    fn regress_buffer_size_does_not_change_results() {
+    fn analytic_buffer_size_does_not_change_results() {
         fn run<const N: usize>(src: &[[f64; MAX]; MAX], n: usize) -> (Vec<C64>, Vec<C64>) {
             let mut m = Mat::<N>::zeros(n);
             for i in 0..n {
@@ -709,7 +709,7 @@ mod tests {
     /// are split off exactly: the eigenvalues are faer's, and an isolated diagonal entry
     /// comes back bit for bit; the dense kernel on the whole matrix agrees to rounding.
     #[test]
-    fn regress_isolated_states_split_off_exactly() {
+    fn analytic_isolated_states_split_off_exactly() {
         let mut seed = 21u64;
         for n in 3..=MAX {
             for t in 0..8 {
@@ -754,7 +754,7 @@ mod tests {
 
     /// The QR kernel and faer agree on random matrices of every size (two implementations).
     #[test]
-    fn regress_kernel_matches_faer() {
+    fn prop_kernel_matches_faer() {
         let mut seed = 7u64;
         for n in 1..=MAX {
             for _ in 0..5 {

@@ -669,7 +669,7 @@ mod tests {
     /// matrices of every kernel size: the same eigenvalues (1e-10 relative) and the same
     /// eigenvector directions (|v^H w| = 1 to 1e-8 for unit vectors; two implementations).
     #[test]
-    fn regress_kernel_eigen_matches_faer() {
+    fn prop_kernel_eigen_matches_faer() {
         let mut seed = 5u64;
         let mut kernel_used = 0;
         for n in 1..=small::MAX {
@@ -710,7 +710,7 @@ mod tests {
     /// The thesis's lateral and longitudinal models (distinct eigenvalues, one of them 0)
     /// take the kernel path.
     #[test]
-    fn regress_thesis_models_take_the_kernel_path() {
+    fn analytic_thesis_models_take_the_kernel_path() {
         use crate::models::{
             LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model,
         };
@@ -726,7 +726,7 @@ mod tests {
     /// Repeated eigenvalues go to faer, which returns independent vectors; the kernel alone
     /// would start both from the same vector.
     #[test]
-    fn regress_repeated_eigenvalues_keep_independent_vectors() {
+    fn analytic_repeated_eigenvalues_keep_independent_vectors() {
         let a = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![-1.0, -1.0, -2.0]));
         let sys = system(a);
         assert!(sys.small_eigen::<4>().is_none());

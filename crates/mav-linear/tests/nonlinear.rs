@@ -282,7 +282,7 @@ fn analytic_kinematic_rows_of_the_full_linearisation() {
 /// (checked to 1e-12 relative; they are in fact bit-identical), at level, climbing and
 /// descending trims and with a non-default step rule.
 #[test]
-fn regress_lateral_linearisation_equals_the_cut_of_the_full_one() {
+fn analytic_lateral_linearisation_equals_the_cut_of_the_full_one() {
     let ac = aircraft();
     let fine = LinearizeOptions {
         step_factor: 1e-5,

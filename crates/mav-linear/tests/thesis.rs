@@ -524,9 +524,9 @@ fn val_thesis_tables_4_5_4_6_this_mav_row() {
 }
 
 #[test]
-fn regress_flying_qualities_of_the_thesis_mav() {
-    // own output: with Table 4.2/4.3 every Class I criterion is Level 1 in all categories
-    // (zeta_sp 0.378 >= 0.35, zeta_ph 0.31 >= 0.04, Dutch roll 0.74 / 3.66 rad/s, T_R 0.067 s,
+fn analytic_flying_qualities_of_the_thesis_mav_are_level_1() {
+    // MIL-F-8785C Class I boundaries, checked by hand: with Table 4.2/4.3 every criterion is
+    // Level 1 in all categories (zeta_sp 0.378 >= 0.35, zeta_ph 0.31 >= 0.04, Dutch roll 0.74 / 3.66 rad/s, T_R 0.067 s,
     // stable spiral)
     use mav_linear::quality::{Category, Level, mil_f_8785c_class_i};
     let lm = longitudinal_modes(&lon(false)).unwrap();

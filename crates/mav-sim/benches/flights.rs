@@ -10,7 +10,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mav_dynamics::frames::Vec3;
-use mav_dynamics::sim::SimOptions;
+use mav_dynamics::simulation::SimOptions;
 use mav_sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
 use mav_sim::monte_carlo::{Outcome, Setup};
 use rayon::prelude::*;

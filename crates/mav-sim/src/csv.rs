@@ -1,7 +1,8 @@
-//! The workspace's one CSV writer: a header line of column names, then one row per record,
-//! numbers in Rust's shortest round-trip form, text cells verbatim (no quoting is needed:
-//! the workspace writes no commas or newlines inside a cell). Buffered: one `write` system
-//! call per 8 KiB, not one per cell.
+//! The workspace's one CSV writer: a header line of column names, then one row per record.
+//! Numbers are written with Rust's `Display` for `f64`, which reads back to the same bits
+//! (positional notation, no exponent); counts exactly; text as it is, or quoted as RFC 4180
+//! says when it holds a comma, a double quote or a line break (`"a ""b"", c"`). Buffered:
+//! one `write` system call per 8 KiB, not one per cell.
 //!
 //! ```text
 //! t_s,altitude_m,mode
@@ -20,7 +21,7 @@ pub enum Cell<'a> {
     Unsigned(u64),
     /// A flag, written `true` / `false`.
     Flag(bool),
-    /// Text (without commas or line breaks).
+    /// Text (quoted when it needs it).
     Text(&'a str),
     /// No value: an empty cell.
     Empty,
@@ -98,6 +99,16 @@ fn write_line<'a, W: Write>(out: &mut W, cells: impl Iterator<Item = Cell<'a>>) 
             Cell::Number(v) => write!(out, "{v}")?,
             Cell::Unsigned(v) => write!(out, "{v}")?,
             Cell::Flag(v) => write!(out, "{v}")?,
+            Cell::Text(t) if t.contains([',', '"', '\n', '\r']) => {
+                out.write_all(b"\"")?;
+                for (k, part) in t.split('"').enumerate() {
+                    if k > 0 {
+                        out.write_all(b"\"\"")?;
+                    }
+                    out.write_all(part.as_bytes())?;
+                }
+                out.write_all(b"\"")?;
+            }
             Cell::Text(t) => out.write_all(t.as_bytes())?,
             Cell::Empty => {}
         }
@@ -110,7 +121,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn analytic_header_rows_and_shortest_numbers() {
+    fn analytic_header_rows_and_round_trip_numbers() {
         let mut w = CsvWriter::new(Vec::new(), &["t_s", "mode"]).unwrap();
         w.row(&[0.1.into(), "Climb".into()]).unwrap();
         w.row(&[Cell::Number(-2.5e-20), Cell::Text("x")]).unwrap();
@@ -121,6 +132,21 @@ mod tests {
         assert_eq!(
             text,
             "t_s,mode\n0.1,Climb\n-0.000000000000000000025,x\n,3\n18446744073709551615,true\n"
+        );
+    }
+
+    /// RFC 4180: a field with a comma, a quote or a line break is quoted, inner quotes
+    /// doubled.
+    #[test]
+    fn analytic_text_that_needs_it_is_quoted() {
+        let mut w = CsvWriter::new(Vec::new(), &["mode", "n"]).unwrap();
+        w.row(&["Leg(1, 2)".into(), 1.0.into()]).unwrap();
+        w.row(&["say \"hi\"".into(), 2.0.into()]).unwrap();
+        w.row(&["two\nlines".into(), 3.0.into()]).unwrap();
+        let text = String::from_utf8(w.finish().unwrap()).unwrap();
+        assert_eq!(
+            text,
+            "mode,n\n\"Leg(1, 2)\",1\n\"say \"\"hi\"\"\",2\n\"two\nlines\",3\n"
         );
     }
 

@@ -20,7 +20,7 @@ use mav_control::{
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
-use mav_dynamics::sim::{ControlAction, Recording, SimOptions, simulate};
+use mav_dynamics::simulation::{ControlAction, Recording, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State};
 use mav_trim::{TrimCondition, TrimOptions, TrimPoint, trim, trim_in_wind, trimmed_in_wind};
 
@@ -241,7 +241,7 @@ impl Laws {
     };
 
     /// Beyond the thesis: airspeed on thrust at 15 m/s, course hold with track guidance
-    /// (default lookahead 100 m).
+    /// ([`TrackGuidance::default`]: lookahead 400 m).
     #[must_use]
     pub fn beyond_thesis() -> Self {
         Self {

@@ -28,7 +28,7 @@ use mav_dynamics::Aircraft;
 use mav_dynamics::environment::{ConstantDensity, ConstantWind, Dryden, DrydenParameters, Sum};
 use mav_dynamics::frames::Vec3;
 use mav_dynamics::rng::Rng;
-use mav_dynamics::sim::{SimOptions, StopReason};
+use mav_dynamics::simulation::{SimOptions, StopReason};
 
 use mav_trim::trimmed_in_wind;
 
@@ -323,7 +323,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn regress_draw_is_seeded_and_in_range() {
+    fn analytic_draw_is_seeded_and_in_range() {
         let v = mav_aero::thesis::thesis_mav();
         let i = v.mass.inertia();
         for seed in 0..200 {

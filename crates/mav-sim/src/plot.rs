@@ -281,7 +281,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn regress_svg_is_well_formed() {
+    fn analytic_svg_is_well_formed() {
         let svg = Plot::new("t <1>", "x", "y")
             .line(
                 "a",

@@ -15,7 +15,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use mav_dynamics::sim::Recording;
+use mav_dynamics::simulation::Recording;
 use mav_linear::root_locus::{RootLocus, RootLocusOptions, root_locus, thesis_loop};
 use mav_linear::thesis::printed;
 use mav_linear::{LinearError, TransferFunction};
@@ -534,7 +534,7 @@ mod tests {
     }
 
     #[test]
-    fn regress_decimate_keeps_ends() {
+    fn analytic_decimate_keeps_ends() {
         let pts: Vec<(f64, f64)> = (0..5001).map(|i| (f64::from(i), 0.0)).collect();
         let d = decimate(pts);
         assert!(d.len() <= MAX_PLOT_POINTS + 1);

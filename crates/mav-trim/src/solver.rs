@@ -266,6 +266,18 @@ pub enum TrimError {
         /// The trim's horizontal airspeed, m/s.
         horizontal_airspeed_mps: f64,
     },
+    /// A headwind at least as fast as the crabbed airspeed along the course: the ground
+    /// track would run backwards.
+    #[error(
+        "headwind {headwind_mps} m/s is not below the airspeed along the course \
+         {airspeed_along_course_mps} m/s: the ground track would run backwards"
+    )]
+    HeadwindTooStrong {
+        /// The wind against the course, m/s.
+        headwind_mps: f64,
+        /// The crabbed airspeed's component along the course, m/s.
+        airspeed_along_course_mps: f64,
+    },
     /// The model failed to evaluate.
     #[error("model: {0}")]
     Model(#[from] DynamicsError),

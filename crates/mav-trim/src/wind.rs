@@ -37,24 +37,47 @@ pub fn trimmed_in_wind(state: &State, wind_ned: Vec3<Ned>) -> State {
 /// module docs for the crab angle).
 ///
 /// # Errors
+/// [`TrimError::InvalidCondition`] for a non-finite course or wind;
 /// [`TrimError::CrosswindTooStrong`] for a crosswind at least as fast as the horizontal
-/// airspeed (no heading holds the course), or non-finite wind or course.
+/// airspeed (no heading holds the course); [`TrimError::HeadwindTooStrong`] for a headwind
+/// that, once crabbed, leaves no ground speed along the course (the track would run
+/// backwards).
 pub fn trimmed_in_wind_on_course(
     state: &State,
     wind_ned: Vec3<Ned>,
     course_rad: f64,
 ) -> Result<State, TrimError> {
+    for (name, value) in [
+        ("course_rad", course_rad),
+        ("wind_north_mps", wind_ned.north()),
+        ("wind_east_mps", wind_ned.east()),
+        ("wind_down_mps", wind_ned.down()),
+    ] {
+        if !value.is_finite() {
+            return Err(TrimError::InvalidCondition { name, value });
+        }
+    }
     let v_air = state.attitude * state.velocity_body;
     let (n, e) = (v_air.north(), v_air.east());
     let v_h = n.hypot(e);
     let w_perp = -wind_ned.north() * course_rad.sin() + wind_ned.east() * course_rad.cos();
-    if !w_perp.is_finite() || !v_h.is_finite() || w_perp.abs() >= v_h {
+    if !v_h.is_finite() || w_perp.abs() >= v_h {
         return Err(TrimError::CrosswindTooStrong {
             crosswind_mps: w_perp,
             horizontal_airspeed_mps: v_h,
         });
     }
-    let chi_a = course_rad + (-w_perp / v_h).asin();
+    let crab = (-w_perp / v_h).asin();
+    let chi_a = course_rad + crab;
+    // Ground speed along the course: the crabbed airspeed's share plus the wind's.
+    let w_along = wind_ned.north() * course_rad.cos() + wind_ned.east() * course_rad.sin();
+    let along_mps = v_h * crab.cos() + w_along;
+    if along_mps <= 0.0 {
+        return Err(TrimError::HeadwindTooStrong {
+            headwind_mps: -w_along,
+            airspeed_along_course_mps: v_h * crab.cos(),
+        });
+    }
     let mut euler = state.euler();
     euler.yaw_rad += chi_a - e.atan2(n);
     let mut s = *state;

@@ -3,7 +3,7 @@
 use mav_aero::thesis::thesis_mav;
 use mav_aero::{ComponentBuildUp, Curve};
 use mav_dynamics::environment::{Calm, ConstantDensity};
-use mav_dynamics::sim::{ControlAction, SimOptions, simulate};
+use mav_dynamics::simulation::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State, System};
 use mav_trim::{
     FixedPointOptions, LateralConstraint, TrimCondition, TrimError, TrimOptions,

@@ -6,7 +6,7 @@ use mav_aero::ComponentBuildUp;
 use mav_aero::thesis::thesis_mav;
 use mav_dynamics::environment::{Calm, ConstantDensity, ConstantWind};
 use mav_dynamics::frames::{Ned, Vec3};
-use mav_dynamics::sim::{ControlAction, SimOptions, simulate};
+use mav_dynamics::simulation::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State};
 use mav_trim::{
     TrimCondition, TrimError, TrimOptions, trim, trim_in_wind, trimmed_in_wind,
@@ -139,6 +139,37 @@ fn bad_input_crosswind_faster_than_the_airspeed_is_an_error_with_the_numbers() {
         }
         other => panic!("{other}"),
     }
+}
+
+/// 20 m/s from the north against a northbound course at 15 m/s: no ground progress.
+#[test]
+fn bad_input_headwind_faster_than_the_airspeed_is_an_error_with_the_numbers() {
+    let ac = aircraft();
+    let p = trim(
+        &ac,
+        &TrimCondition::level(15.0, 100.0),
+        &TrimOptions::default(),
+    )
+    .unwrap();
+    let e = trimmed_in_wind_on_course(&p.state, Vec3::new(-20.0, 0.0, 0.0), 0.0).unwrap_err();
+    match e {
+        TrimError::HeadwindTooStrong {
+            headwind_mps,
+            airspeed_along_course_mps,
+        } => {
+            assert_eq!(headwind_mps, 20.0);
+            assert!((airspeed_along_course_mps - 15.0).abs() < 1e-9);
+        }
+        other => panic!("{other}"),
+    }
+    // A NaN course names itself.
+    assert!(matches!(
+        trimmed_in_wind_on_course(&p.state, Vec3::ZERO, f64::NAN),
+        Err(TrimError::InvalidCondition {
+            name: "course_rad",
+            ..
+        })
+    ));
 }
 
 #[test]

@@ -104,8 +104,18 @@ pub enum StopReason {
     Time,
     /// The altitude fell below the ground.
     GroundContact,
-    /// The controller said stop.
+    /// The control law said stop (its schedule is done, say).
     ControlLaw,
+}
+
+impl core::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            StopReason::Time => "end time reached",
+            StopReason::GroundContact => "ground contact",
+            StopReason::ControlLaw => "the control law ended the run",
+        })
+    }
 }
 
 /// One recorded instant.
@@ -388,7 +398,7 @@ impl Channel {
 ///
 /// ```
 /// use mav_dynamics::Controls;
-/// use mav_dynamics::sim::{Channel, Schedule};
+/// use mav_dynamics::simulation::{Channel, Schedule};
 /// let trim = Controls { thrust_n: 2.19422, ..Default::default() };
 /// // +0.05 rad on delta_HT from 1.0 s to 1.5 s, -0.05 rad to 2.0 s, then trim.
 /// let s = Schedule::doublet(trim, Channel::DeltaHt, 1.0, 0.5, 0.05)?;
