@@ -154,7 +154,7 @@ fn collect(path: &Path, out: &mut Vec<PathBuf>) {
         .and_then(|e| e.to_str())
         .is_some_and(|e| EXTENSIONS.contains(&e))
         // the CI scripts have no extension
-        || path.parent().is_some_and(|p| p.ends_with(".ci"))
+        || path.parent().and_then(Path::file_name).is_some_and(|n| n == ".ci")
     {
         out.push(path.to_path_buf());
     }
