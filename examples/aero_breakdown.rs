@@ -2,6 +2,8 @@
 //!
 //! `cargo run --release --example aero_breakdown`
 
+mod common;
+
 use mav::aero::thesis::thesis_mav;
 use mav::aero::{AeroInput, AirData, Surfaces, Wrench};
 
@@ -19,6 +21,10 @@ fn row(name: &str, w: &Wrench) {
 }
 
 fn main() -> Result<(), mav::aero::AeroError> {
+    common::no_options(
+        "aero_breakdown",
+        "Per-component forces and moments of the thesis MAV at its level trim (thesis Table 3.1, eqs 3.1-3.16).",
+    );
     let mav = thesis_mav();
     // Reconstructed level trim (thesis Table 3.1: T 2.1941 N, alpha 0.1677, dHT -0.052, dS 0.0904).
     let (thrust, alpha) = (2.19422, 0.167697);

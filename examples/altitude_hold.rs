@@ -8,6 +8,8 @@
 //! Writes CSV and SVG into target/mav-out/altitude_hold/.
 //! `cargo run --release --example altitude_hold`
 
+mod common;
+
 use mav::control::{LoopSet, PidGains};
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::simulation::SimOptions;
@@ -19,10 +21,13 @@ use mav::sim::flights::{
     FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, in_constant_wind,
     profile_trims, thesis_aircraft,
 };
-use mav::sim::report::{Run, metrics, out_dir, print_claim, settling_time_s, write_group};
+use mav::sim::report::{Run, metrics, print_claim, settling_time_s, write_group};
 
 fn main() -> Result<(), FlightError> {
-    let dir = out_dir("altitude_hold");
+    let dir = common::out_only(
+        "altitude_hold",
+        "Altitude hold on the nonlinear 6-DOF model (thesis ch.4 sec.8.1, Figs 4.13-4.19).",
+    );
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0)?;
     let mut start = trims.level.state;

@@ -7,16 +7,21 @@
 //! Writes CSV and SVG into target/mav-out/climb/.
 //! `cargo run --release --example climb`
 
+mod common;
+
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{
     ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with,
     in_constant_wind, profile_trims, profile_trims_in_wind, thesis_aircraft,
 };
-use mav::sim::report::{Run, metrics, out_dir, print_claim, write_group};
+use mav::sim::report::{Run, metrics, print_claim, write_group};
 
 fn main() -> Result<(), FlightError> {
-    let dir = out_dir("climb");
+    let dir = common::out_only(
+        "climb",
+        "Climb 100 -> 150 m at 1 m/s on the nonlinear 6-DOF model (thesis ch.4 sec.8.2, Figs 4.20-4.21).",
+    );
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0)?;
     let mut start = trims.level.state;

@@ -6,14 +6,20 @@
 //!
 //! `cargo run --release --example combined_profile`
 
+mod common;
+
 use std::fs;
 use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
-use mav::sim::report::{out_dir, print_claim, profile_figures};
+use mav::sim::report::{print_claim, profile_figures};
 
 fn main() -> Result<(), mav::sim::flights::FlightError> {
+    let dir = common::out_only(
+        "combined_profile",
+        "The thesis's combined profile: climb, cruise, half turn, return (ch.4 sec.8.4, Figs 4.25-4.26).",
+    );
     let aircraft = thesis_aircraft();
     let trims = profile_trims(&aircraft, 100.0)?;
     let mut start = trims.climb.state;
@@ -99,7 +105,6 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         "about 200 s (our schedule)",
         &format!("{:.1} s", p.duration_s),
     );
-    let dir = out_dir("combined_profile");
     fs::create_dir_all(&dir)?;
     mav::sim::report::write_recording_csv(rec, fs::File::create(dir.join("history.csv"))?)?;
     println!("  wrote {}", dir.join("history.csv").display());

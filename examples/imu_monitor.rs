@@ -112,7 +112,10 @@ fn parse_args() -> Result<Args, String> {
                     .parse()
                     .map_err(|e| format!("--corrupt-every: {e}"))?
             }
-            "--help" | "-h" => return Err(usage().to_owned()),
+            "--help" | "-h" => {
+                println!("{}", usage());
+                std::process::exit(0)
+            }
             other => return Err(format!("unknown argument {other:?}\n{}", usage())),
         }
     }

@@ -7,6 +7,8 @@
 //! cargo run --example kalman_drift -- --clean # noise-free IMU
 //! ```
 
+mod common;
+
 use mav::estimation::tilt::{pitch_full_range_rad, pitch_thesis_rad};
 use mav::estimation::{
     EulerWaypoint, ImuErrorModel, PitchFilter, PitchFilterConfig, ScriptedAttitude, SyntheticImu,
@@ -14,8 +16,30 @@ use mav::estimation::{
 use std::f64::consts::FRAC_PI_2;
 use std::process::ExitCode;
 
+const USAGE: &str = "\
+The drift experiment of thesis Figs 5.5-5.6: the IMU still at 90 deg pitch, gyro bias
+0.02 rad/s, 60 s at 50 Hz; pure integration against the thesis's pitch Kalman filter.
+
+Usage: cargo run --release --example kalman_drift -- [--clean]
+
+Options:
+  --clean     a noise-free IMU (default: noisy, seed 5)
+  -h, --help  this text";
+
 fn main() -> ExitCode {
-    match run(std::env::args().any(|a| a == "--clean")) {
+    use common::{Long, Short};
+    let clean = common::parse_args(USAGE, |p| {
+        let mut clean = false;
+        while let Some(arg) = p.next()? {
+            match arg {
+                Long("clean") => clean = true,
+                Short('h') | Long("help") => common::help(USAGE),
+                _ => return Err(arg.unexpected()),
+            }
+        }
+        Ok(clean)
+    });
+    match run(clean) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");

@@ -6,6 +6,8 @@
 //! cargo run --example linear_analysis
 //! ```
 
+mod common;
+
 use mav::linear::models::{LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model};
 use mav::linear::quality::{Category, mil_f_8785c_class_i};
 use mav::linear::root_locus::closed_loop;
@@ -15,7 +17,7 @@ use mav::linear::{
     longitudinal_modes,
 };
 use mav::sim::plot::Plot;
-use mav::sim::report::{ThesisLoci, out_dir, root_locus_svg, thesis_loci};
+use mav::sim::report::{ThesisLoci, root_locus_svg, thesis_loci};
 
 fn row(name: &str, thesis: f64, ours: f64) {
     let rel = if thesis == 0.0 {
@@ -43,6 +45,10 @@ fn mode(m: &Modes, k: ModeKind) -> &mav::linear::DynamicMode {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let out = common::out_only(
+        "linear_analysis",
+        "Thesis chapter 4 from the printed derivatives: tables beside the thesis, root-locus, Bode and step plots.",
+    );
     let r = thesis::reference_condition();
     let lon_d = thesis::table_4_2(MuConvention::AsPrinted);
     let lon = longitudinal_model(&lon_d, &r, LongitudinalOptions::default())?;
@@ -381,7 +387,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     our_model_modes(&lm, &am)?;
 
     // ---------------------------------------------------------------- plots
-    let out = out_dir("linear_analysis");
     std::fs::create_dir_all(&out)?;
     for (file, title, l, rl) in [
         (

@@ -9,39 +9,91 @@
 //! Physics at 200 Hz RK4 (`--physics-hz 1000` for the 1 kHz of the other examples; the
 //! coarser step changes the trajectory by less than 1 cm, docs/flights.md).
 
+mod common;
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
 use mav::sim::monte_carlo::{Outcome, Setup};
-use mav::sim::report::{histogram_svg, out_dir, quantiles};
+use mav::sim::report::{histogram_svg, quantiles};
 use rayon::prelude::*;
 
-fn arg(name: &str, default: f64) -> Result<f64, String> {
-    let args: Vec<String> = std::env::args().collect();
-    match args.iter().position(|a| a == name) {
-        None => Ok(default),
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .ok_or_else(|| format!("{name} needs a number")),
-    }
+const USAGE: &str = "\
+Monte Carlo of the combined profile (beyond the thesis): random wind, light turbulence,
++-10 % on the aerodynamic coefficients and inertias, seeded.
+
+Usage: cargo run --release --example monte_carlo -- [OPTIONS]
+
+Options:
+  --runs N           number of runs, 1 to 1000000 (default 500)
+  --seed N           seed of the first run; run k uses seed + k (default 1)
+  --physics-hz HZ    RK4 physics rate, a whole multiple of the 100 Hz control rate
+                     (default 200)
+  --airspeed-kp K    airspeed-loop P gain (default mav-control's AIRSPEED_GAINS)
+  --airspeed-ki K    airspeed-loop I gain (default mav-control's AIRSPEED_GAINS)
+  --out DIR          output directory (default $CARGO_TARGET_DIR/mav-out/monte_carlo,
+                     else target/mav-out/monte_carlo)
+  -h, --help         this text";
+
+/// The command line.
+struct Args {
+    runs: u64,
+    seed: u64,
+    physics_hz: f64,
+    airspeed_kp: f64,
+    airspeed_ki: f64,
+    out: std::path::PathBuf,
+}
+
+fn args() -> Args {
+    use common::{Long, Short};
+    let g = mav::control::autopilot::AIRSPEED_GAINS;
+    common::parse_args(USAGE, |p| {
+        let mut a = Args {
+            runs: 500,
+            seed: 1,
+            physics_hz: 200.0,
+            airspeed_kp: g.kp,
+            airspeed_ki: g.ki,
+            out: std::path::PathBuf::new(),
+        };
+        let mut out = None;
+        while let Some(arg) = p.next()? {
+            match arg {
+                Long("runs") => a.runs = common::value(p, "--runs")?,
+                Long("seed") => a.seed = common::value(p, "--seed")?,
+                Long("physics-hz") => a.physics_hz = common::positive(p, "--physics-hz")?,
+                Long("airspeed-kp") => a.airspeed_kp = common::value(p, "--airspeed-kp")?,
+                Long("airspeed-ki") => a.airspeed_ki = common::value(p, "--airspeed-ki")?,
+                Long("out") => out = Some(std::path::PathBuf::from(p.value()?)),
+                Short('h') | Long("help") => common::help(USAGE),
+                _ => return Err(arg.unexpected()),
+            }
+        }
+        if !(1..=1_000_000).contains(&a.runs) {
+            return Err(format!("--runs must be 1 to 1000000, got {}", a.runs).into());
+        }
+        if a.seed.checked_add(a.runs).is_none() {
+            return Err(format!("--seed {} + --runs {} overflows", a.seed, a.runs).into());
+        }
+        a.out = common::out_dir("monte_carlo", out);
+        Ok(a)
+    })
 }
 
 fn main() -> Result<(), mav::sim::flights::FlightError> {
-    let runs = arg("--runs", 500.0)? as u64;
-    let base = arg("--seed", 1.0)? as u64;
-    let physics_hz = arg("--physics-hz", 200.0)?;
+    let a = args();
+    let (runs, base, physics_hz) = (a.runs, a.seed, a.physics_hz);
     let mut setup = Setup::new(SimOptions {
         duration_s: 400.0,
         physics_dt_s: 1.0 / physics_hz,
         ..Default::default()
     })?;
     // Airspeed-loop gains (default: mav-control's AIRSPEED_GAINS, the ones of the wind tests).
-    let g = mav::control::autopilot::AIRSPEED_GAINS;
     setup.laws.airspeed_gains = Some(mav::control::PidGains {
-        kp: arg("--airspeed-kp", g.kp)?,
-        ki: arg("--airspeed-ki", g.ki)?,
+        kp: a.airspeed_kp,
+        ki: a.airspeed_ki,
         kd: 0.0,
     });
     let done = AtomicUsize::new(0);
@@ -109,7 +161,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
             o.error
         );
     }
-    let dir = out_dir("monte_carlo");
+    let dir = a.out;
     std::fs::create_dir_all(&dir)?;
     std::fs::write(
         dir.join("hist_altitude_error.svg"),

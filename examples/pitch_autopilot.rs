@@ -8,13 +8,15 @@
 //! `altitude_steps.csv`) into target/mav-out/pitch_autopilot/.
 //! `cargo run --release --example pitch_autopilot`
 
+mod common;
+
 use mav::control::thesis::{ALTITUDE_GAINS, PITCH_GAINS};
 use mav::linear::root_locus::{closed_loop, closed_loop_poles};
 use mav::linear::thesis::printed;
 use mav::linear::{C64, TransferFunction};
 use mav::sim::plot::Plot;
 use mav::sim::report::{
-    PALETTE, ThesisLoci, out_dir, print_claim, root_locus_svg, settling_time_s, thesis_loci,
+    PALETTE, ThesisLoci, print_claim, root_locus_svg, settling_time_s, thesis_loci,
     write_series_csv,
 };
 
@@ -30,7 +32,10 @@ fn step(
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = out_dir("pitch_autopilot");
+    let dir = common::out_only(
+        "pitch_autopilot",
+        "Pitch and altitude autopilots on the thesis's linear model (ch.4 sec.7.1-7.2, Figs 4.5-4.12).",
+    );
     std::fs::create_dir_all(&dir)?;
     let ThesisLoci {
         pitch: lp,

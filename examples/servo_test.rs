@@ -95,7 +95,10 @@ fn parse_args() -> Result<Args, String> {
             "--rate-hz" => a.rate_hz = num(&flag, it.next())?,
             "--amplitude" => a.amplitude_rad = num(&flag, it.next())?,
             "--frequency" => a.frequency_hz = num(&flag, it.next())?,
-            "--help" | "-h" => return Err(USAGE.to_owned()),
+            "--help" | "-h" => {
+                println!("{USAGE}");
+                std::process::exit(0)
+            }
             other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
         }
     }

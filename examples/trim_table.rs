@@ -2,6 +2,8 @@
 //!
 //! `cargo run --release --example trim_table`
 
+mod common;
+
 use mav::aero::thesis::thesis_mav;
 use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
@@ -46,6 +48,10 @@ fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    common::no_options(
+        "trim_table",
+        "Level, climb and turn trims of the thesis MAV beside the thesis (Table 3.1, eq 3.48).",
+    );
     let mav = thesis_mav();
     let ac = Aircraft::new(mav.aero, mav.mass, Calm, ConstantDensity::SEA_LEVEL);
     let o = TrimOptions::default();

@@ -5,16 +5,21 @@
 //! Writes CSV and SVG into target/mav-out/turning_flight/.
 //! `cargo run --release --example turning_flight`
 
+mod common;
+
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{
     FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, in_constant_wind, profile_trims,
     thesis_aircraft, turn_schedule,
 };
-use mav::sim::report::{Run, metrics, out_dir, print_claim, turn_figures, write_group};
+use mav::sim::report::{Run, metrics, print_claim, turn_figures, write_group};
 
 fn main() -> Result<(), FlightError> {
-    let dir = out_dir("turning_flight");
+    let dir = common::out_only(
+        "turning_flight",
+        "Three circles at the turn trim on the nonlinear 6-DOF model (thesis ch.4 sec.8.3, Figs 4.22-4.24).",
+    );
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0)?;
     let t = &trims.turn;

@@ -1,0 +1,120 @@
+//! What every example shares: its command line and where it writes.
+//!
+//! ```text
+//! --help, -h     prints the example's usage on stdout, exit status 0
+//! --out DIR      output directory (examples that write files); default
+//!                $CARGO_TARGET_DIR/mav-out/<example>, else target/mav-out/<example>
+//! anything else  the example's own options; an unknown argument or a bad value prints the
+//!                error and the usage on stderr, exit status 2
+//! ```
+//! Parsing is `lexopt`'s (no allocation-heavy framework, nothing to compile).
+
+#![allow(dead_code)] // each example uses the part it needs
+
+use std::path::PathBuf;
+use std::str::FromStr;
+
+pub(crate) use lexopt::Arg::{Long, Short};
+pub(crate) use lexopt::Parser;
+
+/// Parses the process's arguments with `parse`; on an error prints it with `usage` on
+/// stderr and exits with status 2.
+pub(crate) fn parse_args<T>(
+    usage: &str,
+    parse: impl FnOnce(&mut Parser) -> Result<T, lexopt::Error>,
+) -> T {
+    let mut p = Parser::from_env();
+    match parse(&mut p) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: {e}\n\n{usage}");
+            std::process::exit(2)
+        }
+    }
+}
+
+/// Prints `usage` on stdout and exits with status 0 (`--help`).
+pub(crate) fn help(usage: &str) -> ! {
+    println!("{usage}");
+    std::process::exit(0)
+}
+
+/// The next value of the option just read, parsed as `T`.
+///
+/// # Errors
+/// A missing value or one that does not parse, naming the option and the value.
+pub(crate) fn value<T>(p: &mut Parser, option: &str) -> Result<T, lexopt::Error>
+where
+    T: FromStr,
+    T::Err: std::fmt::Display,
+{
+    let raw = p.value()?;
+    let text = raw.to_string_lossy().into_owned();
+    text.parse()
+        .map_err(|e: T::Err| lexopt::Error::Custom(format!("{option} {text:?}: {e}").into()))
+}
+
+/// A positive finite number option.
+///
+/// # Errors
+/// As [`value`], and a value that is not finite and `> 0`.
+pub(crate) fn positive(p: &mut Parser, option: &str) -> Result<f64, lexopt::Error> {
+    let v: f64 = value(p, option)?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(lexopt::Error::Custom(
+            format!("{option} must be a positive number, got {v}").into(),
+        ))
+    }
+}
+
+/// The output directory: `--out DIR` if given, else `$CARGO_TARGET_DIR/mav-out/<example>`,
+/// else `target/mav-out/<example>` under the workspace root.
+pub(crate) fn out_dir(example: &str, out: Option<PathBuf>) -> PathBuf {
+    if let Some(dir) = out {
+        return dir;
+    }
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(t) if !t.is_empty() => PathBuf::from(t).join("mav-out").join(example),
+        _ => mav::sim::report::out_dir(example),
+    }
+}
+
+/// The usage block of an example that takes only `--out` and `--help`.
+pub(crate) fn usage_out_only(example: &str, what: &str) -> String {
+    format!(
+        "{what}\n\nUsage: cargo run --release --example {example} -- [--out DIR]\n\n\
+         Options:\n  --out DIR   output directory (default $CARGO_TARGET_DIR/mav-out/{example},\n              \
+         else target/mav-out/{example})\n  -h, --help  this text"
+    )
+}
+
+/// Parses a command line of only `--out DIR` and `--help`; returns the output directory.
+pub(crate) fn out_only(example: &str, what: &str) -> PathBuf {
+    let usage = usage_out_only(example, what);
+    let out = parse_args(&usage, |p| {
+        let mut out = None;
+        while let Some(arg) = p.next()? {
+            match arg {
+                Long("out") => out = Some(PathBuf::from(p.value()?)),
+                Short('h') | Long("help") => help(&usage),
+                _ => return Err(arg.unexpected()),
+            }
+        }
+        Ok(out)
+    });
+    out_dir(example, out)
+}
+
+/// Parses a command line of only `--help`.
+pub(crate) fn no_options(example: &str, what: &str) {
+    let usage = format!(
+        "{what}\n\nUsage: cargo run --release --example {example}\n\nOptions:\n  -h, --help  this text"
+    );
+    parse_args(&usage, |p| match p.next()? {
+        None => Ok(()),
+        Some(Short('h') | Long("help")) => help(&usage),
+        Some(arg) => Err(arg.unexpected()),
+    });
+}

@@ -1,0 +1,95 @@
+//! Every example's command line: `--help` prints the usage on stdout and exits 0; an unknown
+//! argument is refused with a message on stderr and exit status 2, before any work is done.
+//! (`cargo test` builds the examples next to the test binaries: `target/<profile>/examples/`.)
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const EXAMPLES: [&str; 12] = [
+    "aero_breakdown",
+    "altitude_hold",
+    "climb",
+    "combined_profile",
+    "imu_monitor",
+    "kalman_drift",
+    "linear_analysis",
+    "monte_carlo",
+    "pitch_autopilot",
+    "servo_test",
+    "trim_table",
+    "turning_flight",
+];
+
+fn example(name: &str) -> PathBuf {
+    // target/<profile>/deps/<this test> -> target/<profile>/examples/<name>
+    let exe = std::env::current_exe().expect("the test binary's path");
+    let dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .expect("target/<profile>/deps")
+        .join("examples");
+    let path = dir.join(format!("{name}{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        path.exists(),
+        "{} is not built: run the whole `cargo test` (it builds the examples), or `cargo build \
+         --examples` first",
+        path.display()
+    );
+    path
+}
+
+fn run(name: &str, args: &[&str]) -> Output {
+    Command::new(example(name))
+        .args(args)
+        .env_remove("CARGO_TARGET_DIR")
+        .output()
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn req_every_example_prints_its_usage_on_help() {
+    for name in EXAMPLES {
+        for flag in ["--help", "-h"] {
+            let o = run(name, &[flag]);
+            let out = String::from_utf8_lossy(&o.stdout);
+            assert_eq!(o.status.code(), Some(0), "{name} {flag}: {o:?}");
+            assert!(
+                out.to_lowercase().contains("usage"),
+                "{name} {flag} printed no usage: {out}"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_input_every_example_refuses_an_unknown_argument_with_status_2() {
+    for name in EXAMPLES {
+        let o = run(name, &["--no-such-option"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {o:?}");
+        assert!(
+            err.contains("--no-such-option"),
+            "{name} did not name the argument: {err}"
+        );
+        assert!(o.stdout.is_empty(), "{name} started work: {:?}", o.stdout);
+    }
+}
+
+#[test]
+fn bad_input_monte_carlo_validates_its_numbers() {
+    for (args, says) in [
+        (&["--runs", "0"][..], "--runs must be 1 to 1000000, got 0"),
+        (&["--runs", "many"][..], "--runs \"many\""),
+        (&["--runs", "-3"][..], "--runs \"-3\""),
+        (
+            &["--physics-hz", "nan"][..],
+            "--physics-hz must be a positive number",
+        ),
+        (&["--seed", "18446744073709551615"][..], "overflows"),
+    ] {
+        let o = run("monte_carlo", args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
