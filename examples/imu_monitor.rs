@@ -225,7 +225,7 @@ fn monitor<P: Read>(
         }
     }
     let st = port.stats();
-    println!("link statistics: {st:?}");
+    println!("link statistics: {st}");
     Ok(())
 }
 

@@ -327,10 +327,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("\nMIL-F-8785C, Class I (ours)");
     for cat in [Category::A, Category::B, Category::C] {
         let q = mil_f_8785c_class_i(Some(&lm), Some(&am), cat);
-        println!("  category {cat:?}: overall {:?}", q.overall());
+        let overall = q
+            .overall()
+            .map_or("no criterion".to_owned(), |l| l.to_string());
+        println!("  category {cat}: overall {overall}");
         for c in &q.criteria {
             println!(
-                "    {:<34} {:>9.4}  {:?}  ({})",
+                "    {:<34} {:>9.4}  {:<18}  ({})",
                 c.name, c.value, c.level, c.paragraph
             );
         }

@@ -150,15 +150,24 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         let (a, b, c, d) = quantiles(v);
         println!("  {name:<34} {a:>9.3} {b:>9.3} {c:>9.3} {d:>9.3}");
     }
-    for o in out.iter().filter(|o| !o.success).take(5) {
+    let failed: Vec<&Outcome> = out.iter().filter(|o| !o.success).collect();
+    for o in failed.iter().take(5) {
+        let [n, e, d] = o.dispersion.wind_ned;
+        let how = match (&o.error, o.completed) {
+            (Some(err), _) => format!("simulation failed: {err}"),
+            (None, true) => "completed every mode".to_owned(),
+            (None, false) => "did not complete the profile".to_owned(),
+        };
         println!(
-            "  failed: seed {} wind {:?} m/s, alt err {:.2} m, xt {:.1} m, completed {}, {:?}",
-            o.dispersion.seed,
-            o.dispersion.wind_ned.map(|x| (x * 100.0).round() / 100.0),
-            o.altitude_error_m,
-            o.cross_track_m,
-            o.completed,
-            o.error
+            "  failed: seed {}, wind N {n:.2} E {e:.2} D {d:.2} m/s, altitude error {:.2} m, \
+             cross-track {:.1} m; {how}",
+            o.dispersion.seed, o.altitude_error_m, o.cross_track_m,
+        );
+    }
+    if failed.len() > 5 {
+        println!(
+            "  ... and {} more (runs.csv lists every run)",
+            failed.len() - 5
         );
     }
     let dir = a.out;

@@ -278,14 +278,19 @@ fn main() -> ExitCode {
             })?;
             let sink = link.shutdown()?;
             let b = &sink.board;
+            let pulse = |ch: u8| {
+                b.pulse_us(ch)
+                    .map_or("off".to_owned(), |us| format!("{us:.1} µs"))
+            };
+            let fatal = b.fatal().map_or("none".to_owned(), |e| format!("\"{e}\""));
             println!(
-                "simulated board: {} bytes, {} commands, {} pulse changes, fatal: {:?}; outputs now HT {:?} µs, VT {:?} µs",
+                "simulated board: {} bytes, {} commands, {} pulse changes, fatal error: {fatal}; \
+                 outputs now HT {}, VT {}",
                 b.received().len(),
                 b.commands().len(),
                 b.history().len(),
-                b.fatal(),
-                b.pulse_us(0),
-                b.pulse_us(1)
+                pulse(0),
+                pulse(1)
             );
             Ok(())
         })

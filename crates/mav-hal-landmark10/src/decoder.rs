@@ -54,6 +54,24 @@ pub struct Stats {
     pub counter_resets: u64,
 }
 
+impl core::fmt::Display for Stats {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "{} frames, {} checksum failures, {} sync losses, {} bytes skipped, {} candidates \
+             rejected, {} counter gaps ({} frames missed), {} counter resets",
+            self.frames,
+            self.checksum_failures,
+            self.sync_losses,
+            self.bytes_skipped,
+            self.candidates_rejected,
+            self.counter_gaps,
+            self.frames_missed,
+            self.counter_resets
+        )
+    }
+}
+
 /// One decoded sample, in SI units and the body frame, with the raw frame kept.
 ///
 /// `accel_body_mps2` is the **specific force, body axes (x forward, y right, z down), −g on z

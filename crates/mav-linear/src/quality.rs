@@ -228,9 +228,38 @@ pub fn mil_f_8785c_class_i(
     FlyingQualities { category, criteria }
 }
 
+impl core::fmt::Display for Category {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Category::A => "A (rapid manoeuvring, precision tracking)",
+            Category::B => "B (gradual manoeuvres)",
+            Category::C => "C (take-off, approach, landing)",
+        })
+    }
+}
+
+impl core::fmt::Display for Level {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Level::One => "Level 1",
+            Level::Two => "Level 2",
+            Level::Three => "Level 3",
+            Level::Beyond3 => "worse than Level 3",
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// What the examples print: words, not `Debug`.
+    #[test]
+    fn analytic_categories_and_levels_print_in_words() {
+        assert_eq!(Level::One.to_string(), "Level 1");
+        assert_eq!(Level::Beyond3.to_string(), "worse than Level 3");
+        assert_eq!(Category::C.to_string(), "C (take-off, approach, landing)");
+    }
 
     // Boundaries re-declared from MIL-F-8785C Tables IV, VI, VII, VIII.
     #[test]
