@@ -12,6 +12,14 @@ mod state;
 pub use mav_frames as frames;
 
 pub use aircraft::{Aircraft, Controls, Outputs, THESIS_GRAVITY_MPS2};
+pub use environment::{
+    Atmosphere, Calm, ConstantDensity, ConstantWind, DiscreteGust, Dryden, DrydenParameters, Isa,
+    WindField, WindSample,
+};
 pub use error::DynamicsError;
 pub use integrate::{Integrator, System};
+pub use simulation::{
+    ControlAction, ControlLaw, Propulsion, RecordedSample, Recording, Schedule, SimOptions,
+    StopReason, simulate,
+};
 pub use state::{AirRelative, State, StateVector};

@@ -28,6 +28,11 @@ pub use derivatives::{
 pub use error::LinearError;
 pub use formulas::DerivativeInputs;
 pub use linalg::C64;
+pub use models::LongitudinalOptions;
 pub use modes::{DynamicMode, ModeKind, Modes, lateral_modes, longitudinal_modes};
+#[cfg(feature = "nonlinear")]
+pub use nonlinear::{
+    Linearization, LinearizeOptions, linearize, linearize_lateral, linearize_trim,
+};
 pub use state_space::{Eigen, StateSpace};
 pub use tf::{BodePoint, TransferFunction};
