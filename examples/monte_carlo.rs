@@ -11,6 +11,7 @@
 
 mod common;
 
+use std::io::IsTerminal;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -98,6 +99,8 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     });
     let done = AtomicUsize::new(0);
     let t0 = Instant::now();
+    // A progress bar with its estimated time left, on a terminal only (not into a log file).
+    let bar_on = std::io::stderr().is_terminal();
     eprintln!(
         "monte carlo: {runs} runs on {} threads",
         rayon::current_num_threads()
@@ -107,15 +110,22 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         .map(|k| {
             let o = setup.run(base + k);
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if n % (runs as usize / 50).max(1) == 0 || n == runs as usize {
+            if bar_on && (n % (runs as usize / 50).max(1) == 0 || n == runs as usize) {
                 let bar = n * 40 / runs as usize;
-                eprint!("\r  [{:<40}] {n}/{runs}", "#".repeat(bar));
+                let spent = t0.elapsed().as_secs_f64();
+                let left = spent / n as f64 * (runs as usize - n) as f64;
+                eprint!(
+                    "\r  [{:<40}] {n}/{runs}, about {left:.0} s left ",
+                    "#".repeat(bar)
+                );
             }
             o
         })
         .collect();
     let elapsed = t0.elapsed().as_secs_f64();
-    eprintln!();
+    if bar_on {
+        eprintln!();
+    }
     let ok = out.iter().filter(|o| o.success).count();
     let completed = out.iter().filter(|o| o.completed).count();
     let flown: f64 = out.iter().map(|o| o.duration_s).sum();
