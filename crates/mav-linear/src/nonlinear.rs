@@ -126,8 +126,10 @@ pub struct Linearization {
     /// `Theta_e` = pitch, `V` = airspeed; `I_xz` from the aircraft in [`linearize_trim`],
     /// 0 in [`linearize`]).
     pub reference: ReferenceCondition,
-    /// `f(x0, u0)`: the minimal-state derivative at the operating point (zero at a trim,
-    /// up to the trim tolerance), in the order of [`full::STATES`].
+    /// `f(x0, u0)`: the minimal-state derivative at the operating point, in the order of
+    /// [`full::STATES`]. At a trim the velocity, rate and attitude entries are zero up to the
+    /// trim tolerance (and the heading rate of a turn); the position entries are not: they
+    /// hold the ground velocity (`north' = V cos(gamma)` heading north, `h'` the climb rate).
     pub residual: [f64; full::N_STATES],
     /// Model evaluations used (`2 (12 + 4) + 1`).
     pub evaluations: usize,
