@@ -1374,20 +1374,12 @@ fn doc_validation_derivative_formulas() {
 // ------------------------------------------------------------------------------------------
 // Our model against the thesis tables.
 
-fn lon_terms(d: &LongitudinalDerivatives) -> [(&'static str, f64); 12] {
-    d.named()
-}
-
-fn lat_terms(d: &LateralDerivatives) -> [(&'static str, f64); 15] {
-    d.named()
-}
-
 /// Derivatives by name: longitudinal in stability axes, lateral in body axes.
 struct Set(Vec<(&'static str, f64)>);
 
 impl Set {
     fn new(lon: &LongitudinalDerivatives, lat: &LateralDerivatives) -> Set {
-        Set(lon_terms(lon).into_iter().chain(lat_terms(lat)).collect())
+        Set(lon.named().into_iter().chain(lat.named()).collect())
     }
     fn get(&self, name: &str) -> f64 {
         self.0

@@ -8,7 +8,7 @@ use mav_dynamics::environment::{
     Atmosphere, Calm, ConstantDensity, ConstantWind, DiscreteGust, Dryden, DrydenParameters, Isa,
     WindField,
 };
-use mav_dynamics::frames::{Body, Euler321, Ned, Rot, Vec3};
+use mav_dynamics::frames::{Body, Ned, Rot, Vec3};
 use mav_dynamics::integrate::{DormandPrinceOptions, dormand_prince};
 use mav_dynamics::simulation::{
     Channel, ControlAction, Interpolation, Propulsion, Schedule, SimOptions, StopReason, simulate,
@@ -939,21 +939,6 @@ fn bad_input_inertia_in_the_vehicle_description_is_an_error_with_the_values() {
 // ---------------------------------------------------------------------------------------------
 // Property tests.
 
-fn euler_strategy() -> impl Strategy<Value = Euler321> {
-    let near_lock = prop_oneof![
-        -1.5..1.5f64,
-        Just(core::f64::consts::FRAC_PI_2 - 1e-7),
-        Just(-core::f64::consts::FRAC_PI_2 + 1e-7),
-        Just(core::f64::consts::FRAC_PI_2),
-        Just(-core::f64::consts::FRAC_PI_2),
-    ];
-    (-3.1..3.1f64, near_lock, -3.1..3.1f64).prop_map(|(r, p, y)| Euler321 {
-        roll_rad: r,
-        pitch_rad: p,
-        yaw_rad: y,
-    })
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
@@ -973,7 +958,7 @@ proptest! {
     /// The derivative is finite for every finite state in the aerodynamic envelope.
     #[test]
     fn prop_derivative_finite_in_envelope(v in 8.0..25.0f64, a in 0.0..0.34f64, b in -0.17..0.17f64,
-                                     e in euler_strategy(), rates in prop::array::uniform3(-2.0..2.0f64),
+                                     e in mav_frames::strategies::euler321(), rates in prop::array::uniform3(-2.0..2.0f64),
                                      dht in -0.3..0.3f64, dvt in -0.3..0.3f64, ds in 0.0..0.17f64, t in 0.0..5.0f64) {
         let ac = thesis_aircraft();
         let s = State {

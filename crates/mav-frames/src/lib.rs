@@ -7,6 +7,8 @@ mod euler;
 mod frame;
 mod math;
 mod rot;
+#[cfg(feature = "proptest")]
+pub mod strategies;
 mod surfaces;
 mod vec3;
 

@@ -70,28 +70,13 @@ fn bad_input_dcm_to_quaternion_and_its_edge_cases() {
 // ---------------------------------------------------------------------------------------------
 // Property tests.
 
-fn euler_strategy() -> impl Strategy<Value = Euler321> {
-    let near_lock = prop_oneof![
-        -1.5..1.5f64,
-        Just(core::f64::consts::FRAC_PI_2 - 1e-7),
-        Just(-core::f64::consts::FRAC_PI_2 + 1e-7),
-        Just(core::f64::consts::FRAC_PI_2),
-        Just(-core::f64::consts::FRAC_PI_2),
-    ];
-    (-3.1..3.1f64, near_lock, -3.1..3.1f64).prop_map(|(r, p, y)| Euler321 {
-        roll_rad: r,
-        pitch_rad: p,
-        yaw_rad: y,
-    })
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// Euler -> quaternion -> DCM -> Euler gives the same rotation (at gimbal lock the angles
     /// are not unique, the rotation is), and the same angles away from it.
     #[test]
-    fn prop_euler_quaternion_dcm_round_trip(e in euler_strategy()) {
+    fn prop_euler_quaternion_dcm_round_trip(e in mav_frames::strategies::euler321()) {
         let q: Rot<Body, Ned> = Rot::from_euler(e);
         prop_assert!((q.dcm() - e.to_dcm()).norm() < 1e-12);
         let back = q.to_euler();

@@ -135,14 +135,6 @@ fn compare(ac: &Craft, p: &TrimPoint) -> (Lon, Lat, Linearization) {
     )
 }
 
-fn lon_terms(d: &LongitudinalDerivatives) -> [(&'static str, f64); 12] {
-    d.named()
-}
-
-fn lat_terms(d: &LateralDerivatives) -> [(&'static str, f64); 15] {
-    d.named()
-}
-
 /// Agreement of the numerical Jacobian (central differences, eps^(1/3) steps: about 1e-9
 /// absolute, 2e-10 relative measured at the thesis trim) and the formulas with the named
 /// terms: relative 1e-8 of the entry plus 1e-7 absolute (for the zero entries Y_p, Y_dS,
@@ -174,9 +166,9 @@ fn analytic_numerical_jacobian_equals_formulas_plus_named_terms_at_thesis_trim()
     let p = trimmed(&ac, 15.0, 0.0);
     let (lon, lat, _) = compare(&ac, &p);
     let (n, f, c) = (
-        lon_terms(&lon.numerical),
-        lon_terms(&lon.formula),
-        lon_terms(&lon.corrected),
+        lon.numerical.named(),
+        lon.formula.named(),
+        lon.corrected.named(),
     );
     println!(
         "{:<8} {:>12} {:>12} {:>10} {:>10}",
@@ -192,9 +184,9 @@ fn analytic_numerical_jacobian_equals_formulas_plus_named_terms_at_thesis_trim()
         );
     }
     let (ln, lf, lc) = (
-        lat_terms(&lat.numerical),
-        lat_terms(&lat.formula),
-        lat_terms(&lat.corrected),
+        lat.numerical.named(),
+        lat.formula.named(),
+        lat.corrected.named(),
     );
     for k in 0..15 {
         let (name, x) = ln[k];
@@ -471,8 +463,8 @@ proptest! {
         let ac = aircraft();
         let p = trimmed(&ac, v, climb);
         let (lon, lat, _) = compare(&ac, &p);
-        check_all(&lon_terms(&lon.numerical), &lon_terms(&lon.corrected)).map_err(TestCaseError::fail)?;
-        check_all(&lat_terms(&lat.numerical), &lat_terms(&lat.corrected)).map_err(TestCaseError::fail)?;
+        check_all(&lon.numerical.named(), &lon.corrected.named()).map_err(TestCaseError::fail)?;
+        check_all(&lat.numerical.named(), &lat.corrected.named()).map_err(TestCaseError::fail)?;
     }
 
     /// With a constant duct factor (every aerodynamic force then proportional to the density
@@ -501,7 +493,7 @@ proptest! {
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs() + 1e-7;
         for (a, (scale_f, scale_m)) in [(&dense, (k, k)), (&heavy, (1.0 / k, 1.0)), (&stiff, (1.0, 1.0 / k))] {
             let (lon1, lat1) = d(a);
-            for ((n, x), (_, y)) in lon_terms(&lon1).iter().zip(lon_terms(&lon0)).chain(lat_terms(&lat1).iter().zip(lat_terms(&lat0))) {
+            for ((n, x), (_, y)) in lon1.named().iter().zip(lon0.named()).chain(lat1.named().iter().zip(lat0.named())) {
                 let s = if force(n) { scale_f } else { scale_m };
                 prop_assert!(close(*x, y * s), "{n}: {x} vs {} (k = {k})", y * s);
             }
