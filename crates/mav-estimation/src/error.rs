@@ -95,4 +95,28 @@ pub enum EstimationError {
         /// Requested tolerance.
         tolerance: f64,
     },
+    /// A sensor asked to read faster than it is called: at most one reading per step.
+    #[error("{name} {rate_hz} Hz is faster than one reading per step of {step_s} s")]
+    RateAboveStepRate {
+        /// Which sensor's rate.
+        name: &'static str,
+        /// The requested rate, Hz.
+        rate_hz: f64,
+        /// The caller's step, s.
+        step_s: f64,
+    },
+    /// A sensor latency longer than its delay buffer holds at the sensor's rate.
+    #[error(
+        "{name} {latency_s} s is longer than the {max_s} s the delay buffer holds at {rate_hz} Hz"
+    )]
+    LatencyBeyondCapacity {
+        /// Which sensor's latency.
+        name: &'static str,
+        /// The requested latency, s.
+        latency_s: f64,
+        /// The longest latency the buffer holds at this rate, s.
+        max_s: f64,
+        /// The sensor's rate, Hz.
+        rate_hz: f64,
+    },
 }

@@ -10,6 +10,7 @@ mod math;
 pub mod noise;
 pub mod pitch;
 pub mod rng;
+pub mod sensors;
 pub mod tilt;
 
 pub use attitude::{AttitudeEstimator, AttitudeOptions, AttitudeUpdate};
@@ -20,6 +21,9 @@ pub use imu::{
 };
 pub use kalman::{CovarianceUpdate, KalmanFilter, KalmanOptions, LinearModel, UpdateReport};
 pub use pitch::{PitchEstimate, PitchFilter, PitchFilterConfig, PitchForm, SteadyState};
+pub use sensors::{
+    Barometer, BarometerModel, Gnss, GnssFix, GnssModel, Pitot, PitotModel, SENSOR_DELAY_CAPACITY,
+};
 
 /// Result alias used inside this crate (not public: the workspace has one public name per
 /// thing, and the public signatures spell `Result<T, EstimationError>` out).

@@ -35,6 +35,18 @@ mod imp {
     pub(crate) fn rem_euclid(x: f64, m: f64) -> f64 {
         x.rem_euclid(m)
     }
+    #[inline]
+    pub(crate) fn floor(x: f64) -> f64 {
+        x.floor()
+    }
+    #[inline]
+    pub(crate) fn ceil(x: f64) -> f64 {
+        x.ceil()
+    }
+    #[inline]
+    pub(crate) fn round(x: f64) -> f64 {
+        x.round()
+    }
 }
 
 #[cfg(not(feature = "std"))]
@@ -71,6 +83,19 @@ mod imp {
     pub(crate) fn rem_euclid(x: f64, m: f64) -> f64 {
         let r = libm::fmod(x, m);
         if r < 0.0 { r + m } else { r }
+    }
+    #[inline]
+    pub(crate) fn floor(x: f64) -> f64 {
+        libm::floor(x)
+    }
+    #[inline]
+    pub(crate) fn ceil(x: f64) -> f64 {
+        libm::ceil(x)
+    }
+    #[inline]
+    pub(crate) fn round(x: f64) -> f64 {
+        // half away from zero, as f64::round
+        libm::round(x)
     }
 }
 
