@@ -85,7 +85,8 @@ fn benches(c: &mut Criterion) {
             .then(ExitCondition::TurnedThrough { angle_rad: 1e9 }, 1),
         FlightMode::new(1u8, LEVEL),
     ];
-    let mut s = Scheduler::new(Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(), modes, 0).unwrap();
+    let mut s =
+        Scheduler::new(Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(), &modes, 0).unwrap();
     let mut k = 0u32;
     c.bench_function("scheduler_update_4_loops_2_exits", |b| {
         b.iter(|| {

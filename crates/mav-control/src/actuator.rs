@@ -17,6 +17,7 @@
 
 use crate::block::{Limits, Reset, SampleTime, Siso};
 use crate::error::{Result, finite, positive, time_constant};
+use crate::math::exp;
 
 /// Servo time constant used by the thesis, s (eq. 4.57; typical servos 0.05-0.25 s).
 pub const THESIS_SERVO_TIME_CONSTANT_S: f64 = 0.1;
@@ -108,7 +109,7 @@ impl Actuator {
             self.decay = if self.tau_s == 0.0 {
                 0.0
             } else {
-                (-dt_s / self.tau_s).exp()
+                exp(-dt_s / self.tau_s)
             };
         }
         self.decay
@@ -137,7 +138,7 @@ impl Siso for Actuator {
                     } else if self.tau_s == 0.0 {
                         v
                     } else {
-                        v - s * r * self.tau_s * (-(dt_s - t1) / self.tau_s).exp()
+                        v - s * r * self.tau_s * exp(-(dt_s - t1) / self.tau_s)
                     }
                 }
             }

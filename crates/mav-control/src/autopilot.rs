@@ -249,6 +249,17 @@ impl Autopilot {
         Ok(())
     }
 
+    /// Start every active loop again at the next [`update`](Self::update), as `transfer`
+    /// says (not only the newly active ones, as [`set_mode`](Self::set_mode) does): a flight
+    /// computer calls it when it takes the control back from a failsafe, whose commands the
+    /// loops never saw. With [`Transfer::Reset`] the loops start from zero state; the bumpless
+    /// transfers start from the autopilot's own last commands
+    /// ([`last_commands`](Self::last_commands)), not the failsafe's.
+    pub fn reengage(&mut self, transfer: Transfer) {
+        self.pending = self.active;
+        self.transfer = transfer;
+    }
+
     /// One control update: commands for `references` and `measurements`.
     pub fn update(
         &mut self,

@@ -145,7 +145,7 @@ impl<T: Reset + ?Sized> Reset for &mut T {
     }
 }
 
-/// An angle wrapped to `(-pi, pi]`.
+/// An angle wrapped to `(-pi, pi]` (NaN for a non-finite angle).
 ///
 /// ```
 /// use mav_control::wrap_angle;
@@ -156,7 +156,7 @@ impl<T: Reset + ?Sized> Reset for &mut T {
 #[must_use]
 pub fn wrap_angle(angle_rad: f64) -> f64 {
     use core::f64::consts::{PI, TAU};
-    let w = angle_rad.rem_euclid(TAU); // [0, 2 pi)
+    let w = crate::math::rem_euclid(angle_rad, TAU); // [0, 2 pi)
     if w > PI { w - TAU } else { w }
 }
 

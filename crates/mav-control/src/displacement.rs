@@ -11,6 +11,7 @@
 
 use crate::block::{Controller, Reset, SampleTime};
 use crate::error::{Result, finite, positive};
+use crate::math::{exp, exp_m1};
 
 /// The pole of the thesis's amplifier-servo block, rad/s (eq. 4.58: `s + 10`).
 pub const THESIS_SERVO_POLE_RAD_S: f64 = 10.0;
@@ -76,8 +77,8 @@ impl Controller for DisplacementAutopilot {
         let dt_s = dt.seconds();
         if self.cached_dt_s.to_bits() != dt_s.to_bits() {
             self.cached_dt_s = dt_s;
-            self.a = (-self.pole * dt_s).exp();
-            self.b = -(self.ka / self.pole) * (-self.pole * dt_s).exp_m1();
+            self.a = exp(-self.pole * dt_s);
+            self.b = -(self.ka / self.pole) * exp_m1(-self.pole * dt_s);
         }
         let out = -self.x;
         self.x = self.a * self.x + self.b * (reference - measurement);

@@ -78,6 +78,26 @@ pub enum ControlError {
     /// A schedule with no modes.
     #[error("a schedule needs at least one mode")]
     EmptySchedule,
+    /// A schedule with more modes than a scheduler holds
+    /// ([`MAX_MODES`](crate::scheduler::MAX_MODES)).
+    #[error("a schedule holds at most {max} modes, got {modes}")]
+    TooManyModes {
+        /// Modes given.
+        modes: usize,
+        /// The most a scheduler holds.
+        max: usize,
+    },
+    /// A mode given more exits than a mode holds
+    /// ([`MAX_EXITS`](crate::scheduler::MAX_EXITS)).
+    #[error("schedule mode {mode_index}: a mode holds at most {max} exits, got {exits}")]
+    TooManyExits {
+        /// Index of the offending mode.
+        mode_index: usize,
+        /// Exits given (`FlightMode::then` calls).
+        exits: usize,
+        /// The most a mode holds.
+        max: usize,
+    },
     /// A transition points at a mode that is not in the schedule, or a mode appears twice.
     #[error("schedule mode {mode_index}: {reason}")]
     BadSchedule {

@@ -32,6 +32,7 @@
 
 use crate::block::{Reset, SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite, positive};
+use crate::math::{atan, exp_m1, sin_cos};
 
 /// A straight track over the ground: a point and a course (north = 0, east = pi/2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,7 +54,7 @@ impl Track {
         finite("track east", east_m)?;
         finite("track course", course_rad)?;
         let course_rad = wrap_angle(course_rad);
-        let (sin, cos) = course_rad.sin_cos();
+        let (sin, cos) = sin_cos(course_rad);
         Ok(Self {
             north_m,
             east_m,
@@ -146,7 +147,7 @@ impl TrackGuidance {
     pub fn course_command(&self, track: &Track, north_m: f64, east_m: f64) -> f64 {
         let d = track.cross_track_m(north_m, east_m);
         let m = self.options.max_intercept_rad;
-        wrap_angle(track.course_rad - (d / self.options.lookahead_m).atan().clamp(-m, m))
+        wrap_angle(track.course_rad - atan(d / self.options.lookahead_m).clamp(-m, m))
     }
 }
 
@@ -202,7 +203,7 @@ impl CourseHold {
         if self.primed {
             if dt.seconds() != self.dt_s {
                 self.dt_s = dt.seconds();
-                self.gain = -(-self.dt_s / self.tau_s).exp_m1();
+                self.gain = -exp_m1(-self.dt_s / self.tau_s);
             }
             self.crab_rad = wrap_angle(self.crab_rad + self.gain * wrap_angle(c - self.crab_rad));
         } else {

@@ -1,4 +1,5 @@
 #![doc = include_str!("../README.md")]
+#![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 
 pub mod actuator;
@@ -7,6 +8,7 @@ pub mod block;
 pub mod displacement;
 pub mod error;
 pub mod guidance;
+mod math;
 pub mod pid;
 pub mod scheduler;
 pub mod thesis;

@@ -22,6 +22,7 @@
 
 use crate::block::{Controller, Limits, Reset, SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite, positive, time_constant};
+use crate::math::exp_m1;
 
 /// The three gains, in output units per unit of error (`delta = K (ref − y)`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -272,7 +273,7 @@ impl Controller for Pid {
                         }
                     }
                     AntiWindup::BackCalculation { .. } => {
-                        let beta = -(-dt / self.tt_s).exp_m1();
+                        let beta = -exp_m1(-dt / self.tt_s);
                         self.integrator += inc + beta * (u - v);
                     }
                 }

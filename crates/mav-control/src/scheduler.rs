@@ -10,12 +10,21 @@
 //!   3. optional outer loop (`update_with`): the caller may replace the references
 //!   4. autopilot update (trim + loop increments)
 //! ```
+//!
+//! Fixed capacity, no heap: a schedule holds at most [`MAX_MODES`] modes and a mode at most
+//! [`MAX_EXITS`] exits (a flight computer builds it once, on the stack or in a `static`).
 
 use crate::autopilot::{
     Autopilot, Controls, LoopSet, Measurements, References, Transfer, check_mode,
 };
 use crate::block::{SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite};
+
+/// The most modes a [`Scheduler`] holds.
+pub const MAX_MODES: usize = 16;
+
+/// The most exits a [`FlightMode`] holds.
+pub const MAX_EXITS: usize = 4;
 
 /// When to leave a mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,8 +108,9 @@ pub struct Transition<M> {
     pub next: M,
 }
 
-/// One flight mode: trim, loops, references, exits.
-#[derive(Debug, Clone, PartialEq)]
+/// One flight mode: trim, loops, references, exits (at most [`MAX_EXITS`], in a fixed array:
+/// the mode is `Copy` when `M` is).
+#[derive(Clone, Copy)]
 pub struct FlightMode<M> {
     /// The caller's name for the mode.
     pub id: M,
@@ -114,13 +124,20 @@ pub struct FlightMode<M> {
     pub altitude_rate_mps: Option<f64>,
     /// How loops switched on by entering this mode start.
     pub transfer: Transfer,
-    /// Exits, checked in order.
-    pub transitions: Vec<Transition<M>>,
+    /// The exits; entries from `exits_given` (capped at `MAX_EXITS`) on are unused fillers.
+    exits: [Transition<M>; MAX_EXITS],
+    /// Exits given to [`then`](Self::then), possibly more than `MAX_EXITS` (then the
+    /// scheduler rejects the mode).
+    exits_given: usize,
 }
 
-impl<M> FlightMode<M> {
+impl<M: Copy> FlightMode<M> {
     /// A mode with no loops, zero references, no ramp, bumpless transfer and no exits.
     pub fn new(id: M, trim: Controls) -> Self {
+        let unused = Transition {
+            condition: ExitCondition::TimeInMode { seconds: 0.0 },
+            next: id,
+        };
         Self {
             id,
             trim,
@@ -128,10 +145,13 @@ impl<M> FlightMode<M> {
             references: References::default(),
             altitude_rate_mps: None,
             transfer: Transfer::Bumpless,
-            transitions: Vec::new(),
+            exits: [unused; MAX_EXITS],
+            exits_given: 0,
         }
     }
+}
 
+impl<M> FlightMode<M> {
     /// Builder: active loops.
     #[must_use]
     pub fn with_loops(mut self, loops: LoopSet) -> Self {
@@ -160,11 +180,53 @@ impl<M> FlightMode<M> {
         self
     }
 
-    /// Builder: add an exit.
+    /// Builder: add an exit, checked after those added before. A mode holds [`MAX_EXITS`]
+    /// exits: beyond that the exit is not stored, and [`Scheduler::new`] rejects the mode
+    /// with [`ControlError::TooManyExits`] (the builder itself cannot fail).
     #[must_use]
     pub fn then(mut self, condition: ExitCondition, next: M) -> Self {
-        self.transitions.push(Transition { condition, next });
+        if let Some(slot) = self.exits.get_mut(self.exits_given) {
+            *slot = Transition { condition, next };
+        }
+        self.exits_given = self.exits_given.saturating_add(1);
         self
+    }
+
+    /// The exits, in the order they are checked.
+    #[must_use]
+    pub fn transitions(&self) -> &[Transition<M>] {
+        &self.exits[..self.exits_given.min(MAX_EXITS)]
+    }
+}
+
+impl<M: PartialEq> PartialEq for FlightMode<M> {
+    /// Field by field and exit by exit (the unused exit slots do not count).
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id
+            && self.trim == other.trim
+            && self.loops == other.loops
+            && self.references == other.references
+            && self.altitude_rate_mps == other.altitude_rate_mps
+            && self.transfer == other.transfer
+            && self.exits_given == other.exits_given
+            && self.transitions() == other.transitions()
+    }
+}
+
+impl<M: core::fmt::Debug> core::fmt::Debug for FlightMode<M> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let mut d = f.debug_struct("FlightMode");
+        d.field("id", &self.id)
+            .field("trim", &self.trim)
+            .field("loops", &self.loops)
+            .field("references", &self.references)
+            .field("altitude_rate_mps", &self.altitude_rate_mps)
+            .field("transfer", &self.transfer)
+            .field("transitions", &self.transitions());
+        if self.exits_given > MAX_EXITS {
+            d.field("exits_given", &self.exits_given);
+        }
+        d.finish()
     }
 }
 
@@ -181,11 +243,15 @@ pub struct Step<M> {
     pub commands: Controls,
 }
 
-/// The scheduler; see the [module docs](self).
-#[derive(Debug, Clone)]
+/// The scheduler; see the [module docs](self). Fixed size (no heap): up to [`MAX_MODES`]
+/// modes of up to [`MAX_EXITS`] exits each.
+#[derive(Clone)]
 pub struct Scheduler<M> {
-    modes: Vec<FlightMode<M>>,
-    exits: Vec<Vec<(ExitCondition, usize)>>,
+    /// The modes; entries from `n_modes` on are unused copies of the first.
+    modes: [FlightMode<M>; MAX_MODES],
+    n_modes: usize,
+    /// Index of the target mode of each exit (same layout as the modes' exits).
+    targets: [[usize; MAX_EXITS]; MAX_MODES],
     current: usize,
     autopilot: Autopilot,
     t_s: f64,
@@ -196,22 +262,47 @@ pub struct Scheduler<M> {
     started: bool,
 }
 
+impl<M: core::fmt::Debug> core::fmt::Debug for Scheduler<M> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Scheduler")
+            .field("modes", &&self.modes[..self.n_modes])
+            .field("current", &self.current)
+            .field("autopilot", &self.autopilot)
+            .field("t_s", &self.t_s)
+            .field("t_entry_s", &self.t_entry_s)
+            .field("entry_altitude_m", &self.entry_altitude_m)
+            .field("turned_rad", &self.turned_rad)
+            .field("last_heading_rad", &self.last_heading_rad)
+            .field("started", &self.started)
+            .finish()
+    }
+}
+
 impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
-    /// A scheduler over `modes` that starts in `initial`, driving `autopilot` (its loops,
-    /// gains and limits are kept; its trim and active loops are replaced by the mode's).
+    /// A scheduler over `modes` (copied in) that starts in `initial`, driving `autopilot`
+    /// (its loops, gains and limits are kept; its trim and active loops are replaced by the
+    /// mode's).
     ///
     /// # Errors
-    /// [`ControlError::EmptySchedule`]; [`ControlError::BadSchedule`] for a duplicate mode, a
+    /// [`ControlError::EmptySchedule`]; [`ControlError::TooManyModes`] for more than
+    /// [`MAX_MODES`] modes; [`ControlError::TooManyExits`] for a mode given more than
+    /// [`MAX_EXITS`] exits; [`ControlError::BadSchedule`] for a duplicate mode, a
     /// transition to an unknown mode, an unknown `initial` mode, or a ramp rate that is not
     /// finite and positive; [`ControlError::ConflictingLoops`] for a mode with altitude and
     /// pitch both on; [`ControlError::NonFinite`] for non-finite trims, references or
     /// thresholds.
-    pub fn new(mut autopilot: Autopilot, modes: Vec<FlightMode<M>>, initial: M) -> Result<Self> {
-        if modes.is_empty() {
+    pub fn new(mut autopilot: Autopilot, modes: &[FlightMode<M>], initial: M) -> Result<Self> {
+        let Some(&first) = modes.first() else {
             return Err(ControlError::EmptySchedule);
+        };
+        if modes.len() > MAX_MODES {
+            return Err(ControlError::TooManyModes {
+                modes: modes.len(),
+                max: MAX_MODES,
+            });
         }
         let index = |id: M| modes.iter().position(|m| m.id == id);
-        let mut exits = Vec::with_capacity(modes.len());
+        let mut targets = [[0; MAX_EXITS]; MAX_MODES];
         for (i, m) in modes.iter().enumerate() {
             if index(m.id) != Some(i) {
                 return Err(ControlError::BadSchedule {
@@ -238,16 +329,20 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
                     });
                 }
             }
-            let mut e = Vec::with_capacity(m.transitions.len());
-            for t in &m.transitions {
+            if m.exits_given > MAX_EXITS {
+                return Err(ControlError::TooManyExits {
+                    mode_index: i,
+                    exits: m.exits_given,
+                    max: MAX_EXITS,
+                });
+            }
+            for (t, target) in m.transitions().iter().zip(&mut targets[i]) {
                 t.condition.validate()?;
-                let j = index(t.next).ok_or(ControlError::BadSchedule {
+                *target = index(t.next).ok_or(ControlError::BadSchedule {
                     mode_index: i,
                     reason: "transition to a mode not in the schedule",
                 })?;
-                e.push((t.condition, j));
             }
-            exits.push(e);
         }
         let current = index(initial).ok_or(ControlError::BadSchedule {
             mode_index: 0,
@@ -255,9 +350,12 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         })?;
         let m = &modes[current];
         autopilot.set_mode(m.trim, m.loops, Transfer::Reset)?;
+        let mut stored = [first; MAX_MODES];
+        stored[..modes.len()].copy_from_slice(modes);
         Ok(Self {
-            modes,
-            exits,
+            modes: stored,
+            n_modes: modes.len(),
+            targets,
             current,
             autopilot,
             t_s: 0.0,
@@ -269,10 +367,22 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         })
     }
 
-    /// The current mode.
+    /// The current mode's id.
     #[must_use]
     pub fn mode(&self) -> M {
         self.modes[self.current].id
+    }
+
+    /// The current mode (its trim, loops, references and exits).
+    #[must_use]
+    pub fn current(&self) -> &FlightMode<M> {
+        &self.modes[self.current]
+    }
+
+    /// The modes of the schedule, in the order given to [`new`](Self::new).
+    #[must_use]
+    pub fn modes(&self) -> &[FlightMode<M>] {
+        &self.modes[..self.n_modes]
     }
 
     /// Time since the first update, s.
@@ -302,6 +412,18 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
     /// The autopilot, mutable (to retune loops between runs or mid-flight).
     pub fn autopilot_mut(&mut self) -> &mut Autopilot {
         &mut self.autopilot
+    }
+
+    /// Hands the control back to the current mode: its trim and loops are applied to the
+    /// autopilot again, and every loop of the mode starts at the next update as `transfer`
+    /// says ([`Autopilot::reengage`]). A flight computer calls it when it leaves a failsafe
+    /// (whose commands the loops never saw), usually with [`Transfer::Reset`]. The mode, its
+    /// time, turn and altitude ramp go on unchanged.
+    pub fn reengage(&mut self, transfer: Transfer) {
+        let m = &self.modes[self.current];
+        // Validated in `new`: cannot fail.
+        let _ = self.autopilot.set_mode(m.trim, m.loops, transfer);
+        self.autopilot.reengage(transfer);
     }
 
     fn enter(&mut self, index: usize, y: &Measurements) {
@@ -356,7 +478,13 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         }
         let mut switched = None;
         let from = self.current;
-        if let Some(&(_, to)) = self.exits[from].iter().find(|(c, _)| self.holds(c, y)) {
+        let exits = self.modes[from].transitions();
+        let next = exits
+            .iter()
+            .zip(self.targets[from])
+            .find(|(t, _)| self.holds(&t.condition, y))
+            .map(|(_, to)| to);
+        if let Some(to) = next {
             self.enter(to, y);
             let m = &self.modes[to];
             // Validated in `new`: cannot fail.

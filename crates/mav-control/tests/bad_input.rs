@@ -206,34 +206,34 @@ fn bad_input_schedules_are_rejected() {
         Err(ControlError::ConflictingLoops { mode_index: 0 })
     );
     assert_eq!(
-        Scheduler::<u8>::new(ap(), vec![], 0).unwrap_err(),
+        Scheduler::<u8>::new(ap(), &[], 0).unwrap_err(),
         ControlError::EmptySchedule
     );
     let m = |id: u8| FlightMode::new(id, Controls::default());
     assert!(matches!(
-        Scheduler::new(ap(), vec![m(0), m(0)], 0),
+        Scheduler::new(ap(), &[m(0), m(0)], 0),
         Err(ControlError::BadSchedule { mode_index: 1, .. })
     ));
     assert!(matches!(
         Scheduler::new(
             ap(),
-            vec![m(0).then(ExitCondition::TimeInMode { seconds: 1.0 }, 7)],
+            &[m(0).then(ExitCondition::TimeInMode { seconds: 1.0 }, 7)],
             0
         ),
         Err(ControlError::BadSchedule { mode_index: 0, .. })
     ));
     assert!(matches!(
-        Scheduler::new(ap(), vec![m(0)], 3),
+        Scheduler::new(ap(), &[m(0)], 3),
         Err(ControlError::BadSchedule { .. })
     ));
     assert_eq!(
-        Scheduler::new(ap(), vec![m(0), m(1).with_loops(both)], 0).unwrap_err(),
+        Scheduler::new(ap(), &[m(0), m(1).with_loops(both)], 0).unwrap_err(),
         ControlError::ConflictingLoops { mode_index: 1 }
     );
     assert!(matches!(
         Scheduler::new(
             ap(),
-            vec![m(0).then(
+            &[m(0).then(
                 ExitCondition::AltitudeAbove {
                     altitude_m: f64::NAN
                 },
@@ -247,7 +247,7 @@ fn bad_input_schedules_are_rejected() {
         })
     ));
     assert!(matches!(
-        Scheduler::new(ap(), vec![m(0).with_altitude_rate(-1.0)], 0),
+        Scheduler::new(ap(), &[m(0).with_altitude_rate(-1.0)], 0),
         Err(ControlError::BadSchedule { mode_index: 0, .. })
     ));
     let bad_trim = Controls {
@@ -255,12 +255,52 @@ fn bad_input_schedules_are_rejected() {
         ..Default::default()
     };
     assert!(matches!(
-        Scheduler::new(ap(), vec![FlightMode::new(0u8, bad_trim)], 0),
+        Scheduler::new(ap(), &[FlightMode::new(0u8, bad_trim)], 0),
         Err(ControlError::NonFinite {
             name: "trim thrust",
             ..
         })
     ));
+}
+
+/// Fixed capacity: more than `MAX_MODES` modes or `MAX_EXITS` exits in a mode are refused
+/// with the numbers (the `then` builder itself cannot fail); exactly the maximum is accepted.
+#[test]
+fn bad_input_schedules_over_capacity_are_rejected_with_the_numbers() {
+    use mav_control::scheduler::{MAX_EXITS, MAX_MODES};
+    let ap = || Autopilot::thesis(Controls::default(), LoopSet::NONE).unwrap();
+    let modes: Vec<_> = (0..=MAX_MODES as u8)
+        .map(|id| FlightMode::new(id, Controls::default()))
+        .collect();
+    assert_eq!(
+        Scheduler::new(ap(), &modes, 0).unwrap_err(),
+        ControlError::TooManyModes {
+            modes: MAX_MODES + 1,
+            max: MAX_MODES
+        }
+    );
+    assert!(Scheduler::new(ap(), &modes[..MAX_MODES], 0).is_ok());
+    let exit = ExitCondition::TimeInMode { seconds: 1.0 };
+    let full = (0..MAX_EXITS).fold(FlightMode::new(1u8, Controls::default()), |m, _| {
+        m.then(exit, 0)
+    });
+    let over = full.then(exit, 0).then(exit, 0);
+    assert_eq!(over.transitions().len(), MAX_EXITS);
+    let zero = FlightMode::new(0u8, Controls::default());
+    assert!(Scheduler::new(ap(), &[zero, full], 0).is_ok());
+    let e = Scheduler::new(ap(), &[zero, over], 0).unwrap_err();
+    assert_eq!(
+        e,
+        ControlError::TooManyExits {
+            mode_index: 1,
+            exits: MAX_EXITS + 2,
+            max: MAX_EXITS
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "schedule mode 1: a mode holds at most 4 exits, got 6"
+    );
 }
 
 #[test]

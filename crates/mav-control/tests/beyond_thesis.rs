@@ -58,8 +58,8 @@ fn analytic_update_with_overrides_the_reference() {
         ..LoopSet::NONE
     };
     let modes = vec![FlightMode::new(0u8, LEVEL).with_loops(hold)];
-    let mut a = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), modes.clone(), 0).unwrap();
-    let mut b = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), modes, 0).unwrap();
+    let mut a = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), &modes, 0).unwrap();
+    let mut b = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), &modes, 0).unwrap();
     let y = Measurements::default();
     let sa = a.update_with(dt(), &y, |m, r| {
         assert_eq!(m.id, 0);
@@ -75,7 +75,7 @@ fn analytic_update_with_overrides_the_reference() {
                 ..Default::default()
             }),
     ];
-    let mut c = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), modes, 0).unwrap();
+    let mut c = Scheduler::new(Autopilot::thesis(LEVEL, hold).unwrap(), &modes, 0).unwrap();
     let sc = c.update(dt(), &y);
     assert_eq!(sa.commands, sc.commands);
     assert_eq!(sa.references.heading_rad, 0.3);

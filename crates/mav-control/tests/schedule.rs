@@ -272,7 +272,7 @@ fn combined_profile() -> Vec<FlightMode<Phase>> {
 #[test]
 fn analytic_combined_profile_schedule_runs_through_every_mode() {
     let ap = Autopilot::thesis(CLIMB, LoopSet::NONE).unwrap();
-    let mut s = Scheduler::new(ap, combined_profile(), Phase::Climb).unwrap();
+    let mut s = Scheduler::new(ap, &combined_profile(), Phase::Climb).unwrap();
     // Scripted measurements: climb at 1 m/s from 100 m, then level; turn at 0.185 rad/s.
     let (mut h, mut psi) = (100.0, 0.0);
     let mut switches = Vec::new();
@@ -339,7 +339,8 @@ fn analytic_altitude_reference_ramps_at_the_mode_rate() {
             })
             .with_altitude_rate(1.0),
     ];
-    let mut s = Scheduler::new(Autopilot::thesis(CLIMB, LoopSet::NONE).unwrap(), modes, 0).unwrap();
+    let mut s =
+        Scheduler::new(Autopilot::thesis(CLIMB, LoopSet::NONE).unwrap(), &modes, 0).unwrap();
     let y = Measurements {
         altitude_m: 100.0,
         ..Default::default()
@@ -368,8 +369,12 @@ fn analytic_scheduler_heading_within_and_time_conditions() {
         FlightMode::new('b', LEVEL).then(ExitCondition::AtTime { t_s: 1.0 }, 'c'),
         FlightMode::new('c', LEVEL),
     ];
-    let mut s =
-        Scheduler::new(Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(), modes, 'a').unwrap();
+    let mut s = Scheduler::new(
+        Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(),
+        &modes,
+        'a',
+    )
+    .unwrap();
     // 3.15 rad is within 0.05 of -3.1 through the wrap (diff 2 pi - 6.25 = 0.0332).
     let y = Measurements {
         heading_rad: 3.15,
@@ -388,4 +393,113 @@ fn analytic_scheduler_heading_within_and_time_conditions() {
     // Open-loop modes give the trim exactly.
     assert_eq!(s.update(dt(), &y).commands, LEVEL);
     let _ = thesis::altitude_loop().update(dt(), 0.0, 0.0);
+}
+
+/// The current mode and its exits are readable; a mode is `Copy` (a flight computer keeps its
+/// schedule in a `static` array), and the scheduler takes the schedule as a slice.
+#[test]
+fn analytic_scheduler_current_mode_and_exits() {
+    fn copy<T: Copy>(t: T) -> T {
+        t
+    }
+    let exits = [
+        ExitCondition::TimeInMode { seconds: 1.0 },
+        ExitCondition::AltitudeAbove { altitude_m: 150.0 },
+        ExitCondition::TurnedThrough { angle_rad: 3.0 },
+        ExitCondition::AtTime { t_s: 9.0 },
+    ];
+    let a = exits
+        .iter()
+        .enumerate()
+        .fold(FlightMode::new(0u8, LEVEL), |m, (i, &c)| {
+            m.then(c, [1, 0, 1, 0][i])
+        });
+    let modes = [copy(a), FlightMode::new(1u8, CLIMB)];
+    assert_eq!(mav_control::scheduler::MAX_EXITS, 4);
+    let t = modes[0].transitions();
+    assert_eq!(t.len(), 4);
+    for (i, c) in exits.iter().enumerate() {
+        assert_eq!((t[i].condition, t[i].next), (*c, [1, 0, 1, 0][i]));
+    }
+    assert!(modes[1].transitions().is_empty());
+    let mut s =
+        Scheduler::new(Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(), &modes, 0).unwrap();
+    assert_eq!(s.current(), &modes[0]);
+    assert_eq!(s.modes(), &modes);
+    let y = Measurements::default();
+    for _ in 0..101 {
+        s.update(dt(), &y);
+    }
+    // TimeInMode 1 s, checked first: at the update at t = 1.00 s (the 101st).
+    assert_eq!(s.mode(), 1);
+    assert_eq!(s.current(), &modes[1]);
+    assert_eq!(s.current().trim, CLIMB);
+}
+
+/// `reengage(Transfer::Reset)` after a failsafe: the mode's trim and loops are back on the
+/// autopilot and every loop restarts from zero state, so the next commands are those of a
+/// fresh autopilot on the mode's trim and loops, bit for bit. With `Transfer::Bumpless` the
+/// integrating loops continue from the autopilot's last commands instead.
+#[test]
+fn analytic_scheduler_reengage_restarts_every_loop() {
+    let loops = LoopSet {
+        altitude: true,
+        heading: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let refs = References {
+        altitude_m: 120.0,
+        heading_rad: 0.3,
+        ..Default::default()
+    };
+    let modes = [FlightMode::new(0u8, LEVEL)
+        .with_loops(loops)
+        .with_references(refs)];
+    let y = |k: usize| Measurements {
+        altitude_m: 100.0 + 0.01 * k as f64,
+        heading_rad: 0.1,
+        bank_rad: 0.02,
+        ..Default::default()
+    };
+    let cases = [Transfer::Reset, Transfer::Bumpless]
+        .into_iter()
+        .flat_map(|t| [(t, false), (t, true)]);
+    for (transfer, touched) in cases {
+        let mut s =
+            Scheduler::new(Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap(), &modes, 0).unwrap();
+        for k in 0..300 {
+            s.update(dt(), &y(k));
+        }
+        let last = s.autopilot().last_commands();
+        // A failsafe took over: it commanded the servos itself (the loops stayed on, their
+        // state that of 300 samples ago) or, `touched`, it also switched the loops off and
+        // put the autopilot on another trim.
+        if touched {
+            s.autopilot_mut()
+                .set_mode(CLIMB, LoopSet::NONE, Transfer::Reset)
+                .unwrap();
+        }
+        s.reengage(transfer);
+        assert_eq!(s.autopilot().trim(), LEVEL);
+        assert_eq!(s.autopilot().active(), loops);
+        let c = s.update(dt(), &y(300)).commands;
+        match transfer {
+            Transfer::Reset => {
+                let mut fresh = Autopilot::thesis(LEVEL, loops).unwrap();
+                assert_eq!(c, fresh.update(dt(), &refs, &y(300)));
+            }
+            _ => {
+                // Heading and bank integrate: bumpless from the last commands; the altitude
+                // PD starts from zero state (Transfer::Bumpless).
+                let (cs, ls) = (c.surfaces, last.surfaces);
+                assert_abs_diff_eq!(cs.delta_vt_rad, ls.delta_vt_rad, epsilon = 1e-15);
+                assert_abs_diff_eq!(cs.delta_s_rad, ls.delta_s_rad, epsilon = 1e-15);
+                let pd = -0.004 * (120.0 - 103.0); // Table 4.7 kp; D = 0 on a first sample
+                assert_abs_diff_eq!(cs.delta_ht_rad, -0.052 + pd, epsilon = 1e-12);
+            }
+        }
+        // The mode's own clock was not reset.
+        assert_abs_diff_eq!(s.time_in_mode_s(), 3.01, epsilon = 1e-9);
+    }
 }

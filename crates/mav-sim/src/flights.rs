@@ -355,7 +355,7 @@ pub fn fly_with<
         .map(|m| m.trim)
         .unwrap_or_default();
     let autopilot = Autopilot::thesis(first_trim, LoopSet::NONE)?;
-    let mut scheduler = Scheduler::new(autopilot, modes, first)?;
+    let mut scheduler = Scheduler::new(autopilot, &modes, first)?;
     scheduler
         .autopilot_mut()
         .set_thrust_to_stator(laws.thrust_to_stator_rad_per_n)?;
