@@ -14,6 +14,9 @@
 //! ```
 //! Because the command is clamped and the solution between samples is a convex combination of
 //! the position and the clamped command, the position never leaves `[lo, hi]` once inside.
+//!
+//! A non-finite command holds the position over its sample (the state is unchanged); so does a
+//! finite one whose new position would not be finite. The position is therefore always finite.
 
 use crate::block::{Limits, Reset, SampleTime, Siso};
 use crate::error::{Result, finite, positive, time_constant};
@@ -118,12 +121,19 @@ impl Actuator {
 
 impl Siso for Actuator {
     /// Hold `command` over one sample; returns the position at the end of the sample.
+    ///
+    /// A non-finite command (NaN or infinite, with or without position limits: an infinite
+    /// command is not read as full deflection) holds the position over the sample and changes
+    /// no state; the next finite command continues from there.
     fn step(&mut self, dt: SampleTime, command: f64) -> f64 {
+        if !command.is_finite() {
+            return self.position;
+        }
         let dt_s = dt.seconds();
         let v = self.limits.map_or(command, |l| l.clamp(command));
         let decay = self.decay(dt_s);
         let x = self.position;
-        self.position = match self.rate {
+        let next = match self.rate {
             None => v + decay * (x - v),
             Some(r) => {
                 let gap = v - x;
@@ -143,6 +153,10 @@ impl Siso for Actuator {
                 }
             }
         };
+        // A finite command far out of an unlimited servo's range can still overflow.
+        if next.is_finite() {
+            self.position = next;
+        }
         self.position
     }
 }

@@ -15,6 +15,10 @@
 //! Every channel is clamped into its total limits; the loop's own output limits are those
 //! limits shifted by the trim, so the anti-windup acts on the real saturation. An inactive
 //! loop contributes 0 (the channel sits at trim).
+//!
+//! A non-finite measurement or reference of an active loop (a failed sensor) holds that
+//! channel's last command for the sample; the other channels run on. The commands are
+//! always finite.
 
 use mav_frames::Surfaces;
 
@@ -261,6 +265,11 @@ impl Autopilot {
     }
 
     /// One control update: commands for `references` and `measurements`.
+    ///
+    /// A non-finite measurement or reference of an active loop holds that channel's last
+    /// command (the loop's state is not touched, and a loop waiting to be engaged after a
+    /// mode switch waits for its first finite sample); the other channels run as usual. The
+    /// returned commands are always finite and within the channel limits.
     pub fn update(
         &mut self,
         dt: SampleTime,
@@ -271,12 +280,13 @@ impl Autopilot {
         let ts = t.surfaces;
         let ls = last.surfaces;
         let transfer = self.transfer;
-        let p = self.pending;
+        let mut p = self.pending;
         let l = &mut self.loops;
+        // `None`: the channel holds its last command.
         let ht = if self.active.altitude {
             run(
                 &mut l.altitude,
-                p.altitude,
+                &mut p.altitude,
                 transfer,
                 dt,
                 r.altitude_m,
@@ -286,7 +296,7 @@ impl Autopilot {
         } else if self.active.pitch {
             run(
                 &mut l.pitch,
-                p.pitch,
+                &mut p.pitch,
                 transfer,
                 dt,
                 r.pitch_rad,
@@ -294,12 +304,12 @@ impl Autopilot {
                 ls.delta_ht_rad - ts.delta_ht_rad,
             )
         } else {
-            0.0
+            Some(0.0)
         };
         let vt = if self.active.heading {
             run(
                 &mut l.heading,
-                p.heading,
+                &mut p.heading,
                 transfer,
                 dt,
                 r.heading_rad,
@@ -307,12 +317,12 @@ impl Autopilot {
                 ls.delta_vt_rad - ts.delta_vt_rad,
             )
         } else {
-            0.0
+            Some(0.0)
         };
         let st = if self.active.bank {
             run(
                 &mut l.bank,
-                p.bank,
+                &mut p.bank,
                 transfer,
                 dt,
                 r.bank_rad,
@@ -322,12 +332,12 @@ impl Autopilot {
                     - self.thrust_to_stator_rad_per_n * (last.thrust_n - t.thrust_n),
             )
         } else {
-            0.0
+            Some(0.0)
         };
         let th = if self.active.airspeed {
             run(
                 &mut l.airspeed,
-                p.airspeed,
+                &mut p.airspeed,
                 transfer,
                 dt,
                 r.airspeed_mps,
@@ -335,18 +345,37 @@ impl Autopilot {
                 last.thrust_n - t.thrust_n,
             )
         } else {
-            0.0
+            Some(0.0)
         };
-        self.pending = LoopSet::NONE;
+        self.pending = p;
         let lim = self.limits;
-        let thrust_n = lim.thrust.clamp(t.thrust_n + th);
+        // A channel command that is held, or (for absurd trims and gains) not finite: the last.
+        let channel = |total: Option<f64>, limits: Limits, last: f64| {
+            total
+                .map(|c| limits.clamp(c))
+                .filter(|c| c.is_finite())
+                .unwrap_or(last)
+        };
+        let thrust_n = channel(th.map(|u| t.thrust_n + u), lim.thrust, last.thrust_n);
         let cross = self.thrust_to_stator_rad_per_n * (thrust_n - t.thrust_n);
         self.last = Controls {
             thrust_n,
             surfaces: Surfaces {
-                delta_ht_rad: lim.delta_ht.clamp(ts.delta_ht_rad + ht),
-                delta_vt_rad: lim.delta_vt.clamp(ts.delta_vt_rad + vt),
-                delta_s_rad: lim.delta_s.clamp(ts.delta_s_rad + st + cross),
+                delta_ht_rad: channel(
+                    ht.map(|u| ts.delta_ht_rad + u),
+                    lim.delta_ht,
+                    ls.delta_ht_rad,
+                ),
+                delta_vt_rad: channel(
+                    vt.map(|u| ts.delta_vt_rad + u),
+                    lim.delta_vt,
+                    ls.delta_vt_rad,
+                ),
+                delta_s_rad: channel(
+                    st.map(|u| ts.delta_s_rad + u + cross),
+                    lim.delta_s,
+                    ls.delta_s_rad,
+                ),
             },
         };
         self.last
@@ -433,23 +462,29 @@ impl Reset for Autopilot {
     }
 }
 
+/// One loop's increment, `None` (hold the channel) for a non-finite reference or measurement;
+/// a loop waiting to be engaged (`*newly`) is engaged on its first finite sample.
 fn run(
     pid: &mut Pid,
-    newly: bool,
+    newly: &mut bool,
     transfer: Transfer,
     dt: SampleTime,
     r: f64,
     y: f64,
     previous: f64,
-) -> f64 {
-    if newly {
+) -> Option<f64> {
+    if !(r.is_finite() && y.is_finite()) {
+        return None;
+    }
+    if *newly {
         match transfer {
             Transfer::Bumpless if pid.gains().ki != 0.0 => pid.engage(r, y, previous),
             Transfer::BumplessAll => pid.engage(r, y, previous),
             _ => pid.reset(),
         }
+        *newly = false;
     }
-    pid.update(dt, r, y)
+    Some(pid.update(dt, r, y))
 }
 
 pub(crate) fn check_mode(trim: &Controls, active: &LoopSet, mode_index: usize) -> Result<()> {

@@ -7,6 +7,10 @@
 //! Both advance their state by one sample of length `dt`, held constant over the sample
 //! (zero-order hold). The rate is fixed in practice; a block caches whatever it derives from
 //! `dt` and recomputes it only when `dt` changes.
+//!
+//! The blocks of this crate skip a sample with a non-finite input (a failed sensor's NaN or
+//! infinity): their state stays as it was and they hold their output (each type's docs say
+//! exactly how), so no state ever becomes non-finite.
 
 use crate::error::{ControlError, Result, finite};
 

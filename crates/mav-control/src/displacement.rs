@@ -8,6 +8,9 @@
 //! ```
 //! The block is strictly proper: `delta_k` depends on errors up to `k − 1`. Its DC gain is
 //! `−K_a/p`, so Table 4.7's unity-DC-servo gain is `K = −K_a/10` (docs/model.md#control).
+//!
+//! A sample with a non-finite reference or measurement is skipped: the state is not advanced
+//! and the output (which does not depend on that sample) is held.
 
 use crate::block::{Controller, Reset, SampleTime};
 use crate::error::{Result, finite, positive};
@@ -66,22 +69,33 @@ impl DisplacementAutopilot {
         -self.ka / self.pole
     }
 
-    /// Bumpless start: the next output is `current_output`.
+    /// Bumpless start: the next output is `current_output` (a non-finite one changes nothing).
     pub fn engage(&mut self, current_output: f64) {
-        self.x = -current_output;
+        if current_output.is_finite() {
+            self.x = -current_output;
+        }
     }
 }
 
 impl Controller for DisplacementAutopilot {
+    /// One update: returns `delta_k = −x_k`, then advances `x`. With a non-finite `reference`
+    /// or `measurement` (or a state that would not be finite) the sample is skipped: the output
+    /// is the same `−x_k` and `x` is not advanced, so the next update returns it again.
     fn update(&mut self, dt: SampleTime, reference: f64, measurement: f64) -> f64 {
+        let out = -self.x;
+        if !(reference.is_finite() && measurement.is_finite()) {
+            return out;
+        }
         let dt_s = dt.seconds();
         if self.cached_dt_s.to_bits() != dt_s.to_bits() {
             self.cached_dt_s = dt_s;
             self.a = exp(-self.pole * dt_s);
             self.b = -(self.ka / self.pole) * exp_m1(-self.pole * dt_s);
         }
-        let out = -self.x;
-        self.x = self.a * self.x + self.b * (reference - measurement);
+        let x = self.a * self.x + self.b * (reference - measurement);
+        if x.is_finite() {
+            self.x = x;
+        }
         out
     }
 }

@@ -142,10 +142,14 @@ impl TrackGuidance {
 
     /// The course command, rad in `(−pi, pi]`, at ground position (`north_m`, `east_m`).
     /// Feed it to the heading loop as the reference, with the course over ground as the
-    /// measurement.
+    /// measurement. At a non-finite position (or one so far off that the cross-track
+    /// distance is not finite) it is the track's own course, with no intercept correction.
     #[must_use]
     pub fn course_command(&self, track: &Track, north_m: f64, east_m: f64) -> f64 {
         let d = track.cross_track_m(north_m, east_m);
+        if !d.is_finite() {
+            return track.course_rad;
+        }
         let m = self.options.max_intercept_rad;
         wrap_angle(track.course_rad - atan(d / self.options.lookahead_m).clamp(-m, m))
     }
@@ -159,6 +163,7 @@ pub struct CourseHold {
     gain: f64,
     crab_rad: f64,
     primed: bool,
+    last_reference_rad: f64,
 }
 
 impl CourseHold {
@@ -171,10 +176,7 @@ impl CourseHold {
         positive("crab filter time constant", crab_filter_s)?;
         Ok(Self {
             tau_s: crab_filter_s,
-            dt_s: f64::NAN,
-            gain: 0.0,
-            crab_rad: 0.0,
-            primed: false,
+            ..Self::default()
         })
     }
 
@@ -190,8 +192,19 @@ impl CourseHold {
         self.tau_s
     }
 
+    /// The heading reference of the last update that was not skipped, rad (0 before the
+    /// first): what an update with non-finite input returns.
+    #[must_use]
+    pub fn last_reference_rad(&self) -> f64 {
+        self.last_reference_rad
+    }
+
     /// One update: the heading reference, rad in `(−pi, pi]`, that makes the course over
     /// ground `course_rad` follow `course_command_rad`, given the heading `heading_rad`.
+    ///
+    /// A non-finite command, heading or course skips the sample: nothing changes and the
+    /// last reference is returned ([`last_reference_rad`](Self::last_reference_rad), held);
+    /// the next finite sample continues as if the bad one had never come.
     pub fn heading_reference(
         &mut self,
         dt: SampleTime,
@@ -199,6 +212,9 @@ impl CourseHold {
         heading_rad: f64,
         course_rad: f64,
     ) -> f64 {
+        if !(course_command_rad.is_finite() && heading_rad.is_finite() && course_rad.is_finite()) {
+            return self.last_reference_rad;
+        }
         let c = wrap_angle(heading_rad - course_rad);
         if self.primed {
             if dt.seconds() != self.dt_s {
@@ -210,7 +226,8 @@ impl CourseHold {
             self.crab_rad = c;
             self.primed = true;
         }
-        wrap_angle(course_command_rad + self.crab_rad)
+        self.last_reference_rad = wrap_angle(course_command_rad + self.crab_rad);
+        self.last_reference_rad
     }
 }
 
@@ -223,6 +240,7 @@ impl Default for CourseHold {
             gain: 0.0,
             crab_rad: 0.0,
             primed: false,
+            last_reference_rad: 0.0,
         }
     }
 }
@@ -231,6 +249,7 @@ impl Reset for CourseHold {
     fn reset(&mut self) {
         self.crab_rad = 0.0;
         self.primed = false;
+        self.last_reference_rad = 0.0;
     }
 }
 
@@ -308,7 +327,14 @@ impl LateralGuidance {
     /// One control step: replaces `*heading_reference_rad` (the mode's heading, read as the
     /// course of the leg) by the heading the loop should hold, when `heading_loop_on`.
     /// Returns the distance right of the leg's track, m (`None` without a track: the
-    /// heading loop is off, or the position is not finite).
+    /// heading loop is off, or the position or the reference is not finite).
+    ///
+    /// Non-finite inputs change no state: a non-finite position keeps the leg's track (a new
+    /// leg's track starts at the first finite position) and the track law then commands the
+    /// track's course; a non-finite heading or course leaves the crab filter alone and the
+    /// course and track laws hold their last heading reference ([`CourseHold`]); so does a
+    /// non-finite course reference, which also keeps the track (the heading law leaves the
+    /// reference as it is, and the autopilot's heading channel holds its command).
     pub fn update(
         &mut self,
         dt: SampleTime,
@@ -321,12 +347,19 @@ impl LateralGuidance {
             return None;
         }
         let course_ref = *heading_reference_rad;
-        let keep = matches!(self.track,
-            Some(t) if wrap_angle(t.course_rad() - course_ref).abs() < 1e-9);
-        if !keep {
-            self.track = Track::new(y.north_m, y.east_m, course_ref).ok();
+        let leg_known = course_ref.is_finite();
+        if leg_known {
+            let keep = matches!(self.track,
+                Some(t) if wrap_angle(t.course_rad() - course_ref).abs() < 1e-9);
+            if !keep {
+                self.track = Track::new(y.north_m, y.east_m, course_ref).ok();
+            }
         }
-        let cross_track_m = self.track.map(|t| t.cross_track_m(y.north_m, y.east_m));
+        let cross_track_m = self
+            .track
+            .filter(|_| leg_known)
+            .map(|t| t.cross_track_m(y.north_m, y.east_m))
+            .filter(|d| d.is_finite());
         match &mut self.lateral {
             Lateral::Heading => {}
             Lateral::Course(hold) => {
@@ -335,8 +368,8 @@ impl LateralGuidance {
             }
             Lateral::Track(guide, hold) => {
                 let chi = match self.track {
-                    Some(t) => guide.course_command(&t, y.north_m, y.east_m),
-                    None => course_ref,
+                    Some(t) if leg_known => guide.course_command(&t, y.north_m, y.east_m),
+                    _ => course_ref,
                 };
                 *heading_reference_rad =
                     hold.heading_reference(dt, chi, y.heading_rad, y.course_rad);

@@ -19,6 +19,13 @@
 //! In [`ErrorKind::Angle`] mode the error and the measurement increments are wrapped to
 //! `(−pi, pi]` (heading loops), so crossing ±pi gives neither an error jump nor a derivative
 //! spike.
+//!
+//! Non-finite input (a failed sensor's NaN or infinity) never reaches the state: an update
+//! with a non-finite reference or measurement, or one whose new state or output would not be
+//! finite, changes nothing and returns the last output (held). The following samples continue
+//! as if the bad one had never come, bit for bit. [`Pid::engage`] with a non-finite argument
+//! changes nothing either. Gains, filter constants and limits are validated finite when set,
+//! so the state stays finite whatever the inputs.
 
 use crate::block::{Controller, Limits, Reset, SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite, positive, time_constant};
@@ -134,7 +141,8 @@ impl Pid {
                             kd: gains.kd,
                         });
                     }
-                    td / n
+                    // finite: a tiny N could still overflow T_d / N
+                    finite("derivative filter time constant", td / n)?
                 }
             }
         };
@@ -187,7 +195,8 @@ impl Pid {
         self.derivative
     }
 
-    /// The (limited) output of the last update.
+    /// The (limited) output of the last update that was not skipped (0 before the first):
+    /// what an update with non-finite input returns.
     #[must_use]
     pub fn last_output(&self) -> f64 {
         self.last_output
@@ -227,13 +236,23 @@ impl Pid {
     /// integrator takes `current_output − kp e`. With `ki = 0` that integrator value is a
     /// constant bias (a "manual reset"), so a PD engaged away from its reference keeps an
     /// offset; call [`Reset::reset`] instead if that is not wanted.
+    ///
+    /// A non-finite argument (or an integrator value that would not be finite) changes
+    /// nothing.
     pub fn engage(&mut self, reference: f64, measurement: f64, current_output: f64) {
+        if !(reference.is_finite() && measurement.is_finite() && current_output.is_finite()) {
+            return;
+        }
         let u = self
             .options
             .output_limits
             .map_or(current_output, |l| l.clamp(current_output));
         let e = self.error(reference, measurement);
-        self.integrator = u - self.gains.kp * e;
+        let integrator = u - self.gains.kp * e;
+        if !integrator.is_finite() {
+            return;
+        }
+        self.integrator = integrator;
         self.derivative = 0.0;
         self.y_prev = measurement;
         self.primed = true;
@@ -242,45 +261,61 @@ impl Pid {
 }
 
 impl Controller for Pid {
+    /// One update; see the [module docs](self). A non-finite `reference` or `measurement`
+    /// (or a finite pair whose update would not be finite: an error that overflows) changes
+    /// no state and returns [`last_output`](Pid::last_output), held; the next finite sample
+    /// continues as if the bad one had never come.
     fn update(&mut self, dt: SampleTime, reference: f64, measurement: f64) -> f64 {
+        if !(reference.is_finite() && measurement.is_finite()) {
+            return self.last_output;
+        }
         let dt = dt.seconds();
         let PidGains { kp, ki, kd } = self.gains;
         let e = self.error(reference, measurement);
-        if !self.primed {
-            self.y_prev = measurement;
-            self.primed = true;
-        }
-        let dy = match self.options.error_kind {
-            ErrorKind::Linear => measurement - self.y_prev,
-            ErrorKind::Angle => wrap_angle(measurement - self.y_prev),
+        let y_prev = if self.primed {
+            self.y_prev
+        } else {
+            measurement
         };
-        self.derivative = (self.tf_s * self.derivative - kd * dy) / (self.tf_s + dt);
-        let v = kp * e + self.integrator + self.derivative;
+        let dy = match self.options.error_kind {
+            ErrorKind::Linear => measurement - y_prev,
+            ErrorKind::Angle => wrap_angle(measurement - y_prev),
+        };
+        let derivative = (self.tf_s * self.derivative - kd * dy) / (self.tf_s + dt);
+        let v = kp * e + self.integrator + derivative;
         let inc = ki * dt * e;
+        let mut integrator = self.integrator;
         let u = match self.options.output_limits {
             None => {
-                self.integrator += inc;
+                integrator += inc;
                 v
             }
             Some(lim) => {
                 let u = lim.clamp(v);
                 match self.options.anti_windup {
-                    AntiWindup::None => self.integrator += inc,
+                    AntiWindup::None => integrator += inc,
                     AntiWindup::Clamping => {
                         let pushes_out = (v > lim.hi() && inc > 0.0) || (v < lim.lo() && inc < 0.0);
                         if !pushes_out {
-                            self.integrator += inc;
+                            integrator += inc;
                         }
                     }
                     AntiWindup::BackCalculation { .. } => {
                         let beta = -exp_m1(-dt / self.tt_s);
-                        self.integrator += inc + beta * (u - v);
+                        integrator += inc + beta * (u - v);
                     }
                 }
                 u
             }
         };
+        // Commit all or nothing: no state ever becomes non-finite.
+        if !(u.is_finite() && integrator.is_finite() && derivative.is_finite()) {
+            return self.last_output;
+        }
+        self.integrator = integrator;
+        self.derivative = derivative;
         self.y_prev = measurement;
+        self.primed = true;
         self.last_output = u;
         u
     }

@@ -13,6 +13,17 @@
 //!
 //! Fixed capacity, no heap: a schedule holds at most [`MAX_MODES`] modes and a mode at most
 //! [`MAX_EXITS`] exits (a flight computer builds it once, on the stack or in a `static`).
+//!
+//! Non-finite measurements (a failed sensor) corrupt nothing:
+//! * an exit on the altitude or the heading does not hold on a non-finite value of it;
+//! * a non-finite heading adds no turn in that update (the next finite heading adds the whole
+//!   change since the last finite one, so [`ExitCondition::TurnedThrough`] still counts the
+//!   turn, if it is below half a circle between finite samples);
+//! * a mode entered on a non-finite altitude ramps its altitude reference from the last finite
+//!   altitude measured (with none yet, from the first finite one; until then the reference
+//!   is the mode's altitude, and the altitude loop holds its command);
+//! * the autopilot holds the command of a channel whose measurement or reference is not
+//!   finite ([`Autopilot::update`]).
 
 use crate::autopilot::{
     Autopilot, Controls, LoopSet, Measurements, References, Transfer, check_mode,
@@ -256,9 +267,13 @@ pub struct Scheduler<M> {
     autopilot: Autopilot,
     t_s: f64,
     t_entry_s: f64,
-    entry_altitude_m: f64,
+    /// Start of the current mode's altitude ramp (`None`: no finite altitude measured yet).
+    entry_altitude_m: Option<f64>,
+    /// The last finite altitude measured.
+    last_altitude_m: Option<f64>,
     turned_rad: f64,
-    last_heading_rad: f64,
+    /// The last finite heading measured (the origin of the next turn increment).
+    last_heading_rad: Option<f64>,
     started: bool,
 }
 
@@ -271,6 +286,7 @@ impl<M: core::fmt::Debug> core::fmt::Debug for Scheduler<M> {
             .field("t_s", &self.t_s)
             .field("t_entry_s", &self.t_entry_s)
             .field("entry_altitude_m", &self.entry_altitude_m)
+            .field("last_altitude_m", &self.last_altitude_m)
             .field("turned_rad", &self.turned_rad)
             .field("last_heading_rad", &self.last_heading_rad)
             .field("started", &self.started)
@@ -360,9 +376,10 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
             autopilot,
             t_s: 0.0,
             t_entry_s: 0.0,
-            entry_altitude_m: 0.0,
+            entry_altitude_m: None,
+            last_altitude_m: None,
             turned_rad: 0.0,
-            last_heading_rad: 0.0,
+            last_heading_rad: None,
             started: false,
         })
     }
@@ -426,28 +443,30 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         self.autopilot.reengage(transfer);
     }
 
-    fn enter(&mut self, index: usize, y: &Measurements) {
+    /// Enter mode `index` (the measurements of this update already observed).
+    fn enter(&mut self, index: usize) {
         self.current = index;
         self.t_entry_s = self.t_s;
-        self.entry_altitude_m = y.altitude_m;
+        self.entry_altitude_m = self.last_altitude_m;
         self.turned_rad = 0.0;
-        self.last_heading_rad = y.heading_rad;
     }
 
     fn holds(&self, c: &ExitCondition, y: &Measurements) -> bool {
+        let h = y.altitude_m;
+        let psi = y.heading_rad;
         match *c {
             ExitCondition::TimeInMode { seconds } => self.time_in_mode_s() >= seconds,
             ExitCondition::AtTime { t_s } => self.t_s >= t_s,
-            ExitCondition::AltitudeAbove { altitude_m } => y.altitude_m >= altitude_m,
-            ExitCondition::AltitudeBelow { altitude_m } => y.altitude_m <= altitude_m,
+            ExitCondition::AltitudeAbove { altitude_m } => h.is_finite() && h >= altitude_m,
+            ExitCondition::AltitudeBelow { altitude_m } => h.is_finite() && h <= altitude_m,
             ExitCondition::AltitudeWithin {
                 altitude_m,
                 tolerance_m,
-            } => (y.altitude_m - altitude_m).abs() <= tolerance_m,
+            } => h.is_finite() && (h - altitude_m).abs() <= tolerance_m,
             ExitCondition::HeadingWithin {
                 heading_rad,
                 tolerance_rad,
-            } => wrap_angle(y.heading_rad - heading_rad).abs() <= tolerance_rad,
+            } => psi.is_finite() && wrap_angle(psi - heading_rad).abs() <= tolerance_rad,
             ExitCondition::TurnedThrough { angle_rad } => self.turned_rad.abs() >= angle_rad,
         }
     }
@@ -469,12 +488,27 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         guide: F,
     ) -> Step<M> {
         let y = measurements;
+        if y.altitude_m.is_finite() {
+            self.last_altitude_m = Some(y.altitude_m);
+        }
+        let heading = Some(y.heading_rad).filter(|h| h.is_finite());
         if !self.started {
             self.started = true;
-            self.enter(self.current, y);
-        } else {
-            self.turned_rad += wrap_angle(y.heading_rad - self.last_heading_rad);
-            self.last_heading_rad = y.heading_rad;
+            self.enter(self.current);
+        } else if let (Some(h), Some(h0)) = (heading, self.last_heading_rad) {
+            let mut d = wrap_angle(h - h0);
+            if !d.is_finite() {
+                // h - h0 overflowed (headings near ±f64::MAX): wrap each first.
+                d = wrap_angle(wrap_angle(h) - wrap_angle(h0));
+            }
+            self.turned_rad += d;
+        }
+        if heading.is_some() {
+            self.last_heading_rad = heading;
+        }
+        if self.entry_altitude_m.is_none() {
+            // Entered before any finite altitude: the ramp starts at the first one.
+            self.entry_altitude_m = self.last_altitude_m;
         }
         let mut switched = None;
         let from = self.current;
@@ -485,7 +519,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
             .find(|(t, _)| self.holds(&t.condition, y))
             .map(|(_, to)| to);
         if let Some(to) = next {
-            self.enter(to, y);
+            self.enter(to);
             let m = &self.modes[to];
             // Validated in `new`: cannot fail.
             let _ = self.autopilot.set_mode(m.trim, m.loops, m.transfer);
@@ -493,10 +527,9 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         }
         let m = &self.modes[self.current];
         let mut r = m.references;
-        if let Some(rate) = m.altitude_rate_mps {
-            let span = r.altitude_m - self.entry_altitude_m;
-            r.altitude_m = self.entry_altitude_m
-                + span.signum() * (rate * self.time_in_mode_s()).min(span.abs());
+        if let (Some(rate), Some(h_m)) = (m.altitude_rate_mps, self.entry_altitude_m) {
+            let span = r.altitude_m - h_m;
+            r.altitude_m = h_m + span.signum() * (rate * self.time_in_mode_s()).min(span.abs());
         }
         guide(m, &mut r);
         let commands = self.autopilot.update(dt, &r, y);
