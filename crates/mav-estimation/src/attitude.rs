@@ -47,7 +47,7 @@ use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3};
 
 use crate::imu::ImuSample;
 use crate::kalman::all_finite;
-use crate::math::{abs, non_negative, positive, sqrt};
+use crate::math::{abs, atan2, non_negative, positive, sqrt, wrap_pi};
 use crate::{EstimationError, GRAVITY_MPS2, Result};
 
 type Matrix6 = SMatrix<f64, 6, 6>;
@@ -286,6 +286,61 @@ impl AttitudeEstimator {
         self.q = q;
         self.p = p;
         Ok(())
+    }
+
+    /// The heading (yaw, rad) of the attitude estimate: `atan2(R₁₀, R₀₀)` of body → NED.
+    #[must_use]
+    pub fn heading_rad(&self) -> f64 {
+        let r = self.q.to_rotation_matrix().into_inner();
+        atan2(r[(1, 0)], r[(0, 0)])
+    }
+
+    /// A heading measurement update (a GNSS course, a magnetometer heading): `heading_rad`
+    /// with standard deviation `std_rad`. The gravity-only filter cannot observe heading
+    /// (module docs); this scalar update can, and through the covariance it also corrects the
+    /// bias component along gravity.
+    ///
+    /// ```text
+    /// ψ = atan2(c_y, c_x),  c = R e₁ (body x in NED), h² = c_x² + c_y²
+    /// H = [−c_x c_z / h², −c_y c_z / h², 1, 0, 0, 0]   (NED-axis attitude error)
+    /// innovation = wrap(ψ_m − ψ̂) into (−π, π]
+    /// ```
+    ///
+    /// Returns the innovation, rad.
+    ///
+    /// # Errors
+    /// [`EstimationError::NonFinite`] for a non-finite heading,
+    /// [`EstimationError::NotPositive`] for `std_rad <= 0`,
+    /// [`EstimationError::NotPositiveDefinite`] if the covariance broke down. Near ±90°
+    /// pitch (`h² < 1e-6`) heading is undefined and the update is skipped (returns 0).
+    /// The estimator is unchanged on error.
+    pub fn update_heading(&mut self, heading_rad: f64, std_rad: f64) -> Result<f64> {
+        crate::math::finite("heading", heading_rad)?;
+        positive("heading std", std_rad)?;
+        let r = self.q.to_rotation_matrix().into_inner();
+        let (cx, cy, cz) = (r[(0, 0)], r[(1, 0)], r[(2, 0)]);
+        let h2 = cx * cx + cy * cy;
+        if h2 < 1e-6 {
+            return Ok(0.0);
+        }
+        let hrow = SVector::<f64, 6>::new(-cx * cz / h2, -cy * cz / h2, 1.0, 0.0, 0.0, 0.0);
+        let innovation = wrap_pi(heading_rad - atan2(cy, cx));
+        let pht = self.p * hrow;
+        let s = hrow.dot(&pht) + std_rad * std_rad;
+        let k = pht / s;
+        let dx = k * innovation;
+        let mut p = self.p - k * pht.transpose();
+        p = (p + p.transpose()) * 0.5;
+        check_diagonal(&p)?;
+        let dtheta = dx.fixed_rows::<3>(0).into_owned();
+        let q = UnitQuaternion::from_scaled_axis(dtheta) * self.q;
+        let bias = self.bias + dx.fixed_rows::<3>(3);
+        all_finite("attitude", q.coords.as_slice())?;
+        all_finite("bias", bias.as_slice())?;
+        self.q = q;
+        self.bias = bias;
+        self.p = p;
+        Ok(innovation)
     }
 
     fn predicted(&self, gyro_rps: &Vector3<f64>, dt: f64) -> (UnitQuaternion<f64>, Matrix6) {

@@ -294,12 +294,89 @@ pub struct ImuRecord {
 #[derive(Debug, Clone)]
 pub struct SyntheticImu<T> {
     trajectory: T,
-    model: ImuErrorModel,
+    errors: ImuErrors,
     dt_s: f64,
     k: u64,
+}
+
+/// The error process of an IMU alone: what [`SyntheticImu`] adds to the truth, for callers
+/// that have their own truth (a 6-DOF simulation). Seeded and deterministic; allocates
+/// nothing.
+///
+/// ```text
+/// gyro  = ω + b_g + σ_g/√dt n₁      accel = f + b_a + σ_a/√dt n₂
+/// then  b_g += β_g √dt n₃,  b_a += β_a √dt n₄        (n standard normal, per axis)
+/// ```
+#[derive(Debug, Clone)]
+pub struct ImuErrors {
+    model: ImuErrorModel,
+    dt_s: f64,
+    sqrt_dt: f64,
     noise: Gaussian,
     gyro_bias: Vector3<f64>,
     accel_bias: Vector3<f64>,
+}
+
+impl ImuErrors {
+    /// The error process of `model` at sample period `dt_s`, noise seeded by `seed`.
+    ///
+    /// # Errors
+    /// [`EstimationError::NotPositive`] for `dt <= 0`,
+    /// [`EstimationError::NonFinite`] / [`EstimationError::Negative`] for a bad error model.
+    pub fn new(model: ImuErrorModel, dt_s: f64, seed: u64) -> Result<Self> {
+        positive("dt", dt_s)?;
+        model.validate()?;
+        Ok(Self {
+            model,
+            dt_s,
+            sqrt_dt: sqrt(dt_s),
+            noise: Gaussian::new(seed),
+            gyro_bias: model.gyro_bias_rps,
+            accel_bias: model.accel_bias_mps2,
+        })
+    }
+
+    /// The error model.
+    pub fn model(&self) -> &ImuErrorModel {
+        &self.model
+    }
+
+    /// Sampling period, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// The gyro bias the next reading carries, rad/s.
+    pub fn gyro_bias_rps(&self) -> &Vector3<f64> {
+        &self.gyro_bias
+    }
+
+    /// The accelerometer bias the next reading carries, m/s².
+    pub fn accel_bias_mps2(&self) -> &Vector3<f64> {
+        &self.accel_bias
+    }
+
+    /// Adds `step` to the gyro bias from the next reading on (a bias step fault), rad/s.
+    pub fn shift_gyro_bias(&mut self, step_rps: &Vector3<f64>) {
+        self.gyro_bias += step_rps;
+    }
+
+    /// The reading of true body rate `rate_rps` and true specific force `f_mps2`; the
+    /// biases then walk one period.
+    pub fn corrupt(&mut self, rate_rps: &Vector3<f64>, f_mps2: &Vector3<f64>) -> ImuSample {
+        let m = &self.model;
+        let sqrt_dt = self.sqrt_dt;
+        let gyro =
+            rate_rps + self.gyro_bias + self.noise.sample3() * (m.gyro_noise_density / sqrt_dt);
+        let accel =
+            f_mps2 + self.accel_bias + self.noise.sample3() * (m.accel_noise_density / sqrt_dt);
+        self.gyro_bias += self.noise.sample3() * (m.gyro_bias_walk * sqrt_dt);
+        self.accel_bias += self.noise.sample3() * (m.accel_bias_walk * sqrt_dt);
+        ImuSample {
+            gyro_rps: gyro,
+            specific_force_mps2: accel,
+        }
+    }
 }
 
 impl<T: Trajectory> SyntheticImu<T> {
@@ -311,16 +388,11 @@ impl<T: Trajectory> SyntheticImu<T> {
     /// [`EstimationError::NonFinite`] / [`EstimationError::Negative`] for a
     /// bad error model.
     pub fn new(trajectory: T, model: ImuErrorModel, dt_s: f64, seed: u64) -> Result<Self> {
-        positive("dt", dt_s)?;
-        model.validate()?;
         Ok(Self {
             trajectory,
-            model,
+            errors: ImuErrors::new(model, dt_s, seed)?,
             dt_s,
             k: 0,
-            noise: Gaussian::new(seed),
-            gyro_bias: model.gyro_bias_rps,
-            accel_bias: model.accel_bias_mps2,
         })
     }
 
@@ -331,33 +403,22 @@ impl<T: Trajectory> SyntheticImu<T> {
 
     /// The next reading.
     pub fn next_record(&mut self) -> ImuRecord {
-        let m = &self.model;
         let t_s = self.k as f64 * self.dt_s;
         self.k += 1;
         let truth = self.trajectory.point_at(t_s);
-        let gravity_ned = Vector3::new(0.0, 0.0, m.gravity_mps2);
+        let gravity_ned = Vector3::new(0.0, 0.0, self.errors.model.gravity_mps2);
         let f_true = truth
             .attitude
             .inverse_transform_vector(&(truth.accel_ned_mps2 - gravity_ned));
-        let sqrt_dt = sqrt(self.dt_s);
-        let gyro = truth.body_rate_rps
-            + self.gyro_bias
-            + self.noise.sample3() * (m.gyro_noise_density / sqrt_dt);
-        let accel =
-            f_true + self.accel_bias + self.noise.sample3() * (m.accel_noise_density / sqrt_dt);
-        let record = ImuRecord {
+        let (gyro_bias_rps, accel_bias_mps2) = (self.errors.gyro_bias, self.errors.accel_bias);
+        let sample = self.errors.corrupt(&truth.body_rate_rps, &f_true);
+        ImuRecord {
             t_s,
             truth,
-            sample: ImuSample {
-                gyro_rps: gyro,
-                specific_force_mps2: accel,
-            },
-            gyro_bias_rps: self.gyro_bias,
-            accel_bias_mps2: self.accel_bias,
-        };
-        self.gyro_bias += self.noise.sample3() * (m.gyro_bias_walk * sqrt_dt);
-        self.accel_bias += self.noise.sample3() * (m.accel_bias_walk * sqrt_dt);
-        record
+            sample,
+            gyro_bias_rps,
+            accel_bias_mps2,
+        }
     }
 }
 

@@ -16,8 +16,8 @@ pub mod tilt;
 pub use attitude::{AttitudeEstimator, AttitudeOptions, AttitudeUpdate};
 pub use error::EstimationError;
 pub use imu::{
-    EulerWaypoint, ImuErrorModel, ImuRecord, ImuSample, ScriptedAttitude, Sinusoid, SyntheticImu,
-    Trajectory, TrajectoryPoint,
+    EulerWaypoint, ImuErrorModel, ImuErrors, ImuRecord, ImuSample, ScriptedAttitude, Sinusoid,
+    SyntheticImu, Trajectory, TrajectoryPoint,
 };
 pub use kalman::{CovarianceUpdate, KalmanFilter, KalmanOptions, LinearModel, UpdateReport};
 pub use pitch::{PitchEstimate, PitchFilter, PitchFilterConfig, PitchForm, SteadyState};

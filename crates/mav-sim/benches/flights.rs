@@ -5,14 +5,16 @@
 //! Also the Monte Carlo criterion (`mav_sim::monte_carlo`, as `examples/monte_carlo.rs` flies it:
 //! physics 200 Hz, rayon over the cores): 20 runs (seeds 1-20), whose time x 25 estimates
 //! the 500 runs of the goal (<= 30 s on 2 cores).
+//! And the profile through the whole software path (`mav_sim::sitl`, goal <= 100 ms).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mav_dynamics::frames::Vec3;
 use mav_dynamics::simulation::SimOptions;
-use mav_sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav_sim::flights::{Laws, ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
 use mav_sim::monte_carlo::{Outcome, Setup};
+use mav_sim::sitl::{SitlOptions, fly_sitl};
 use rayon::prelude::*;
 
 fn bench(c: &mut Criterion) {
@@ -45,6 +47,29 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The same profile through the whole software path (mav_sim::sitl): goal <= 100 ms,
+    // quoted as a ratio to "combined profile, physics 100 Hz" above, measured in the same run.
+    let options = SimOptions {
+        duration_s: 400.0,
+        physics_dt_s: 0.01,
+        ..Default::default()
+    };
+    let sitl = SitlOptions::default();
+    group.bench_function("combined profile, software in the loop", |b| {
+        b.iter(|| {
+            fly_sitl(
+                &aircraft,
+                black_box(&start),
+                combined_schedule(&trims, 150.0, 30.0, 60.0),
+                ProfileMode::Climb,
+                Some(ProfileMode::Done),
+                &options,
+                &Laws::THESIS,
+                &sitl,
+            )
+            .expect("profile flies")
+        })
+    });
     let setup = Setup::new(SimOptions {
         duration_s: 400.0,
         physics_dt_s: 0.005,

@@ -253,6 +253,35 @@ impl Laws {
         }
     }
 
+    /// The autopilot these laws fly `modes` (already [`apply`](Self::apply)'d) with, starting
+    /// in `first`: the thesis loops (Table 4.7) around the first mode's trim with the laws'
+    /// gains and cross-feed, and the lateral law. The true-state flights and the flight
+    /// computer ([`crate::sitl`]) both start from it.
+    ///
+    /// # Errors
+    /// A non-finite trim or gain.
+    pub fn autopilot<M: PartialEq>(
+        &self,
+        modes: &[FlightMode<M>],
+        first: M,
+    ) -> Result<(Autopilot, Lateral), FlightError> {
+        let first_trim = modes
+            .iter()
+            .find(|m| m.id == first)
+            .map(|m| m.trim)
+            .unwrap_or_default();
+        let mut autopilot = Autopilot::thesis(first_trim, LoopSet::NONE)?;
+        autopilot.set_thrust_to_stator(self.thrust_to_stator_rad_per_n)?;
+        let loops = autopilot.loops_mut();
+        if let Some(g) = self.altitude_gains {
+            loops.altitude.set_gains(g)?;
+        }
+        if let Some(g) = self.airspeed_gains {
+            loops.airspeed.set_gains(g)?;
+        }
+        Ok((autopilot, self.lateral))
+    }
+
     /// Applies [`Laws::airspeed_hold_mps`] to a schedule (see [`with_airspeed_hold`]).
     #[must_use]
     pub fn apply<M>(&self, modes: Vec<FlightMode<M>>) -> Vec<FlightMode<M>> {
@@ -349,23 +378,8 @@ pub fn fly_with<
     laws: &Laws,
 ) -> Result<Flight<M>, FlightError> {
     let modes = laws.apply(modes);
-    let first_trim = modes
-        .iter()
-        .find(|m| m.id == first)
-        .map(|m| m.trim)
-        .unwrap_or_default();
-    let autopilot = Autopilot::thesis(first_trim, LoopSet::NONE)?;
+    let (autopilot, lateral) = laws.autopilot(&modes, first)?;
     let mut scheduler = Scheduler::new(autopilot, &modes, first)?;
-    scheduler
-        .autopilot_mut()
-        .set_thrust_to_stator(laws.thrust_to_stator_rad_per_n)?;
-    let loops = scheduler.autopilot_mut().loops_mut();
-    if let Some(g) = laws.altitude_gains {
-        loops.altitude.set_gains(g)?;
-    }
-    if let Some(g) = laws.airspeed_gains {
-        loops.airspeed.set_gains(g)?;
-    }
     let dt = SampleTime::new(options.control_dt_s)?;
     let every = options.record_every.max(1);
     let n_log = (options.duration_s / options.control_dt_s).ceil() as usize / every + 2;
@@ -373,7 +387,7 @@ pub fn fly_with<
     let mut ref_log = Vec::with_capacity(n_log);
     let mut xt_log = Vec::with_capacity(n_log);
     let mut k = 0usize;
-    let mut guidance = LateralGuidance::new(laws.lateral);
+    let mut guidance = LateralGuidance::new(lateral);
     let mut controller = |_t: f64, state: &State, outputs: &Outputs| {
         let y = measure(state, outputs);
         let lateral = LateralInputs {
@@ -399,18 +413,33 @@ pub fn fly_with<
     };
     let recording = simulate(aircraft, start, &mut controller, options)?;
     let n = recording.samples.len();
+    Ok(flight_from_logs(
+        recording, mode_log, ref_log, xt_log, first, n,
+    ))
+}
+
+/// A [`Flight`] from a recording and the controller's logs (one entry per recorded sample,
+/// cut or padded with the last entry to the recording's `n` samples).
+pub(crate) fn flight_from_logs<M: Copy>(
+    recording: Recording,
+    mut mode_log: Vec<M>,
+    mut ref_log: Vec<References>,
+    mut xt_log: Vec<f64>,
+    first: M,
+    n: usize,
+) -> Flight<M> {
     let last_mode = *mode_log.last().unwrap_or(&first);
     let last_ref = ref_log.last().copied().unwrap_or_default();
     let last_xt = xt_log.last().copied().unwrap_or(f64::NAN);
     pad(&mut mode_log, n, last_mode);
     pad(&mut ref_log, n, last_ref);
     pad(&mut xt_log, n, last_xt);
-    Ok(Flight {
+    Flight {
         recording,
         modes: mode_log,
         references: ref_log,
         cross_track_m: xt_log,
-    })
+    }
 }
 
 /// `v` cut or padded with `fill` to `n` entries.

@@ -6,3 +6,4 @@ pub mod flights;
 pub mod monte_carlo;
 pub mod plot;
 pub mod report;
+pub mod sitl;

@@ -252,7 +252,7 @@ pub fn write_recording_csv<W: std::io::Write>(recording: &Recording, w: W) -> st
     csv.finish().map(drop)
 }
 
-fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+pub(crate) fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let step = points.len().div_ceil(MAX_PLOT_POINTS).max(1);
     let last = points.last().copied();
     let mut out: Vec<(f64, f64)> = points.into_iter().step_by(step).collect();

@@ -1,0 +1,335 @@
+//! The flight computer on hand-made samples: validity, the failsafe state machine, re-arm,
+//! the configuration. The closed-loop flights through the whole software path are in the
+//! workspace's tests/sitl.rs.
+
+use mav_control::{Autopilot, FlightMode, Lateral, LoopSet};
+use mav_fcs::{
+    FailsafeCause, FcsConfig, FcsError, FlightComputer, ImuReading, Inputs, Rejection,
+    SampleVerdict, Status,
+};
+use mav_frames::Controls;
+
+const DT: f64 = 0.01;
+const G: f64 = 9.81;
+
+fn computer(config: &FcsConfig) -> FlightComputer<u8> {
+    let trim = Controls {
+        thrust_n: 2.1942,
+        ..Default::default()
+    };
+    let loops = LoopSet {
+        altitude: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let modes = [FlightMode::new(0u8, trim).with_loops(loops)];
+    let ap = Autopilot::thesis(trim, LoopSet::NONE).unwrap();
+    FlightComputer::new(config, ap, &modes, 0, Lateral::Heading).unwrap()
+}
+
+/// Level at rest with a little noise-like variation on the gyro so that it never looks stuck.
+fn sample(k: u64) -> ImuReading {
+    let jitter = 1e-4 * ((k % 7) as f64 - 3.0);
+    ImuReading {
+        counter: Some(k as u8),
+        gyro_rps: [jitter, -jitter, 0.5 * jitter],
+        specific_force_mps2: [0.0, 0.0, -G],
+    }
+}
+
+fn inputs(k: u64) -> Inputs {
+    Inputs {
+        imu: Some(sample(k)),
+        baro_altitude_m: Some(100.0),
+        ..Default::default()
+    }
+}
+
+fn t(k: u64) -> f64 {
+    k as f64 * DT
+}
+
+#[test]
+fn req_engages_on_the_first_good_sample_and_outputs_are_finite() {
+    let mut fcs = computer(&FcsConfig::default());
+    let out = fcs.step(0.0, &inputs(0));
+    assert_eq!(out.status, Status::Engaged);
+    assert_eq!(out.sample, SampleVerdict::Accepted);
+    let c = out.status_change.expect("the engagement is reported");
+    assert_eq!(
+        (c.t_s, c.from, c.to),
+        (0.0, Status::Aligning, Status::Engaged)
+    );
+    for k in 1..200 {
+        let out = fcs.step(t(k), &inputs(k));
+        assert_eq!(out.status, Status::Engaged);
+        let s = out.commands.surfaces;
+        for v in [
+            out.commands.thrust_n,
+            s.delta_ht_rad,
+            s.delta_vt_rad,
+            s.delta_s_rad,
+        ] {
+            assert!(v.is_finite());
+        }
+        // level at rest at the reference: estimate level, altitude 100 m
+        assert!(out.estimate.roll_rad.abs() < 1e-3 && out.estimate.pitch_rad.abs() < 1e-3);
+        assert!((out.estimate.altitude_m - 100.0).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn req_no_sample_no_baro_stays_aligning_with_safe_outputs() {
+    let mut config = FcsConfig::default();
+    config.failsafe.thrust_n = 0.7;
+    config.failsafe.surfaces.delta_ht_rad = 0.05;
+    let mut fcs = computer(&config);
+    // IMU but no barometer yet: the altitude loop would be blind
+    let out = fcs.step(
+        0.0,
+        &Inputs {
+            imu: Some(sample(0)),
+            ..Default::default()
+        },
+    );
+    assert_eq!(out.status, Status::Aligning);
+    assert_eq!(out.commands.thrust_n, 0.7);
+    assert_eq!(out.commands.surfaces.delta_ht_rad, 0.05);
+    let out = fcs.step(t(1), &inputs(1));
+    assert_eq!(out.status, Status::Engaged);
+}
+
+#[test]
+fn bad_input_one_nan_sample_is_rejected_counted_and_changes_nothing() {
+    let mut a = computer(&FcsConfig::default());
+    let mut b = computer(&FcsConfig::default());
+    for k in 0..50 {
+        a.step(t(k), &inputs(k));
+        b.step(t(k), &inputs(k));
+    }
+    // a gets a NaN sample at step 50, b gets nothing: both must then continue identically
+    let mut bad = inputs(50);
+    bad.imu.as_mut().unwrap().gyro_rps[1] = f64::NAN;
+    let out_a = a.step(t(50), &bad);
+    let out_b = b.step(
+        t(50),
+        &Inputs {
+            baro_altitude_m: Some(100.0),
+            ..Default::default()
+        },
+    );
+    assert_eq!(out_a.sample, SampleVerdict::Rejected(Rejection::NonFinite));
+    assert_eq!(
+        out_a.status,
+        Status::Engaged,
+        "one bad sample is not a failsafe"
+    );
+    assert_eq!(a.counters().non_finite, 1);
+    assert_eq!(out_a.commands, out_b.commands);
+    for k in 51..100 {
+        let (x, y) = (a.step(t(k), &inputs(k)), b.step(t(k), &inputs(k)));
+        assert_eq!(x.commands, y.commands);
+        assert_eq!(x.estimate, y.estimate);
+    }
+}
+
+#[test]
+fn bad_input_out_of_range_and_stale_samples_are_rejected() {
+    let mut fcs = computer(&FcsConfig::default());
+    fcs.step(0.0, &inputs(0));
+    // a saturated gyro: the LandMark 10's full scale, 327.67 deg/s
+    let mut s = inputs(1);
+    s.imu.as_mut().unwrap().gyro_rps[2] = 327.67_f64.to_radians();
+    assert_eq!(
+        fcs.step(t(1), &s).sample,
+        SampleVerdict::Rejected(Rejection::OutOfRange)
+    );
+    // the same frame counter as the last accepted sample (0): a repeated frame
+    let mut s = inputs(2);
+    s.imu.as_mut().unwrap().counter = Some(0);
+    assert_eq!(
+        fcs.step(t(2), &s).sample,
+        SampleVerdict::Rejected(Rejection::Stale)
+    );
+    let c = fcs.counters();
+    assert_eq!((c.out_of_range, c.stale, c.accepted), (1, 1, 1));
+}
+
+#[test]
+fn req_silence_of_three_samples_is_failsafe_on_the_third_and_rearm_needs_health() {
+    let mut config = FcsConfig::default();
+    config.failsafe.thrust_n = 0.3;
+    let mut fcs = computer(&config);
+    for k in 0..100 {
+        fcs.step(t(k), &inputs(k));
+    }
+    // the last good sample was at t(99); t(100), t(101) silent: still engaged
+    let silent = Inputs {
+        baro_altitude_m: Some(100.0),
+        ..Default::default()
+    };
+    assert_eq!(fcs.step(t(100), &silent).status, Status::Engaged);
+    assert_eq!(fcs.step(t(101), &silent).status, Status::Engaged);
+    let out = fcs.step(t(102), &silent);
+    match out.status {
+        Status::Failsafe(FailsafeCause::ImuSilent { silent_s }) => {
+            assert!((silent_s - 0.03).abs() < 1e-9, "silent for {silent_s} s");
+        }
+        other => panic!("expected FAILSAFE after 30 ms of silence, got {other}"),
+    }
+    let change = out.status_change.expect("reported");
+    assert!((change.t_s - t(102)).abs() < 1e-12);
+    assert_eq!(out.commands.thrust_n, 0.3);
+    assert_eq!(out.commands.surfaces, config.failsafe.surfaces);
+    // the sensor comes back: still FAILSAFE until re-armed, and the re-arm needs 1 s healthy
+    for k in 103..153 {
+        let out = fcs.step(t(k), &inputs(k));
+        assert!(matches!(out.status, Status::Failsafe(_)));
+    }
+    match fcs.rearm(t(152)) {
+        Err(FcsError::RearmRefused {
+            healthy_s,
+            needed_s,
+        }) => {
+            assert!(
+                (healthy_s - 0.49).abs() < 1e-9 && needed_s == 1.0,
+                "{healthy_s}"
+            );
+        }
+        other => panic!("a re-arm after 0.49 s must be refused, got {other:?}"),
+    }
+    for k in 153..203 {
+        fcs.step(t(k), &inputs(k));
+    }
+    let change = fcs.rearm(t(203)).expect("healthy for 1 s");
+    assert_eq!(change.to, Status::Engaged);
+    assert!(change.healthy_s.unwrap() >= 1.0);
+    let out = fcs.step(t(203), &inputs(203));
+    assert_eq!(out.status, Status::Engaged);
+    assert_eq!(fcs.counters().failsafes, 1);
+    assert!(matches!(fcs.rearm(t(204)), Err(FcsError::NotInFailsafe)));
+}
+
+#[test]
+fn req_stuck_gyro_is_failsafe_after_the_configured_samples() {
+    let mut fcs = computer(&FcsConfig::default());
+    for k in 0..20 {
+        fcs.step(t(k), &inputs(k));
+    }
+    let stuck = sample(20).gyro_rps;
+    let mut failsafe_at = None;
+    for k in 20..80 {
+        let mut s = inputs(k);
+        s.imu.as_mut().unwrap().gyro_rps = stuck;
+        let out = fcs.step(t(k), &s);
+        if let Status::Failsafe(FailsafeCause::GyroStuck { samples }) = out.status {
+            assert_eq!(samples, 25);
+            failsafe_at.get_or_insert(k);
+        }
+    }
+    // the 25th identical reading (k = 44) is the first rejected as stuck
+    assert_eq!(failsafe_at, Some(44));
+}
+
+#[test]
+fn req_servo_positions_follow_the_calibration() {
+    let mut fcs = computer(&FcsConfig::default());
+    let out = fcs.step(0.0, &inputs(0));
+    // Mini SSC II, narrow range (1000-2000 us over positions 0-254)
+    for o in &out.servos.outputs {
+        assert!(o.pulse_us >= 1000.0 && o.pulse_us <= 2000.0);
+    }
+    let mut buf = [0u8; mav_fcs::servo::MAX_SERVO_BYTES];
+    let n = out.servos.encode(&mut buf).unwrap();
+    assert_eq!(n, 9, "three 3-byte Mini SSC II commands");
+    assert_eq!([buf[0], buf[3], buf[6]], [0xFF; 3]);
+}
+
+#[test]
+fn bad_input_config_names_the_field_and_value() {
+    type Spoil = fn(&mut FcsConfig);
+    let cases: [(&str, Spoil); 6] = [
+        ("rate_hz", |c| c.rate_hz = 0.0),
+        ("failsafe.silence_samples", |c| {
+            c.failsafe.silence_samples = 0
+        }),
+        ("failsafe.thrust_n", |c| c.failsafe.thrust_n = f64::NAN),
+        ("estimator.max_attitude_std_rad", |c| {
+            c.estimator.max_attitude_std_rad = -1.0
+        }),
+        ("imu.gyro_range_rps", |c| {
+            c.imu.gyro_range_rps = f64::INFINITY
+        }),
+        ("servos.*.channel", |c| c.servos.delta_vt.channel = 0),
+    ];
+    for (field, spoil) in cases {
+        let mut c = FcsConfig::default();
+        spoil(&mut c);
+        match c.validate() {
+            Err(e @ FcsError::InvalidConfig { name, .. }) => {
+                assert_eq!(name, field);
+                assert!(e.to_string().contains(field), "{e}");
+            }
+            other => panic!("{field}: expected InvalidConfig, got {other:?}"),
+        }
+    }
+    let mut c = FcsConfig::default();
+    c.servos.delta_s.min_us = 100.0;
+    assert!(matches!(c.validate(), Err(FcsError::Servo(_))));
+}
+
+#[test]
+fn req_toml_config_loads_validates_and_rejects_unknown_fields() {
+    let text = r#"
+rate_hz = 100.0
+[failsafe]
+silence_samples = 5
+thrust_n = 1.0
+surfaces = { delta_ht_rad = -0.05, delta_vt_rad = 0.0, delta_s_rad = 0.0 }
+[estimator]
+kind = "thesis_pitch"
+[servos.delta_s]
+channel = 5
+reversed = true
+[gains.altitude]
+kp = -0.004
+ki = 0.0
+kd = -0.005
+"#;
+    let c = FcsConfig::from_toml_str(text).unwrap();
+    assert_eq!(c.failsafe.silence_samples, 5);
+    assert_eq!(c.failsafe.surfaces.delta_ht_rad, -0.05);
+    assert_eq!(c.estimator.kind, mav_fcs::EstimatorKind::ThesisPitch);
+    assert_eq!(c.servos.delta_s.channel, 5);
+    assert!(c.servos.delta_s.reversed);
+    assert_eq!(c.gains.altitude.unwrap().kd, -0.005);
+    assert_eq!(
+        c.imu,
+        FcsConfig::default().imu,
+        "what is not given keeps its default"
+    );
+    // a typo is an error, not a silently ignored field
+    let e = FcsConfig::from_toml_str("[failsafe]\nsilence_sample = 5\n").unwrap_err();
+    assert!(e.to_string().contains("silence_sample"), "{e}");
+    // and a parsed but invalid value is caught by validate
+    let e = FcsConfig::from_toml_str("rate_hz = -1.0\n").unwrap_err();
+    assert!(matches!(
+        e,
+        FcsError::InvalidConfig {
+            name: "rate_hz",
+            ..
+        }
+    ));
+}
+
+#[test]
+fn req_thesis_pitch_estimator_flies_level_too() {
+    let mut config = FcsConfig::default();
+    config.estimator.kind = mav_fcs::EstimatorKind::ThesisPitch;
+    let mut fcs = computer(&config);
+    for k in 0..300 {
+        let out = fcs.step(t(k), &inputs(k));
+        assert_eq!(out.status, Status::Engaged);
+        assert!(out.estimate.pitch_rad.abs() < 1e-3 && out.estimate.roll_rad.abs() < 1e-3);
+    }
+}

@@ -1,0 +1,693 @@
+//! Software in the loop: the flights of [`crate::flights`] flown through the whole software
+//! path, in process, in lockstep and bit-for-bit reproducible for a seed.
+//!
+//! ```text
+//! every 10 ms (the LandMark 10's rate), at time t:
+//!   6-DOF state ──> true body rates and specific force (with the surfaces in place at t)
+//!     ──> IMU errors (bias, noise)             mav_estimation::ImuErrors
+//!     ──> LandMark 10 counts and bytes         mav_hal_landmark10::Encoder (quantisation)
+//!     ──> [faults: corrupted bytes, silence, stuck gyro]
+//!     ──> decoded sample                       mav_hal_landmark10::Decoder
+//!   barometer, pitot, GNSS models              mav_estimation::{Barometer, Pitot, Gnss}
+//!     ──> flight computer step                 mav_fcs::FlightComputer
+//!     ──> servo bytes                          Mini SSC II / Pololu encoder
+//!     ──> simulated board ──> pulse widths     mav_hal_pololu::SimulatedBoard
+//!     ──> surface angle (the same calibration) ──> servo model (τ = 0.1 s, eq 4.57; rate and
+//!         travel limits)                       mav_control::Actuator
+//!     ──> the plant's surfaces over [t, t + 10 ms): the mean of the servo positions at the
+//!         two ends (the integral of the servo's motion over the step, to second order)
+//! ```
+//!
+//! Thrust follows its command at once (as in [`crate::flights`]). No wall clock anywhere.
+
+use mav_aero::AeroModel;
+use mav_control::{
+    Actuator, ActuatorOptions, FlightMode, Lateral, LateralGuidance, LateralInputs, Limits, Siso,
+    THESIS_SERVO_TIME_CONSTANT_S,
+};
+use mav_dynamics::environment::{Atmosphere, WindField};
+use mav_dynamics::simulation::{ControlAction, SimOptions, simulate};
+use mav_dynamics::{Aircraft, Controls, Outputs, State};
+use mav_estimation::{
+    Barometer, BarometerModel, Gnss, GnssModel, ImuErrorModel, ImuErrors, Pitot, PitotModel,
+};
+use mav_fcs::{FcsConfig, FlightComputer, ImuReading, Inputs, SampleVerdict, Status, StatusChange};
+use mav_frames::Surfaces;
+use mav_hal_landmark10 as lm10;
+use mav_hal_pololu::{Protocol, SimulatedBoard};
+use nalgebra::Vector3;
+
+use crate::flights::{Flight, FlightError, Laws};
+
+/// A fault injected into the software path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Fault {
+    /// The decoded IMU sample at this time carries a NaN gyro rate (a driver or sensor fault
+    /// the wire format cannot carry itself).
+    NanSample {
+        /// Time, s.
+        t_s: f64,
+    },
+    /// `bytes` bytes of the IMU stream from this time on are replaced by seeded garbage.
+    CorruptBytes {
+        /// Time of the first corrupted byte, s.
+        t_s: f64,
+        /// How many bytes.
+        bytes: usize,
+    },
+    /// The IMU sends nothing for a while.
+    Silence {
+        /// Start, s.
+        from_s: f64,
+        /// Length, s.
+        duration_s: f64,
+    },
+    /// From this time on the gyro counts freeze at their last value (counter and
+    /// accelerometer continue).
+    GyroStuck {
+        /// Start, s.
+        from_s: f64,
+    },
+    /// The gyro bias jumps by this much, rad/s.
+    GyroBiasStep {
+        /// Time, s.
+        t_s: f64,
+        /// Bias change, body axes, rad/s.
+        step_rps: [f64; 3],
+    },
+}
+
+/// The software-in-the-loop set-up.
+#[derive(Debug, Clone)]
+pub struct SitlOptions {
+    /// Seed of every noise source (each sensor gets its own stream).
+    pub seed: u64,
+    /// IMU bias and noise ([`thesis_imu_errors`]).
+    pub imu: ImuErrorModel,
+    /// The LandMark 10's frame format and scaling (its quantisation).
+    pub lm10: lm10::Config,
+    /// Barometric altitude model (our assumption).
+    pub barometer: BarometerModel,
+    /// Pitot airspeed model (our assumption).
+    pub pitot: PitotModel,
+    /// GNSS model (our assumption).
+    pub gnss: GnssModel,
+    /// Servo dynamics (the thesis's τ = 0.1 s, eq 4.57, with a rate limit and the channels'
+    /// travel).
+    pub servo: ActuatorOptions,
+    /// The flight computer's configuration.
+    pub fcs: FcsConfig,
+    /// Faults to inject.
+    pub faults: Vec<Fault>,
+    /// Times at which a re-arm is requested (a ground station's command); refused requests
+    /// are recorded in [`SitlFlight::rearm_refusals`].
+    pub rearm_at_s: Vec<f64>,
+}
+
+/// The thesis's IMU noise as its Kalman-filter noise matrices imply (ch.5 sec.1.4).
+///
+/// `Sz = 0.012` and `Sw₀₀ = 0.00005` were measured with the IMU at rest. The filter's gains
+/// depend only on their ratios, so their unit is not fixed by the filter; read in rad² they
+/// would mean a 6.3° accelerometer-angle noise and a 20°/s gyro noise, far beyond any
+/// MEMS IMU, so we read them in deg² (our assumption):
+///
+/// ```text
+/// accelerometer angle σ = √0.012° = 0.110°  →  σ_f = 9.81 sin(0.110°) = 0.0188 m/s² per sample
+/// gyro, Sw₀₀ = (σ_g dt)² at the thesis's 50 Hz (dt = 0.02 s, ch.5 sec.1.2):
+///   σ_g = √0.00005° / 0.02 s = 0.354°/s per sample
+/// densities: σ √dt  →  gyro 8.7e-4 rad/s/√Hz, accelerometer 2.7e-3 m/s²/√Hz
+/// ```
+///
+/// `Sw₁₁` (bias random walk per step) read the same way would walk the bias by 1°/s in a
+/// second, which no gyro does; it is a filter tuning, not a sensor property, and is not used.
+/// The gyro bias is the drift experiment's 0.02 rad/s (Figs 5.5-5.6) on every axis, with
+/// signs (+, −, +); the accelerometer has no bias.
+#[must_use]
+pub fn thesis_imu_errors() -> ImuErrorModel {
+    let dt = 0.02_f64;
+    let gyro_sigma = (0.00005_f64.sqrt() / dt).to_radians();
+    let accel_sigma = 9.81 * 0.012_f64.sqrt().to_radians().sin();
+    ImuErrorModel {
+        gyro_bias_rps: Vector3::new(0.02, -0.02, 0.02),
+        gyro_noise_density: gyro_sigma * dt.sqrt(),
+        gyro_bias_walk: 0.0,
+        accel_bias_mps2: Vector3::zeros(),
+        accel_noise_density: accel_sigma * dt.sqrt(),
+        accel_bias_walk: 0.0,
+        gravity_mps2: 9.81,
+    }
+}
+
+impl Default for SitlOptions {
+    /// The thesis's IMU ([`thesis_imu_errors`]) on the LandMark 10's default format, the
+    /// default air-data and GNSS models, the thesis's servo (τ = 0.1 s) with a 5 rad/s rate
+    /// limit (about 60° in 0.2 s, a typical micro servo), the default flight computer, seed 1,
+    /// no faults.
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            imu: thesis_imu_errors(),
+            lm10: lm10::Config::default(),
+            barometer: BarometerModel::default(),
+            pitot: PitotModel::default(),
+            gnss: GnssModel::default(),
+            servo: ActuatorOptions {
+                time_constant_s: THESIS_SERVO_TIME_CONSTANT_S,
+                position_limits: None,
+                rate_limit_per_s: Some(5.0),
+            },
+            fcs: FcsConfig::default(),
+            faults: Vec::new(),
+            rearm_at_s: Vec::new(),
+        }
+    }
+}
+
+/// One control period of a SITL flight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SitlSample {
+    /// Time, s.
+    pub t_s: f64,
+    /// The flight computer's status after the step.
+    pub status: Status,
+    /// What became of the IMU sample.
+    pub sample: SampleVerdict,
+    /// True roll, pitch, yaw, rad.
+    pub true_euler_rad: [f64; 3],
+    /// Estimated roll, pitch, heading, rad.
+    pub estimated_euler_rad: [f64; 3],
+    /// True and estimated altitude, m.
+    pub altitude_m: [f64; 2],
+    /// Surfaces the flight computer commanded, rad.
+    pub commanded: Surfaces,
+    /// Surfaces in place on the plant over the period, rad.
+    pub actual: Surfaces,
+    /// Thrust commanded, N.
+    pub thrust_n: f64,
+    /// The servo pulses the board produced, µs (δ_HT, δ_VT, δ_S; 0 before the first command).
+    pub pulse_us: [f64; 3],
+}
+
+/// A SITL flight: the same [`Flight`] the true-state flights give (so the same metrics
+/// apply), and what the software path did.
+#[derive(Debug, Clone)]
+pub struct SitlFlight<M> {
+    /// The flight (recording, modes, references, cross-track on the true position).
+    pub flight: Flight<M>,
+    /// One entry per control period.
+    pub samples: Vec<SitlSample>,
+    /// Every status change of the flight computer.
+    pub changes: Vec<StatusChange>,
+    /// Re-arm requests refused, with the time and the reason.
+    pub rearm_refusals: Vec<(f64, String)>,
+    /// The flight computer's counters at the end.
+    pub counters: mav_fcs::Counters,
+    /// The IMU decoder's statistics at the end.
+    pub decoder: lm10::Stats,
+}
+
+impl<M> SitlFlight<M> {
+    /// RMS of the attitude estimation error over the samples from `from_s` on (roll, pitch,
+    /// heading wrapped), rad.
+    #[must_use]
+    pub fn attitude_rms_rad(&self, from_s: f64) -> [f64; 3] {
+        let mut sum = [0.0; 3];
+        let mut n = 0usize;
+        for s in self.samples.iter().filter(|s| s.t_s >= from_s) {
+            for (k, acc) in sum.iter_mut().enumerate() {
+                let e = mav_control::wrap_angle(s.estimated_euler_rad[k] - s.true_euler_rad[k]);
+                *acc += e * e;
+            }
+            n += 1;
+        }
+        sum.map(|v| (v / n.max(1) as f64).sqrt())
+    }
+}
+
+/// True specific force of the state under `controls`, body axes, m/s²:
+/// `f = v̇_b + ω × v_b − Rᵀ g e₃` (the accelerometer's reading).
+fn specific_force<A: AeroModel, W: WindField, E: Atmosphere>(
+    aircraft: &Aircraft<A, W, E>,
+    t_s: f64,
+    state: &State,
+    controls: &Controls,
+) -> Result<[f64; 3], mav_dynamics::DynamicsError> {
+    let (_, out) = aircraft.evaluate(t_s, &state.to_vector(), controls)?;
+    let a = out.accelerations;
+    let v = state.velocity_body;
+    let w = state.rates_body;
+    let (v, w) = ([v.x(), v.y(), v.z()], [w.x(), w.y(), w.z()]);
+    let e = state.euler();
+    let (sr, cr) = e.roll_rad.sin_cos();
+    let (sp, cp) = e.pitch_rad.sin_cos();
+    let g = aircraft.gravity_mps2();
+    let gb = [-g * sp, g * sr * cp, g * cr * cp];
+    Ok([
+        a[0] + (w[1] * v[2] - w[2] * v[1]) - gb[0],
+        a[1] + (w[2] * v[0] - w[0] * v[2]) - gb[1],
+        a[2] + (w[0] * v[1] - w[1] * v[0]) - gb[2],
+    ])
+}
+
+/// Flies `modes` from `start` through the whole software path ([module docs](self)), with the
+/// control `laws` as [`crate::flights::fly_with`] applies them, until the mode `last` or the
+/// end of `options.duration_s`. `options.control_dt_s` must be the flight computer's period.
+///
+/// # Errors
+/// Bad options or configuration (the sensors', the flight computer's, a control period that
+/// is not the computer's), a diverging state.
+#[allow(clippy::too_many_arguments)]
+pub fn fly_sitl<A, W, E, M>(
+    aircraft: &Aircraft<A, W, E>,
+    start: &State,
+    modes: Vec<FlightMode<M>>,
+    first: M,
+    last: Option<M>,
+    options: &SimOptions,
+    laws: &Laws,
+    sitl: &SitlOptions,
+) -> Result<SitlFlight<M>, FlightError>
+where
+    A: AeroModel,
+    W: WindField,
+    E: Atmosphere,
+    M: Copy + PartialEq + core::fmt::Debug,
+{
+    let period = sitl.fcs.period_s();
+    if (options.control_dt_s - period).abs() > 1e-12 * period {
+        return Err(format!(
+            "the control period ({} s) must be the flight computer's ({} s at {} Hz)",
+            options.control_dt_s, period, sitl.fcs.rate_hz
+        )
+        .into());
+    }
+    let modes = laws.apply(modes);
+    let (autopilot, lateral) = laws.autopilot(&modes, first)?;
+    let mut fcs = FlightComputer::new(&sitl.fcs, autopilot, &modes, first, lateral)?;
+    let seed = sitl.seed;
+    let mut imu_errors = ImuErrors::new(sitl.imu, period, seed)?;
+    let encoder = lm10::Encoder::new(&sitl.lm10)?;
+    let mut decoder = lm10::Decoder::new(&sitl.lm10)?;
+    let mut baro = Barometer::new(sitl.barometer, period, seed)?;
+    let mut pitot = Pitot::new(sitl.pitot, period, seed)?;
+    let mut gnss = Gnss::new(sitl.gnss, period, seed)?;
+    let protocol = match sitl.fcs.servos.protocol {
+        mav_fcs::ServoProtocol::MiniSsc { .. } => Protocol::MiniSsc,
+        mav_fcs::ServoProtocol::Pololu { .. } => Protocol::Pololu,
+    };
+    let mut board = SimulatedBoard::new(protocol);
+    let servo_cfg = sitl.fcs.servos;
+    let channels = [
+        servo_cfg.delta_ht.servo_channel(servo_cfg.protocol)?,
+        servo_cfg.delta_vt.servo_channel(servo_cfg.protocol)?,
+        servo_cfg.delta_s.servo_channel(servo_cfg.protocol)?,
+    ];
+    let mut servo: Vec<Actuator> = Vec::with_capacity(3);
+    for ch in &channels {
+        let (lo, hi) = ch.calibration().travel_rad();
+        let mut a = Actuator::new(ActuatorOptions {
+            position_limits: Some(Limits::new(lo, hi)?),
+            ..sitl.servo
+        })?;
+        a.set_position(0.0)?;
+        servo.push(a);
+    }
+    // the plant's surfaces start at the first mode's trim (the trimmed start)
+    let first_trim = modes
+        .iter()
+        .find(|m| m.id == first)
+        .map(|m| m.trim)
+        .unwrap_or_default();
+    let trim_s = first_trim.surfaces;
+    for (a, v) in
+        servo
+            .iter_mut()
+            .zip([trim_s.delta_ht_rad, trim_s.delta_vt_rad, trim_s.delta_s_rad])
+    {
+        a.set_position(v)?;
+    }
+    let dt = mav_control::SampleTime::new(period)?;
+    let every = options.record_every.max(1);
+    let n_steps = (options.duration_s / period).ceil() as usize + 2;
+    let mut samples = Vec::with_capacity(n_steps);
+    let mut mode_log = Vec::with_capacity(n_steps / every + 2);
+    let mut ref_log = Vec::with_capacity(n_steps / every + 2);
+    let mut xt_log = Vec::with_capacity(n_steps / every + 2);
+    let mut changes = Vec::new();
+    let mut refusals = Vec::new();
+    let mut rearms: Vec<f64> = sitl.rearm_at_s.clone();
+    rearms.sort_by(f64::total_cmp);
+    let mut rearm_next = 0usize;
+    let mut observer = LateralGuidance::new(Lateral::Heading);
+    let mut garbage = mav_dynamics::rng::Rng::seed(seed ^ 0x5eed_b17e);
+    let mut corrupt_left = 0usize;
+    let mut frozen_gyro: Option<[i16; 3]> = None;
+    let mut counter: u8 = 0;
+    let mut thrust = first_trim.thrust_n;
+    let mut applied = trim_s;
+    let mut k = 0usize;
+    let mut error: Option<FlightError> = None;
+    let faults = sitl.faults.clone();
+    let at = |t: f64, t0: f64| (t - t0).abs() < 0.5 * period;
+    let mut controller = |t: f64, state: &State, outputs: &Outputs| {
+        // 1. truth, with the surfaces in place now
+        let now = Controls {
+            surfaces: Surfaces {
+                delta_ht_rad: servo[0].position(),
+                delta_vt_rad: servo[1].position(),
+                delta_s_rad: servo[2].position(),
+            },
+            thrust_n: thrust,
+        };
+        let f = match specific_force(aircraft, t, state, &now) {
+            Ok(f) => f,
+            Err(e) => {
+                error = Some(e.into());
+                return ControlAction::Stop;
+            }
+        };
+        for fault in &faults {
+            if let Fault::GyroBiasStep { t_s, step_rps } = *fault {
+                if at(t, t_s) {
+                    imu_errors.shift_gyro_bias(&Vector3::from(step_rps));
+                }
+            }
+        }
+        let w = state.rates_body;
+        let reading = imu_errors.corrupt(&Vector3::new(w.x(), w.y(), w.z()), &Vector3::from(f));
+        // 2. LandMark 10 bytes and faults on the wire
+        let motion = lm10::Motion {
+            rate_body_rps: reading.gyro_rps.into(),
+            accel_body_mps2: reading.specific_force_mps2.into(),
+            temperature_c: 25.0,
+        };
+        let mut raw = encoder.raw(&motion, counter, 0);
+        counter = counter.wrapping_add(1);
+        let mut silent = false;
+        for fault in &faults {
+            match *fault {
+                Fault::GyroStuck { from_s } if t >= from_s - 0.5 * period => {
+                    raw.gyro = *frozen_gyro.get_or_insert(raw.gyro);
+                }
+                Fault::Silence { from_s, duration_s }
+                    if t >= from_s - 0.5 * period && t < from_s + duration_s - 0.5 * period =>
+                {
+                    silent = true;
+                }
+                Fault::CorruptBytes { t_s, bytes } if at(t, t_s) => corrupt_left += bytes,
+                _ => {}
+            }
+        }
+        let mut bytes = encoder.encode(&raw);
+        for b in bytes.iter_mut() {
+            if corrupt_left > 0 {
+                *b = garbage.next_u64() as u8;
+                corrupt_left -= 1;
+            }
+        }
+        let mut imu = None;
+        if !silent {
+            decoder.feed(&bytes, |r| {
+                if let Ok(s) = r {
+                    imu = Some(ImuReading::from(&s));
+                }
+            });
+        }
+        if faults
+            .iter()
+            .any(|f| matches!(*f, Fault::NanSample { t_s } if at(t, t_s)))
+        {
+            if let Some(r) = imu.as_mut() {
+                r.gyro_rps[0] = f64::NAN;
+            }
+        }
+        // 3. the other sensors
+        let p = state.position_ned;
+        let v = state.velocity_ned();
+        let inputs = Inputs {
+            imu,
+            baro_altitude_m: baro.sample(t, state.altitude_m()),
+            airspeed_mps: pitot.sample(t, outputs.air.airspeed_mps),
+            gnss: gnss.sample(
+                t,
+                [p.north(), p.east(), p.down()],
+                [v.north(), v.east(), v.down()],
+            ),
+        };
+        // 4. ground-station re-arm requests, then the flight computer
+        while rearm_next < rearms.len() && rearms[rearm_next] <= t + 0.5 * period {
+            match fcs.rearm(t) {
+                Ok(c) => changes.push(c),
+                Err(e) => refusals.push((t, e.to_string())),
+            }
+            rearm_next += 1;
+        }
+        let out = fcs.step(t, &inputs);
+        if let Some(c) = out.status_change {
+            changes.push(c);
+        }
+        // 5. servo bytes -> board -> pulses -> surface angles -> servo model
+        let mut buf = [0u8; mav_fcs::servo::MAX_SERVO_BYTES];
+        let n = out.servos.encode(&mut buf).unwrap_or(0);
+        board.feed(t, &buf[..n]);
+        let mut pulses = [0.0; 3];
+        let start_pos = [
+            servo[0].position(),
+            servo[1].position(),
+            servo[2].position(),
+        ];
+        for (j, ch) in channels.iter().enumerate() {
+            let command = match board.pulse_us(ch.channel()) {
+                Some(us) => {
+                    pulses[j] = us;
+                    match mav_hal_pololu::PulseUs::new(us) {
+                        Ok(pulse) => ch.calibration().angle_rad(pulse),
+                        Err(_) => servo[j].position(),
+                    }
+                }
+                None => servo[j].position(),
+            };
+            servo[j].step(dt, command);
+        }
+        let mean = |j: usize| 0.5 * (start_pos[j] + servo[j].position());
+        applied = Surfaces {
+            delta_ht_rad: mean(0),
+            delta_vt_rad: mean(1),
+            delta_s_rad: mean(2),
+        };
+        thrust = out.commands.thrust_n;
+        // 6. logs
+        let e_true = state.euler();
+        let est = out.estimate;
+        samples.push(SitlSample {
+            t_s: t,
+            status: out.status,
+            sample: out.sample,
+            true_euler_rad: [e_true.roll_rad, e_true.pitch_rad, e_true.yaw_rad],
+            estimated_euler_rad: [est.roll_rad, est.pitch_rad, est.heading_rad],
+            altitude_m: [state.altitude_m(), est.altitude_m],
+            commanded: out.commands.surfaces,
+            actual: applied,
+            thrust_n: thrust,
+            pulse_us: pulses,
+        });
+        if k % every == 0 {
+            let truth = LateralInputs {
+                north_m: p.north(),
+                east_m: p.east(),
+                heading_rad: e_true.yaw_rad,
+                course_rad: state.ground_track_rad(),
+            };
+            let mode = fcs.scheduler().current();
+            let mut r = out.references;
+            let xt = observer.update(dt, mode.loops.heading, &mut r.heading_rad, &truth);
+            mode_log.push(out.mode);
+            ref_log.push(out.references);
+            xt_log.push(xt.unwrap_or(f64::NAN));
+        }
+        k += 1;
+        if Some(out.mode) == last {
+            return ControlAction::Stop;
+        }
+        ControlAction::Hold(Controls {
+            surfaces: applied,
+            thrust_n: thrust,
+        })
+    };
+    let recording = simulate(aircraft, start, &mut controller, options)?;
+    if let Some(e) = error {
+        return Err(e);
+    }
+    let counters = *fcs.counters();
+    let n = recording.samples.len();
+    let flight = crate::flights::flight_from_logs(recording, mode_log, ref_log, xt_log, first, n);
+    Ok(SitlFlight {
+        flight,
+        samples,
+        changes,
+        rearm_refusals: refusals,
+        counters,
+        decoder: decoder.stats(),
+    })
+}
+
+/// Writes a SITL flight's software-path history as CSV, one row per control period: time,
+/// status, sample verdict, true and estimated roll / pitch / heading (rad) and altitude (m),
+/// commanded and actual surfaces (rad), thrust (N), servo pulses (µs).
+///
+/// # Errors
+/// The writer's.
+pub fn write_sitl_csv<M, W: std::io::Write>(f: &SitlFlight<M>, w: W) -> std::io::Result<()> {
+    use crate::csv::{Cell, CsvWriter};
+    let header = [
+        "t_s",
+        "status",
+        "imu_sample",
+        "roll_true_rad",
+        "roll_est_rad",
+        "pitch_true_rad",
+        "pitch_est_rad",
+        "heading_true_rad",
+        "heading_est_rad",
+        "h_true_m",
+        "h_est_m",
+        "d_ht_cmd_rad",
+        "d_ht_rad",
+        "d_vt_cmd_rad",
+        "d_vt_rad",
+        "d_s_cmd_rad",
+        "d_s_rad",
+        "thrust_n",
+        "pulse_ht_us",
+        "pulse_vt_us",
+        "pulse_s_us",
+    ];
+    let mut csv = CsvWriter::new(w, &header)?;
+    for s in &f.samples {
+        let verdict = match s.sample {
+            SampleVerdict::Accepted => "accepted",
+            SampleVerdict::Missing => "missing",
+            SampleVerdict::Rejected(r) => match r {
+                mav_fcs::Rejection::NonFinite => "rejected: not finite",
+                mav_fcs::Rejection::OutOfRange => "rejected: out of range",
+                mav_fcs::Rejection::Stale => "rejected: stale",
+                mav_fcs::Rejection::Stuck => "rejected: stuck",
+                _ => "rejected",
+            },
+        };
+        let (c, a) = (s.commanded, s.actual);
+        csv.row(&[
+            Cell::Number(s.t_s),
+            Cell::Text(s.status.name()),
+            Cell::Text(verdict),
+            Cell::Number(s.true_euler_rad[0]),
+            Cell::Number(s.estimated_euler_rad[0]),
+            Cell::Number(s.true_euler_rad[1]),
+            Cell::Number(s.estimated_euler_rad[1]),
+            Cell::Number(s.true_euler_rad[2]),
+            Cell::Number(s.estimated_euler_rad[2]),
+            Cell::Number(s.altitude_m[0]),
+            Cell::Number(s.altitude_m[1]),
+            Cell::Number(c.delta_ht_rad),
+            Cell::Number(a.delta_ht_rad),
+            Cell::Number(c.delta_vt_rad),
+            Cell::Number(a.delta_vt_rad),
+            Cell::Number(c.delta_s_rad),
+            Cell::Number(a.delta_s_rad),
+            Cell::Number(s.thrust_n),
+            Cell::Number(s.pulse_us[0]),
+            Cell::Number(s.pulse_us[1]),
+            Cell::Number(s.pulse_us[2]),
+        ])?;
+    }
+    csv.finish().map(drop)
+}
+
+/// Writes the SITL plots into `dir` as `<prefix>_{attitude,surfaces,status}.svg`: true vs
+/// estimated roll / pitch / heading (deg), commanded vs actual surfaces (deg), and the status
+/// timeline (0 ALIGNING, 1 ENGAGED, 2 FAILSAFE) with the scheduler's mode index. Returns the
+/// files written.
+///
+/// # Errors
+/// File-system errors.
+pub fn write_sitl_plots<M: Copy + PartialEq>(
+    dir: &std::path::Path,
+    prefix: &str,
+    f: &SitlFlight<M>,
+    mode_order: &[M],
+) -> std::io::Result<Vec<std::path::PathBuf>> {
+    use crate::plot::Plot;
+    use crate::report::{PALETTE, decimate};
+    std::fs::create_dir_all(dir)?;
+    let series = |g: &dyn Fn(&SitlSample) -> f64| -> Vec<(f64, f64)> {
+        decimate(f.samples.iter().map(|s| (s.t_s, g(s))).collect())
+    };
+    let mut files = Vec::new();
+    let mut plot = Plot::new("SITL: attitude, true and estimated", "t [s]", "angle [deg]");
+    for (k, name) in ["roll", "pitch", "heading"].iter().enumerate() {
+        plot = plot
+            .line(
+                &format!("{name} true"),
+                PALETTE[k],
+                series(&|s| s.true_euler_rad[k].to_degrees()),
+            )
+            .markers(
+                &format!("{name} estimated"),
+                PALETTE[k],
+                series(&|s| s.estimated_euler_rad[k].to_degrees()),
+            );
+    }
+    let p = dir.join(format!("{prefix}_attitude.svg"));
+    std::fs::write(&p, plot.to_svg())?;
+    files.push(p);
+    let mut plot = Plot::new(
+        "SITL: surfaces, commanded and actual",
+        "t [s]",
+        "deflection [deg]",
+    );
+    let pick = |s: &Surfaces, k: usize| [s.delta_ht_rad, s.delta_vt_rad, s.delta_s_rad][k];
+    for (k, name) in ["delta_HT", "delta_VT", "delta_S"].iter().enumerate() {
+        plot = plot
+            .markers(
+                &format!("{name} commanded"),
+                PALETTE[k],
+                series(&|s| pick(&s.commanded, k).to_degrees()),
+            )
+            .line(
+                &format!("{name} actual"),
+                PALETTE[k],
+                series(&|s| pick(&s.actual, k).to_degrees()),
+            );
+    }
+    let p = dir.join(format!("{prefix}_surfaces.svg"));
+    std::fs::write(&p, plot.to_svg())?;
+    files.push(p);
+    let status = |s: &SitlSample| match s.status {
+        Status::Aligning => 0.0,
+        Status::Engaged => 1.0,
+        Status::Failsafe(_) => 2.0,
+    };
+    let rec = &f.flight;
+    let mode_index: Vec<(f64, f64)> = rec
+        .recording
+        .samples
+        .iter()
+        .zip(&rec.modes)
+        .map(|(s, m)| {
+            let i = mode_order.iter().position(|x| x == m).unwrap_or(0);
+            (s.t_s, i as f64)
+        })
+        .collect();
+    let plot = Plot::new(
+        "SITL: status (0 aligning, 1 engaged, 2 failsafe) and mode index",
+        "t [s]",
+        "state",
+    )
+    .line("status", PALETTE[3], series(&status))
+    .line("mode", PALETTE[4], decimate(mode_index));
+    let p = dir.join(format!("{prefix}_status.svg"));
+    std::fs::write(&p, plot.to_svg())?;
+    files.push(p);
+    Ok(files)
+}
