@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const EXAMPLES: [&str; 12] = [
+const EXAMPLES: [&str; 13] = [
     "aero_breakdown",
     "altitude_hold",
     "climb",
@@ -16,6 +16,7 @@ const EXAMPLES: [&str; 12] = [
     "monte_carlo",
     "pitch_autopilot",
     "servo_test",
+    "sitl_profile",
     "trim_table",
     "turning_flight",
 ];
@@ -92,4 +93,27 @@ fn bad_input_monte_carlo_validates_its_numbers() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
         assert!(err.contains(says), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn bad_input_sitl_profile_refuses_a_bad_configuration_file() {
+    let dir = std::env::temp_dir().join(format!("mav_sitl_cli_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let typo = dir.join("typo.toml");
+    std::fs::write(&typo, "[failsafe]\nsilence_sample = 3\n").unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "rate_hz = -100.0\n").unwrap();
+    let missing = dir.join("missing.toml");
+    for (file, says) in [
+        (&typo, "silence_sample"),
+        (&bad, "rate_hz = -100"),
+        (&missing, "missing.toml"),
+    ] {
+        let o = run("sitl_profile", &["--config", file.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{file:?}: {o:?}");
+        assert!(err.contains(says), "{file:?}: {err}");
+        assert!(o.stdout.is_empty(), "started work: {:?}", o.stdout);
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }
