@@ -401,17 +401,17 @@ impl AttitudeEstimator {
                 },
             ));
         }
-        // H_θ = −g Rᵀ [e₃×]: its third column (heading) is exactly zero
-        let hx = r.transpose() * Vector3::z().cross_matrix() * (-g);
+        // H_θ = −g Rᵀ [e₃×]: row i is −g [R₁ᵢ, −R₀ᵢ, 0]. Its third column (heading) is
+        // exactly zero, and so are the bias columns: only P's first two columns take part.
         let var = o.accel_noise_std_mps2 * o.accel_noise_std_mps2;
         let mut dx = SVector::<f64, 6>::zeros();
         for i in 0..3 {
-            let row = hx.row(i).transpose();
-            // P Hᵢᵀ (H has zeros in the bias columns)
-            let pht: SVector<f64, 6> = p.fixed_columns::<3>(0) * row;
-            let s = row.dot(&pht.fixed_rows::<3>(0)) + var;
+            let (h0, h1) = (-g * r[(1, i)], g * r[(0, i)]);
+            // P Hᵢᵀ
+            let pht: SVector<f64, 6> = p.column(0) * h0 + p.column(1) * h1;
+            let s = h0 * pht[0] + h1 * pht[1] + var;
             let k = pht / s;
-            let innovation = residual[i] - row.dot(&dx.fixed_rows::<3>(0));
+            let innovation = residual[i] - (h0 * dx[0] + h1 * dx[1]);
             dx += k * innovation;
             // P ← P − K Hᵢ P = P − (P Hᵢᵀ)(P Hᵢᵀ)ᵀ / s
             p -= k * pht.transpose();

@@ -550,7 +550,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         let travel = self.servos.travel_rad();
         let commands = Controls {
             thrust_n: commands.thrust_n,
-            surfaces: clamp_into(&commands.surfaces, &travel),
+            surfaces: clamp_into(&commands.surfaces, travel),
         };
         Output {
             t_s,

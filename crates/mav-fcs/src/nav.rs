@@ -98,6 +98,8 @@ pub(crate) struct Navigator {
     airspeed_mps: f64,
     fix: Option<GnssFix>,
     estimate: Estimate,
+    /// The third row of the attitude matrix (body → NED): body axes' components of "down".
+    down_row: [f64; 3],
     /// Accelerometer updates skipped by the gate, in a row.
     pub(crate) gated_in_a_row: u32,
     /// The engine failed (covariance breakdown): not trustworthy until realigned.
@@ -134,6 +136,7 @@ impl Navigator {
             },
             gated_in_a_row: 0,
             broken: false,
+            down_row: [0.0, 0.0, 1.0],
         }
     }
 
@@ -214,6 +217,14 @@ impl Navigator {
                 e.gyro_bias_rps = [b.x, b.y, b.z];
                 let p = m.covariance();
                 e.tilt_std_rad = sqrt(p[(0, 0)].max(p[(1, 1)]));
+                // third row of R(q), no trigonometry
+                let q = m.attitude().quaternion();
+                let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+                self.down_row = [
+                    2.0 * (x * z - w * y),
+                    2.0 * (y * z + w * x),
+                    1.0 - 2.0 * (x * x + y * y),
+                ];
             }
             Some(Attitude::Thesis {
                 pitch,
@@ -225,6 +236,10 @@ impl Navigator {
                 e.heading_rad = *heading_rad;
                 e.gyro_bias_rps = [0.0, pitch.bias_rps(), 0.0];
                 e.tilt_std_rad = sqrt(pitch.covariance()[0][0].max(0.0));
+                let (sr, cr) = sin_cos(*roll_rad);
+                let (sp, cp) = sin_cos(e.pitch_rad);
+                // [−sin θ, sin φ cos θ, cos φ cos θ]
+                self.down_row = [-sp, sr * cp, cr * cp];
             }
             None => {}
         }
@@ -306,10 +321,8 @@ impl Navigator {
         }
         self.update_attitude_estimate();
         // vertical channel: a_ned = R f + g e₃, up = −down
-        let (sr, cr) = sin_cos(self.estimate.roll_rad);
-        let (sp, cp) = sin_cos(self.estimate.pitch_rad);
-        // third row of R (body → NED): [−sin θ, sin φ cos θ, cos φ cos θ]
-        let a_down = -sp * f[0] + sr * cp * f[1] + cr * cp * f[2] + g;
+        let r = self.down_row;
+        let a_down = r[0] * f[0] + r[1] * f[1] + r[2] * f[2] + g;
         let a_up = -a_down;
         if self.altitude_aligned {
             self.altitude_m += self.climb_mps * dt_s + 0.5 * a_up * dt_s * dt_s;

@@ -50,6 +50,8 @@ pub(crate) struct ServoMap {
     channels: [ServoChannel; 3],
     /// Each channel at its neutral (computed and checked at construction).
     neutral: [ServoOutput; 3],
+    /// Each channel's travel as angles, rad (smaller first).
+    travel: [(f64, f64); 3],
 }
 
 fn output(ch: &ServoChannel, angle_rad: f64) -> Result<ServoOutput, PololuError> {
@@ -74,12 +76,17 @@ impl ServoMap {
             output(&channels[1], 0.0)?,
             output(&channels[2], 0.0)?,
         ];
-        Ok(Self { channels, neutral })
+        let travel = channels.map(|c| c.calibration().travel_rad());
+        Ok(Self {
+            channels,
+            neutral,
+            travel,
+        })
     }
 
     /// The travel of each surface as angles, rad (smaller first), in the order δ_HT, δ_VT, δ_S.
-    pub(crate) fn travel_rad(&self) -> [(f64, f64); 3] {
-        self.channels.map(|c| c.calibration().travel_rad())
+    pub(crate) fn travel_rad(&self) -> &[(f64, f64); 3] {
+        &self.travel
     }
 
     /// The outputs for `s`. The pulse is clamped into the validated travel, which
