@@ -12,7 +12,7 @@ use std::fs;
 use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
-use mav::sim::flights::{ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav::sim::flights::{CombinedProfile, fly, thesis_aircraft};
 use mav::sim::report::{print_claim, profile_figures};
 
 fn main() -> Result<(), mav::sim::flights::FlightError> {
@@ -21,10 +21,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         "The thesis's combined profile: climb, cruise, half turn, return (ch.4 sec.8.4, Figs 4.25-4.26).",
     );
     let aircraft = thesis_aircraft();
-    let trims = profile_trims(&aircraft, 100.0)?;
-    let mut start = trims.climb.state;
-    start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
-    let modes = combined_schedule(&trims, 150.0, 30.0, 60.0);
+    let profile = CombinedProfile::new(&aircraft)?;
     // RK4 physics at the 100 Hz control rate: tests/physics_rate.rs shows it gives the 1 kHz
     // trajectory within 1 cm on this profile.
     let options = SimOptions {
@@ -35,10 +32,10 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     let t0 = Instant::now();
     let flight = fly(
         &aircraft,
-        &start,
-        modes,
-        ProfileMode::Climb,
-        Some(ProfileMode::Done),
+        &profile.start,
+        profile.modes,
+        CombinedProfile::FIRST,
+        CombinedProfile::LAST,
         &options,
     )?;
     let elapsed = t0.elapsed();

@@ -15,9 +15,7 @@ use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
 use mav::fcs::FcsConfig;
-use mav::sim::flights::{
-    Laws, ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft,
-};
+use mav::sim::flights::{CombinedProfile, Laws, ProfileMode, fly, thesis_aircraft};
 use mav::sim::report::{ProfileFigures, claim_row, profile_figures};
 use mav::sim::sitl::{SitlOptions, fly_sitl, write_sitl_csv, write_sitl_plots};
 
@@ -106,10 +104,7 @@ fn figures_rows(truth: &ProfileFigures, sitl: &ProfileFigures) -> Vec<(String, S
 fn main() -> Result<(), mav::sim::flights::FlightError> {
     let a = args();
     let aircraft = thesis_aircraft();
-    let trims = profile_trims(&aircraft, 100.0)?;
-    let mut start = trims.climb.state;
-    start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
-    let modes = combined_schedule(&trims, 150.0, 30.0, 60.0);
+    let profile = CombinedProfile::new(&aircraft)?;
     let options = SimOptions {
         duration_s: 400.0,
         physics_dt_s: 0.01,
@@ -118,10 +113,10 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     let t0 = Instant::now();
     let truth = fly(
         &aircraft,
-        &start,
-        modes.clone(),
-        ProfileMode::Climb,
-        Some(ProfileMode::Done),
+        &profile.start,
+        profile.modes.clone(),
+        CombinedProfile::FIRST,
+        CombinedProfile::LAST,
         &options,
     )?;
     let t_truth = t0.elapsed();
@@ -133,10 +128,10 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     let t1 = Instant::now();
     let sitl = fly_sitl(
         &aircraft,
-        &start,
-        modes,
-        ProfileMode::Climb,
-        Some(ProfileMode::Done),
+        &profile.start,
+        profile.modes,
+        CombinedProfile::FIRST,
+        CombinedProfile::LAST,
         &options,
         &Laws::THESIS,
         &sitl_options,

@@ -3,12 +3,9 @@
 //! Mini SSC II bytes -> simulated board -> servo model -> 6-DOF plant. docs/flight-computer.md
 //! and docs/flights.md ("Through the whole software path") give the numbers asserted here.
 
-use mav::dynamics::frames::Vec3;
 use mav::dynamics::simulation::SimOptions;
 use mav::fcs::{FailsafeCause, SampleVerdict, Status};
-use mav::sim::flights::{
-    Laws, ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft,
-};
+use mav::sim::flights::{CombinedProfile, Laws, ProfileMode, fly, profile_trims, thesis_aircraft};
 use mav::sim::report::profile_figures;
 use mav::sim::sitl::{Fault, SitlFlight, SitlOptions, fly_sitl, write_sitl_csv};
 
@@ -16,10 +13,7 @@ const DT: f64 = 0.01;
 
 fn profile(duration_s: f64, sitl: &SitlOptions) -> SitlFlight<ProfileMode> {
     let aircraft = thesis_aircraft();
-    let trims = profile_trims(&aircraft, 100.0).unwrap();
-    let mut start = trims.climb.state;
-    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
-    let modes = combined_schedule(&trims, 150.0, 30.0, 60.0);
+    let p = CombinedProfile::new(&aircraft).unwrap();
     let options = SimOptions {
         duration_s,
         physics_dt_s: DT,
@@ -27,10 +21,10 @@ fn profile(duration_s: f64, sitl: &SitlOptions) -> SitlFlight<ProfileMode> {
     };
     fly_sitl(
         &aircraft,
-        &start,
-        modes,
-        ProfileMode::Climb,
-        Some(ProfileMode::Done),
+        &p.start,
+        p.modes,
+        CombinedProfile::FIRST,
+        CombinedProfile::LAST,
         &options,
         &Laws::THESIS,
         sitl,
@@ -357,15 +351,13 @@ fn req_sitl_with_perfect_sensors_flies_the_true_state_profile() {
     o.fcs.servos.protocol = mav::fcs::ServoProtocol::Pololu { bank: 0 };
     let f = profile(60.0, &o);
     let aircraft = thesis_aircraft();
-    let trims = profile_trims(&aircraft, 100.0).unwrap();
-    let mut start = trims.climb.state;
-    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let p = CombinedProfile::new(&aircraft).unwrap();
     let truth = fly(
         &aircraft,
-        &start,
-        combined_schedule(&trims, 150.0, 30.0, 60.0),
-        ProfileMode::Climb,
-        Some(ProfileMode::Done),
+        &p.start,
+        p.modes,
+        CombinedProfile::FIRST,
+        CombinedProfile::LAST,
         &SimOptions {
             duration_s: 60.0,
             physics_dt_s: DT,
@@ -382,4 +374,49 @@ fn req_sitl_with_perfect_sensors_flies_the_true_state_profile() {
         .map(|(a, b)| (a.state.altitude_m() - b.state.altitude_m()).abs())
         .fold(0.0, f64::max);
     assert!(worst < 0.5, "altitude differs by up to {worst} m");
+}
+
+/// The other flights fly through the full stack too: the climb of thesis sec.8.2 (100 -> 150 m
+/// at 1 m/s from t = 40 s) reaches 150 m within 1 m, as on true states (docs/flights.md:
+/// 150.01 m at the end), with the bank held (|bank| < 0.05 rad after the first second).
+#[test]
+fn req_sitl_climb_reaches_the_top() {
+    use mav::sim::flights::{ClimbMode, climb_schedule};
+    let aircraft = thesis_aircraft();
+    let trims = profile_trims(&aircraft, 100.0).unwrap();
+    let mut start = trims.level.state;
+    start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
+    let options = SimOptions {
+        duration_s: 130.0,
+        physics_dt_s: DT,
+        ..Default::default()
+    };
+    let f = fly_sitl(
+        &aircraft,
+        &start,
+        climb_schedule(&trims, 100.0, 150.0, 1.0, 40.0),
+        ClimbMode::Level,
+        None,
+        &options,
+        &Laws::THESIS,
+        &SitlOptions::default(),
+    )
+    .unwrap();
+    let end = f.flight.recording.final_state.altitude_m();
+    assert!((end - 150.0).abs() < 1.0, "end altitude {end} m");
+    let bank = f
+        .samples
+        .iter()
+        .filter(|s| s.t_s > 1.0)
+        .map(|s| s.true_euler_rad[0].abs())
+        .fold(0.0, f64::max);
+    assert!(bank < 0.05, "max |bank| {bank} rad");
+    assert!(first_failsafe_any(&f.changes).is_none());
+}
+
+fn first_failsafe_any(changes: &[mav::fcs::StatusChange]) -> Option<f64> {
+    changes
+        .iter()
+        .find(|c| matches!(c.to, Status::Failsafe(_)))
+        .map(|c| c.t_s)
 }

@@ -10,18 +10,15 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mav_dynamics::frames::Vec3;
 use mav_dynamics::simulation::SimOptions;
-use mav_sim::flights::{Laws, ProfileMode, combined_schedule, fly, profile_trims, thesis_aircraft};
+use mav_sim::flights::{CombinedProfile, Laws, fly, thesis_aircraft};
 use mav_sim::monte_carlo::{Outcome, Setup};
 use mav_sim::sitl::{SitlOptions, fly_sitl};
 use rayon::prelude::*;
 
 fn bench(c: &mut Criterion) {
     let aircraft = thesis_aircraft();
-    let trims = profile_trims(&aircraft, 100.0).expect("thesis trims");
-    let mut start = trims.climb.state;
-    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let profile = CombinedProfile::new(&aircraft).expect("thesis trims");
     let mut group = c.benchmark_group("flights");
     group.sample_size(10);
     for (name, physics_dt_s) in [
@@ -37,10 +34,10 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 fly(
                     &aircraft,
-                    black_box(&start),
-                    combined_schedule(&trims, 150.0, 30.0, 60.0),
-                    ProfileMode::Climb,
-                    Some(ProfileMode::Done),
+                    black_box(&profile.start),
+                    profile.modes.clone(),
+                    CombinedProfile::FIRST,
+                    CombinedProfile::LAST,
                     &options,
                 )
                 .expect("profile flies")
@@ -59,10 +56,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             fly_sitl(
                 &aircraft,
-                black_box(&start),
-                combined_schedule(&trims, 150.0, 30.0, 60.0),
-                ProfileMode::Climb,
-                Some(ProfileMode::Done),
+                black_box(&profile.start),
+                profile.modes.clone(),
+                CombinedProfile::FIRST,
+                CombinedProfile::LAST,
                 &options,
                 &Laws::THESIS,
                 &sitl,

@@ -126,6 +126,45 @@ pub const ALTITUDE_HEADING_BANK: LoopSet = LoopSet {
     ..LoopSet::NONE
 };
 
+/// The combined profile as the examples, tests and benchmarks fly it (ch.4 §8.4, Figs
+/// 4.25-4.26): the thesis MAV's trims at 100 m, the start at the climb trim 100 m above the
+/// origin, and the schedule (climb 100 -> 150 m at 1 m/s, 30 s cruise north, a half circle,
+/// 60 s back south), flown from [`ProfileMode::Climb`] until [`ProfileMode::Done`].
+#[derive(Debug, Clone)]
+pub struct CombinedProfile {
+    /// The trims at 100 m.
+    pub trims: ProfileTrims,
+    /// The start: the climb trim at 100 m over the origin.
+    pub start: State,
+    /// The schedule.
+    pub modes: Vec<FlightMode<ProfileMode>>,
+}
+
+impl CombinedProfile {
+    /// The first mode.
+    pub const FIRST: ProfileMode = ProfileMode::Climb;
+    /// The mode that ends the flight.
+    pub const LAST: Option<ProfileMode> = Some(ProfileMode::Done);
+
+    /// The profile of `aircraft` (calm air: the trims are still-air trims).
+    ///
+    /// # Errors
+    /// A trim that fails.
+    pub fn new<A: AeroModel, E: Atmosphere>(
+        aircraft: &Aircraft<A, Calm, E>,
+    ) -> Result<Self, FlightError> {
+        let trims = profile_trims(aircraft, 100.0)?;
+        let mut start = trims.climb.state;
+        start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+        let modes = combined_schedule(&trims, 150.0, 30.0, 60.0);
+        Ok(Self {
+            trims,
+            start,
+            modes,
+        })
+    }
+}
+
 /// The combined profile's schedule: climb to `top_m`, cruise `cruise_s`, a half circle, and
 /// `return_s` back towards the start.
 pub fn combined_schedule(
