@@ -238,6 +238,13 @@ impl Autopilot {
         self.trim = trim;
         self.active = active;
         self.transfer = transfer;
+        self.apply_limits();
+        Ok(())
+    }
+
+    /// The loops' output limits: the channel limits about the trim.
+    fn apply_limits(&mut self) {
+        let trim = self.trim;
         let l = &mut self.loops;
         let s = trim.surfaces;
         l.altitude
@@ -250,7 +257,14 @@ impl Autopilot {
             .set_output_limits(Some(self.limits.delta_s.shifted(-s.delta_s_rad)));
         l.airspeed
             .set_output_limits(Some(self.limits.thrust.shifted(-trim.thrust_n)));
-        Ok(())
+    }
+
+    /// Replaces the channel limits (surface travel, thrust range); the loops keep their state
+    /// and the next commands are clamped into the new limits. [`Limits`] are validated when
+    /// built (finite, lower not above upper), so this cannot fail.
+    pub fn set_limits(&mut self, limits: ChannelLimits) {
+        self.limits = limits;
+        self.apply_limits();
     }
 
     /// Start every active loop again at the next [`update`](Self::update), as `transfer`

@@ -280,6 +280,8 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         if let Some(k) = g.thrust_to_stator_rad_per_n {
             autopilot.set_thrust_to_stator(k)?;
         }
+        let limits = config.limits.applied_to(autopilot.limits())?;
+        autopilot.set_limits(limits);
         let dt = SampleTime::new(config.period_s())?;
         Ok(Self {
             config: *config,

@@ -4,6 +4,7 @@
 //! Every field has a documented default ([`FcsConfig::default`]); a TOML file names only what
 //! it changes. [`FcsConfig::validate`] names the first bad field and its value.
 
+use mav_control::{ChannelLimits, Limits};
 use mav_frames::Surfaces;
 use mav_hal_pololu::{
     Addressing, ChannelCalibration, Direction, MiniSscRange, MiniSscSpan, ServoChannel,
@@ -30,6 +31,8 @@ pub struct FcsConfig {
     pub servos: ServoConfig,
     /// Loop gains replacing those of the autopilot the computer is built with.
     pub gains: GainsConfig,
+    /// Command limits replacing those of the autopilot the computer is built with.
+    pub limits: LimitsConfig,
 }
 
 impl Default for FcsConfig {
@@ -42,6 +45,7 @@ impl Default for FcsConfig {
             failsafe: FailsafeConfig::default(),
             servos: ServoConfig::default(),
             gains: GainsConfig::default(),
+            limits: LimitsConfig::default(),
         }
     }
 }
@@ -382,6 +386,56 @@ pub struct GainsConfig {
     pub thrust_to_stator_rad_per_n: Option<f64>,
 }
 
+/// A lower and an upper bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Range {
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// The autopilot's command limits (`None`: keep the autopilot's, by default ±0.349 rad on
+/// every surface, the CFD tables' range, and 0–5 N of thrust).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct LimitsConfig {
+    /// Horizontal tail, rad.
+    pub delta_ht_rad: Option<Range>,
+    /// Vertical tail, rad.
+    pub delta_vt_rad: Option<Range>,
+    /// Stators, rad.
+    pub delta_s_rad: Option<Range>,
+    /// Thrust, N.
+    pub thrust_n: Option<Range>,
+}
+
+impl LimitsConfig {
+    /// `base` with the given ranges in place.
+    ///
+    /// # Errors
+    /// [`FcsError::InvalidConfig`] for a non-finite bound or `min > max`, naming the field.
+    pub fn applied_to(&self, base: ChannelLimits) -> Result<ChannelLimits, FcsError> {
+        let pick = |name: &'static str, r: Option<Range>, d: Limits| match r {
+            None => Ok(d),
+            Some(r) => Limits::new(r.min, r.max).map_err(|_| FcsError::InvalidConfig {
+                name,
+                value: if r.min.is_finite() { r.max } else { r.min },
+                reason: "needs finite min <= max",
+            }),
+        };
+        Ok(ChannelLimits {
+            delta_ht: pick("limits.delta_ht_rad", self.delta_ht_rad, base.delta_ht)?,
+            delta_vt: pick("limits.delta_vt_rad", self.delta_vt_rad, base.delta_vt)?,
+            delta_s: pick("limits.delta_s_rad", self.delta_s_rad, base.delta_s)?,
+            thrust: pick("limits.thrust_n", self.thrust_n, base.thrust)?,
+        })
+    }
+}
+
 fn check(name: &'static str, value: f64, ok: bool, reason: &'static str) -> Result<(), FcsError> {
     if value.is_finite() && ok {
         Ok(())
@@ -511,6 +565,7 @@ impl FcsConfig {
         if let Some(k) = g.thrust_to_stator_rad_per_n {
             finite("gains.thrust_to_stator_rad_per_n", k)?;
         }
+        self.limits.applied_to(ChannelLimits::default())?;
         Ok(())
     }
 

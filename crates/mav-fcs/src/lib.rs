@@ -13,7 +13,7 @@ pub mod servo;
 pub use computer::{FailsafeCause, FlightComputer, Inputs, Output, Status, StatusChange};
 pub use config::{
     AirDataLimits, ChannelConfig, EstimatorConfig, EstimatorKind, FailsafeConfig, FcsConfig,
-    GainsConfig, ImuLimits, LoopGains, ServoConfig, ServoProtocol,
+    GainsConfig, ImuLimits, LimitsConfig, LoopGains, Range, ServoConfig, ServoProtocol,
 };
 pub use error::FcsError;
 pub use health::{Counters, ImuReading, Rejection, SampleVerdict};

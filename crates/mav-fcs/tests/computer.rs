@@ -295,6 +295,8 @@ reversed = true
 kp = -0.004
 ki = 0.0
 kd = -0.005
+[limits]
+thrust_n = { min = 0.5, max = 4.0 }
 "#;
     let c = FcsConfig::from_toml_str(text).unwrap();
     assert_eq!(c.failsafe.silence_samples, 5);
@@ -303,6 +305,19 @@ kd = -0.005
     assert_eq!(c.servos.delta_s.channel, 5);
     assert!(c.servos.delta_s.reversed);
     assert_eq!(c.gains.altitude.unwrap().kd, -0.005);
+    assert_eq!(c.limits.thrust_n.unwrap().max, 4.0);
+    let e =
+        FcsConfig::from_toml_str("[limits]\nthrust_n = { min = 5.0, max = 1.0 }\n").unwrap_err();
+    assert!(
+        matches!(
+            e,
+            FcsError::InvalidConfig {
+                name: "limits.thrust_n",
+                ..
+            }
+        ),
+        "{e}"
+    );
     assert_eq!(
         c.imu,
         FcsConfig::default().imu,
@@ -320,6 +335,17 @@ kd = -0.005
             ..
         }
     ));
+}
+
+#[test]
+fn req_configured_limits_clamp_the_commands() {
+    let mut config = FcsConfig::default();
+    config.limits.thrust_n = Some(mav_fcs::Range { min: 0.0, max: 1.0 });
+    let mut fcs = computer(&config);
+    // the trim thrust is 2.1942 N: clamped to the configured 1 N
+    let out = fcs.step(0.0, &inputs(0));
+    assert_eq!(out.status, Status::Engaged);
+    assert_eq!(out.commands.thrust_n, 1.0);
 }
 
 #[test]
