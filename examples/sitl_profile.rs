@@ -3,7 +3,7 @@
 //! path (synthetic IMU -> LandMark 10 bytes -> decoder -> flight computer -> Mini SSC II
 //! bytes -> simulated board -> servo model). Prints the metrics side by side, the estimator's
 //! attitude error and the flight computer's counters; writes CSV and SVG plots into
-//! target/mav-out/sitl_profile/.
+//! target/mav-out/sitl_profile/, with the flight log (`sitl.mavlog`, `mav::hil::log`).
 //!
 //! `cargo run --release --example sitl_profile -- [--seed N] [--config fcs.toml]`
 
@@ -123,6 +123,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     let sitl_options = SitlOptions {
         seed: a.seed,
         fcs: a.config,
+        log: true,
         ..Default::default()
     };
     let t1 = Instant::now();
@@ -174,6 +175,9 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     fs::create_dir_all(&a.out)?;
     let csv = a.out.join("sitl.csv");
     write_sitl_csv(&sitl, fs::File::create(&csv)?)?;
+    if let Some(log) = &sitl.log {
+        fs::write(a.out.join("sitl.mavlog"), log)?;
+    }
     mav::sim::report::write_group(
         &a.out,
         "profile",
@@ -198,7 +202,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     ];
     write_sitl_plots(&a.out, "sitl", &sitl, &order)?;
     println!(
-        "  wrote {} and CSV / SVG plots (profile_*, sitl_*) into {}",
+        "  wrote {}, the flight log sitl.mavlog and CSV / SVG plots (profile_*, sitl_*) into {}",
         csv.display(),
         a.out.display()
     );

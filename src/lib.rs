@@ -7,6 +7,7 @@ pub use mav_control as control;
 pub use mav_dynamics as dynamics;
 pub use mav_estimation as estimation;
 pub use mav_fcs as fcs;
+pub use mav_hil as hil;
 pub use mav_frames as frames;
 pub use mav_hal_landmark10 as hal_landmark10;
 pub use mav_hal_pololu as hal_pololu;

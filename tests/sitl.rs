@@ -420,3 +420,59 @@ fn first_failsafe_any(changes: &[mav::fcs::StatusChange]) -> Option<f64> {
         .find(|c| matches!(c.to, Status::Failsafe(_)))
         .map(|c| c.t_s)
 }
+
+/// A SITL flight's log replays bit for bit: every servo write of a flight with corrupted
+/// bytes, a silence, a refused and an accepted re-arm and a bias step is reproduced by a
+/// computer built from the configuration the log carries, fed the logged inputs without any
+/// port. The same log replayed with another altitude gain differs (the comparison can fail).
+#[test]
+fn req_sitl_log_replays_bit_for_bit() {
+    use mav::hil::{ComputerIo, LogReader, Record, replay};
+    use mav::sim::sitl::flight_computer;
+    let mut o = with_faults(
+        vec![
+            Fault::CorruptBytes { t_s: 5.0, bytes: 8 },
+            Fault::Silence {
+                from_s: 8.0,
+                duration_s: 0.2,
+            },
+            Fault::GyroBiasStep {
+                t_s: 12.0,
+                step_rps: [0.0, 0.0, 0.03],
+            },
+        ],
+        vec![8.7, 9.5],
+    );
+    o.log = true;
+    let f = profile(16.0, &o);
+    assert_eq!(f.rearm_refusals.len(), 1);
+    let log = f.log.as_deref().expect("a log");
+    // the configuration the log carries
+    let config = LogReader::new(log)
+        .unwrap()
+        .find_map(|r| match r.unwrap() {
+            Record::Config(text) => Some(mav::fcs::FcsConfig::from_toml_str(&text).unwrap()),
+            _ => None,
+        })
+        .expect("a config record");
+    assert_eq!(config, o.fcs);
+    let aircraft = thesis_aircraft();
+    let modes = Laws::THESIS.apply(CombinedProfile::new(&aircraft).unwrap().modes);
+    let computer = |c: &mav::fcs::FcsConfig| {
+        let fcs = flight_computer(&modes, CombinedProfile::FIRST, &Laws::THESIS, c).unwrap();
+        ComputerIo::new(fcs, &o.lm10).unwrap()
+    };
+    let report = replay(LogReader::new(log).unwrap(), &mut computer(&config)).unwrap();
+    println!("replay: {report}");
+    assert!(report.identical(), "{report}");
+    assert_eq!(report.writes_compared, f.samples.len() as u64);
+    assert!(report.summary.unwrap().contains("failsafes"));
+    let mut other = config;
+    other.gains.altitude = Some(mav::fcs::LoopGains {
+        kp: -0.005,
+        ki: 0.0,
+        kd: -0.005,
+    });
+    let report = replay(LogReader::new(log).unwrap(), &mut computer(&other)).unwrap();
+    assert!(report.mismatches > 0, "{report}");
+}

@@ -594,4 +594,15 @@ impl FcsConfig {
         c.validate()?;
         Ok(c)
     }
+
+    /// The configuration as TOML text ([`from_toml_str`](Self::from_toml_str) reads it back
+    /// to an equal configuration).
+    ///
+    /// # Errors
+    /// [`FcsError::Toml`] if a value cannot be written (a non-finite number: a validated
+    /// configuration has none).
+    #[cfg(feature = "toml")]
+    pub fn to_toml_string(&self) -> Result<String, FcsError> {
+        toml::to_string(self).map_err(|e| FcsError::Toml(e.to_string()))
+    }
 }

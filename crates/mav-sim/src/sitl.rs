@@ -31,10 +31,11 @@ use mav_dynamics::{Aircraft, Controls, Outputs, State};
 use mav_estimation::{
     Barometer, BarometerModel, Gnss, GnssModel, ImuErrorModel, ImuErrors, Pitot, PitotModel,
 };
-use mav_fcs::{FcsConfig, FlightComputer, ImuReading, Inputs, SampleVerdict, Status, StatusChange};
+use mav_fcs::{FcsConfig, FlightComputer, SampleVerdict, Status, StatusChange};
 use mav_frames::Surfaces;
 use mav_hal_landmark10 as lm10;
 use mav_hal_pololu::{Protocol, SimulatedBoard};
+use mav_hil::{ComputerIo, LogWriter, Record, StepRecord};
 use nalgebra::Vector3;
 
 use crate::flights::{Flight, FlightError, Laws};
@@ -103,6 +104,8 @@ pub struct SitlOptions {
     /// Times at which a re-arm is requested (a ground station's command); refused requests
     /// are recorded in [`SitlFlight::rearm_refusals`].
     pub rearm_at_s: Vec<f64>,
+    /// Record a flight log (`mav_hil::log`) into [`SitlFlight::log`].
+    pub log: bool,
 }
 
 /// The thesis's IMU noise as its Kalman-filter noise matrices imply (ch.5 sec.1.4).
@@ -160,6 +163,7 @@ impl Default for SitlOptions {
             fcs: FcsConfig::default(),
             faults: Vec::new(),
             rearm_at_s: Vec::new(),
+            log: false,
         }
     }
 }
@@ -205,6 +209,8 @@ pub struct SitlFlight<M> {
     pub counters: mav_fcs::Counters,
     /// The IMU decoder's statistics at the end.
     pub decoder: lm10::Stats,
+    /// The flight log ([`SitlOptions::log`]): every step's inputs and servo bytes.
+    pub log: Option<Vec<u8>>,
 }
 
 impl<M> SitlFlight<M> {
@@ -250,6 +256,24 @@ fn specific_force<A: AeroModel, W: WindField, E: Atmosphere>(
     ])
 }
 
+/// The flight computer [`fly_sitl`] flies `modes` (already [`Laws::apply`]'d) with: the laws'
+/// autopilot and lateral law, configured by `config`. Build the same computer to replay a
+/// SITL flight's log ([`mav_hil::replay`]).
+///
+/// # Errors
+/// A bad configuration or schedule.
+pub fn flight_computer<M: Copy + PartialEq + core::fmt::Debug>(
+    modes: &[FlightMode<M>],
+    first: M,
+    laws: &Laws,
+    config: &FcsConfig,
+) -> Result<FlightComputer<M>, FlightError> {
+    let (autopilot, lateral) = laws.autopilot(modes, first)?;
+    Ok(FlightComputer::new(
+        config, autopilot, modes, first, lateral,
+    )?)
+}
+
 /// Flies `modes` from `start` through the whole software path ([module docs](self)), with the
 /// control `laws` as [`crate::flights::fly_with`] applies them, until the mode `last` or the
 /// end of `options.duration_s`. `options.control_dt_s` must be the flight computer's period.
@@ -283,12 +307,21 @@ where
         .into());
     }
     let modes = laws.apply(modes);
-    let (autopilot, lateral) = laws.autopilot(&modes, first)?;
-    let mut fcs = FlightComputer::new(&sitl.fcs, autopilot, &modes, first, lateral)?;
+    let fcs = flight_computer(&modes, first, laws, &sitl.fcs)?;
+    let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
+    let mut log = match sitl.log {
+        true => {
+            let mut w = LogWriter::new(Vec::with_capacity(1 << 20))?;
+            w.write(&Record::Config(sitl.fcs.to_toml_string()?))?;
+            Some(w)
+        }
+        false => None,
+    };
+    let mut record = StepRecord::default();
+    let mut log_error: Option<FlightError> = None;
     let seed = sitl.seed;
     let mut imu_errors = ImuErrors::new(sitl.imu, period, seed)?;
     let encoder = lm10::Encoder::new(&sitl.lm10)?;
-    let mut decoder = lm10::Decoder::new(&sitl.lm10)?;
     let mut baro = Barometer::new(sitl.barometer, period, seed)?;
     let mut pitot = Pitot::new(sitl.pitot, period, seed)?;
     let mut gnss = Gnss::new(sitl.gnss, period, seed)?;
@@ -406,51 +439,58 @@ where
                 corrupt_left -= 1;
             }
         }
-        let mut imu = None;
-        if !silent {
-            decoder.feed(&bytes, |r| {
-                if let Ok(s) = r {
-                    imu = Some(ImuReading::from(&s));
-                }
-            });
-        }
-        if faults
-            .iter()
-            .any(|f| matches!(*f, Fault::NanSample { t_s } if at(t, t_s)))
-        {
-            if let Some(r) = imu.as_mut() {
-                r.gyro_rps[0] = f64::NAN;
-            }
-        }
-        // 3. the other sensors
+        // 3. the other sensors, re-arm requests: one step's inputs
         let p = state.position_ned;
         let v = state.velocity_ned();
-        let inputs = Inputs {
-            imu,
-            baro_altitude_m: baro.sample(t, state.altitude_m()),
-            airspeed_mps: pitot.sample(t, outputs.air.airspeed_mps),
-            gnss: gnss.sample(
-                t,
-                [p.north(), p.east(), p.down()],
-                [v.north(), v.east(), v.down()],
-            ),
-        };
-        // 4. ground-station re-arm requests, then the flight computer
+        record.t_s = t;
+        record.imu_bytes.clear();
+        if !silent {
+            record.imu_bytes.extend_from_slice(&bytes);
+        }
+        record.baro_altitude_m = baro.sample(t, state.altitude_m());
+        record.airspeed_mps = pitot.sample(t, outputs.air.airspeed_mps);
+        record.gnss = gnss.sample(
+            t,
+            [p.north(), p.east(), p.down()],
+            [v.north(), v.east(), v.down()],
+        );
+        record.rearm = false;
         while rearm_next < rearms.len() && rearms[rearm_next] <= t + 0.5 * period {
-            match fcs.rearm(t) {
-                Ok(c) => changes.push(c),
-                Err(e) => refusals.push((t, e.to_string())),
-            }
+            record.rearm = true;
             rearm_next += 1;
         }
-        let out = fcs.step(t, &inputs);
+        // 4. the flight computer behind its byte interfaces (a NaN sample is injected past
+        // the decoder: the wire format cannot carry one)
+        let nan = faults
+            .iter()
+            .any(|f| matches!(*f, Fault::NanSample { t_s } if at(t, t_s)));
+        let step = io.step(&record, |imu| {
+            if let (true, Some(r)) = (nan, imu.as_mut()) {
+                r.gyro_rps[0] = f64::NAN;
+            }
+        });
+        match &step.rearm {
+            Some(Ok(c)) => changes.push(*c),
+            Some(Err(e)) => refusals.push((t, e.to_string())),
+            None => {}
+        }
+        let out = step.output;
         if let Some(c) = out.status_change {
             changes.push(c);
         }
+        if let Some(w) = log.as_mut() {
+            let mut logged = w
+                .write_step(&record)
+                .and_then(|()| w.write_sent(t, step.sent()));
+            if let (Ok(()), Some(c)) = (&logged, out.status_change) {
+                logged = w.write_event(t, &c.to_string());
+            }
+            if let Err(e) = logged {
+                log_error.get_or_insert(e.into());
+            }
+        }
         // 5. servo bytes -> board -> pulses -> surface angles -> servo model
-        let mut buf = [0u8; mav_fcs::servo::MAX_SERVO_BYTES];
-        let n = out.servos.encode(&mut buf).unwrap_or(0);
-        board.feed(t, &buf[..n]);
+        board.feed(t, step.sent());
         let mut pulses = [0.0; 3];
         let start_pos = [
             servo[0].position(),
@@ -499,7 +539,7 @@ where
                 heading_rad: e_true.yaw_rad,
                 course_rad: state.ground_track_rad(),
             };
-            let mode = fcs.scheduler().current();
+            let mode = io.computer().scheduler().current();
             let mut r = out.references;
             let xt = observer.update(dt, mode.loops.heading, &mut r.heading_rad, &truth);
             mode_log.push(out.mode);
@@ -519,7 +559,20 @@ where
     if let Some(e) = error {
         return Err(e);
     }
-    let counters = *fcs.counters();
+    if let Some(e) = log_error {
+        return Err(e);
+    }
+    let counters = *io.computer().counters();
+    let decoder = io.decoder_stats();
+    let log = match log {
+        Some(mut w) => {
+            w.write(&Record::Summary(format!(
+                "flight computer: {counters}; IMU decoder: {decoder}"
+            )))?;
+            Some(w.finish()?)
+        }
+        None => None,
+    };
     let n = recording.samples.len();
     let flight = crate::flights::flight_from_logs(recording, mode_log, ref_log, xt_log, first, n);
     Ok(SitlFlight {
@@ -528,7 +581,8 @@ where
         changes,
         rearm_refusals: refusals,
         counters,
-        decoder: decoder.stats(),
+        decoder,
+        log,
     })
 }
 

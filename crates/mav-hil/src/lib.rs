@@ -1,0 +1,10 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+
+pub mod io;
+pub mod log;
+pub mod replay;
+
+pub use io::{ComputerIo, IoStep};
+pub use log::{LogError, LogReader, LogWriter, Record, StepRecord};
+pub use replay::{ReplayReport, replay};
