@@ -4,6 +4,7 @@
 pub mod csv;
 pub mod flights;
 pub mod monte_carlo;
+pub mod plant;
 pub mod plot;
 pub mod report;
 pub mod sitl;

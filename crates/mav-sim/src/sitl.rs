@@ -22,23 +22,21 @@
 
 use mav_aero::AeroModel;
 use mav_control::{
-    Actuator, ActuatorOptions, FlightMode, Lateral, LateralGuidance, LateralInputs, Limits, Siso,
+    ActuatorOptions, FlightMode, Lateral, LateralGuidance, LateralInputs,
     THESIS_SERVO_TIME_CONSTANT_S,
 };
 use mav_dynamics::environment::{Atmosphere, WindField};
 use mav_dynamics::simulation::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Controls, Outputs, State};
-use mav_estimation::{
-    Barometer, BarometerModel, Gnss, GnssModel, ImuErrorModel, ImuErrors, Pitot, PitotModel,
-};
+use mav_estimation::{BarometerModel, GnssModel, ImuErrorModel, PitotModel};
 use mav_fcs::{FcsConfig, FlightComputer, SampleVerdict, Status, StatusChange};
 use mav_frames::Surfaces;
 use mav_hal_landmark10 as lm10;
-use mav_hal_pololu::{Protocol, SimulatedBoard};
 use mav_hil::{ComputerIo, LogWriter, Record, StepRecord};
 use nalgebra::Vector3;
 
 use crate::flights::{Flight, FlightError, Laws};
+use crate::plant::Plant;
 
 /// A fault injected into the software path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -231,31 +229,6 @@ impl<M> SitlFlight<M> {
     }
 }
 
-/// True specific force of the state under `controls`, body axes, m/s²:
-/// `f = v̇_b + ω × v_b − Rᵀ g e₃` (the accelerometer's reading).
-fn specific_force<A: AeroModel, W: WindField, E: Atmosphere>(
-    aircraft: &Aircraft<A, W, E>,
-    t_s: f64,
-    state: &State,
-    controls: &Controls,
-) -> Result<[f64; 3], mav_dynamics::DynamicsError> {
-    let (_, out) = aircraft.evaluate(t_s, &state.to_vector(), controls)?;
-    let a = out.accelerations;
-    let v = state.velocity_body;
-    let w = state.rates_body;
-    let (v, w) = ([v.x(), v.y(), v.z()], [w.x(), w.y(), w.z()]);
-    let e = state.euler();
-    let (sr, cr) = e.roll_rad.sin_cos();
-    let (sp, cp) = e.pitch_rad.sin_cos();
-    let g = aircraft.gravity_mps2();
-    let gb = [-g * sp, g * sr * cp, g * cr * cp];
-    Ok([
-        a[0] + (w[1] * v[2] - w[2] * v[1]) - gb[0],
-        a[1] + (w[2] * v[0] - w[0] * v[2]) - gb[1],
-        a[2] + (w[0] * v[1] - w[1] * v[0]) - gb[2],
-    ])
-}
-
 /// The flight computer [`fly_sitl`] flies `modes` (already [`Laws::apply`]'d) with: the laws'
 /// autopilot and lateral law, configured by `config`. Build the same computer to replay a
 /// SITL flight's log ([`mav_hil::replay`]).
@@ -319,47 +292,13 @@ where
     };
     let mut record = StepRecord::default();
     let mut log_error: Option<FlightError> = None;
-    let seed = sitl.seed;
-    let mut imu_errors = ImuErrors::new(sitl.imu, period, seed)?;
-    let encoder = lm10::Encoder::new(&sitl.lm10)?;
-    let mut baro = Barometer::new(sitl.barometer, period, seed)?;
-    let mut pitot = Pitot::new(sitl.pitot, period, seed)?;
-    let mut gnss = Gnss::new(sitl.gnss, period, seed)?;
-    let protocol = match sitl.fcs.servos.protocol {
-        mav_fcs::ServoProtocol::MiniSsc { .. } => Protocol::MiniSsc,
-        mav_fcs::ServoProtocol::Pololu { .. } => Protocol::Pololu,
-    };
-    let mut board = SimulatedBoard::new(protocol);
-    let servo_cfg = sitl.fcs.servos;
-    let channels = [
-        servo_cfg.delta_ht.servo_channel(servo_cfg.protocol)?,
-        servo_cfg.delta_vt.servo_channel(servo_cfg.protocol)?,
-        servo_cfg.delta_s.servo_channel(servo_cfg.protocol)?,
-    ];
-    let mut servo: Vec<Actuator> = Vec::with_capacity(3);
-    for ch in &channels {
-        let (lo, hi) = ch.calibration().travel_rad();
-        let mut a = Actuator::new(ActuatorOptions {
-            position_limits: Some(Limits::new(lo, hi)?),
-            ..sitl.servo
-        })?;
-        a.set_position(0.0)?;
-        servo.push(a);
-    }
     // the plant's surfaces start at the first mode's trim (the trimmed start)
     let first_trim = modes
         .iter()
         .find(|m| m.id == first)
         .map(|m| m.trim)
         .unwrap_or_default();
-    let trim_s = first_trim.surfaces;
-    for (a, v) in
-        servo
-            .iter_mut()
-            .zip([trim_s.delta_ht_rad, trim_s.delta_vt_rad, trim_s.delta_s_rad])
-    {
-        a.set_position(v)?;
-    }
+    let mut plant = Plant::new(sitl, &first_trim)?;
     let dt = mav_control::SampleTime::new(period)?;
     let every = options.record_every.max(1);
     let n_steps = (options.duration_s / period).ceil() as usize + 2;
@@ -373,87 +312,24 @@ where
     rearms.sort_by(f64::total_cmp);
     let mut rearm_next = 0usize;
     let mut observer = LateralGuidance::new(Lateral::Heading);
-    let mut garbage = mav_dynamics::rng::Rng::seed(seed ^ 0x5eed_b17e);
-    let mut corrupt_left = 0usize;
-    let mut frozen_gyro: Option<[i16; 3]> = None;
-    let mut counter: u8 = 0;
-    let mut thrust = first_trim.thrust_n;
-    let mut applied = trim_s;
     let mut k = 0usize;
     let mut error: Option<FlightError> = None;
-    let faults = sitl.faults.clone();
-    let at = |t: f64, t0: f64| (t - t0).abs() < 0.5 * period;
     let mut controller = |t: f64, state: &State, outputs: &Outputs| {
-        // 1. truth, with the surfaces in place now
-        let now = Controls {
-            surfaces: Surfaces {
-                delta_ht_rad: servo[0].position(),
-                delta_vt_rad: servo[1].position(),
-                delta_s_rad: servo[2].position(),
-            },
-            thrust_n: thrust,
-        };
-        let f = match specific_force(aircraft, t, state, &now) {
-            Ok(f) => f,
+        // 1. the plant's sensors and the wire
+        let sensed = match plant.sense(aircraft, t, state, outputs) {
+            Ok(x) => x,
             Err(e) => {
-                error = Some(e.into());
+                error = Some(e);
                 return ControlAction::Stop;
             }
         };
-        for fault in &faults {
-            if let Fault::GyroBiasStep { t_s, step_rps } = *fault {
-                if at(t, t_s) {
-                    imu_errors.shift_gyro_bias(&Vector3::from(step_rps));
-                }
-            }
-        }
-        let w = state.rates_body;
-        let reading = imu_errors.corrupt(&Vector3::new(w.x(), w.y(), w.z()), &Vector3::from(f));
-        // 2. LandMark 10 bytes and faults on the wire
-        let motion = lm10::Motion {
-            rate_body_rps: reading.gyro_rps.into(),
-            accel_body_mps2: reading.specific_force_mps2.into(),
-            temperature_c: 25.0,
-        };
-        let mut raw = encoder.raw(&motion, counter, 0);
-        counter = counter.wrapping_add(1);
-        let mut silent = false;
-        for fault in &faults {
-            match *fault {
-                Fault::GyroStuck { from_s } if t >= from_s - 0.5 * period => {
-                    raw.gyro = *frozen_gyro.get_or_insert(raw.gyro);
-                }
-                Fault::Silence { from_s, duration_s }
-                    if t >= from_s - 0.5 * period && t < from_s + duration_s - 0.5 * period =>
-                {
-                    silent = true;
-                }
-                Fault::CorruptBytes { t_s, bytes } if at(t, t_s) => corrupt_left += bytes,
-                _ => {}
-            }
-        }
-        let mut bytes = encoder.encode(&raw);
-        for b in bytes.iter_mut() {
-            if corrupt_left > 0 {
-                *b = garbage.next_u64() as u8;
-                corrupt_left -= 1;
-            }
-        }
-        // 3. the other sensors, re-arm requests: one step's inputs
         let p = state.position_ned;
-        let v = state.velocity_ned();
         record.t_s = t;
         record.imu_bytes.clear();
-        if !silent {
-            record.imu_bytes.extend_from_slice(&bytes);
-        }
-        record.baro_altitude_m = baro.sample(t, state.altitude_m());
-        record.airspeed_mps = pitot.sample(t, outputs.air.airspeed_mps);
-        record.gnss = gnss.sample(
-            t,
-            [p.north(), p.east(), p.down()],
-            [v.north(), v.east(), v.down()],
-        );
+        record.imu_bytes.extend_from_slice(sensed.imu());
+        record.baro_altitude_m = sensed.baro_altitude_m;
+        record.airspeed_mps = sensed.airspeed_mps;
+        record.gnss = sensed.gnss;
         record.rearm = false;
         while rearm_next < rearms.len() && rearms[rearm_next] <= t + 0.5 * period {
             record.rearm = true;
@@ -461,9 +337,7 @@ where
         }
         // 4. the flight computer behind its byte interfaces (a NaN sample is injected past
         // the decoder: the wire format cannot carry one)
-        let nan = faults
-            .iter()
-            .any(|f| matches!(*f, Fault::NanSample { t_s } if at(t, t_s)));
+        let nan = sensed.nan_sample;
         let step = io.step(&record, |imu| {
             if let (true, Some(r)) = (nan, imu.as_mut()) {
                 r.gyro_rps[0] = f64::NAN;
@@ -490,33 +364,8 @@ where
             }
         }
         // 5. servo bytes -> board -> pulses -> surface angles -> servo model
-        board.feed(t, step.sent());
-        let mut pulses = [0.0; 3];
-        let start_pos = [
-            servo[0].position(),
-            servo[1].position(),
-            servo[2].position(),
-        ];
-        for (j, ch) in channels.iter().enumerate() {
-            let command = match board.pulse_us(ch.channel()) {
-                Some(us) => {
-                    pulses[j] = us;
-                    match mav_hal_pololu::PulseUs::new(us) {
-                        Ok(pulse) => ch.calibration().angle_rad(pulse),
-                        Err(_) => servo[j].position(),
-                    }
-                }
-                None => servo[j].position(),
-            };
-            servo[j].step(dt, command);
-        }
-        let mean = |j: usize| 0.5 * (start_pos[j] + servo[j].position());
-        applied = Surfaces {
-            delta_ht_rad: mean(0),
-            delta_vt_rad: mean(1),
-            delta_s_rad: mean(2),
-        };
-        thrust = out.commands.thrust_n;
+        let act = plant.actuate(t, step.sent(), out.commands.thrust_n);
+        let (applied, thrust, pulses) = (act.surfaces, plant.thrust_n(), act.pulse_us);
         // 6. logs
         let e_true = state.euler();
         let est = out.estimate;
