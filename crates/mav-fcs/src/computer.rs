@@ -337,6 +337,14 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         self.last_change
     }
 
+    /// The servo outputs of the configured safe positions (what a runner writes when a link
+    /// is lost or it is stopped).
+    #[must_use]
+    pub fn safe_servos(&self) -> Servos {
+        let s = clamp_into(&self.config.failsafe.surfaces, self.servos.travel_rad());
+        self.servos.map(&s)
+    }
+
     /// How long the sensors and estimator have been healthy at `t_s`, s (0 if not now).
     #[must_use]
     pub fn healthy_for_s(&self, t_s: f64) -> f64 {

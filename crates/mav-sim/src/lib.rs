@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 
 pub mod csv;
+pub mod emulator;
 pub mod flights;
 pub mod monte_carlo;
 pub mod plant;

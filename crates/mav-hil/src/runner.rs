@@ -1,0 +1,335 @@
+//! The real-time runner: the flight computer on two byte streams (the IMU port and the servo
+//! port: real serial devices or pseudo-terminals alike), driven by the arrival of IMU frames.
+//!
+//! ```text
+//! loop:
+//!   read the IMU port (short timeout) into the pending bytes
+//!   a whole frame's worth pending (18 bytes)  -> step now with the pending bytes
+//!   nothing for 1.5 periods                   -> step with what is pending (a silence step:
+//!                                                the computer sees the missing sample)
+//!   step: ComputerIo (decoder, flight computer) -> servo bytes written -> logged
+//!   per frame step: latency = servo bytes written - IMU read returned; arrival interval
+//! IMU port at end of file or failing: silence steps until FAILSAFE (safe positions on the
+//!   servo wire), then the error
+//! servo port failing: the error, the log flushed
+//! stop requested (Ctrl-C): the safe positions written, the log flushed
+//! ```
+//!
+//! The air data and GNSS the flight computer also needs have no cable in the thesis's set-up:
+//! they come from a caller's function (the emulator's models, in process).
+
+use std::io::{self, Read, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use mav_fcs::{GnssFix, Status};
+use mav_hal_landmark10::FRAME_LEN;
+
+use crate::io::ComputerIo;
+use crate::log::{LogError, LogWriter, StepRecord};
+
+/// Air data and GNSS for one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AirData {
+    /// Barometric altitude, m.
+    pub baro_altitude_m: Option<f64>,
+    /// Airspeed, m/s.
+    pub airspeed_mps: Option<f64>,
+    /// A GNSS fix.
+    pub gnss: Option<GnssFix>,
+}
+
+/// How a run ended.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum RunEnd {
+    /// The requested duration passed.
+    Duration,
+    /// A stop was requested (Ctrl-C); the safe positions were written.
+    Stopped,
+    /// The IMU port ended or failed; the computer went FAILSAFE and the safe positions were
+    /// written.
+    ImuLost(io::Error),
+    /// The servo port failed.
+    ServoLost(io::Error),
+    /// The log could not be written.
+    Log(LogError),
+}
+
+impl core::fmt::Display for RunEnd {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Duration => f.write_str("the requested duration passed"),
+            Self::Stopped => f.write_str("stopped; safe positions written"),
+            Self::ImuLost(e) => write!(f, "IMU port lost ({e}); FAILSAFE, safe positions written"),
+            Self::ServoLost(e) => write!(f, "servo port lost ({e})"),
+            Self::Log(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+/// Timing and outcome of a run.
+#[derive(Debug)]
+pub struct RunSummary {
+    /// How it ended.
+    pub end: RunEnd,
+    /// Steps run (frame steps and silence steps).
+    pub steps: u64,
+    /// Steps started by a whole frame.
+    pub frame_steps: u64,
+    /// Latency from the IMU read returning to the servo bytes written, µs, sorted.
+    pub latency_us: Vec<f64>,
+    /// Intervals between frame arrivals, µs.
+    pub arrival_us: Vec<f64>,
+    /// Steps whose latency exceeded one period.
+    pub deadline_misses: u64,
+    /// The first FAILSAFE: time and cause, as text.
+    pub failsafe: Option<String>,
+}
+
+impl RunSummary {
+    /// The `q`-quantile of the latency, µs (`None` with no frame step).
+    #[must_use]
+    pub fn latency_quantile_us(&self, q: f64) -> Option<f64> {
+        let n = self.latency_us.len();
+        if n == 0 {
+            return None;
+        }
+        let i = ((q.clamp(0.0, 1.0) * (n - 1) as f64).round() as usize).min(n - 1);
+        Some(self.latency_us[i])
+    }
+
+    /// Jitter of the frame arrivals: the standard deviation of the intervals, µs.
+    #[must_use]
+    pub fn jitter_us(&self) -> Option<f64> {
+        let n = self.arrival_us.len();
+        if n < 2 {
+            return None;
+        }
+        let mean = self.arrival_us.iter().sum::<f64>() / n as f64;
+        let var = self
+            .arrival_us
+            .iter()
+            .map(|x| (x - mean) * (x - mean))
+            .sum::<f64>()
+            / (n - 1) as f64;
+        Some(var.sqrt())
+    }
+}
+
+impl core::fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "{} steps ({} on frames); {}",
+            self.steps, self.frame_steps, self.end
+        )?;
+        if let (Some(p50), Some(p99)) = (
+            self.latency_quantile_us(0.5),
+            self.latency_quantile_us(0.99),
+        ) {
+            write!(f, "; latency p50 {p50:.0} us, p99 {p99:.0} us")?;
+        }
+        if let Some(j) = self.jitter_us() {
+            write!(f, ", arrival jitter {j:.0} us")?;
+        }
+        write!(f, ", {} deadline misses", self.deadline_misses)?;
+        if let Some(fs) = &self.failsafe {
+            write!(f, "; {fs}")?;
+        }
+        Ok(())
+    }
+}
+
+/// The runner's settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Stop after this long, s (`None`: until stopped or a port is lost).
+    pub duration_s: Option<f64>,
+    /// The most steps the timing records keep (they are preallocated).
+    pub max_records: usize,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            duration_s: None,
+            max_records: 1_000_000,
+        }
+    }
+}
+
+fn is_timeout(e: &io::Error) -> bool {
+    matches!(
+        e.kind(),
+        io::ErrorKind::TimedOut | io::ErrorKind::WouldBlock | io::ErrorKind::Interrupted
+    )
+}
+
+/// Runs `io` on the ports in real time; see the [module docs](self). The IMU port should
+/// have a read timeout of about a millisecond (`serialport`'s `set_timeout`).
+pub fn run<M, I, O, W>(
+    io: &mut ComputerIo<M>,
+    imu: &mut I,
+    servo: &mut O,
+    mut air: impl FnMut(f64) -> AirData,
+    mut log: Option<&mut LogWriter<W>>,
+    stop: &AtomicBool,
+    options: &RunOptions,
+) -> RunSummary
+where
+    M: Copy + PartialEq + core::fmt::Debug,
+    I: Read,
+    O: Write,
+    W: Write,
+{
+    let period = io.computer().config().period_s();
+    let cap = options.max_records.min(1 << 22);
+    let mut summary = RunSummary {
+        end: RunEnd::Duration,
+        steps: 0,
+        frame_steps: 0,
+        latency_us: Vec::with_capacity(
+            cap.min(
+                options
+                    .duration_s
+                    .map_or(cap, |d| ((d / period) as usize).saturating_add(16).min(cap)),
+            ),
+        ),
+        arrival_us: Vec::with_capacity(cap.min(1 << 16)),
+        deadline_misses: 0,
+        failsafe: None,
+    };
+    let t0 = Instant::now();
+    let mut record = StepRecord {
+        imu_bytes: Vec::with_capacity(4 * FRAME_LEN),
+        ..StepRecord::default()
+    };
+    let mut buf = [0u8; 256];
+    let mut last_step = t0;
+    let mut last_frame: Option<Instant> = None;
+    let mut imu_lost: Option<io::Error> = None;
+    let silence = Duration::from_secs_f64(1.5 * period);
+    loop {
+        if stop.load(Ordering::Relaxed) {
+            summary.end = RunEnd::Stopped;
+            break;
+        }
+        if options
+            .duration_s
+            .is_some_and(|d| t0.elapsed().as_secs_f64() >= d)
+        {
+            break;
+        }
+        let mut arrived = None;
+        if imu_lost.is_none() {
+            match imu.read(&mut buf) {
+                Ok(0) => {
+                    imu_lost = Some(io::Error::new(io::ErrorKind::UnexpectedEof, "end of file"))
+                }
+                Ok(n) => {
+                    let room = record.imu_bytes.capacity() - record.imu_bytes.len();
+                    // a stream faster than the steps: keep the newest bytes, bounded
+                    if n > room {
+                        record.imu_bytes.clear();
+                    }
+                    record
+                        .imu_bytes
+                        .extend_from_slice(&buf[..n.min(record.imu_bytes.capacity())]);
+                    arrived = Some(Instant::now());
+                }
+                Err(e) if is_timeout(&e) => {}
+                Err(e) => imu_lost = Some(e),
+            }
+        } else {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        let frame = record.imu_bytes.len() >= FRAME_LEN;
+        let now = Instant::now();
+        if !frame && now.duration_since(last_step) < silence {
+            continue;
+        }
+        // one step
+        let t = now.duration_since(t0).as_secs_f64();
+        let a = air(t);
+        record.t_s = t;
+        record.baro_altitude_m = a.baro_altitude_m;
+        record.airspeed_mps = a.airspeed_mps;
+        record.gnss = a.gnss;
+        record.rearm = false;
+        let step = io.step(&record, |_| {});
+        let written = servo.write_all(step.sent()).and_then(|()| servo.flush());
+        let done = Instant::now();
+        summary.steps += 1;
+        if frame {
+            summary.frame_steps += 1;
+            if let Some(t_read) = arrived {
+                let lat = done.duration_since(t_read).as_secs_f64() * 1e6;
+                if summary.latency_us.len() < cap {
+                    summary.latency_us.push(lat);
+                }
+                if lat > period * 1e6 {
+                    summary.deadline_misses += 1;
+                }
+            }
+            if let Some(prev) = last_frame {
+                if summary.arrival_us.len() < summary.arrival_us.capacity() {
+                    summary
+                        .arrival_us
+                        .push(now.duration_since(prev).as_secs_f64() * 1e6);
+                }
+            }
+            last_frame = Some(now);
+        }
+        // silence steps keep the period grid; frame steps restart it
+        last_step = if frame {
+            now
+        } else {
+            last_step + Duration::from_secs_f64(period)
+        };
+        if let Some(c) = step.output.status_change {
+            if matches!(c.to, Status::Failsafe(_)) && summary.failsafe.is_none() {
+                summary.failsafe = Some(c.to_string());
+            }
+            if let Some(w) = log.as_deref_mut() {
+                if let Err(e) = w.write_event(t, &c.to_string()) {
+                    summary.end = RunEnd::Log(e);
+                    break;
+                }
+            }
+        }
+        if let Some(w) = log.as_deref_mut() {
+            let logged = w
+                .write_step(&record)
+                .and_then(|()| w.write_sent(t, step.sent()));
+            if let Err(e) = logged {
+                summary.end = RunEnd::Log(e);
+                break;
+            }
+        }
+        record.imu_bytes.clear();
+        if let Err(e) = written {
+            summary.end = RunEnd::ServoLost(e);
+            break;
+        }
+        if imu_lost.is_some() && matches!(step.output.status, Status::Failsafe(_)) {
+            summary.end = RunEnd::ImuLost(
+                imu_lost
+                    .take()
+                    .unwrap_or_else(|| io::ErrorKind::Other.into()),
+            );
+            break;
+        }
+    }
+    // on a stop or a lost IMU, the safe positions go on the wire (a lost servo port cannot
+    // take them)
+    if !matches!(summary.end, RunEnd::ServoLost(_)) {
+        let safe = io.computer().safe_servos();
+        let mut bytes = [0u8; mav_fcs::servo::MAX_SERVO_BYTES];
+        if let Ok(n) = safe.encode(&mut bytes) {
+            let _ = servo.write_all(&bytes[..n]).and_then(|()| servo.flush());
+        }
+    }
+    summary.latency_us.sort_by(f64::total_cmp);
+    summary
+}
