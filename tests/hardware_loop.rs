@@ -14,12 +14,40 @@ use mav::sim::flights::{HoldMode, Laws, hold_schedule, profile_trims, thesis_air
 use mav::sim::sitl::{Fault, SitlOptions, flight_computer};
 use serialport::{SerialPort, TTYPort};
 
-/// Level cruise at 100 m (thesis sec.8.1 set-up) for `seconds` of wall time, with `faults` on
-/// the emulator's IMU wire; returns the runner's summary, the emulator's run and the log.
+/// A reader made of a function (the emulator's end of a cable that can be pulled).
+struct FnReader<'a, F: FnMut(&mut [u8]) -> std::io::Result<usize>>(&'a mut F);
+
+impl<F: FnMut(&mut [u8]) -> std::io::Result<usize>> std::io::Read for FnReader<'_, F> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        (self.0)(buf)
+    }
+}
+
+/// What a pty flight does besides cruising.
+#[derive(Default)]
+struct Events {
+    /// Faults on the emulator's IMU wire.
+    faults: Vec<Fault>,
+    /// The emulator ends (and its ends of both cables close) after this long.
+    close_after_s: Option<f64>,
+    /// The emulator closes only the servo cable after this long.
+    close_servo_after_s: Option<f64>,
+    /// A stop (Ctrl-C) is requested after this long.
+    stop_after_s: Option<f64>,
+    /// Re-arm requests at these times.
+    rearm_at_s: Vec<f64>,
+}
+
+/// Level cruise at 100 m (thesis sec.8.1 set-up) for `seconds` of wall time with `events`;
+/// returns the runner's summary, the emulator's run, the log and the bytes left on the servo
+/// wire after the emulator stopped reading.
+/// The flights run one at a time: each is a real-time loop of two threads, and the 2-core
+/// machine's test harness would otherwise run them side by side.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
 fn fly(
     seconds: f64,
-    faults: Vec<Fault>,
-    close_imu_after_s: Option<f64>,
+    events: Events,
 ) -> (
     mav::hil::RunSummary,
     mav::sim::emulator::EmulatorRun,
@@ -36,8 +64,12 @@ fn fly(
         mav::sim::flights::ALTITUDE_HEADING_BANK,
         None,
     ));
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let close_imu_after_s = events.close_after_s;
     let mut sitl = SitlOptions {
-        faults,
+        faults: events.faults,
         ..Default::default()
     };
     sitl.fcs.failsafe.surfaces = trims.level.controls.surfaces;
@@ -55,9 +87,12 @@ fn fly(
         p.set_timeout(Duration::from_millis(1)).unwrap();
     }
     let air = Arc::new(Mutex::new(AirData::default()));
+    // the runner's stop (Ctrl-C) and the emulator's (the end of the test) are separate
     let stop = Arc::new(AtomicBool::new(false));
+    let stop_emulator = Arc::new(AtomicBool::new(false));
+    let close_servo = events.close_servo_after_s;
     let emulator = {
-        let (air, stop, sitl) = (Arc::clone(&air), Arc::clone(&stop), sitl.clone());
+        let (air, stop, sitl) = (Arc::clone(&air), Arc::clone(&stop_emulator), sitl.clone());
         let trim = trims.level.controls;
         std::thread::spawn(move || {
             let aircraft = thesis_aircraft();
@@ -66,6 +101,18 @@ fn fly(
                 physics_dt_s: 0.01,
                 ..Default::default()
             };
+            // a servo cable that is pulled: the emulator stops reading it and drops its end
+            let t0 = std::time::Instant::now();
+            let mut servo = Some(servo_master);
+            let mut servo_reader = |buf: &mut [u8]| -> std::io::Result<usize> {
+                if close_servo.is_some_and(|t| t0.elapsed().as_secs_f64() >= t) {
+                    servo = None;
+                }
+                match servo.as_mut() {
+                    Some(p) => std::io::Read::read(p, buf),
+                    None => Ok(0),
+                }
+            };
             let run = emulate(
                 &aircraft,
                 &start,
@@ -73,7 +120,7 @@ fn fly(
                 &sitl,
                 &options,
                 &mut imu_master,
-                &mut servo_master,
+                &mut FnReader(&mut servo_reader),
                 |a| {
                     let mut shared = air.lock().unwrap();
                     shared.baro_altitude_m = a.baro_altitude_m.or(shared.baro_altitude_m);
@@ -85,15 +132,30 @@ fn fly(
             .unwrap();
             // the IMU cable is pulled when the emulator ends: drop its end of the pty
             drop(imu_master);
-            (run, servo_master)
+            (run, servo)
         })
     };
+    let rearms = events.rearm_at_s;
+    let mut rearm_next = 0usize;
+    let stop_after = events.stop_after_s;
+    let t0 = std::time::Instant::now();
     let mut log = LogWriter::new(Vec::new()).unwrap();
     let summary = mav::hil::run(
         &mut io,
         &mut imu_slave,
         &mut servo_slave,
-        |_| std::mem::take(&mut *air.lock().unwrap()),
+        |t| {
+            let mut a = std::mem::take(&mut *air.lock().unwrap());
+            // the first step at or after each requested time carries the request
+            if rearm_next < rearms.len() && t >= rearms[rearm_next] {
+                a.rearm = true;
+                rearm_next += 1;
+            }
+            if stop_after.is_some_and(|s| t0.elapsed().as_secs_f64() >= s) {
+                stop.store(true, Ordering::Relaxed);
+            }
+            a
+        },
         Some(&mut log),
         &stop,
         &RunOptions {
@@ -101,16 +163,20 @@ fn fly(
             ..Default::default()
         },
     );
-    stop.store(true, Ordering::Relaxed);
-    let (run, mut servo_master) = emulator.join().unwrap();
+    // let the emulator read what the runner wrote last (the safe positions), then end it
+    std::thread::sleep(Duration::from_millis(50));
+    stop_emulator.store(true, Ordering::Relaxed);
+    let (run, servo_master) = emulator.join().unwrap();
     // what reached the servo wire after the emulator stopped reading
     let mut tail = Vec::new();
-    let mut buf = [0u8; 256];
-    while let Ok(n) = std::io::Read::read(&mut servo_master, &mut buf) {
-        if n == 0 {
-            break;
+    if let Some(mut servo_master) = servo_master {
+        let mut buf = [0u8; 256];
+        while let Ok(n) = std::io::Read::read(&mut servo_master, &mut buf) {
+            if n == 0 {
+                break;
+            }
+            tail.extend_from_slice(&buf[..n]);
         }
-        tail.extend_from_slice(&buf[..n]);
     }
     (summary, run, log.finish().unwrap(), tail)
 }
@@ -119,7 +185,7 @@ fn fly(
 /// latency p99 within 1 ms; and the recorded log replays the servo bytes bit for bit.
 #[test]
 fn req_pty_level_cruise_in_real_time() {
-    let (s, run, log, _) = fly(4.0, vec![], None);
+    let (s, run, log, _) = fly(4.0, Events::default());
     println!("runner: {s}");
     println!(
         "emulator: {} frames, {} servo bytes, {} late periods",
@@ -168,7 +234,13 @@ fn req_pty_level_cruise_in_real_time() {
 /// the last frame, the safe positions reach the servo wire, and the run ends with the error.
 #[test]
 fn req_pty_imu_port_closed_mid_flight() {
-    let (s, run, _, wire) = fly(5.0, vec![], Some(2.0));
+    let (s, run, _, wire) = fly(
+        5.0,
+        Events {
+            close_after_s: Some(2.0),
+            ..Events::default()
+        },
+    );
     println!("runner: {s}");
     assert!(matches!(s.end, RunEnd::ImuLost(_)), "{}", s.end);
     let fs = s.failsafe.as_deref().expect("failsafe");
@@ -183,22 +255,159 @@ fn req_pty_imu_port_closed_mid_flight() {
     assert!(ms <= 40.0, "{fs}");
     assert!(run.frames_written >= 190);
     // the last commands on the servo wire are the safe positions (the level trim)
+    let safe = safe_bytes();
+    let n = safe.len();
+    assert!(
+        wire.len() >= n,
+        "{} bytes on the wire after the loss",
+        wire.len()
+    );
+    assert_eq!(&wire[wire.len() - n..], &safe[..], "{wire:02X?}");
+}
+
+fn safe_computer() -> mav::fcs::FlightComputer<HoldMode> {
     let trims = profile_trims(&thesis_aircraft(), 100.0).unwrap();
     let mut config = SitlOptions::default().fcs;
     config.failsafe.surfaces = trims.level.controls.surfaces;
+    config.failsafe.thrust_n = trims.level.controls.thrust_n;
     let modes = Laws::THESIS.apply(hold_schedule(
         &trims.level,
         100.0,
         mav::sim::flights::ALTITUDE_HEADING_BANK,
         None,
     ));
-    let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &config).unwrap();
+    flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &config).unwrap()
+}
+
+fn safe_bytes() -> Vec<u8> {
     let mut safe = [0u8; mav::fcs::servo::MAX_SERVO_BYTES];
-    let n = fcs.safe_servos().encode(&mut safe).unwrap();
-    assert!(
-        wire.len() >= n,
-        "{} bytes on the wire after the loss",
-        wire.len()
+    let n = safe_computer().safe_servos().encode(&mut safe).unwrap();
+    safe[..n].to_vec()
+}
+
+fn safe_pulses() -> [Option<f64>; 3] {
+    safe_computer()
+        .safe_servos()
+        .outputs
+        .map(|o| Some(o.pulse_us))
+}
+
+/// The servo cable pulled after 1.5 s: the run ends with a clear error naming the servo port,
+/// and the log holds every step up to it.
+#[test]
+fn req_pty_servo_port_closed() {
+    let (s, _, log, _) = fly(
+        4.0,
+        Events {
+            close_servo_after_s: Some(1.5),
+            ..Events::default()
+        },
     );
-    assert_eq!(&wire[wire.len() - n..], &safe[..n], "{wire:02X?}");
+    println!("runner: {s}");
+    assert!(matches!(s.end, RunEnd::ServoLost(_)), "{}", s.end);
+    assert!(s.end.to_string().contains("servo port lost"), "{}", s.end);
+    let steps = LogReader::new(&log[..])
+        .unwrap()
+        .filter(|r| matches!(r, Ok(mav::hil::Record::Step(_))))
+        .count() as u64;
+    assert_eq!(steps, s.steps, "the log was flushed with every step");
+    assert!((140..=160).contains(&steps), "{steps} steps in 1.5 s");
+}
+
+/// 1 % bit errors on the IMU wire (every bit flips with probability 0.01) for 2.5 s: a frame
+/// of 144 bits survives with probability 0.99^144 = 0.235, so three frames in a row are lost
+/// within a fraction of a second and the 30 ms silence rule trips: FAILSAFE. What must hold:
+/// the corrupted frames are rejected by the decoder (checksum, start byte, counter), every
+/// sample the computer was given is finite and in range, and the MAV keeps flying on the
+/// failsafe's level trim (altitude within 2 m).
+#[test]
+fn req_pty_one_percent_bit_errors() {
+    let (s, run, _, _) = fly(
+        3.0,
+        Events {
+            faults: vec![Fault::BitErrors {
+                from_s: 0.5,
+                rate: 0.01,
+            }],
+            ..Events::default()
+        },
+    );
+    println!(
+        "runner: {s}; {} bits flipped; decoder: {}; computer: {}",
+        run.bit_errors, s.decoder, s.counters
+    );
+    // 2.5 s x 100 frames x 144 bits x 1 % = 360 expected flips
+    assert!(run.bit_errors > 200, "{} bits flipped", run.bit_errors);
+    assert!(matches!(s.end, RunEnd::Duration), "{}", s.end);
+    // most frames are lost: skipped as garbage or failing the checksum
+    let d = s.decoder;
+    assert!(d.frames_missed + d.checksum_failures > 100, "{d}");
+    assert_eq!(
+        s.counters.non_finite + s.counters.out_of_range,
+        0,
+        "{}",
+        s.counters
+    );
+    let worst = run
+        .recording
+        .samples
+        .iter()
+        .map(|x| (x.state.altitude_m() - 100.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 2.0, "altitude off by {worst} m");
+}
+
+/// A 200 ms dropout: FAILSAFE, then a re-arm 1.2 s after the frames return brings the loops
+/// back.
+#[test]
+fn req_pty_dropout_200_ms_then_rearm() {
+    let (s, _, log, _) = fly(
+        3.5,
+        Events {
+            faults: vec![Fault::Silence {
+                from_s: 1.0,
+                duration_s: 0.2,
+            }],
+            rearm_at_s: vec![2.45],
+            ..Events::default()
+        },
+    );
+    println!("runner: {s}");
+    let fs = s.failsafe.as_deref().expect("failsafe");
+    assert!(fs.contains("IMU silent"), "{fs}");
+    let events: Vec<String> = LogReader::new(&log[..])
+        .unwrap()
+        .filter_map(|r| match r {
+            Ok(mav::hil::Record::Event { text, .. }) => Some(text),
+            _ => None,
+        })
+        .collect();
+    println!("{events:?}");
+    assert!(
+        events.iter().any(|e| e.contains("FAILSAFE -> ENGAGED")),
+        "re-armed: {events:?}"
+    );
+}
+
+/// A stop (Ctrl-C) after 1 s: the run ends as stopped and the board holds the safe
+/// positions.
+#[test]
+fn req_pty_stop_writes_the_safe_positions() {
+    let (s, run, _, _) = fly(
+        3.0,
+        Events {
+            stop_after_s: Some(1.0),
+            ..Events::default()
+        },
+    );
+    println!("runner: {s}");
+    assert!(matches!(s.end, RunEnd::Stopped), "{}", s.end);
+    // the safe pulses, to the Mini SSC II's resolution (half a step of 1000 us / 254)
+    for (got, want) in run.final_pulse_us.iter().zip(safe_pulses()) {
+        let (g, w) = (got.expect("a pulse"), want.unwrap());
+        assert!(
+            (g - w).abs() <= 0.5 * 1000.0 / 254.0 + 1e-9,
+            "board {g} us, safe {w} us"
+        );
+    }
 }

@@ -16,7 +16,8 @@
 //! ```
 //!
 //! The air data and GNSS the flight computer also needs have no cable in the thesis's set-up:
-//! they come from a caller's function (the emulator's models, in process).
+//! they come from a caller's function (the emulator's models, in process), with any re-arm
+//! request of a ground station.
 
 use std::io::{self, Read, Write};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -37,6 +38,8 @@ pub struct AirData {
     pub airspeed_mps: Option<f64>,
     /// A GNSS fix.
     pub gnss: Option<GnssFix>,
+    /// A re-arm request (a ground station's command).
+    pub rearm: bool,
 }
 
 /// How a run ended.
@@ -85,6 +88,10 @@ pub struct RunSummary {
     pub deadline_misses: u64,
     /// The first FAILSAFE: time and cause, as text.
     pub failsafe: Option<String>,
+    /// The flight computer's counters at the end.
+    pub counters: mav_fcs::Counters,
+    /// The IMU decoder's statistics at the end.
+    pub decoder: mav_hal_landmark10::Stats,
 }
 
 impl RunSummary {
@@ -199,6 +206,8 @@ where
         arrival_us: Vec::with_capacity(cap.min(1 << 16)),
         deadline_misses: 0,
         failsafe: None,
+        counters: mav_fcs::Counters::default(),
+        decoder: mav_hal_landmark10::Stats::default(),
     };
     let t0 = Instant::now();
     let mut record = StepRecord {
@@ -256,8 +265,14 @@ where
         record.baro_altitude_m = a.baro_altitude_m;
         record.airspeed_mps = a.airspeed_mps;
         record.gnss = a.gnss;
-        record.rearm = false;
+        record.rearm = a.rearm;
         let step = io.step(&record, |_| {});
+        if let (Some(Ok(c)), Some(w)) = (&step.rearm, log.as_deref_mut()) {
+            if let Err(e) = w.write_event(t, &c.to_string()) {
+                summary.end = RunEnd::Log(e);
+                break;
+            }
+        }
         let written = servo.write_all(step.sent()).and_then(|()| servo.flush());
         let done = Instant::now();
         summary.steps += 1;
@@ -331,5 +346,7 @@ where
         }
     }
     summary.latency_us.sort_by(f64::total_cmp);
+    summary.counters = *io.computer().counters();
+    summary.decoder = io.decoder_stats();
     summary
 }

@@ -38,6 +38,10 @@ pub struct EmulatorRun {
     pub imu_error: Option<io::Error>,
     /// Periods the emulator woke up late by more than half a period.
     pub late_periods: u64,
+    /// Bits flipped on the IMU wire ([`crate::sitl::Fault::BitErrors`]).
+    pub bit_errors: u64,
+    /// The board's pulses at the end (δ_HT, δ_VT, δ_S channels), µs.
+    pub final_pulse_us: [Option<f64>; 3],
 }
 
 /// Runs the plant of `sitl` from `start` (thrust and surfaces at `trim`) in real time for
@@ -107,6 +111,7 @@ where
             baro_altitude_m: sensed.baro_altitude_m,
             airspeed_mps: sensed.airspeed_mps,
             gnss: sensed.gnss,
+            rearm: false,
         });
         // every servo byte that has arrived (bounded: the newest 1 kB)
         pending.clear();
@@ -133,6 +138,8 @@ where
         })
     };
     let recording = simulate(aircraft, start, &mut controller, options)?;
+    let bit_errors = plant.bit_errors();
+    let final_pulse_us = plant.final_pulses_us();
     if let Some(e) = error {
         return Err(e);
     }
@@ -142,5 +149,7 @@ where
         servo_bytes: received,
         imu_error,
         late_periods: late,
+        bit_errors,
+        final_pulse_us,
     })
 }

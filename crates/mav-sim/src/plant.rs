@@ -73,6 +73,7 @@ pub struct Plant {
     frozen_gyro: Option<[i16; 3]>,
     counter: u8,
     thrust_n: f64,
+    bit_errors: u64,
 }
 
 /// True specific force of the state under `controls`, body axes, m/s²:
@@ -151,6 +152,7 @@ impl Plant {
             frozen_gyro: None,
             counter: 0,
             thrust_n: trim.thrust_n,
+            bit_errors: 0,
         })
     }
 
@@ -205,6 +207,7 @@ impl Plant {
         self.counter = self.counter.wrapping_add(1);
         let mut silent = false;
         let mut nan_sample = false;
+        let mut bit_error_rate = 0.0;
         for i in 0..self.faults.len() {
             match self.faults[i] {
                 Fault::GyroStuck { from_s } if t >= from_s - half => {
@@ -219,6 +222,9 @@ impl Plant {
                     self.corrupt_left += bytes;
                 }
                 Fault::NanSample { t_s } if self.at(t, t_s) => nan_sample = true,
+                Fault::BitErrors { from_s, rate } if t >= from_s - half => {
+                    bit_error_rate = rate;
+                }
                 _ => {}
             }
         }
@@ -227,6 +233,16 @@ impl Plant {
             if self.corrupt_left > 0 {
                 *b = self.garbage.next_u64() as u8;
                 self.corrupt_left -= 1;
+            }
+            if bit_error_rate > 0.0 {
+                for bit in 0..8 {
+                    // uniform in [0, 1) from the top 53 bits
+                    let u = (self.garbage.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+                    if u < bit_error_rate {
+                        *b ^= 1 << bit;
+                        self.bit_errors += 1;
+                    }
+                }
             }
         }
         let p = state.position_ned;
@@ -278,10 +294,22 @@ impl Plant {
         }
     }
 
+    /// Bits flipped on the IMU wire by [`Fault::BitErrors`].
+    #[must_use]
+    pub fn bit_errors(&self) -> u64 {
+        self.bit_errors
+    }
+
     /// The thrust commanded last, N.
     #[must_use]
     pub fn thrust_n(&self) -> f64 {
         self.thrust_n
+    }
+
+    /// The board's pulses on the three surfaces' channels (δ_HT, δ_VT, δ_S), µs.
+    #[must_use]
+    pub fn final_pulses_us(&self) -> [Option<f64>; 3] {
+        self.channels.map(|c| self.board.pulse_us(c.channel()))
     }
 
     /// The simulated servo board (its pulses and what it received).

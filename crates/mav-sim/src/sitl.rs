@@ -68,6 +68,13 @@ pub enum Fault {
         /// Start, s.
         from_s: f64,
     },
+    /// From this time on every bit of the IMU stream flips with probability `rate` (seeded).
+    BitErrors {
+        /// Start, s.
+        from_s: f64,
+        /// Probability per bit.
+        rate: f64,
+    },
     /// The gyro bias jumps by this much, rad/s.
     GyroBiasStep {
         /// Time, s.
