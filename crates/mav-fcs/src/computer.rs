@@ -438,7 +438,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         }
         let timeout = self.config.air_data.baro_timeout_s;
         match self.last_baro_s {
-            Some(t0) if t_s - t0 >= timeout => {
+            Some(t0) if self.config.air_data.require_baro && t_s - t0 >= timeout => {
                 Some(FailsafeCause::AltitudeLost { silent_s: t_s - t0 })
             }
             _ => None,
@@ -463,7 +463,10 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         if let (true, Some(r)) = (accepted, inputs.imu.as_ref()) {
             let gap = self.last_imu_s.map(|t0| t_s - t0);
             match gap {
-                Some(dt) if self.nav.is_aligned() && dt <= REALIGN_AFTER_SAMPLES * period => {
+                Some(dt)
+                    if self.nav.is_aligned(self.config.air_data.require_baro)
+                        && dt <= REALIGN_AFTER_SAMPLES * period =>
+                {
                     let s = self.nav.imu(&r.gyro_rps, &r.specific_force_mps2, dt);
                     if !s.accel_used {
                         bump(&mut self.counters.accel_gated);
@@ -500,12 +503,13 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         }
         self.nav.advance_position(t_s);
         // 3. health and status
-        let fault = if self.nav.is_aligned() {
+        let fault = if self.nav.is_aligned(self.config.air_data.require_baro) {
             self.fault(t_s, verdict)
         } else {
             None
         };
-        let healthy = accepted && self.nav.is_aligned() && fault.is_none();
+        let healthy =
+            accepted && self.nav.is_aligned(self.config.air_data.require_baro) && fault.is_none();
         if healthy {
             self.healthy_since_s.get_or_insert(t_s);
         } else {

@@ -96,6 +96,11 @@ pub struct AirDataLimits {
     pub max_gnss_position_m: f64,
     /// Largest plausible GNSS speed, m/s (default 100).
     pub max_gnss_speed_mps: f64,
+    /// The computer needs a barometer (default true): it aligns only after a reading and
+    /// fails safe when they stop. False for a set-up without one (the thesis's hardware
+    /// test of the pitch loop had only the IMU); the altitude estimate is then the inertial
+    /// one from 0 and the altitude loop must not be used.
+    pub require_baro: bool,
 }
 
 impl Default for AirDataLimits {
@@ -107,6 +112,7 @@ impl Default for AirDataLimits {
             baro_timeout_s: 0.5,
             max_gnss_position_m: 1e6,
             max_gnss_speed_mps: 100.0,
+            require_baro: true,
         }
     }
 }

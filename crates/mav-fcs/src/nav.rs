@@ -144,8 +144,13 @@ impl Navigator {
         &self.estimate
     }
 
-    pub(crate) fn is_aligned(&self) -> bool {
-        self.attitude.is_some() && self.altitude_aligned
+    /// The attitude has been aligned (it is propagated, not realigned, on the next sample).
+    pub(crate) fn has_attitude(&self) -> bool {
+        self.attitude.is_some()
+    }
+
+    pub(crate) fn is_aligned(&self, require_baro: bool) -> bool {
+        self.attitude.is_some() && (self.altitude_aligned || !require_baro)
     }
 
     fn options(&self) -> AttitudeOptions {

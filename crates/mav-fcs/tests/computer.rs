@@ -359,3 +359,28 @@ fn req_thesis_pitch_estimator_flies_level_too() {
         assert!(out.estimate.pitch_rad.abs() < 1e-3 && out.estimate.roll_rad.abs() < 1e-3);
     }
 }
+
+#[test]
+fn req_without_a_barometer_when_configured_so() {
+    let mut config = FcsConfig::default();
+    // required (default): an IMU alone does not engage
+    let mut fcs = computer(&config);
+    let imu_only = Inputs {
+        imu: Some(sample(0)),
+        ..Default::default()
+    };
+    assert_eq!(fcs.step(0.0, &imu_only).status, Status::Aligning);
+    config.air_data.require_baro = false;
+    let mut fcs = computer(&config);
+    assert_eq!(fcs.step(0.0, &imu_only).status, Status::Engaged);
+    for k in 1..100 {
+        let out = fcs.step(
+            t(k),
+            &Inputs {
+                imu: Some(sample(k)),
+                ..Default::default()
+            },
+        );
+        assert_eq!(out.status, Status::Engaged, "no altitude-lost failsafe");
+    }
+}
