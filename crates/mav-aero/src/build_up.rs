@@ -27,6 +27,7 @@ use crate::compiled::{Compiled, CurveSet, SurfaceCurves};
 use crate::curve::{CurveValue, Eval, RangeError};
 use crate::input::{AeroInput, EnvelopeFlags, FlowAngles};
 use crate::model::{AeroModel, AeroOutput};
+use crate::plausibility::{Implausible, Plausibility};
 use crate::spec::{AeroSpec, DuctFlowLaw, ReferenceGeometry, positive};
 
 /// The duct-exit flow at one evaluation.
@@ -156,15 +157,33 @@ fn eval<C: Eval>(curve: &C, x: f64, quantity: &'static str) -> Result<CurveValue
 }
 
 impl ComponentBuildUp {
-    /// Validates a description into a model.
+    /// Validates a description into a model, with the default [`Plausibility`] (policy
+    /// `Error`): [`ComponentBuildUp::new_with`] without the warnings.
+    ///
+    /// # Errors
+    /// As [`ComponentBuildUp::new_with`].
+    pub fn new(spec: AeroSpec) -> Result<Self, AeroError> {
+        Self::new_with(spec, &Plausibility::default()).map(|(m, _)| m)
+    }
+
+    /// Validates a description into a model, the tail arms checked against
+    /// `plausibility.arm_m`; the findings of a `Warn` policy are returned beside it.
     ///
     /// # Errors
     /// Non-positive or non-finite geometry, a non-finite arm, strip integral, motor constant
-    /// or duct factor, a negative strip integral, unordered envelope ranges, invalid curves.
-    pub fn new(spec: AeroSpec) -> Result<Self, AeroError> {
+    /// or duct factor, a negative strip integral, unordered envelope ranges, invalid curves;
+    /// an arm outside its plausible range under the `Error` policy ([`AeroError::Implausible`]);
+    /// bad plausibility ranges ([`AeroError::InvalidRange`]).
+    pub fn new_with(
+        spec: AeroSpec,
+        plausibility: &Plausibility,
+    ) -> Result<(Self, Vec<Implausible>), AeroError> {
+        plausibility.validate()?;
         spec.validate()?;
+        let mut warnings = Vec::new();
+        spec.check_plausibility(plausibility, &mut warnings)?;
         let compiled = Compiled::of(&spec);
-        Ok(ComponentBuildUp { spec, compiled })
+        Ok((ComponentBuildUp { spec, compiled }, warnings))
     }
 
     /// The description this model was built from.

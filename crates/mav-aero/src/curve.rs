@@ -72,11 +72,24 @@ pub struct Polynomial {
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct PolynomialSpec {
+pub(crate) struct PolynomialSpec {
     coefficients: Vec<f64>,
     range: [f64; 2],
     #[serde(default)]
     out_of_range: OutOfRange,
+}
+
+impl PolynomialSpec {
+    /// The validated polynomial, `field` naming it in the error.
+    pub(crate) fn build(self, field: &str) -> Result<Polynomial, AeroError> {
+        let p = Polynomial {
+            coefficients: self.coefficients,
+            range: self.range,
+            out_of_range: self.out_of_range,
+        };
+        p.validate(field)?;
+        Ok(p)
+    }
 }
 
 impl TryFrom<PolynomialSpec> for Polynomial {
@@ -196,11 +209,24 @@ pub struct Table1D {
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct TableSpec {
+pub(crate) struct TableSpec {
     x: Vec<f64>,
     y: Vec<f64>,
     #[serde(default)]
     out_of_range: OutOfRange,
+}
+
+impl TableSpec {
+    /// The validated table, `field` naming it in the error.
+    pub(crate) fn build(self, field: &str) -> Result<Table1D, AeroError> {
+        let t = Table1D {
+            x: self.x,
+            y: self.y,
+            out_of_range: self.out_of_range,
+        };
+        t.validate(field)?;
+        Ok(t)
+    }
 }
 
 impl TryFrom<TableSpec> for Table1D {
@@ -497,11 +523,18 @@ impl Eval for Cubic {
     }
 }
 
+/// Most unknowns [`fit_least_squares`] takes: 32. Its normal matrix has `n^2` entries and
+/// its elimination `n^3` steps; beyond a few tens of powers the normal equations have no
+/// accuracy left in double precision anyway.
+pub const MAX_FIT_UNKNOWNS: usize = 32;
+
 /// Least-squares fit of `y ~ sum_j c_j x^powers[j]`, the way the thesis fitted its CFD tables
 /// (eqs 3.1-3.12 from App. A). Returns the coefficients in the order of `powers`.
 ///
 /// # Errors
-/// Lengths that differ, non-finite data, or a singular normal matrix (too few distinct points).
+/// Lengths that differ, non-finite data, more than [`MAX_FIT_UNKNOWNS`] powers
+/// ([`AeroError::TooManyUnknowns`]), or a singular normal matrix (too few distinct points, or
+/// data whose powers overflow: [`AeroError::SingularFit`]).
 pub fn fit_least_squares(x: &[f64], y: &[f64], powers: &[i32]) -> Result<Vec<f64>, AeroError> {
     if x.len() != y.len() {
         return Err(AeroError::TableShape {
@@ -513,6 +546,12 @@ pub fn fit_least_squares(x: &[f64], y: &[f64], powers: &[i32]) -> Result<Vec<f64
     check_finite("fit", "x", x)?;
     check_finite("fit", "y", y)?;
     let m = powers.len();
+    if m > MAX_FIT_UNKNOWNS {
+        return Err(AeroError::TooManyUnknowns {
+            unknowns: m,
+            max: MAX_FIT_UNKNOWNS,
+        });
+    }
     if m == 0 || x.len() < m {
         return Err(AeroError::SingularFit {
             points: x.len(),
@@ -555,7 +594,16 @@ pub fn fit_least_squares(x: &[f64], y: &[f64], powers: &[i32]) -> Result<Vec<f64
             }
         }
     }
-    Ok((0..m).map(|r| a[r][m] / a[r][r]).collect())
+    let c: Vec<f64> = (0..m).map(|r| a[r][m] / a[r][r]).collect();
+    // Defensive: an overflow inside the elimination leaves no representable solution (the
+    // pivot test above catches the overflowing data we know of).
+    if c.iter().any(|v| !v.is_finite()) {
+        return Err(AeroError::SingularFit {
+            points: x.len(),
+            unknowns: m,
+        });
+    }
+    Ok(c)
 }
 
 #[cfg(test)]
@@ -665,6 +713,29 @@ mod tests {
             fit_least_squares(&[1.0, 1.0], &[1.0, 2.0], &[0, 1]),
             Err(AeroError::SingularFit { .. })
         ));
+    }
+
+    /// The normal matrix is `n^2` for `n` powers: a long list of powers (with as many
+    /// points) was an allocation and an `n^3` elimination that no fit can use.
+    #[test]
+    fn bad_input_fit_with_too_many_powers() {
+        let x: Vec<f64> = (0..40).map(f64::from).collect();
+        let powers: Vec<i32> = (0..33).collect();
+        assert_eq!(
+            fit_least_squares(&x, &x, &powers),
+            Err(AeroError::TooManyUnknowns {
+                unknowns: 33,
+                max: 32
+            })
+        );
+        // 32 are taken (and found singular in double precision, as the cap's docs say).
+        assert_eq!(
+            fit_least_squares(&x, &x, &powers[..32]),
+            Err(AeroError::SingularFit {
+                points: 40,
+                unknowns: 32
+            })
+        );
     }
 
     #[test]

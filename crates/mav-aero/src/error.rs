@@ -115,10 +115,65 @@ pub enum AeroError {
         /// Number of coefficients asked for.
         unknowns: usize,
     },
-    /// The TOML text could not be parsed or does not have the expected shape.
+    /// A least-squares fit asked for more than
+    /// [`MAX_FIT_UNKNOWNS`](crate::MAX_FIT_UNKNOWNS) coefficients.
+    #[error("least-squares fit of {unknowns} unknowns: more than the cap of {max}")]
+    TooManyUnknowns {
+        /// Number of coefficients asked for.
+        unknowns: usize,
+        /// The cap.
+        max: usize,
+    },
+    /// The TOML text could not be parsed or does not have the expected shape (a syntax
+    /// error, an unknown or missing key, a value of the wrong type).
     #[error("vehicle TOML: {message}")]
     Toml {
         /// The parser's message (it names the line and the key).
         message: String,
+    },
+    /// A value of a vehicle TOML that parsed but is invalid: the validation error, located at
+    /// the key that holds the value (or, for an error about a whole table, such as an inertia
+    /// tensor that is not positive definite, at the table's header).
+    #[error("vehicle TOML line {line}, column {column} (`{key}`): {source}")]
+    TomlValue {
+        /// Line of the key, from 1.
+        line: usize,
+        /// Column of the key (or of the array element), from 1, in characters.
+        column: usize,
+        /// The dotted path that was located (`aero.wing_body.lift.coefficients[0]`).
+        key: String,
+        /// The validation error (its `field` is the same path, or the path below the table).
+        source: Box<AeroError>,
+    },
+    /// A finite value outside its plausible range under
+    /// [`PlausibilityPolicy::Error`](crate::PlausibilityPolicy::Error) (see
+    /// [`Plausibility`](crate::Plausibility)).
+    #[error("{0}")]
+    Implausible(crate::Implausible),
+    /// A mass or moment of inertia outside
+    /// [`REPRESENTABLE_RANGE`](crate::REPRESENTABLE_RANGE), whatever the plausibility policy:
+    /// the model's reciprocals and products of it would overflow or underflow.
+    #[error(
+        "{field} = {value:?} is outside [{lo:?}, {hi:?}], the range in which the model's products and reciprocals stay finite"
+    )]
+    Unrepresentable {
+        /// Dotted path of the field.
+        field: String,
+        /// The value found.
+        value: f64,
+        /// Lower end of the representable range.
+        lo: f64,
+        /// Upper end of the representable range.
+        hi: f64,
+    },
+    /// A range of a [`Plausibility`](crate::Plausibility) with a NaN bound or `lo > hi`.
+    #[error("{field} = [{lo:?}, {hi:?}] is not a range (needs lo <= hi and no NaN)")]
+    InvalidRange {
+        /// Which range (`plausibility.arm_m`).
+        field: String,
+        /// Its lower bound.
+        lo: f64,
+        /// Its upper bound.
+        hi: f64,
     },
 }

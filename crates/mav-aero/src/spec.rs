@@ -14,10 +14,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::AeroError;
 use crate::curve::Curve;
+use crate::plausibility::{Implausible, Plausibility};
 
 /// The duct-exit velocity law (thesis eqs 3.14-3.16), a run-time choice.
+///
+/// In a TOML file: `kind = "cos_alpha_plus_induced"`, `"one_plus_induced"` or
+/// `"constant_factor"` with `factor = ...`; any other key is refused (as everywhere in a vehicle
+/// description), and so is a `factor` beside another kind.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(try_from = "DuctLawSpec", into = "DuctLawSpec")]
 pub enum DuctFlowLaw {
     /// `V_exit = V cos(alpha) + sqrt(T/(rho A))`: the only form that reproduces both Table 3.1
     /// trims with one exit area (docs/model.md, "Parameters").
@@ -30,6 +35,53 @@ pub enum DuctFlowLaw {
         /// The dynamic-pressure factor (takes the place of `n^2`).
         factor: f64,
     },
+}
+
+/// The serialised form of a [`DuctFlowLaw`]: one table with a `kind` and, for the constant
+/// factor only, its `factor`. (An internally tagged enum would let unknown keys through beside a
+/// unit variant.)
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DuctLawSpec {
+    kind: DuctLawKind,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    factor: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum DuctLawKind {
+    CosAlphaPlusInduced,
+    OnePlusInduced,
+    ConstantFactor,
+}
+
+impl TryFrom<DuctLawSpec> for DuctFlowLaw {
+    type Error = &'static str;
+    fn try_from(s: DuctLawSpec) -> Result<Self, &'static str> {
+        match (s.kind, s.factor) {
+            (DuctLawKind::CosAlphaPlusInduced, None) => Ok(DuctFlowLaw::CosAlphaPlusInduced),
+            (DuctLawKind::OnePlusInduced, None) => Ok(DuctFlowLaw::OnePlusInduced),
+            (DuctLawKind::ConstantFactor, Some(factor)) => {
+                Ok(DuctFlowLaw::ConstantFactor { factor })
+            }
+            (DuctLawKind::ConstantFactor, None) => {
+                Err("missing field `factor` (kind `constant_factor` needs it)")
+            }
+            (_, Some(_)) => Err("unknown field `factor` (only kind `constant_factor` has one)"),
+        }
+    }
+}
+
+impl From<DuctFlowLaw> for DuctLawSpec {
+    fn from(law: DuctFlowLaw) -> Self {
+        let (kind, factor) = match law {
+            DuctFlowLaw::CosAlphaPlusInduced => (DuctLawKind::CosAlphaPlusInduced, None),
+            DuctFlowLaw::OnePlusInduced => (DuctLawKind::OnePlusInduced, None),
+            DuctFlowLaw::ConstantFactor { factor } => (DuctLawKind::ConstantFactor, Some(factor)),
+        };
+        DuctLawSpec { kind, factor }
+    }
 }
 
 /// Validity envelope of the fits; evaluations outside are flagged in
@@ -197,6 +249,23 @@ impl AeroSpec {
             "aero.motor.torque_per_thrust_m",
             self.motor.torque_per_thrust_m,
         )?;
+        Ok(())
+    }
+}
+
+impl AeroSpec {
+    /// The tail arms against `plausibility.arm_m` (findings of a `Warn` policy to `warnings`).
+    pub(crate) fn check_plausibility(
+        &self,
+        plausibility: &Plausibility,
+        warnings: &mut Vec<Implausible>,
+    ) -> Result<(), AeroError> {
+        for (field, arm) in [
+            ("aero.horizontal_tail.arm_m", self.horizontal_tail.arm_m),
+            ("aero.vertical_tail.arm_m", self.vertical_tail.arm_m),
+        ] {
+            plausibility.note(field, arm, plausibility.arm_m, warnings)?;
+        }
         Ok(())
     }
 }

@@ -4,6 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::AeroError;
 use crate::build_up::ComponentBuildUp;
+use crate::plausibility::{Implausible, Plausibility, representable};
+use crate::vehicle_file::VehicleFile;
 
 /// Where the inertia tensor sits in a vehicle's TOML (`[mass.inertia]`); the prefix of the
 /// `field` of every inertia validation error.
@@ -23,12 +25,12 @@ pub struct Inertia {
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct InertiaSpec {
-    ixx_kgm2: f64,
-    iyy_kgm2: f64,
-    izz_kgm2: f64,
+pub(crate) struct InertiaSpec {
+    pub(crate) ixx_kgm2: f64,
+    pub(crate) iyy_kgm2: f64,
+    pub(crate) izz_kgm2: f64,
     #[serde(default)]
-    ixz_kgm2: f64,
+    pub(crate) ixz_kgm2: f64,
 }
 
 impl TryFrom<InertiaSpec> for Inertia {
@@ -50,31 +52,62 @@ impl From<Inertia> for InertiaSpec {
 }
 
 impl Inertia {
-    /// A validated inertia tensor, kg m^2.
+    /// A validated inertia tensor, kg m^2, with the default [`Plausibility`] (policy
+    /// `Error`): [`Inertia::new_with`] without the warnings.
     ///
     /// # Errors
-    /// A non-finite or non-positive moment, a non-finite `ixz`, a tensor that is not positive
-    /// definite (`ixx izz <= ixz^2`), or principal moments that break the triangle inequality.
+    /// As [`Inertia::new_with`].
     pub fn new(
         ixx_kgm2: f64,
         iyy_kgm2: f64,
         izz_kgm2: f64,
         ixz_kgm2: f64,
     ) -> Result<Self, AeroError> {
-        for (field, v) in [
-            ("ixx_kgm2", ixx_kgm2),
-            ("iyy_kgm2", iyy_kgm2),
-            ("izz_kgm2", izz_kgm2),
-        ] {
+        Self::new_with(
+            ixx_kgm2,
+            iyy_kgm2,
+            izz_kgm2,
+            ixz_kgm2,
+            &Plausibility::default(),
+        )
+        .map(|(i, _)| i)
+    }
+
+    /// A validated inertia tensor, kg m^2, with Ixx, Iyy, Izz checked against
+    /// `plausibility.inertia_kgm2`; the findings of a `Warn` policy are returned beside it.
+    ///
+    /// # Errors
+    /// In this order: a non-finite or non-positive moment, a non-finite `ixz`
+    /// ([`AeroError::NonFinite`], [`AeroError::NonPositive`]); a moment outside
+    /// [`REPRESENTABLE_RANGE`](crate::REPRESENTABLE_RANGE) ([`AeroError::Unrepresentable`],
+    /// whatever the policy); a tensor that is not positive definite (`ixx izz <= ixz^2`);
+    /// principal moments that break the triangle inequality; a moment outside the plausible
+    /// range under the `Error` policy ([`AeroError::Implausible`]); bad plausibility ranges
+    /// ([`AeroError::InvalidRange`]).
+    pub fn new_with(
+        ixx_kgm2: f64,
+        iyy_kgm2: f64,
+        izz_kgm2: f64,
+        ixz_kgm2: f64,
+        plausibility: &Plausibility,
+    ) -> Result<(Self, Vec<Implausible>), AeroError> {
+        plausibility.validate()?;
+        const MOMENTS: [&str; 3] = [
+            "mass.inertia.ixx_kgm2",
+            "mass.inertia.iyy_kgm2",
+            "mass.inertia.izz_kgm2",
+        ];
+        let moments = [ixx_kgm2, iyy_kgm2, izz_kgm2];
+        for (field, v) in MOMENTS.into_iter().zip(moments) {
             if !v.is_finite() {
                 return Err(AeroError::NonFinite {
-                    field: format!("{INERTIA_FIELD}.{field}"),
+                    field: field.into(),
                     value: v,
                 });
             }
             if v <= 0.0 {
                 return Err(AeroError::NonPositive {
-                    field: format!("{INERTIA_FIELD}.{field}"),
+                    field: field.into(),
                     value: v,
                 });
             }
@@ -84,6 +117,9 @@ impl Inertia {
                 field: format!("{INERTIA_FIELD}.ixz_kgm2"),
                 value: ixz_kgm2,
             });
+        }
+        for (field, v) in MOMENTS.into_iter().zip(moments) {
+            representable(field, v)?;
         }
         if ixx_kgm2 * izz_kgm2 <= ixz_kgm2 * ixz_kgm2 {
             return Err(AeroError::InertiaNotPositiveDefinite {
@@ -111,7 +147,11 @@ impl Inertia {
                 sum_of_others,
             });
         }
-        Ok(i)
+        let mut warnings = Vec::new();
+        for (field, v) in MOMENTS.into_iter().zip(moments) {
+            plausibility.note(field, v, plausibility.inertia_kgm2, &mut warnings)?;
+        }
+        Ok((i, warnings))
     }
 
     /// Ixx, kg m^2.
@@ -160,15 +200,30 @@ pub struct MassProperties {
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct MassSpec {
-    mass_kg: f64,
-    inertia: Inertia,
+pub(crate) struct MassSpec {
+    pub(crate) mass_kg: f64,
+    pub(crate) inertia: InertiaSpec,
+}
+
+impl MassSpec {
+    /// The validated mass properties, with the findings of a `Warn` policy.
+    pub(crate) fn build(
+        self,
+        plausibility: &Plausibility,
+    ) -> Result<(MassProperties, Vec<Implausible>), AeroError> {
+        let i = self.inertia;
+        let (inertia, mut warnings) =
+            Inertia::new_with(i.ixx_kgm2, i.iyy_kgm2, i.izz_kgm2, i.ixz_kgm2, plausibility)?;
+        let (mass, more) = MassProperties::new_with(self.mass_kg, inertia, plausibility)?;
+        warnings.extend(more);
+        Ok((mass, warnings))
+    }
 }
 
 impl TryFrom<MassSpec> for MassProperties {
     type Error = AeroError;
     fn try_from(s: MassSpec) -> Result<Self, AeroError> {
-        MassProperties::new(s.mass_kg, s.inertia)
+        s.build(&Plausibility::default()).map(|(m, _)| m)
     }
 }
 
@@ -176,30 +231,54 @@ impl From<MassProperties> for MassSpec {
     fn from(m: MassProperties) -> Self {
         MassSpec {
             mass_kg: m.mass_kg,
-            inertia: m.inertia,
+            inertia: m.inertia.into(),
         }
     }
 }
 
 impl MassProperties {
-    /// Validated mass properties.
+    /// Validated mass properties with the default [`Plausibility`] (policy `Error`):
+    /// [`MassProperties::new_with`] without the warnings.
     ///
     /// # Errors
-    /// A mass that is not finite and positive.
+    /// As [`MassProperties::new_with`].
     pub fn new(mass_kg: f64, inertia: Inertia) -> Result<Self, AeroError> {
+        Self::new_with(mass_kg, inertia, &Plausibility::default()).map(|(m, _)| m)
+    }
+
+    /// Validated mass properties, the mass checked against `plausibility.mass_kg` (the
+    /// inertia was checked when it was built); the findings of a `Warn` policy are returned
+    /// beside them.
+    ///
+    /// # Errors
+    /// A mass that is not finite and positive ([`AeroError::NonFinite`],
+    /// [`AeroError::NonPositive`]), outside
+    /// [`REPRESENTABLE_RANGE`](crate::REPRESENTABLE_RANGE) ([`AeroError::Unrepresentable`],
+    /// whatever the policy), or outside the plausible range under the `Error` policy
+    /// ([`AeroError::Implausible`]); bad plausibility ranges ([`AeroError::InvalidRange`]).
+    pub fn new_with(
+        mass_kg: f64,
+        inertia: Inertia,
+        plausibility: &Plausibility,
+    ) -> Result<(Self, Vec<Implausible>), AeroError> {
+        plausibility.validate()?;
+        const FIELD: &str = "mass.mass_kg";
         if !mass_kg.is_finite() {
             return Err(AeroError::NonFinite {
-                field: "mass.mass_kg".into(),
+                field: FIELD.into(),
                 value: mass_kg,
             });
         }
         if mass_kg <= 0.0 {
             return Err(AeroError::NonPositive {
-                field: "mass.mass_kg".into(),
+                field: FIELD.into(),
                 value: mass_kg,
             });
         }
-        Ok(MassProperties { mass_kg, inertia })
+        representable(FIELD, mass_kg)?;
+        let mut warnings = Vec::new();
+        plausibility.note(FIELD, mass_kg, plausibility.mass_kg, &mut warnings)?;
+        Ok((MassProperties { mass_kg, inertia }, warnings))
     }
 
     /// Mass, kg.
@@ -227,15 +306,31 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    /// Loads a vehicle from TOML text (the format of `data/thesis_mav.toml`).
+    /// Loads a vehicle from TOML text (the format of `data/thesis_mav.toml`) with the default
+    /// [`Plausibility`] (policy `Error`): [`Vehicle::from_toml_str_with`] without the warnings.
     ///
     /// # Errors
-    /// [`AeroError::Toml`] with the parser's message, which names the key and carries the
-    /// validation error (field and value) of whatever part is invalid.
+    /// As [`Vehicle::from_toml_str_with`].
     pub fn from_toml_str(text: &str) -> Result<Self, AeroError> {
-        toml::from_str(text).map_err(|e| AeroError::Toml {
-            message: e.to_string(),
-        })
+        Self::from_toml_str_with(text, &Plausibility::default()).map(|(v, _)| v)
+    }
+
+    /// Loads a vehicle from TOML text, its mass, moments of inertia and tail arms checked
+    /// against `plausibility`; the findings of a `Warn` policy are returned beside it.
+    ///
+    /// # Errors
+    /// [`AeroError::Toml`] with the parser's message (it names the line) for a syntax error,
+    /// an unknown or missing key, or a value of the wrong type; [`AeroError::TomlValue`] for a
+    /// value that is invalid or implausible, with the line and column of its key and the
+    /// validation error, whose field is the value's dotted path
+    /// (`aero.wing_body.lift.coefficients[0]`); [`AeroError::InvalidRange`] for bad
+    /// plausibility ranges.
+    pub fn from_toml_str_with(
+        text: &str,
+        plausibility: &Plausibility,
+    ) -> Result<(Self, Vec<Implausible>), AeroError> {
+        plausibility.validate()?;
+        VehicleFile::parse(text)?.build(text, plausibility)
     }
 
     /// Saves the vehicle as TOML text; [`Vehicle::from_toml_str`] reads it back identically.
