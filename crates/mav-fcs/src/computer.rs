@@ -463,10 +463,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         if let (true, Some(r)) = (accepted, inputs.imu.as_ref()) {
             let gap = self.last_imu_s.map(|t0| t_s - t0);
             match gap {
-                Some(dt)
-                    if self.nav.is_aligned(self.config.air_data.require_baro)
-                        && dt <= REALIGN_AFTER_SAMPLES * period =>
-                {
+                Some(dt) if self.nav.has_attitude() && dt <= REALIGN_AFTER_SAMPLES * period => {
                     let s = self.nav.imu(&r.gyro_rps, &r.specific_force_mps2, dt);
                     if !s.accel_used {
                         bump(&mut self.counters.accel_gated);
