@@ -23,6 +23,7 @@
 use crate::DynamicsError;
 use crate::frames::{Body, Ned, Vec3};
 use crate::rng::Rng;
+use crate::simulation::within_cap;
 
 /// Air density as a function of altitude.
 pub trait Atmosphere {
@@ -247,6 +248,18 @@ impl DrydenParameters {
 /// Internal filter steps per shortest Dryden time constant (see [`Dryden::new`]).
 pub const DRYDEN_STEPS_PER_TAU: f64 = 50.0;
 
+/// Most samples a [`Dryden`] series may hold (`duration_s / sample_dt_s + 1`): 1e7 rows of
+/// six values, 480 MB (28 hours at 10 ms). More is refused with
+/// [`DynamicsError::CapExceeded`] before anything is allocated.
+pub const MAX_DRYDEN_SAMPLES: u64 = 10_000_000;
+
+/// Most filter steps [`Dryden::new`] may take, warm-up included: 1e9 (tens of seconds of
+/// computing). More, from a duration too long for the internal step or an internal step too
+/// short (a tiny span or scale length: the step is the shortest time constant over
+/// [`DRYDEN_STEPS_PER_TAU`]), is refused with [`DynamicsError::DrydenTooCostly`] before the
+/// filters run.
+pub const MAX_DRYDEN_FILTER_STEPS: u64 = 1_000_000_000;
+
 /// Dryden turbulence, generated at construction on a time grid and interpolated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dryden {
@@ -260,7 +273,10 @@ impl Dryden {
     /// turbulence). After `duration_s` the last sample is held.
     ///
     /// # Errors
-    /// Non-positive or non-finite parameters, step or duration.
+    /// Non-positive or non-finite parameters, step or duration
+    /// ([`DynamicsError::BadParameter`]); more than [`MAX_DRYDEN_SAMPLES`] samples
+    /// ([`DynamicsError::CapExceeded`]) or [`MAX_DRYDEN_FILTER_STEPS`] filter steps
+    /// ([`DynamicsError::DrydenTooCostly`]).
     pub fn new(
         params: DrydenParameters,
         duration_s: f64,
@@ -295,7 +311,15 @@ impl Dryden {
                 return Err(DynamicsError::BadParameter { name, value });
             }
         }
-        let n = (duration_s / sample_dt_s).ceil() as usize + 1;
+        // Sizes in floating point, checked before any allocation or loop.
+        let n = (duration_s / sample_dt_s).ceil() + 1.0;
+        if !within_cap(n, MAX_DRYDEN_SAMPLES) {
+            return Err(DynamicsError::CapExceeded {
+                what: "Dryden samples (duration_s / sample_dt_s + 1)",
+                size: n,
+                cap: MAX_DRYDEN_SAMPLES,
+            });
+        }
         let [lu, lv, lw] = length_m;
         let [su, sv, sw] = sigma_mps;
         // Time constants of the forms: u, v, w lags L/V; the rotary lags 4b/(pi V), 3b/(pi V).
@@ -309,8 +333,25 @@ impl Dryden {
         let shortest = tu.min(tv).min(tw).min(tp).min(tr);
         let sub = (sample_dt_s / (shortest / DRYDEN_STEPS_PER_TAU))
             .ceil()
-            .max(1.0) as usize;
-        let dt = sample_dt_s / sub as f64;
+            .max(1.0);
+        let dt = sample_dt_s / sub;
+        // Warm-up so the series starts stationary: the slow filters (tau = L/V, tens of s)
+        // over five of their time constants on a coarse step (tau/50 of the slowest-but-one
+        // scale, at most the sample step), then every filter over five of the rotary time
+        // constants on the fine step, which forgets the coarse step's rotary states (e^-5).
+        let slow_dt = sample_dt_s.min(tu.min(tv).min(tw) / DRYDEN_STEPS_PER_TAU);
+        let coarse_steps = (5.0 * tv.max(tw) / slow_dt).ceil();
+        let fine_steps = (5.0 * tp.max(tr) / dt).ceil();
+        let filter_steps = coarse_steps + fine_steps + n * sub;
+        if !within_cap(filter_steps, MAX_DRYDEN_FILTER_STEPS) {
+            return Err(DynamicsError::DrydenTooCostly {
+                filter_steps,
+                internal_dt_s: dt,
+                cap: MAX_DRYDEN_FILTER_STEPS,
+            });
+        }
+        // Every count below is at most MAX_DRYDEN_FILTER_STEPS: the casts are exact.
+        let (n, sub) = (n as usize, sub as usize);
         let mut rng = Rng::seed(seed);
         // Filter gains (independent of the step).
         let kv = sv * (lv / (core::f64::consts::PI * v)).sqrt();
@@ -334,17 +375,12 @@ impl Dryden {
             tr,
             v,
         };
-        // Warm-up so the series starts stationary: the slow filters (tau = L/V, tens of s)
-        // over five of their time constants on a coarse step (tau/50 of the slowest-but-one
-        // scale, at most the sample step), then every filter over five of the rotary time
-        // constants on the fine step, which forgets the coarse step's rotary states (e^-5).
-        let slow_dt = sample_dt_s.min(tu.min(tv).min(tw) / DRYDEN_STEPS_PER_TAU);
         let coarse = gains.at_step(slow_dt);
-        for _ in 0..(5.0 * tv.max(tw) / slow_dt).ceil() as usize {
+        for _ in 0..coarse_steps as usize {
             f.step(&coarse, &mut rng);
         }
         let fine = gains.at_step(dt);
-        for _ in 0..(5.0 * tp.max(tr) / dt).ceil() as usize {
+        for _ in 0..fine_steps as usize {
             f.step(&fine, &mut rng);
         }
         let mut samples = Vec::with_capacity(n);
@@ -464,6 +500,7 @@ impl DrydenFilters {
 
 impl WindField for Dryden {
     fn sample(&self, t_s: f64, _position: &Vec3<Ned>) -> WindSample {
+        // At least one sample (n >= 1 in `new`), so `last` and both indices are in range.
         let last = self.samples.len() - 1;
         let x = (t_s / self.dt_s).max(0.0);
         let k = (x.floor() as usize).min(last);

@@ -67,6 +67,61 @@ pub enum DynamicsError {
     /// A matrix that is not a rotation (from the frames, [`mav_frames::FrameError`]).
     #[error(transparent)]
     Frame(#[from] mav_frames::FrameError),
+    /// A size that the options ask for is beyond its documented cap: the physics steps of a
+    /// run ([`MAX_PHYSICS_STEPS`](crate::simulation::MAX_PHYSICS_STEPS)), its recorded samples
+    /// ([`MAX_RECORDED_SAMPLES`](crate::simulation::MAX_RECORDED_SAMPLES)), the samples of a
+    /// Dryden series ([`MAX_DRYDEN_SAMPLES`](crate::environment::MAX_DRYDEN_SAMPLES)), the
+    /// attempts of the adaptive integrator
+    /// ([`MAX_ADAPTIVE_STEPS`](crate::integrate::MAX_ADAPTIVE_STEPS)).
+    #[error("{what}: {size:?} is more than the cap of {cap}")]
+    CapExceeded {
+        /// What was counted, and from what.
+        what: &'static str,
+        /// The count the options ask for (a float: it may exceed every integer type).
+        size: f64,
+        /// The cap.
+        cap: u64,
+    },
+    /// Dryden turbulence whose filters would need more steps than
+    /// [`MAX_DRYDEN_FILTER_STEPS`](crate::environment::MAX_DRYDEN_FILTER_STEPS) (a span or
+    /// scale length so small that the internal step, the shortest time constant over
+    /// [`DRYDEN_STEPS_PER_TAU`](crate::environment::DRYDEN_STEPS_PER_TAU), is tiny; or a
+    /// duration so long).
+    #[error(
+        "Dryden turbulence needs {filter_steps:?} filter steps at its internal step of {internal_dt_s:?} s \
+         (the shortest time constant / 50), more than the cap of {cap}"
+    )]
+    DrydenTooCostly {
+        /// Filter steps the series would take (warm-up included).
+        filter_steps: f64,
+        /// The internal step, s.
+        internal_dt_s: f64,
+        /// The cap.
+        cap: u64,
+    },
+    /// A range with a NaN bound or a minimum above its maximum (propulsion limits,
+    /// plausibility ranges).
+    #[error("{name} [{min:?}, {max:?}]: {reason}")]
+    BadRange {
+        /// Which range.
+        name: &'static str,
+        /// Its lower bound.
+        min: f64,
+        /// Its upper bound.
+        max: f64,
+        /// What is wrong: "min exceeds max" or "a bound is NaN".
+        reason: &'static str,
+    },
+    /// A state or a commanded control outside its plausible range under
+    /// [`PlausibilityPolicy::Error`](mav_aero::PlausibilityPolicy::Error) (see
+    /// [`SimOptions::plausibility`](crate::SimOptions::plausibility)).
+    #[error("at t = {time_s} s: {implausible}")]
+    Implausible {
+        /// Simulation time, s.
+        time_s: f64,
+        /// The value and its range.
+        implausible: mav_aero::Implausible,
+    },
     /// A schedule of inputs that is empty, not in time order or not finite.
     #[error("schedule point {index}: {reason} (t = {time_s} s, value {value})")]
     BadSchedule {

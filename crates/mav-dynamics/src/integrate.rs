@@ -42,6 +42,10 @@ fn check_dt(dt_s: f64) -> Result<(), DynamicsError> {
     }
 }
 
+/// The largest [`DormandPrinceOptions::max_steps`] accepted: 1e9 attempts (minutes of
+/// computing), the bound on the work of one [`dormand_prince`] call.
+pub const MAX_ADAPTIVE_STEPS: usize = 1_000_000_000;
+
 /// Options of the adaptive Dormand-Prince 5(4) integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DormandPrinceOptions {
@@ -51,9 +55,9 @@ pub struct DormandPrinceOptions {
     pub atol: f64,
     /// Smallest step before giving up, s.
     pub min_dt_s: f64,
-    /// Largest step, s.
+    /// Largest step, s (positive and finite).
     pub max_dt_s: f64,
-    /// Most steps in one call.
+    /// Most steps (accepted and rejected) in one call, at most [`MAX_ADAPTIVE_STEPS`].
     pub max_steps: usize,
 }
 
@@ -221,10 +225,13 @@ pub fn dormand_prince_attempt<S: System<N>, const N: usize>(
     Ok((x5, (sum / N as f64).sqrt()))
 }
 
-/// Adaptive Dormand-Prince 5(4) from `t0` to `t1`, starting with step `h0`.
+/// Adaptive Dormand-Prince 5(4) from `t0` to `t1`, starting with step `h0`; at most
+/// `options.max_steps` attempts.
 ///
 /// # Errors
-/// A bad step or tolerance, the model's own errors, step-size underflow, too many steps.
+/// A bad step, tolerance, step bound or interval (non-finite, or `t1 < t0`), `max_steps`
+/// beyond [`MAX_ADAPTIVE_STEPS`] ([`DynamicsError::CapExceeded`]), the model's own errors,
+/// step-size underflow, too many steps.
 pub fn dormand_prince<S: System<N>, const N: usize>(
     sys: &S,
     t0: f64,
@@ -239,10 +246,27 @@ pub fn dormand_prince<S: System<N>, const N: usize>(
         ("rtol", options.rtol),
         ("atol", options.atol),
         ("min_dt_s", options.min_dt_s),
+        // Zero, negative or NaN: the steps would never reach t1.
+        ("max_dt_s", options.max_dt_s),
     ] {
         if !(value.is_finite() && value > 0.0) {
             return Err(DynamicsError::BadParameter { name, value });
         }
+    }
+    if options.max_steps > MAX_ADAPTIVE_STEPS {
+        return Err(DynamicsError::CapExceeded {
+            what: "Dormand-Prince max_steps",
+            size: options.max_steps as f64,
+            cap: MAX_ADAPTIVE_STEPS as u64,
+        });
+    }
+    if !(t0.is_finite() && t1.is_finite() && t1 >= t0) {
+        return Err(DynamicsError::BadRange {
+            name: "dormand_prince [t0, t1]",
+            min: t0,
+            max: t1,
+            reason: "the interval must be finite with t1 >= t0",
+        });
     }
     let mut stats = AdaptiveStats::default();
     let (mut t, mut x) = (t0, *x0);

@@ -18,8 +18,11 @@ pub use environment::{
 };
 pub use error::DynamicsError;
 pub use integrate::{Integrator, System};
+/// The plausibility limits of [`SimOptions::plausibility`] (from `mav-aero`, which checks the
+/// vehicle's mass, inertia and arms against the same type).
+pub use mav_aero::{Implausible, Plausibility, PlausibilityPolicy};
 pub use simulation::{
     ControlAction, ControlLaw, Propulsion, RecordedSample, Recording, Schedule, SimOptions,
-    StopReason, simulate,
+    SimWarning, StopReason, simulate,
 };
 pub use state::{AirRelative, State, StateVector};

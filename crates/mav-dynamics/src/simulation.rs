@@ -10,8 +10,14 @@
 //!
 //! Scheduled inputs: [`Schedule`] (piecewise-constant or piecewise-linear controls over
 //! time, e.g. [`Schedule::doublet`]) is a [`ControlLaw`].
+//!
+//! Bounds (checked by [`validate_options`] before anything runs): a run takes at most
+//! [`MAX_PHYSICS_STEPS`] physics steps and records at most [`MAX_RECORDED_SAMPLES`] samples;
+//! the airspeed, the body rates and the commanded surfaces are checked against
+//! [`SimOptions::plausibility`] at every control period (refused, or reported once per
+//! quantity in [`Recording::warnings`]).
 
-use mav_aero::AeroModel;
+use mav_aero::{AeroModel, Implausible, Plausibility};
 
 use crate::DynamicsError;
 use crate::aircraft::{Aircraft, Controls, Outputs};
@@ -80,6 +86,13 @@ pub struct SimOptions {
     pub record_every: usize,
     /// Propulsion model.
     pub propulsion: Propulsion,
+    /// Plausible ranges of the airspeed, of each body rate (`airspeed_mps`, `rate_radps`:
+    /// checked at every control period) and of each commanded surface deflection
+    /// (`surface_rad`: checked on every command), and the policy: `Error` ends the run with
+    /// [`DynamicsError::Implausible`], `Warn` records the first finding of each quantity in
+    /// [`Recording::warnings`]. Default: [`Plausibility::MICRO_AIR_VEHICLE`] (100 m/s,
+    /// 100 rad/s, 90 deg), policy `Error`.
+    pub plausibility: Plausibility,
 }
 
 impl Default for SimOptions {
@@ -93,8 +106,36 @@ impl Default for SimOptions {
             ground_altitude_m: Some(0.0),
             record_every: 1,
             propulsion: Propulsion::default(),
+            plausibility: Plausibility::MICRO_AIR_VEHICLE,
         }
     }
+}
+
+/// Most physics steps one run may take (`duration_s / physics_dt_s`): 1e9, 11.6 days of flight
+/// at 1 kHz and minutes of computing. A longer run is refused by [`validate_options`] with
+/// [`DynamicsError::CapExceeded`] before it starts.
+pub const MAX_PHYSICS_STEPS: u64 = 1_000_000_000;
+
+/// Most samples one [`Recording`] may hold (`duration_s / control_dt_s / record_every + 1`):
+/// 1e7, about 1.9 GB (28 hours at 100 Hz). A run that would record more is refused by
+/// [`validate_options`] with [`DynamicsError::CapExceeded`] before it starts; raise
+/// [`SimOptions::record_every`] to fly it.
+pub const MAX_RECORDED_SAMPLES: u64 = 10_000_000;
+
+/// Samples reserved before a run (the recording grows past them as the run goes, so a run
+/// that stops early on the ground does not hold memory for its whole duration).
+const PREALLOCATED_SAMPLES: usize = 1 << 16;
+
+/// A state or a command outside its plausible range under
+/// [`PlausibilityPolicy::Warn`](mav_aero::PlausibilityPolicy::Warn): the first time it happened
+/// to that quantity in a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimWarning {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// The quantity, its value and its range (`airspeed_mps`, `rates_body.q`,
+    /// `controls.delta_ht_rad`, ...).
+    pub implausible: Implausible,
 }
 
 /// Why a run ended.
@@ -142,6 +183,10 @@ pub struct Recording {
     pub final_state: State,
     /// The final time, s.
     pub final_time_s: f64,
+    /// Under [`PlausibilityPolicy::Warn`](mav_aero::PlausibilityPolicy::Warn): the first
+    /// implausible value of each checked quantity, in time order (at most seven: airspeed,
+    /// p, q, r and the three surfaces). Empty under `Error` (the run would have ended).
+    pub warnings: Vec<SimWarning>,
 }
 
 /// Scales the quaternion (the four elements from [`State::ATTITUDE`]) to unit length. Within
@@ -182,10 +227,13 @@ fn check_finite(t_s: f64, x: &StateVector) -> Result<(), DynamicsError> {
 }
 
 /// Checks the options: positive finite steps and duration, a control period that is a whole
-/// multiple of the physics step, sane propulsion limits.
+/// multiple of the physics step, no more than [`MAX_PHYSICS_STEPS`] physics steps and
+/// [`MAX_RECORDED_SAMPLES`] recorded samples, ordered propulsion limits and plausibility
+/// ranges. Returns the physics steps per control period.
 ///
 /// # Errors
-/// [`DynamicsError::BadStep`], [`DynamicsError::RateMismatch`], [`DynamicsError::BadParameter`].
+/// [`DynamicsError::BadStep`], [`DynamicsError::RateMismatch`], [`DynamicsError::BadParameter`],
+/// [`DynamicsError::CapExceeded`], [`DynamicsError::BadRange`].
 pub fn validate_options(o: &SimOptions) -> Result<usize, DynamicsError> {
     for dt in [o.physics_dt_s, o.control_dt_s] {
         if !(dt.is_finite() && dt > 0.0) {
@@ -200,10 +248,29 @@ pub fn validate_options(o: &SimOptions) -> Result<usize, DynamicsError> {
     }
     let ratio = o.control_dt_s / o.physics_dt_s;
     let n = ratio.round();
-    if n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
+    if !ratio.is_finite() || n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
         return Err(DynamicsError::RateMismatch {
             physics_dt_s: o.physics_dt_s,
             control_dt_s: o.control_dt_s,
+        });
+    }
+    // The sizes, in floating point (they may exceed every integer type) and before any
+    // allocation: the recording first (what a long run exhausts), then the work.
+    let control_periods = control_periods(o);
+    let samples = (control_periods / o.record_every.max(1) as f64).ceil() + 1.0;
+    if !within_cap(samples, MAX_RECORDED_SAMPLES) {
+        return Err(DynamicsError::CapExceeded {
+            what: "recorded samples (duration_s / control_dt_s / record_every + 1)",
+            size: samples,
+            cap: MAX_RECORDED_SAMPLES,
+        });
+    }
+    let steps = control_periods * n;
+    if !within_cap(steps, MAX_PHYSICS_STEPS) {
+        return Err(DynamicsError::CapExceeded {
+            what: "physics steps (duration_s / physics_dt_s)",
+            size: steps,
+            cap: MAX_PHYSICS_STEPS,
         });
     }
     if let Some(tau) = o.propulsion.time_constant_s {
@@ -214,16 +281,107 @@ pub fn validate_options(o: &SimOptions) -> Result<usize, DynamicsError> {
             });
         }
     }
-    if o.propulsion.min_thrust_n.is_nan()
-        || o.propulsion.max_thrust_n.is_nan()
-        || o.propulsion.min_thrust_n > o.propulsion.max_thrust_n
-    {
-        return Err(DynamicsError::BadParameter {
-            name: "propulsion min_thrust_n",
-            value: o.propulsion.min_thrust_n,
+    let (min, max) = (o.propulsion.min_thrust_n, o.propulsion.max_thrust_n);
+    check_range("propulsion thrust_n", min, max)?;
+    if min == f64::INFINITY || max == f64::NEG_INFINITY {
+        return Err(DynamicsError::BadRange {
+            name: "propulsion thrust_n",
+            min,
+            max,
+            reason: "no finite thrust lies in it",
         });
     }
-    Ok(n as usize)
+    for (name, [lo, hi]) in o.plausibility.ranges() {
+        check_range(name, lo, hi)?;
+    }
+    // A whole number of at most MAX_PHYSICS_STEPS (checked above when the run has a control
+    // period; a run of zero duration takes no step).
+    Ok(n.min(MAX_PHYSICS_STEPS as f64) as usize)
+}
+
+/// `size <= cap`, false for NaN (a size computed in floating point from user numbers).
+pub(crate) fn within_cap(size: f64, cap: u64) -> bool {
+    size <= cap as f64
+}
+
+/// Control periods of a run (the last one may be partial): `ceil(duration / control_dt)`.
+fn control_periods(o: &SimOptions) -> f64 {
+    (o.duration_s / o.control_dt_s - 1e-9).ceil().max(0.0)
+}
+
+/// A range with no NaN bound and `min <= max`.
+fn check_range(name: &'static str, min: f64, max: f64) -> Result<(), DynamicsError> {
+    let reason = if min.is_nan() || max.is_nan() {
+        "a bound is NaN"
+    } else if min > max {
+        "min exceeds max"
+    } else {
+        return Ok(());
+    };
+    Err(DynamicsError::BadRange {
+        name,
+        min,
+        max,
+        reason,
+    })
+}
+
+/// The plausibility checks of a run: under `Warn`, the first finding of each quantity (one bit
+/// each in `warned`) goes to `warnings`, so they stay at most seven.
+struct PlausibilityChecks<'a> {
+    limits: &'a Plausibility,
+    warned: u8,
+    warnings: Vec<SimWarning>,
+}
+
+impl PlausibilityChecks<'_> {
+    #[inline]
+    fn check(
+        &mut self,
+        bit: u8,
+        time_s: f64,
+        field: &'static str,
+        value: f64,
+        range: [f64; 2],
+    ) -> Result<(), DynamicsError> {
+        match self.limits.check(field, value, range) {
+            Ok(None) => Ok(()),
+            Ok(Some(implausible)) => {
+                if self.warned & bit == 0 {
+                    self.warned |= bit;
+                    self.warnings.push(SimWarning {
+                        time_s,
+                        implausible,
+                    });
+                }
+                Ok(())
+            }
+            Err(implausible) => Err(DynamicsError::Implausible {
+                time_s,
+                implausible,
+            }),
+        }
+    }
+
+    /// The airspeed and the body rates at a control instant.
+    #[inline]
+    fn state(&mut self, t: f64, state: &State, air: &AirRelative) -> Result<(), DynamicsError> {
+        let l = *self.limits;
+        let w = &state.rates_body;
+        self.check(1, t, "airspeed_mps", air.airspeed_mps, l.airspeed_mps)?;
+        self.check(2, t, "rates_body.p", w.x(), l.rate_radps)?;
+        self.check(4, t, "rates_body.q", w.y(), l.rate_radps)?;
+        self.check(8, t, "rates_body.r", w.z(), l.rate_radps)
+    }
+
+    /// The surfaces the control law commands.
+    #[inline]
+    fn controls(&mut self, t: f64, c: &Controls) -> Result<(), DynamicsError> {
+        let (range, d) = (self.limits.surface_rad, &c.surfaces);
+        self.check(16, t, "controls.delta_ht_rad", d.delta_ht_rad, range)?;
+        self.check(32, t, "controls.delta_vt_rad", d.delta_vt_rad, range)?;
+        self.check(64, t, "controls.delta_s_rad", d.delta_s_rad, range)
+    }
 }
 
 /// Runs a simulation from `initial` at t = 0 until `options.duration_s`, the ground, or the
@@ -247,11 +405,15 @@ where
     let dt = options.physics_dt_s;
     let mut x = initial.to_vector();
     check_finite(0.0, &x)?;
-    let n_control = (options.duration_s / options.control_dt_s - 1e-9)
-        .ceil()
-        .max(0.0) as usize;
+    // At most MAX_RECORDED_SAMPLES (validated), so the cast and the sum cannot overflow.
+    let n_control = control_periods(options) as usize;
     let every = options.record_every.max(1);
-    let mut samples = Vec::with_capacity(n_control / every + 2);
+    let mut samples = Vec::with_capacity((n_control / every + 2).min(PREALLOCATED_SAMPLES));
+    let mut checks = PlausibilityChecks {
+        limits: &options.plausibility,
+        warned: 0,
+        warnings: Vec::new(),
+    };
     let mut thrust: Option<f64> = None;
     let lag = options
         .propulsion
@@ -270,6 +432,7 @@ where
             Ok((_, o)) => o,
             Err(e) => return Err(e),
         };
+        checks.state(t, &state, &outputs.air)?;
         if let Some(ground) = options.ground_altitude_m {
             if state.altitude_m() < ground && k > 0 {
                 stop = StopReason::GroundContact;
@@ -294,7 +457,10 @@ where
             break;
         }
         let commanded = match controller.command(t, &state, &outputs) {
-            ControlAction::Hold(c) => c,
+            ControlAction::Hold(c) => {
+                checks.controls(t, &c)?;
+                c
+            }
             ControlAction::Stop => {
                 stop = StopReason::ControlLaw;
                 samples.push(RecordedSample {
@@ -348,6 +514,7 @@ where
         final_time_s: t,
         samples,
         stop,
+        warnings: checks.warnings,
     })
 }
 

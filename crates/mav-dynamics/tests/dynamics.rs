@@ -744,7 +744,7 @@ fn analytic_thrust_limits_clamp() {
         );
         assert!(s.controls.thrust_n <= 3.0);
     }
-    // Inverted limits are bad input.
+    // Inverted limits are bad input (tests/reliability.rs, bad_input_inverted_thrust_limits).
     let bad = SimOptions {
         propulsion: Propulsion {
             min_thrust_n: 2.0,
@@ -755,7 +755,7 @@ fn analytic_thrust_limits_clamp() {
     };
     assert!(matches!(
         mav_dynamics::simulation::validate_options(&bad),
-        Err(DynamicsError::BadParameter { value, .. }) if value == 2.0
+        Err(DynamicsError::BadRange { min, max, .. }) if (min, max) == (2.0, 1.0)
     ));
 }
 
