@@ -21,7 +21,7 @@ pub struct FixedPointOptions {
     pub initial_thrust_n: f64,
     /// Stop when successive thrusts differ by less than this, N.
     pub tolerance_n: f64,
-    /// Most iterations.
+    /// Most iterations (1 to [`MAX_ITERATIONS`](crate::MAX_ITERATIONS)).
     pub max_iterations: usize,
     /// Stator deflection inside the drag term, rad (printed 0.0888; Table 3.1 has 0.0904).
     pub delta_s_rad: f64,
@@ -67,10 +67,19 @@ pub struct FixedPointReport {
 /// Runs the thesis's fixed-point thrust iteration.
 ///
 /// # Errors
-/// [`TrimError::NotConverged`] when the thrust does not settle within the iterations, or
-/// [`TrimError::InvalidCondition`] for non-positive inputs.
+/// [`TrimError::NotConverged`] when the thrust does not settle within the iterations,
+/// [`TrimError::InvalidCondition`] for non-positive inputs or a non-finite stator
+/// deflection, [`TrimError::InvalidOption`] for an iteration bound outside
+/// `1..=MAX_ITERATIONS`.
 pub fn thesis_fixed_point(options: &FixedPointOptions) -> Result<FixedPointReport, TrimError> {
     let o = options;
+    crate::solver::check_iterations(o.max_iterations)?;
+    if !o.delta_s_rad.is_finite() {
+        return Err(TrimError::InvalidCondition {
+            name: "delta_s_rad",
+            value: o.delta_s_rad,
+        });
+    }
     for (name, value) in [
         ("initial_thrust_n", o.initial_thrust_n),
         ("tolerance_n", o.tolerance_n),
@@ -138,9 +147,14 @@ pub fn thesis_fixed_point(options: &FixedPointOptions) -> Result<FixedPointRepor
             });
         }
     }
+    // At least one iteration ran (max_iterations >= 1), so the history holds two thrusts.
+    let residual = match history.as_slice() {
+        [.., previous, last] => (last - previous).abs(),
+        _ => f64::NAN,
+    };
     Err(TrimError::NotConverged {
         iterations: o.max_iterations,
-        residual: (history[history.len() - 1] - history[history.len() - 2]).abs(),
+        residual,
         tolerance: o.tolerance_n,
         worst: "thrust_n",
         worst_value: t,

@@ -134,9 +134,9 @@ impl Default for TrimLimits {
 /// Options of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrimOptions {
-    /// Converged when the residual norm is below this.
+    /// Converged when the residual norm is below this (positive and finite).
     pub tolerance: f64,
-    /// Most Newton iterations.
+    /// Most Newton iterations (1 to [`MAX_ITERATIONS`]).
     pub max_iterations: usize,
     /// Control limits.
     pub limits: TrimLimits,
@@ -144,7 +144,7 @@ pub struct TrimOptions {
     pub lateral: LateralConstraint,
     /// Initial guess `[T, alpha, beta, d_HT, d_VT, d_S, phi, theta]`.
     pub initial_guess: [f64; 8],
-    /// Relative finite-difference step of the Jacobian.
+    /// Relative finite-difference step of the Jacobian (positive and finite).
     pub jacobian_step: f64,
     /// Refuse results whose aerodynamics lie outside the model's envelope.
     pub require_envelope: bool,
@@ -199,6 +199,23 @@ pub struct TrimPoint {
     pub report: TrimReport,
 }
 
+/// The largest `max_iterations` a solver accepts ([`TrimOptions`], [`FixedPointOptions`](crate::FixedPointOptions)):
+/// 10 000, far beyond what a converging Newton (a handful) or the thesis's fixed point (tens)
+/// needs, and a bound on the work and on the fixed point's thrust history.
+pub const MAX_ITERATIONS: usize = 10_000;
+
+/// Names of the initial-guess entries, in the order of [`UNKNOWN_NAMES`].
+const INITIAL_GUESS_NAMES: [&str; 8] = [
+    "initial_guess.thrust_n",
+    "initial_guess.alpha_rad",
+    "initial_guess.beta_rad",
+    "initial_guess.delta_ht_rad",
+    "initial_guess.delta_vt_rad",
+    "initial_guess.delta_s_rad",
+    "initial_guess.bank_rad",
+    "initial_guess.pitch_rad",
+];
+
 /// Why a trim failed. Every variant carries the numbers.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -210,6 +227,28 @@ pub enum TrimError {
         name: &'static str,
         /// The value.
         value: f64,
+    },
+    /// An option of the solver that is not meaningful (a NaN or non-positive tolerance or
+    /// Jacobian step, an iteration bound outside `1..=MAX_ITERATIONS`, a non-finite initial
+    /// guess or bank).
+    #[error("invalid option: {name} = {value:?}")]
+    InvalidOption {
+        /// Which option.
+        name: &'static str,
+        /// The value (an iteration count as a float).
+        value: f64,
+    },
+    /// Control limits that are not a range.
+    #[error("{control} limits [{min:?}, {max:?}]: {reason}")]
+    BadLimits {
+        /// Which control.
+        control: &'static str,
+        /// The lower limit.
+        min: f64,
+        /// The upper limit.
+        max: f64,
+        /// What is wrong: "min exceeds max" or "a limit is NaN".
+        reason: &'static str,
     },
     /// Newton did not converge.
     #[error(
@@ -285,6 +324,67 @@ pub enum TrimError {
 
 type Z = SVector<f64, 8>;
 
+/// An iteration bound in `1..=MAX_ITERATIONS`.
+pub(crate) fn check_iterations(max_iterations: usize) -> Result<(), TrimError> {
+    if (1..=MAX_ITERATIONS).contains(&max_iterations) {
+        Ok(())
+    } else {
+        Err(TrimError::InvalidOption {
+            name: "max_iterations",
+            value: max_iterations as f64,
+        })
+    }
+}
+
+/// The options make sense: positive finite tolerance and Jacobian step, a bounded iteration
+/// count, a finite initial guess and bank, limits that are ranges.
+fn check_options(o: &TrimOptions) -> Result<(), TrimError> {
+    for (name, value) in [
+        ("tolerance", o.tolerance),
+        ("jacobian_step", o.jacobian_step),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(TrimError::InvalidOption { name, value });
+        }
+    }
+    check_iterations(o.max_iterations)?;
+    for (name, value) in INITIAL_GUESS_NAMES.into_iter().zip(o.initial_guess) {
+        if !value.is_finite() {
+            return Err(TrimError::InvalidOption { name, value });
+        }
+    }
+    if let LateralConstraint::Bank(phi) = o.lateral {
+        if !phi.is_finite() {
+            return Err(TrimError::InvalidOption {
+                name: "lateral bank_rad",
+                value: phi,
+            });
+        }
+    }
+    let l = &o.limits;
+    for (k, [min, max]) in [
+        (THRUST, l.thrust_n),
+        (DELTA_HT, l.delta_ht_rad),
+        (DELTA_VT, l.delta_vt_rad),
+        (DELTA_S, l.delta_s_rad),
+    ] {
+        let reason = if min.is_nan() || max.is_nan() {
+            "a limit is NaN"
+        } else if min > max {
+            "min exceeds max"
+        } else {
+            continue;
+        };
+        return Err(TrimError::BadLimits {
+            control: UNKNOWN_NAMES[k],
+            min,
+            max,
+            reason,
+        });
+    }
+    Ok(())
+}
+
 fn build(c: &TrimCondition, z: &Z) -> (State, Controls) {
     let (t, a, b) = (z[THRUST], z[ALPHA], z[BETA]);
     let (dht, dvt, ds) = (z[DELTA_HT], z[DELTA_VT], z[DELTA_S]);
@@ -346,13 +446,15 @@ fn residual<A: AeroModel, E: Atmosphere>(
 /// Trims the aircraft (in still air) for a condition.
 ///
 /// # Errors
-/// An invalid condition, no convergence (with iterations and residual), a control beyond
-/// its limit, a singular Jacobian, a result outside the aerodynamic envelope.
+/// Invalid options ([`TrimError::InvalidOption`], [`TrimError::BadLimits`]), an invalid
+/// condition, no convergence (with iterations and residual), a control beyond its limit, a
+/// singular Jacobian, a result outside the aerodynamic envelope.
 pub fn trim<A: AeroModel, E: Atmosphere>(
     aircraft: &Aircraft<A, Calm, E>,
     condition: &TrimCondition,
     options: &TrimOptions,
 ) -> Result<TrimPoint, TrimError> {
+    check_options(options)?;
     for (name, value) in [
         ("airspeed_mps", condition.airspeed_mps),
         ("altitude_m", condition.altitude_m),
