@@ -23,6 +23,35 @@ impl<F: FnMut(&mut [u8]) -> std::io::Result<usize>> std::io::Read for FnReader<'
     }
 }
 
+/// The level cruise at 100 m (thesis sec.8.1 set-up) with the thesis's loops: the start, the
+/// schedule, and the SITL options whose failsafe holds the level trim.
+fn setup() -> (
+    mav::dynamics::State,
+    Vec<mav::control::FlightMode<HoldMode>>,
+    SitlOptions,
+    mav::dynamics::Controls,
+) {
+    let trims = profile_trims(&thesis_aircraft(), 100.0).unwrap();
+    let mut start = trims.level.state;
+    start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
+    let modes = Laws::THESIS.apply(hold_schedule(
+        &trims.level,
+        100.0,
+        mav::sim::flights::ALTITUDE_HEADING_BANK,
+        None,
+    ));
+    let mut sitl = SitlOptions::default();
+    sitl.fcs.failsafe.surfaces = trims.level.controls.surfaces;
+    sitl.fcs.failsafe.thrust_n = trims.level.controls.thrust_n;
+    (start, modes, sitl, trims.level.controls)
+}
+
+fn computer() -> ComputerIo<HoldMode> {
+    let (_, modes, sitl, _) = setup();
+    let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs).unwrap();
+    ComputerIo::new(fcs, &sitl.lm10).unwrap()
+}
+
 /// What a pty flight does besides cruising.
 #[derive(Default)]
 struct Events {
@@ -54,28 +83,13 @@ fn fly(
     Vec<u8>,
     Vec<u8>,
 ) {
-    let aircraft = thesis_aircraft();
-    let trims = profile_trims(&aircraft, 100.0).unwrap();
-    let mut start = trims.level.state;
-    start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
-    let modes = Laws::THESIS.apply(hold_schedule(
-        &trims.level,
-        100.0,
-        mav::sim::flights::ALTITUDE_HEADING_BANK,
-        None,
-    ));
     let _serial = ONE_AT_A_TIME
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
     let close_imu_after_s = events.close_after_s;
-    let mut sitl = SitlOptions {
-        faults: events.faults,
-        ..Default::default()
-    };
-    sitl.fcs.failsafe.surfaces = trims.level.controls.surfaces;
-    sitl.fcs.failsafe.thrust_n = trims.level.controls.thrust_n;
-    let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs).unwrap();
-    let mut io = ComputerIo::new(fcs, &sitl.lm10).unwrap();
+    let (start, _, mut sitl, trim) = setup();
+    sitl.faults = events.faults;
+    let mut io = computer();
     let (mut imu_master, mut imu_slave) = TTYPort::pair().expect("a pty pair");
     let (mut servo_master, mut servo_slave) = TTYPort::pair().expect("a pty pair");
     for p in [
@@ -93,7 +107,6 @@ fn fly(
     let close_servo = events.close_servo_after_s;
     let emulator = {
         let (air, stop, sitl) = (Arc::clone(&air), Arc::clone(&stop_emulator), sitl.clone());
-        let trim = trims.level.controls;
         std::thread::spawn(move || {
             let aircraft = thesis_aircraft();
             let options = SimOptions {
@@ -212,19 +225,7 @@ fn req_pty_level_cruise_in_real_time() {
     let p99 = s.latency_quantile_us(0.99).unwrap();
     assert!(p99 <= 1000.0, "p99 latency {p99} us");
     // replay
-    let aircraft = thesis_aircraft();
-    let trims = profile_trims(&aircraft, 100.0).unwrap();
-    let modes = Laws::THESIS.apply(hold_schedule(
-        &trims.level,
-        100.0,
-        mav::sim::flights::ALTITUDE_HEADING_BANK,
-        None,
-    ));
-    let mut sitl = SitlOptions::default();
-    sitl.fcs.failsafe.surfaces = trims.level.controls.surfaces;
-    sitl.fcs.failsafe.thrust_n = trims.level.controls.thrust_n;
-    let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs).unwrap();
-    let mut io = ComputerIo::new(fcs, &sitl.lm10).unwrap();
+    let mut io = computer();
     let report = replay(LogReader::new(&log[..]).unwrap(), &mut io).unwrap();
     println!("replay: {report}");
     assert!(report.identical(), "{report}");
@@ -266,17 +267,7 @@ fn req_pty_imu_port_closed_mid_flight() {
 }
 
 fn safe_computer() -> mav::fcs::FlightComputer<HoldMode> {
-    let trims = profile_trims(&thesis_aircraft(), 100.0).unwrap();
-    let mut config = SitlOptions::default().fcs;
-    config.failsafe.surfaces = trims.level.controls.surfaces;
-    config.failsafe.thrust_n = trims.level.controls.thrust_n;
-    let modes = Laws::THESIS.apply(hold_schedule(
-        &trims.level,
-        100.0,
-        mav::sim::flights::ALTITUDE_HEADING_BANK,
-        None,
-    ));
-    flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &config).unwrap()
+    computer().computer().clone()
 }
 
 fn safe_bytes() -> Vec<u8> {
