@@ -9,8 +9,6 @@
 
 mod common;
 
-use common::outln;
-
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -100,7 +98,7 @@ fn main() -> Result<(), FlightError> {
         Some((imu_path, servo_path)) => {
             // no air data on real hardware here: an IMU-only computer (no altitude loop)
             sitl.fcs.air_data.require_baro = false;
-            outln!(
+            println!(
                 "real devices: IMU {imu_path}, servos {servo_path}; no air-data source, so the \
                  altitude loop is off"
             );
@@ -120,7 +118,7 @@ fn main() -> Result<(), FlightError> {
             for p in [&mut imu_m, &mut imu_s, &mut servo_m, &mut servo_s] {
                 p.set_timeout(Duration::from_millis(1))?;
             }
-            outln!(
+            println!(
                 "emulator on pseudo-terminals: IMU {}, servos {}",
                 imu_s.name().unwrap_or_default(),
                 servo_s.name().unwrap_or_default()
@@ -180,9 +178,9 @@ fn main() -> Result<(), FlightError> {
     stop.store(true, Ordering::Relaxed);
     std::thread::sleep(Duration::from_millis(30));
     stop_emulator.store(true, Ordering::Relaxed);
-    outln!("runner: {summary}");
-    outln!("  flight computer: {}", summary.counters);
-    outln!("  IMU decoder: {}", summary.decoder);
+    println!("runner: {summary}");
+    println!("  flight computer: {}", summary.counters);
+    println!("  IMU decoder: {}", summary.decoder);
     if let Some(h) = emulator {
         match h.join() {
             Ok(Ok(run)) => {
@@ -192,11 +190,9 @@ fn main() -> Result<(), FlightError> {
                     .iter()
                     .map(|x| (x.state.altitude_m() - 100.0).abs())
                     .fold(0.0, f64::max);
-                outln!(
+                println!(
                     "  emulator: {} frames written, {} servo bytes received, {} late periods; max |h - 100 m| {worst:.2} m",
-                    run.frames_written,
-                    run.servo_bytes,
-                    run.late_periods
+                    run.frames_written, run.servo_bytes, run.late_periods
                 );
             }
             Ok(Err(e)) => return Err(e.into()),
@@ -206,7 +202,7 @@ fn main() -> Result<(), FlightError> {
     if let (Some(path), Some(mut w)) = (&a.log, log) {
         w.write(&Record::Summary(summary.to_string()))?;
         std::fs::write(path, w.finish()?)?;
-        outln!("  wrote the flight log {}", path.display());
+        println!("  wrote the flight log {}", path.display());
     }
     Ok(())
 }

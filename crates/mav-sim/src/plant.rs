@@ -268,12 +268,12 @@ impl Plant {
         let mut pulse_us = [0.0; 3];
         let start = self.controls().surfaces;
         let start = [start.delta_ht_rad, start.delta_vt_rad, start.delta_s_rad];
-        for j in 0..3 {
+        for (j, pulse) in pulse_us.iter_mut().enumerate() {
             let ch = &self.channels[j];
             let hold = self.servo[j].position();
             let command = match self.board.pulse_us(ch.channel()) {
                 Some(us) => {
-                    pulse_us[j] = us;
+                    *pulse = us;
                     mav_hal_pololu::PulseUs::new(us).map_or(hold, |p| ch.calibration().angle_rad(p))
                 }
                 None => hold,
