@@ -238,7 +238,7 @@ impl<M> SitlFlight<M> {
 
 /// The flight computer [`fly_sitl`] flies `modes` (already [`Laws::apply`]'d) with: the laws'
 /// autopilot and lateral law, configured by `config`. Build the same computer to replay a
-/// SITL flight's log ([`mav_hil::replay`]).
+/// SITL flight's log ([`mav_hil::replay()`]).
 ///
 /// # Errors
 /// A bad configuration or schedule.
