@@ -119,12 +119,14 @@ pub struct LogWriter<W: Write> {
     buf: Vec<u8>,
 }
 
-fn text_len(what: &'static str, s: &str) -> Result<(), LogError> {
-    if s.len() > MAX_PAYLOAD as usize - 8 {
+/// A text of a record whose payload holds `header` bytes before it must fit in the rest.
+fn text_len(what: &'static str, s: &str, header: usize) -> Result<(), LogError> {
+    let max = MAX_PAYLOAD as usize - header;
+    if s.len() > max {
         return Err(LogError::TooLong {
             what,
             len: s.len(),
-            max: MAX_PAYLOAD as usize - 8,
+            max,
         });
     }
     Ok(())
@@ -154,9 +156,19 @@ impl<W: Write> LogWriter<W> {
         })
     }
 
-    fn emit(&mut self, kind: u8) -> Result<(), LogError> {
+    /// Writes the record in `buf`, or nothing if its payload is longer than the reader
+    /// accepts ([`MAX_PAYLOAD`]): a step of 65 535 IMU bytes, or servo bytes, can be.
+    fn emit(&mut self, kind: u8, what: &'static str) -> Result<(), LogError> {
+        if self.buf.len() > MAX_PAYLOAD as usize {
+            let len = self.buf.len();
+            self.buf.clear();
+            return Err(LogError::TooLong {
+                what,
+                len,
+                max: MAX_PAYLOAD as usize,
+            });
+        }
         self.out.write_all(&[kind])?;
-        // the payload is bounded by the callers' checks: at most 8 + 1 + 64 + 2 + 65535 bytes
         let len = u32::try_from(self.buf.len()).unwrap_or(u32::MAX);
         self.out.write_all(&len.to_le_bytes())?;
         self.out.write_all(&self.buf)?;
@@ -167,8 +179,10 @@ impl<W: Write> LogWriter<W> {
     /// Writes any record.
     ///
     /// # Errors
-    /// The writer's; [`LogError::TooLong`] for more than 65 535 bytes in a step or a text
-    /// beyond [`MAX_PAYLOAD`].
+    /// The writer's; [`LogError::TooLong`] for more than 65 535 IMU or servo bytes, or a
+    /// record whose payload would be longer than [`MAX_PAYLOAD`] (what the reader accepts):
+    /// a text beyond it (less the 8 bytes of an event's time), a step or servo bytes near
+    /// 65 535 bytes with their other fields. A refused record writes nothing.
     pub fn write(&mut self, r: &Record) -> Result<(), LogError> {
         match r {
             Record::Config(text) => self.write_text(0, "configuration", None, text),
@@ -186,13 +200,13 @@ impl<W: Write> LogWriter<W> {
         t_s: Option<f64>,
         text: &str,
     ) -> Result<(), LogError> {
-        text_len(what, text)?;
+        text_len(what, text, if t_s.is_some() { 8 } else { 0 })?;
         self.buf.clear();
         if let Some(t) = t_s {
             self.buf.extend_from_slice(&t.to_le_bytes());
         }
         self.buf.extend_from_slice(text.as_bytes());
-        self.emit(kind)
+        self.emit(kind, what)
     }
 
     /// Writes a status change (an event record).
@@ -229,7 +243,7 @@ impl<W: Write> LogWriter<W> {
         }
         self.buf.extend_from_slice(&n.to_le_bytes());
         self.buf.extend_from_slice(&s.imu_bytes);
-        self.emit(1)
+        self.emit(1, "step record payload")
     }
 
     /// Writes the servo bytes sent at `t_s`.
@@ -242,7 +256,7 @@ impl<W: Write> LogWriter<W> {
         self.buf.extend_from_slice(&t_s.to_le_bytes());
         self.buf.extend_from_slice(&n.to_le_bytes());
         self.buf.extend_from_slice(bytes);
-        self.emit(2)
+        self.emit(2, "servo-bytes record payload")
     }
 
     /// Flushes and gives the writer back.

@@ -146,3 +146,78 @@ proptest! {
         prop_assert!(errors <= 1);
     }
 }
+
+/// The writer checked the IMU and servo byte counts against `u16::MAX` only, so a step of
+/// 65 535 IMU bytes (payload 65 618 bytes with all its optional fields) or 65 535 servo
+/// bytes (65 545) was written, and the reader, which accepts payloads up to `MAX_PAYLOAD`
+/// (65 536), refused the log at that record. Texts were held to `MAX_PAYLOAD - 8` bytes
+/// whether or not their record has a time, so a configuration the reader accepts could not be
+/// written again. Now every record the writer accepts reads back, up to the byte: found while
+/// writing the `flight_log` fuzz target (it re-writes every record it reads).
+#[test]
+fn regress_writer_wrote_records_the_reader_refuses() {
+    use mav_hil::log::MAX_PAYLOAD;
+    let max = MAX_PAYLOAD as usize;
+    let fix = Some(GnssFix {
+        t_s: 1.0,
+        position_ned_m: [1.0, 2.0, 3.0],
+        velocity_ned_mps: [4.0, 5.0, 6.0],
+    });
+    // t, mask, baro, airspeed, GNSS (7 numbers), IMU count: 8 + 1 + 8 + 8 + 56 + 2 bytes
+    let step_fields = 83;
+    let step = |imu: usize| {
+        Record::Step(StepRecord {
+            t_s: 0.5,
+            imu_bytes: vec![0x3E; imu],
+            baro_altitude_m: Some(10.0),
+            airspeed_mps: Some(12.0),
+            gnss: fix,
+            rearm: true,
+        })
+    };
+    let sent = |n: usize| Record::Sent {
+        t_s: 0.5,
+        bytes: vec![0xFF; n],
+    };
+    let text = |n: usize| "x".repeat(n);
+    let fits = [
+        step(max - step_fields),
+        sent(max - 10),
+        Record::Config(text(max)),
+        Record::Summary(text(max)),
+        Record::Event {
+            t_s: 0.5,
+            text: text(max - 8),
+        },
+    ];
+    let too_long = [
+        (step(max - step_fields + 1), max + 1),
+        (step(u16::MAX as usize), step_fields + u16::MAX as usize),
+        (sent(max - 9), max + 1),
+        (sent(u16::MAX as usize), 10 + u16::MAX as usize),
+        (Record::Config(text(max + 1)), max + 1),
+        (
+            Record::Event {
+                t_s: 0.5,
+                text: text(max - 7),
+            },
+            max - 7,
+        ),
+    ];
+    let mut w = LogWriter::new(Vec::new()).unwrap();
+    for r in &fits {
+        w.write(r).unwrap();
+    }
+    for (r, len) in &too_long {
+        match w.write(r) {
+            Err(LogError::TooLong { len: got, .. }) => assert_eq!(got, *len),
+            other => panic!("{other:?}"),
+        }
+    }
+    let bytes = w.finish().unwrap();
+    let back: Vec<Record> = LogReader::new(&bytes[..])
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(back, fits);
+}
