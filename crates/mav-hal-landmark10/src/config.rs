@@ -242,17 +242,44 @@ fn positive(name: &'static str, value: f64) -> Result<(), Lm10Error> {
     }
 }
 
+/// The largest sum a mounted reading can reach, in counts: three axes of up to 32768 counts,
+/// each through a mounting entry of at most 1 (+1e-9), with a margin.
+const FULL_SCALE_SUM_COUNTS: f64 = 4.0 * 32768.0;
+
+/// The SI value of one count must be a normal number, and a full-scale reading through the
+/// mounting must stay finite; otherwise every sample would read 0, infinity or NaN.
+fn representable(name: &'static str, value: f64, per_count: f64) -> Result<(), Lm10Error> {
+    if per_count.is_normal() && (per_count * FULL_SCALE_SUM_COUNTS).is_finite() {
+        Ok(())
+    } else {
+        Err(Lm10Error::UnrepresentableScale {
+            name,
+            value,
+            per_count,
+        })
+    }
+}
+
 impl Config {
     /// Checks the scale factors and baud rate (the mounting is validated when it is built).
     ///
     /// # Errors
     /// [`Lm10Error::InvalidScale`] for a non-finite or non-positive LSB or gravity constant,
-    /// [`Lm10Error::InvalidBaud`] for a zero baud rate.
+    /// [`Lm10Error::UnrepresentableScale`] for scale factors whose SI value per count
+    /// overflows f64 at full scale or underflows (`accel_lsb_g = f64::MAX` decoded every
+    /// acceleration as NaN), [`Lm10Error::InvalidBaud`] for a zero baud rate.
     pub fn validate(&self) -> Result<(), Lm10Error> {
         positive("gyro_lsb_dps", self.gyro_lsb_dps)?;
         positive("accel_lsb_g", self.accel_lsb_g)?;
         positive("temperature_lsb_c", self.temperature_lsb_c)?;
         positive("g_mps2", self.g_mps2)?;
+        representable("gyro_lsb_dps", self.gyro_lsb_dps, self.gyro_rps_per_count())?;
+        representable("accel_lsb_g", self.accel_lsb_g, self.accel_mps2_per_count())?;
+        representable(
+            "temperature_lsb_c",
+            self.temperature_lsb_c,
+            self.temperature_lsb_c,
+        )?;
         if self.serial.baud == 0 {
             return Err(Lm10Error::InvalidBaud { baud: 0 });
         }

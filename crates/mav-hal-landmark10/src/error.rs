@@ -13,6 +13,20 @@ pub enum Lm10Error {
         /// The offending value.
         value: f64,
     },
+    /// A scale factor that is finite and positive but makes a raw reading unrepresentable:
+    /// its SI value per count (after the degree and gravity conversions) overflows f64 for a
+    /// full-scale reading, or underflows to zero or a subnormal.
+    #[error(
+        "{name} = {value:e} gives {per_count:e} SI units per count: readings up to 32768 counts are not representable"
+    )]
+    UnrepresentableScale {
+        /// Which configuration field.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The SI value of one count it gives.
+        per_count: f64,
+    },
     /// The mounting matrix is not a proper rotation (orthonormal with determinant +1).
     #[error(
         "mounting matrix is not a proper rotation: max |M Mᵀ - I| = {orthogonality_error}, det = {determinant}"
