@@ -102,6 +102,69 @@ pub enum LinearError {
         /// Why.
         reason: &'static str,
     },
+    /// A size given by the caller is above the crate's documented cap for it (the memory or
+    /// the work it would take): [`crate::time::MAX_SAMPLES`] samples of a time response,
+    /// [`crate::MAX_ORDER`] for a dense matrix built from a polynomial or a system,
+    /// [`crate::root_locus::MAX_LOCUS_POINTS`] gain samples of a root locus.
+    #[error("{name} = {size} is above the cap of {cap}")]
+    TooLarge {
+        /// Which size.
+        name: &'static str,
+        /// The size asked for.
+        size: usize,
+        /// The largest size accepted.
+        cap: usize,
+    },
+    /// The matrix exponential leaves the range of f64 (an eigenvalue with a large positive
+    /// real part): entry `(row, col)` of the result reached an infinity or NaN.
+    #[error(
+        "the matrix exponential overflows f64 at ({row}, {col}); the argument's largest entry is {largest:e}"
+    )]
+    ExpmOverflow {
+        /// Row of the first entry (column by column) that overflowed.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// The largest magnitude of an entry of the argument.
+        largest: f64,
+    },
+    /// A time response leaves the range of f64 (an unstable system over a long time).
+    #[error(
+        "the {kind} response overflows f64: output {output} at sample {sample} (t = {time_s} s)"
+    )]
+    ResponseOverflow {
+        /// `"step"` or `"impulse"`.
+        kind: &'static str,
+        /// The output that overflowed first.
+        output: usize,
+        /// Its first non-finite sample.
+        sample: usize,
+        /// The time of that sample, s.
+        time_s: f64,
+    },
+    /// A loop transfer function with more zeros than poles (its root locus has branches
+    /// that start at infinity, which the tracer does not follow).
+    #[error(
+        "the loop is improper: {zeros} zeros and {poles} poles (a root locus needs zeros <= poles)"
+    )]
+    Improper {
+        /// Zeros of the loop.
+        zeros: usize,
+        /// Poles of the loop.
+        poles: usize,
+    },
+    /// The root locus used its `max_points` gain samples before reaching `k_max`.
+    #[error(
+        "the root locus reached K = {gain} of k_max = {k_max} within max_points = {max_points}"
+    )]
+    LocusPointLimit {
+        /// The sample bound ([`crate::root_locus::RootLocusOptions::max_points`]).
+        max_points: usize,
+        /// The largest gain reached.
+        gain: f64,
+        /// The gain the locus was to reach.
+        k_max: f64,
+    },
     /// The nonlinear model refused an evaluation during a linearisation.
     #[cfg(feature = "nonlinear")]
     #[error("nonlinear model: {0}")]
@@ -140,5 +203,14 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
             value,
             reason: "must be > 0",
         })
+    }
+}
+
+/// Checks a caller-given size against its cap.
+pub(crate) fn at_most(name: &'static str, size: usize, cap: usize) -> Result<usize> {
+    if size <= cap {
+        Ok(size)
+    } else {
+        Err(LinearError::TooLarge { name, size, cap })
     }
 }

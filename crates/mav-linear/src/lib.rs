@@ -36,3 +36,10 @@ pub use nonlinear::{
 };
 pub use state_space::{Eigen, StateSpace};
 pub use tf::{BodePoint, TransferFunction};
+
+/// The largest order of a dense matrix the crate builds from a smaller input: the degree of
+/// a polynomial whose roots are asked for (its companion matrix), the order of a
+/// transfer-function realisation, and `n + m` of the zero-order-hold discretisation of a
+/// system with n states and m inputs. Above it the crate returns
+/// [`LinearError::TooLarge`] instead of allocating `order^2` entries (32 MiB at the cap).
+pub const MAX_ORDER: usize = 2048;

@@ -25,6 +25,9 @@ pub(crate) fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<C64>> {
     let s = m
         .eigenvalues()
         .map_err(|_| LinearError::EigenNotConverged { n })?;
+    if s.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+        return Err(LinearError::EigenNotConverged { n });
+    }
     Ok(s.into_iter().map(c).collect())
 }
 
@@ -48,30 +51,81 @@ pub(crate) fn eigen(a: &DMatrix<f64>) -> Result<(Vec<C64>, DMatrix<C64>)> {
             col.iter_mut().for_each(|z| *z /= norm);
         }
     }
+    let finite = |z: &C64| z.re.is_finite() && z.im.is_finite();
+    if !values.iter().all(finite) || !vectors.iter().all(finite) {
+        return Err(LinearError::EigenNotConverged { n });
+    }
     Ok((values, vectors))
 }
 
 /// Generalised eigenvalues `(alpha, beta)` of the pencil `A - s E`: `s = alpha / beta`.
+///
+/// faer's `generalized_eigen` (QZ, then the right eigenvectors) step by step, with a larger
+/// workspace: in faer 0.24 the eigenvector step outgrows the workspace `gevd_scratch` asks
+/// for and panics on a complex pair or a 1 x 1 pencil. Same algorithm, same results.
 pub(crate) fn generalized_eigenvalues(
     a: &DMatrix<f64>,
     e: &DMatrix<f64>,
 ) -> Result<Vec<(C64, C64)>> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::{evd::ComputeEigenvectors, gevd, temp_mat_scratch};
     let n = a.nrows();
     if n == 0 {
         return Ok(Vec::new());
     }
-    let ma = to_faer(a);
-    let me = to_faer(e);
-    let g = ma
-        .generalized_eigen(&me)
-        .map_err(|_| LinearError::EigenNotConverged { n })?;
-    let sa = g.S_a();
-    let sb = g.S_b();
-    Ok((0..n).map(|i| (c(sa[i]), c(sb[i]))).collect())
+    let mut ma = to_faer(a);
+    let mut me = to_faer(e);
+    let mut u = Mat::<f64>::zeros(n, n);
+    let zeros = || faer::diag::Diag::<f64>::zeros(n);
+    let (mut re, mut im, mut beta) = (zeros(), zeros(), zeros());
+    let par = faer::get_global_parallelism();
+    let req = gevd::gevd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        ComputeEigenvectors::Yes,
+        par,
+        Default::default(),
+    )
+    // what the eigenvector step takes besides: two column norms, a right-hand side and a
+    // product of up to two columns
+    .and(temp_mat_scratch::<f64>(n, 1))
+    .and(temp_mat_scratch::<f64>(n, 1))
+    .and(temp_mat_scratch::<f64>(n, 2))
+    .and(temp_mat_scratch::<f64>(n, 2));
+    let mut buf = MemBuffer::new(req);
+    gevd::gevd_real(
+        ma.as_mut(),
+        me.as_mut(),
+        re.as_mut(),
+        im.as_mut(),
+        beta.as_mut(),
+        None,
+        Some(u.as_mut()),
+        par,
+        MemStack::new(&mut buf),
+        Default::default(),
+    )
+    .map_err(|_| LinearError::EigenNotConverged { n })?;
+    let (re, im, beta) = (re.column_vector(), im.column_vector(), beta.column_vector());
+    // as faer pairs them: the second member of a complex pair is the conjugate of the first
+    let mut out = Vec::with_capacity(n);
+    let mut j = 0;
+    while j < n {
+        let b = |k: usize| C64::new(beta[k], 0.0);
+        if im[j] == 0.0 || j + 1 == n {
+            out.push((C64::new(re[j], im[j]), b(j)));
+            j += 1;
+        } else {
+            out.push((C64::new(re[j], im[j]), b(j)));
+            out.push((C64::new(re[j], -im[j]), b(j + 1)));
+            j += 2;
+        }
+    }
+    Ok(out)
 }
 
-/// Roots of a real polynomial given in descending powers (leading coefficient non-zero),
-/// as the eigenvalues of its companion matrix.
+/// Roots of a real polynomial given in descending powers (leading zeros dropped), as the
+/// eigenvalues of its companion matrix; a degree above [`crate::MAX_ORDER`] is refused.
 pub(crate) fn poly_roots(coeffs: &[f64]) -> Result<Vec<C64>> {
     let first = coeffs.iter().position(|&x| x != 0.0);
     let Some(first) = first else {
@@ -93,10 +147,20 @@ pub(crate) fn poly_roots(coeffs: &[f64]) -> Result<Vec<C64>> {
     if n == 0 {
         return Ok(Vec::new());
     }
+    crate::error::at_most("polynomial degree", n, crate::MAX_ORDER)?;
     let lead = p[0];
     let mut comp = DMatrix::<f64>::zeros(n, n);
     for j in 0..n {
         comp[(0, j)] = -p[j + 1] / lead;
+    }
+    if let Some(j) = comp.row(0).iter().position(|v| !v.is_finite()) {
+        // a coefficient over a tiny leading one overflows
+        return Err(LinearError::NonFinite {
+            name: "companion matrix (coefficient / leading coefficient)",
+            row: 0,
+            col: j,
+            value: comp[(0, j)],
+        });
     }
     for i in 1..n {
         comp[(i, i - 1)] = 1.0;

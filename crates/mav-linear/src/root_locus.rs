@@ -17,7 +17,7 @@
 //! than `max_move (1 + |r|)`, and doubled after easy steps; the critical gains are always
 //! sampled. Branches are continued by nearest-root matching.
 
-use crate::error::{LinearError, Result, positive};
+use crate::error::{LinearError, Result, at_most, positive};
 use crate::linalg::{self, C64};
 use crate::tf::TransferFunction;
 
@@ -30,6 +30,10 @@ pub struct CriticalPoint {
     pub s: C64,
 }
 
+/// The largest [`RootLocusOptions::max_points`] accepted: the locus keeps every sample (one
+/// root per branch), so the bound is on its memory.
+pub const MAX_LOCUS_POINTS: usize = 1_000_000;
+
 /// Options of [`root_locus`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RootLocusOptions {
@@ -38,7 +42,8 @@ pub struct RootLocusOptions {
     pub k_max: Option<f64>,
     /// Largest root movement per step, relative to `1 + |r|`.
     pub max_move: f64,
-    /// Upper bound on the number of gain samples.
+    /// Upper bound on the number of gain samples (at most [`MAX_LOCUS_POINTS`]); reaching it
+    /// before `k_max` is an error ([`LinearError::LocusPointLimit`]).
     pub max_points: usize,
 }
 
@@ -255,15 +260,38 @@ fn match_roots(prev: &[C64], new: &[C64], out: &mut Vec<C64>, used: &mut Vec<boo
 
 /// Traces the root locus of `1 + K L(s) = 0` for `K` from 0 to `k_max`.
 ///
+/// The tracer takes at most `max_points` accepted samples; between two of them it halves a
+/// rejected step at most about `log2(k_max / h_min) = log2(1e7)` times (`h_min = 1e-7
+/// k_max`), so the work is bounded.
+///
 /// # Errors
-/// [`LinearError::InvalidParameter`] for a non-positive `k_max` or `max_move`,
-/// [`LinearError::DegeneratePolynomial`] if `L` has no poles.
+/// [`LinearError::InvalidParameter`] for a non-positive `k_max` or `max_move`, a zero loop
+/// gain (`1 + K 0 = 0` has no locus: the closed-loop poles are the open-loop ones at every
+/// `K`), or a `k_max` at which `K N(s)` overflows f64; [`LinearError::DegeneratePolynomial`]
+/// if `L` has no poles; [`LinearError::Improper`] for more zeros than poles;
+/// [`LinearError::TooLarge`] for `max_points` above [`MAX_LOCUS_POINTS`] (or a polynomial
+/// degree above [`crate::MAX_ORDER`]); [`LinearError::LocusPointLimit`] if `max_points`
+/// samples do not reach `k_max`.
 pub fn root_locus(l: &TransferFunction, opts: &RootLocusOptions) -> Result<RootLocus> {
     positive("max_move", opts.max_move)?;
+    at_most("max_points", opts.max_points, MAX_LOCUS_POINTS)?;
     if l.poles().is_empty() {
         return Err(LinearError::DegeneratePolynomial {
             name: "loop denominator",
             reason: "the loop has no poles",
+        });
+    }
+    if l.zeros().len() > l.poles().len() {
+        return Err(LinearError::Improper {
+            zeros: l.zeros().len(),
+            poles: l.poles().len(),
+        });
+    }
+    if l.gain() == 0.0 {
+        return Err(LinearError::InvalidParameter {
+            name: "loop gain",
+            value: l.gain(),
+            reason: "must be non-zero (with L = 0 the closed-loop poles are the open-loop poles at every gain)",
         });
     }
     let imaginary_axis = imaginary_axis_crossings(l)?;
@@ -286,6 +314,16 @@ pub fn root_locus(l: &TransferFunction, opts: &RootLocusOptions) -> Result<RootL
             }
         }
     };
+    // Every characteristic polynomial D + K N with K <= k_max must be finite.
+    let (num, den) = num_den(l);
+    let n_max = num.iter().map(|c| c.abs()).fold(0.0, f64::max);
+    if !k_max.is_finite() || !(k_max * n_max).is_finite() {
+        return Err(LinearError::InvalidParameter {
+            name: "k_max",
+            value: k_max,
+            reason: "K times the loop numerator overflows f64 (give a smaller k_max)",
+        });
+    }
     let mut stops: Vec<f64> = imaginary_axis
         .iter()
         .chain(real_axis.iter())
@@ -294,7 +332,6 @@ pub fn root_locus(l: &TransferFunction, opts: &RootLocusOptions) -> Result<RootL
         .collect();
     stops.push(k_max);
     stops.sort_by(f64::total_cmp);
-    let (num, den) = num_den(l);
     let mut prev = l.poles().to_vec();
     let n_branches = prev.len();
     let mut points = vec![LocusPoint {
@@ -308,7 +345,10 @@ pub fn root_locus(l: &TransferFunction, opts: &RootLocusOptions) -> Result<RootL
     let mut used = Vec::with_capacity(n_branches);
     let mut stop_i = 0;
     while k < k_max && points.len() < opts.max_points {
-        let target = stops[stop_i];
+        // The stops ascend and end at k_max, where the loop ends: one is always left.
+        let Some(&target) = stops.get(stop_i) else {
+            break;
+        };
         let forced = k + h >= target;
         let k_new = if forced { target } else { k + h };
         let roots = linalg::poly_roots(&char_poly(&num, &den, k_new))?;
@@ -341,6 +381,13 @@ pub fn root_locus(l: &TransferFunction, opts: &RootLocusOptions) -> Result<RootL
         points.push(LocusPoint {
             gain: k,
             roots: matched.clone(),
+        });
+    }
+    if k < k_max {
+        return Err(LinearError::LocusPointLimit {
+            max_points: opts.max_points,
+            gain: k,
+            k_max,
         });
     }
     Ok(RootLocus {

@@ -76,7 +76,9 @@ fn balance<const N: usize>(m: &mut Mat<N>) {
                     r += m.at(i, j).abs();
                 }
             }
-            if c != 0.0 && r != 0.0 {
+            // A sum that overflows cannot be balanced (and `c = inf` never leaves the
+            // `c > g` loop below).
+            if c != 0.0 && r != 0.0 && c.is_finite() && r.is_finite() {
                 let mut g = r / RADIX;
                 let mut f = 1.0;
                 let s = c + r;

@@ -46,7 +46,7 @@ pub struct Eigen {
     pub vectors: DMatrix<C64>,
 }
 
-fn check(name: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Result<()> {
+pub(crate) fn check(name: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Result<()> {
     if m.nrows() != rows || m.ncols() != cols {
         return Err(LinearError::DimensionMismatch {
             name,
@@ -358,7 +358,7 @@ impl StateSpace {
                 5..=6 => small::eigenvalues(self.small_a::<6>(), &mut out),
                 _ => small::eigenvalues(self.small_a::<{ small::MAX }>(), &mut out),
             };
-            if converged {
+            if converged && out.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
                 return Ok(out);
             }
         }
@@ -416,7 +416,11 @@ impl StateSpace {
         let n = self.n_states();
         let a = self.small_a::<N>();
         let mut values = vec![C64::new(0.0, 0.0); n];
-        if !small::eigenvalues(a, &mut values) {
+        if !small::eigenvalues(a, &mut values)
+            || values
+                .iter()
+                .any(|z| !z.re.is_finite() || !z.im.is_finite())
+        {
             return None;
         }
         linalg::symmetrize(&mut values, 1e-13);

@@ -120,9 +120,66 @@ impl TransferFunction {
         self.poles.iter().fold(num, |acc, p| acc / (s - p))
     }
 
-    /// Steady-state gain `G(0)` (infinite if a pole sits at the origin).
+    /// Steady-state gain `G(0)`.
+    ///
+    /// Roots exactly at the origin cancel pairwise (a zero against a pole); if poles are left
+    /// there the gain is infinite, signed as `G(s)` for small `s > 0` (`1/s`: `+inf`, `-1/s`:
+    /// `-inf`); if zeros are left, it is 0. Otherwise `G(0)` from the factored form, and where
+    /// that overflows on the way (zeros and poles far from the origin, e.g. at `1e200`) the
+    /// same product in logarithms. Never NaN.
     pub fn dc_gain(&self) -> f64 {
-        self.eval(C64::new(0.0, 0.0)).re
+        let at_origin = |z: &C64| z.re == 0.0 && z.im == 0.0;
+        let count = |r: &[C64]| r.iter().filter(|z| at_origin(z)).count();
+        let (zeros_at_0, poles_at_0) = (count(&self.zeros), count(&self.poles));
+        // K prod'(0 - z) / prod'(0 - p) without the roots at the origin, as `eval` folds it
+        // (with no root at the origin: `eval(0).re`, bit for bit).
+        let s = C64::new(0.0, 0.0);
+        let num = self
+            .zeros
+            .iter()
+            .filter(|z| !at_origin(z))
+            .fold(C64::new(self.gain, 0.0), |acc, z| acc * (s - z));
+        let mut residue = self
+            .poles
+            .iter()
+            .filter(|p| !at_origin(p))
+            .fold(num, |acc, p| acc / (s - p))
+            .re;
+        if residue.is_nan() {
+            residue = self.log_residue();
+        }
+        match zeros_at_0.cmp(&poles_at_0) {
+            core::cmp::Ordering::Equal => residue,
+            core::cmp::Ordering::Greater => 0.0,
+            core::cmp::Ordering::Less if residue == 0.0 => 0.0,
+            core::cmp::Ordering::Less => f64::INFINITY.copysign(residue),
+        }
+    }
+
+    /// `Re(K prod'(-z) / prod'(-p))` (roots at the origin left out) through logarithms of the
+    /// moduli and a sum of arguments, for when the direct product overflows.
+    fn log_residue(&self) -> f64 {
+        if self.gain == 0.0 {
+            return 0.0;
+        }
+        // ln|z| without overflow: ln(max) + ln(1 + (min/max)^2)/2
+        let ln_abs = |z: C64| {
+            let (a, b) = (z.re.abs().max(z.im.abs()), z.re.abs().min(z.im.abs()));
+            a.ln() + 0.5 * (b / a).mul_add(b / a, 1.0).ln()
+        };
+        let mut ln_mag = self.gain.abs().ln();
+        let mut arg = if self.gain < 0.0 {
+            core::f64::consts::PI
+        } else {
+            0.0
+        };
+        for (roots, sign) in [(&self.zeros, 1.0), (&self.poles, -1.0)] {
+            for z in roots.iter().filter(|z| z.re != 0.0 || z.im != 0.0) {
+                ln_mag += sign * ln_abs(-*z);
+                arg += sign * (-*z).arg();
+            }
+        }
+        ln_mag.exp() * arg.cos()
     }
 
     /// Product `self * other`.
@@ -178,7 +235,9 @@ impl TransferFunction {
     /// transfer function (no more zeros than poles).
     ///
     /// # Errors
-    /// [`LinearError::DegeneratePolynomial`] if there are more zeros than poles or no poles.
+    /// [`LinearError::DegeneratePolynomial`] if there are more zeros than poles or no poles,
+    /// [`LinearError::TooLarge`] for more than [`crate::MAX_ORDER`] poles,
+    /// [`LinearError::NonFinite`] if a coefficient of the polynomials overflows.
     pub fn to_state_space(&self) -> Result<crate::StateSpace> {
         use nalgebra::DMatrix;
         let n = self.poles.len();
@@ -188,6 +247,7 @@ impl TransferFunction {
                 reason: "needs at least one pole and no more zeros than poles",
             });
         }
+        crate::error::at_most("transfer function order", n, crate::MAX_ORDER)?;
         let den = self.denominator(); // monic, n + 1 coefficients
         let mut num = vec![0.0; n + 1 - self.zeros.len() - 1];
         num.extend(self.numerator());
@@ -208,7 +268,9 @@ impl TransferFunction {
     }
 
     /// Frequency response at the given angular frequencies (rad/s) (any order; the phase is
-    /// unwrapped along the given sequence).
+    /// unwrapped along the given sequence). At a frequency that is exactly a pole, `G` is not
+    /// finite and that point's magnitude and phase are NaN; the points after it are unwrapped
+    /// from the last finite phase.
     pub fn bode(&self, omegas_rad_s: &[f64]) -> Vec<BodePoint> {
         let mut out = Vec::with_capacity(omegas_rad_s.len());
         let mut prev: Option<f64> = None;
@@ -218,7 +280,10 @@ impl TransferFunction {
             if let Some(p) = prev {
                 ph -= 360.0 * ((ph - p) / 360.0).round();
             }
-            prev = Some(ph);
+            if ph.is_finite() {
+                // a point where G is not finite (on a pole) does not spoil the unwrapping
+                prev = Some(ph);
+            }
             out.push(BodePoint {
                 omega_rad_s: w,
                 magnitude_db: 20.0 * g.norm().log10(),

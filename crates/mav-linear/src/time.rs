@@ -8,16 +8,22 @@
 //! For a piecewise-constant input (a step) the samples are exact up to rounding. The impulse
 //! response is `y(t_k) = C Phi^k B` (the `D delta(t)` term is not sampled).
 
-use crate::error::{LinearError, Result, positive};
-use crate::state_space::StateSpace;
+use crate::MAX_ORDER;
+use crate::error::{LinearError, Result, at_most, positive};
+use crate::state_space::{StateSpace, check};
 use nalgebra::DMatrix;
 
 /// Matrix exponential by the degree-13 Pade approximant with scaling and squaring
 /// (N. J. Higham, SIAM J. Matrix Anal. Appl. 26(4), 2005, Algorithm 2.3 for m = 13).
 ///
+/// The number of squarings `s = ceil(log2(||A||_1 / theta_13))` is at most 1022 for a
+/// finite 1-norm and at most `1024 + log2 n` when the 1-norm itself overflows (it is then
+/// computed from the largest entry), so the work is bounded for every finite argument.
+///
 /// # Errors
 /// [`LinearError::DimensionMismatch`] for a non-square matrix, [`LinearError::NonFinite`]
-/// for a non-finite entry.
+/// for a non-finite entry, [`LinearError::ExpmOverflow`] when the exponential is not
+/// representable in f64 (an entry reaches an infinity or NaN, e.g. `exp(diag(1e300))`).
 pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let n = a.nrows();
     if a.ncols() != n {
@@ -57,12 +63,29 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let norm1 = (0..n)
         .map(|j| a.column(j).iter().map(|x| x.abs()).sum::<f64>())
         .fold(0.0, f64::max);
-    let s = if norm1 > THETA13 {
-        (norm1 / THETA13).log2().ceil() as i32
+    let largest = || a.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    let s = if norm1.is_finite() {
+        if norm1 > THETA13 {
+            (norm1 / THETA13).log2().ceil() as i32
+        } else {
+            0
+        }
     } else {
-        0
+        // The 1-norm overflows although every entry is finite: log2 of it from the largest
+        // entry and the column sums of A / largest (each at most n).
+        let big = largest();
+        let scaled = (0..n)
+            .map(|j| a.column(j).iter().map(|x| x.abs() / big).sum::<f64>())
+            .fold(0.0, f64::max);
+        (big.log2() + scaled.log2() - THETA13.log2()).ceil() as i32
     };
-    let a = a * 2f64.powi(-s);
+    // 2^-s in two factors when 2^s itself would overflow (s > 1023 only if the 1-norm
+    // overflows).
+    let a = if s <= 1023 {
+        a * 2f64.powi(-s)
+    } else {
+        a * 2f64.powi(-(s - 500)) * 2f64.powi(-500)
+    };
     let id = DMatrix::<f64>::identity(n, n);
     let a2 = &a * &a;
     let a4 = &a2 * &a2;
@@ -86,8 +109,23 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>> {
         value: norm1,
         reason: "Pade denominator is singular",
     })?;
+    let overflow = |r: &DMatrix<f64>| {
+        r.iter()
+            .position(|v| !v.is_finite())
+            .map(|k| LinearError::ExpmOverflow {
+                row: k % n,
+                col: k / n,
+                largest: largest(),
+            })
+    };
+    if let Some(e) = overflow(&r) {
+        return Err(e);
+    }
     for _ in 0..s {
         r = &r * &r;
+        if let Some(e) = overflow(&r) {
+            return Err(e);
+        }
     }
     Ok(r)
 }
@@ -120,10 +158,14 @@ impl Discrete {
     /// Exact ZOH discretisation with sample time `dt_s`.
     ///
     /// # Errors
-    /// [`LinearError::InvalidParameter`] for `dt_s <= 0`, [`LinearError::NonFinite`].
+    /// [`LinearError::InvalidParameter`] for `dt_s <= 0`, [`LinearError::NonFinite`],
+    /// [`LinearError::TooLarge`] if `n + m` exceeds [`MAX_ORDER`], [`LinearError::ExpmOverflow`]
+    /// if `exp(A dt)` is not representable.
     pub fn zoh(sys: &StateSpace, dt_s: f64) -> Result<Self> {
         positive("dt_s", dt_s)?;
         let (n, m) = (sys.n_states(), sys.n_inputs());
+        // n and m are dimensions of allocated matrices (A is n x n), so n + m cannot overflow.
+        at_most("states + inputs", n + m, MAX_ORDER)?;
         let mut big = DMatrix::zeros(n + m, n + m);
         big.view_mut((0, 0), (n, n)).copy_from(&(sys.a() * dt_s));
         big.view_mut((0, n), (n, m)).copy_from(&(sys.b() * dt_s));
@@ -139,13 +181,17 @@ impl Discrete {
 
     /// Unit-step response of every output to `input`, written into `out(output)(k)`
     /// (`out.len()` outputs, each of the same length = number of samples). `x` is scratch
-    /// space of length 2 n. Allocates nothing.
+    /// space of length at least 2 n. Allocates nothing.
     ///
     /// # Errors
-    /// [`LinearError::IndexOutOfRange`] / [`LinearError::DimensionMismatch`] for a bad input
-    /// index or buffer shape.
+    /// [`LinearError::Empty`] for a system without states, [`LinearError::DimensionMismatch`]
+    /// for matrices that do not fit each other (the fields are public) or a bad buffer shape,
+    /// [`LinearError::NonFinite`] for a non-finite entry, [`LinearError::IndexOutOfRange`]
+    /// for a bad input index, [`LinearError::ResponseOverflow`] if the response leaves the
+    /// range of f64 (`out` then holds it up to there and non-finite values after).
     pub fn step_into(&self, input: usize, x: &mut [f64], out: &mut [Vec<f64>]) -> Result<()> {
-        self.run(input, x, out)
+        self.run(input, x, out)?;
+        self.check_response("step", out)
     }
 
     /// Impulse response `C Phi^k B` into `out` (see [`Discrete::step_into`]).
@@ -154,6 +200,7 @@ impl Discrete {
     /// As [`Discrete::step_into`], and [`LinearError::DimensionMismatch`] if `b` (the column
     /// of `B` for the input, the state right after the impulse) does not have n entries.
     pub fn impulse_into(&self, b: &[f64], x: &mut [f64], out: &mut [Vec<f64>]) -> Result<()> {
+        self.check_matrices()?;
         let n = self.phi.nrows();
         self.check_buffers(x, out)?;
         if b.len() != n {
@@ -165,7 +212,15 @@ impl Discrete {
                 expected_cols: 1,
             });
         }
-        let (cur, next) = x.split_at_mut(n);
+        if let Some(i) = b.iter().position(|v| !v.is_finite()) {
+            return Err(LinearError::NonFinite {
+                name: "b",
+                row: i,
+                col: 0,
+                value: b[i],
+            });
+        }
+        let (cur, next) = x[..2 * n].split_at_mut(n);
         cur.copy_from_slice(b);
         let len = out.first().map_or(0, Vec::len);
         for k in 0..len {
@@ -174,7 +229,9 @@ impl Discrete {
                 for (j, xj) in cur.iter().enumerate() {
                     y += self.c[(o, j)] * xj;
                 }
-                row[k] = y;
+                if let Some(slot) = row.get_mut(k) {
+                    *slot = y;
+                }
             }
             for (i, ni) in next.iter_mut().enumerate() {
                 let mut s = 0.0;
@@ -185,10 +242,29 @@ impl Discrete {
             }
             cur.copy_from_slice(next);
         }
-        Ok(())
+        self.check_response("impulse", out)
+    }
+
+    /// The four matrices fit each other (`Phi` n x n with n > 0, `Gamma` n x m, `C` p x n,
+    /// `D` p x m) and are finite.
+    fn check_matrices(&self) -> Result<()> {
+        let n = self.phi.nrows();
+        let (m, p) = (self.gamma.ncols(), self.c.nrows());
+        if n == 0 {
+            return Err(LinearError::Empty {
+                states: 0,
+                inputs: m,
+                outputs: p,
+            });
+        }
+        check("Phi", &self.phi, n, n)?;
+        check("Gamma", &self.gamma, n, m)?;
+        check("C", &self.c, p, n)?;
+        check("D", &self.d, p, m)
     }
 
     fn check_buffers(&self, x: &[f64], out: &[Vec<f64>]) -> Result<()> {
+        // n is the order of the allocated n x n matrix Phi: 2 n does not overflow.
         let n = self.phi.nrows();
         if x.len() < 2 * n {
             return Err(LinearError::DimensionMismatch {
@@ -208,10 +284,36 @@ impl Discrete {
                 expected_cols: 0,
             });
         }
+        let len = out.first().map_or(0, Vec::len);
+        if let Some(row) = out.iter().find(|r| r.len() != len) {
+            return Err(LinearError::DimensionMismatch {
+                name: "output buffer row",
+                rows: row.len(),
+                cols: 1,
+                expected_rows: len,
+                expected_cols: 1,
+            });
+        }
+        Ok(())
+    }
+
+    /// The first non-finite sample of the response, as an error.
+    fn check_response(&self, kind: &'static str, out: &[Vec<f64>]) -> Result<()> {
+        for (output, row) in out.iter().enumerate() {
+            if let Some(sample) = row.iter().position(|v| !v.is_finite()) {
+                return Err(LinearError::ResponseOverflow {
+                    kind,
+                    output,
+                    sample,
+                    time_s: sample as f64 * self.dt_s,
+                });
+            }
+        }
         Ok(())
     }
 
     fn run(&self, input: usize, x: &mut [f64], out: &mut [Vec<f64>]) -> Result<()> {
+        self.check_matrices()?;
         let n = self.phi.nrows();
         if input >= self.gamma.ncols() {
             return Err(LinearError::IndexOutOfRange {
@@ -223,6 +325,7 @@ impl Discrete {
         self.check_buffers(x, out)?;
         let (cur, next) = x[..2 * n].split_at_mut(n);
         cur.iter_mut().for_each(|v| *v = 0.0);
+        // In range: Gamma is n x m and D is p x m (checked), input < m.
         let g = &self.gamma.as_slice()[input * n..(input + 1) * n];
         let phi = self.phi.as_slice(); // column-major
         let p = self.c.nrows();
@@ -320,6 +423,11 @@ fn step_dyn(
     }
 }
 
+/// The largest number of samples of a time response ([`StateSpace::step`],
+/// [`StateSpace::impulse`]): the response holds `(outputs + 1) x n_samples` f64 values, 8 MB
+/// per output at the cap.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
 fn grid(t_final_s: f64, n_samples: usize) -> Result<(f64, Vec<f64>)> {
     positive("t_final_s", t_final_s)?;
     if n_samples < 2 {
@@ -329,18 +437,35 @@ fn grid(t_final_s: f64, n_samples: usize) -> Result<(f64, Vec<f64>)> {
             reason: "must be >= 2",
         });
     }
+    at_most("n_samples", n_samples, MAX_SAMPLES)?;
     let dt = t_final_s / (n_samples - 1) as f64;
     Ok((dt, (0..n_samples).map(|k| k as f64 * dt).collect()))
 }
 
 impl StateSpace {
+    fn check_has_states(&self) -> Result<()> {
+        if self.n_states() == 0 {
+            return Err(LinearError::Empty {
+                states: 0,
+                inputs: self.n_inputs(),
+                outputs: self.n_outputs(),
+            });
+        }
+        Ok(())
+    }
+
     /// Unit-step response of all outputs to `input` on `n_samples` equally spaced times from 0
     /// to `t_final_s` (exact ZOH, zero initial state).
     ///
     /// # Errors
-    /// [`LinearError::InvalidParameter`] for `t_final_s <= 0` or fewer than 2 samples,
-    /// [`LinearError::IndexOutOfRange`] for a bad input.
+    /// [`LinearError::Empty`] for a system without states (a pure gain `D` has no dynamics
+    /// to sample), [`LinearError::InvalidParameter`] for `t_final_s <= 0` or fewer than 2
+    /// samples, [`LinearError::TooLarge`] for more than [`MAX_SAMPLES`] samples (or
+    /// `n + m` above [`MAX_ORDER`]), [`LinearError::IndexOutOfRange`] for a bad input,
+    /// [`LinearError::ExpmOverflow`] / [`LinearError::ResponseOverflow`] when the
+    /// discretisation or the response leaves the range of f64.
     pub fn step(&self, input: usize, t_final_s: f64, n_samples: usize) -> Result<TimeResponse> {
+        self.check_has_states()?;
         let (dt, t) = grid(t_final_s, n_samples)?;
         let disc = Discrete::zoh(self, dt)?;
         let mut y = vec![vec![0.0; n_samples]; self.n_outputs()];
@@ -354,6 +479,7 @@ impl StateSpace {
     /// # Errors
     /// As [`StateSpace::step`].
     pub fn impulse(&self, input: usize, t_final_s: f64, n_samples: usize) -> Result<TimeResponse> {
+        self.check_has_states()?;
         if input >= self.n_inputs() {
             return Err(LinearError::IndexOutOfRange {
                 kind: "input",
