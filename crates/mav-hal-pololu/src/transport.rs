@@ -5,8 +5,16 @@
 //!
 //! - when a write fails, it tries once to write the safe positions (best effort: the failure
 //!   may have been a timeout on a port that is still there), marks the port lost and returns
-//!   [`PololuError::PortLost`]; further commands are refused without touching the port;
-//! - [`ServoLink::reattach`] takes a new port and writes the safe positions *first*;
+//!   [`PololuError::PortLost`], whose `safe_sent` says whether they reached the wire;
+//!   further commands are refused without touching the port;
+//! - a write cut short inside a command leaves the board's decoder waiting for the rest of
+//!   it, and a start byte there (`0xFF` in Mini SSC II mode, `0x80` in Pololu mode) is a
+//!   malformed stream: the board goes to its fatal state and ignores the safe positions. So
+//!   the link first writes the rest of the cut command (the bytes the caller asked for; the
+//!   safe positions then override it), and only then the safe positions;
+//! - [`ServoLink::reattach`] takes a new port and writes the safe positions *first* (after
+//!   the rest of a command still cut short on the wire, if the recovery write failed too: the
+//!   board keeps its decoder state while the host reopens the port);
 //! - [`ServoLink::go_safe`] writes them on demand (e.g. when the upstream IMU link is lost),
 //!   and [`ServoLink::shutdown`] before giving the port back.
 
@@ -20,6 +28,9 @@ pub const MINI_SSC_BAUD: u32 = 9600;
 /// Pololu-mode baud range (the board auto-detects within it; README, "Protocol facts").
 pub const POLOLU_BAUD_RANGE: (u32, u32) = (2000, 40_000);
 
+/// How many `Interrupted` errors in a row a write retries before it counts as failed.
+const MAX_INTERRUPTED: u32 = 64;
+
 /// A servo board on a byte sink.
 #[derive(Debug)]
 pub struct ServoLink<W> {
@@ -27,6 +38,59 @@ pub struct ServoLink<W> {
     safe: Vec<u8>,
     lost: Option<(ErrorKind, &'static str)>,
     bytes_written: u64,
+    /// The rest of a command that a failed recovery left cut short on the wire (the board's
+    /// decoder waits for it); written before anything else on the next write.
+    owed: ([u8; 6], usize),
+}
+
+/// Length of the encoded command starting at `bytes[0]` (our own encodings only: Mini SSC
+/// `FF s p`; Pololu `80 02 n`, `80 01 cmd ...` of 5 bytes for commands 0–2, 6 for 3–5).
+fn packet_len(bytes: &[u8]) -> usize {
+    let len = match (bytes.first(), bytes.get(1), bytes.get(2)) {
+        (
+            Some(&crate::pololu_mode::START),
+            Some(&crate::pololu_mode::DEVICE_SERVO),
+            Some(0..=2),
+        ) => 5,
+        (Some(&crate::pololu_mode::START), Some(&crate::pololu_mode::DEVICE_SERVO), _) => 6,
+        _ => 3, // Mini SSC II, and the Pololu bank command
+    };
+    len.min(bytes.len()).max(1)
+}
+
+/// The first command boundary at or after `at` in `bytes`, whose first `start` bytes are the
+/// tail of a command and the rest whole encoded commands.
+fn next_boundary(bytes: &[u8], start: usize, at: usize) -> usize {
+    if at <= start {
+        return start.min(bytes.len());
+    }
+    let mut pos = start;
+    while pos < at && pos < bytes.len() {
+        pos += packet_len(&bytes[pos..]);
+    }
+    pos.min(bytes.len())
+}
+
+/// Writes `bytes` and flushes; returns how many bytes the port accepted, and the error that
+/// stopped it (`Interrupted` is retried, at most [`MAX_INTERRUPTED`] times in a row; a
+/// zero-length write is `WriteZero`).
+fn write_counted<W: Write>(port: &mut W, bytes: &[u8]) -> (usize, std::io::Result<()>) {
+    let mut done = 0;
+    let mut interrupted = 0;
+    while done < bytes.len() {
+        match port.write(&bytes[done..]) {
+            Ok(0) => return (done, Err(ErrorKind::WriteZero.into())),
+            Ok(n) => {
+                done += n.min(bytes.len() - done);
+                interrupted = 0;
+            }
+            Err(e) if e.kind() == ErrorKind::Interrupted && interrupted < MAX_INTERRUPTED => {
+                interrupted += 1;
+            }
+            Err(e) => return (done, Err(e)),
+        }
+    }
+    (done, port.flush())
 }
 
 fn encode_all(cmds: &[Command]) -> Result<Vec<u8>, PololuError> {
@@ -48,6 +112,7 @@ impl<W: Write> ServoLink<W> {
             safe: encode_all(safe_positions)?,
             lost: None,
             bytes_written: 0,
+            owed: ([0; 6], 0),
         })
     }
 
@@ -66,7 +131,7 @@ impl<W: Write> ServoLink<W> {
         self.port.as_ref()
     }
 
-    /// Bytes successfully written so far.
+    /// Bytes the port accepted so far (those of a failed write included).
     #[must_use]
     pub fn bytes_written(&self) -> u64 {
         self.bytes_written
@@ -102,7 +167,8 @@ impl<W: Write> ServoLink<W> {
     }
 
     /// Replaces the port (after a loss, or to switch ports) and writes the safe positions
-    /// on it before anything else.
+    /// on it before anything else: after the rest of a command that the loss left cut short
+    /// on the wire, if any (the same board, whose decoder still waits for it).
     ///
     /// # Errors
     /// [`PololuError::PortLost`] if the new port fails too.
@@ -143,23 +209,44 @@ impl<W: Write> ServoLink<W> {
                 safe_sent: "not sent",
             });
         };
-        match port.write_all(bytes).and_then(|()| port.flush()) {
-            Ok(()) => {
-                self.bytes_written += bytes.len() as u64;
-                Ok(())
+        // The rest of a command still cut short on the wire goes first.
+        let (owed, owed_len) = std::mem::take(&mut self.owed);
+        let joined;
+        let (buf, start) = if owed_len == 0 {
+            (bytes, 0)
+        } else {
+            joined = [&owed[..owed_len], bytes].concat();
+            (&joined[..], owed_len)
+        };
+        let (done, result) = write_counted(port, buf);
+        self.bytes_written += done as u64;
+        let Err(e) = result else {
+            return Ok(());
+        };
+        // Finish the command the failure cut (if any), so that the board's decoder is at a
+        // command boundary, then the safe positions; once.
+        let end = next_boundary(buf, start, done);
+        let cut = end - done;
+        let recovery = [&buf[done..end], &self.safe[..]].concat();
+        let (sent, result) = write_counted(port, &recovery);
+        self.bytes_written += sent as u64;
+        let safe_sent = match result {
+            Ok(()) => "sent",
+            Err(_) => {
+                let end = next_boundary(&recovery, cut, sent);
+                let rest = &recovery[sent..end];
+                let mut owed = [0; 6];
+                let n = rest.len().min(owed.len());
+                owed[..n].copy_from_slice(&rest[..n]);
+                self.owed = (owed, n);
+                "not sent"
             }
-            Err(e) => {
-                let safe_sent = match port.write_all(&self.safe).and_then(|()| port.flush()) {
-                    Ok(()) => "sent",
-                    Err(_) => "not sent",
-                };
-                self.lost = Some((e.kind(), safe_sent));
-                Err(PololuError::PortLost {
-                    kind: e.kind(),
-                    safe_sent,
-                })
-            }
-        }
+        };
+        self.lost = Some((e.kind(), safe_sent));
+        Err(PololuError::PortLost {
+            kind: e.kind(),
+            safe_sent,
+        })
     }
 }
 
