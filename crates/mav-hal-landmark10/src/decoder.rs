@@ -41,8 +41,13 @@ pub struct Stats {
     pub checksum_failures: u64,
     /// Locked frames whose start byte was wrong (bytes dropped or inserted).
     pub sync_losses: u64,
-    /// Bytes discarded while hunting for a frame.
+    /// Bytes discarded while hunting for a frame (or dropped by [`Decoder::reset`]).
     pub bytes_skipped: u64,
+    /// Bytes that ended in emitted frames, each counted once: `18 x frames`, less the bytes a
+    /// frame shares with the frame emitted before it (a garbage window accepted while locked,
+    /// with the true frame starting inside it; see the module docs). Every byte pushed in is
+    /// in exactly one of `frame_bytes`, `bytes_skipped` and [`Decoder::buffered`].
+    pub frame_bytes: u64,
     /// Checksum-valid candidates rejected because the following frame did not confirm them
     /// (this is where the +1 alias ends up).
     pub candidates_rejected: u64,
@@ -206,8 +211,18 @@ impl Decoder {
         self.locked
     }
 
-    /// Forgets the buffered bytes and the lock (statistics are kept).
+    /// Bytes pushed in that are neither in an emitted frame nor skipped yet: what the decoder
+    /// holds to decide about (at most 36). Re-examined bytes of an emitted frame are not
+    /// counted again. So `bytes pushed = stats().frame_bytes + stats().bytes_skipped +
+    /// buffered()` at every moment.
+    #[must_use]
+    pub fn buffered(&self) -> usize {
+        self.len - self.rescan
+    }
+
+    /// Forgets the buffered bytes (counted as skipped) and the lock; the statistics are kept.
     pub fn reset(&mut self) {
+        self.stats.bytes_skipped += self.buffered() as u64;
         self.len = 0;
         self.locked = false;
         self.rescan = 0;
@@ -232,7 +247,7 @@ impl Decoder {
                         Ok(raw) => {
                             self.prev = *frame;
                             *input = rest;
-                            return Some(Ok(self.emit(raw)));
+                            return Some(Ok(self.emit(raw, FRAME_LEN)));
                         }
                         Err(e) => {
                             // The failed frame stays in `input`; hunting starts before it.
@@ -250,7 +265,7 @@ impl Decoder {
                     Ok(raw) => {
                         self.prev = frame;
                         self.consume(FRAME_LEN);
-                        return Some(Ok(self.emit(raw)));
+                        return Some(Ok(self.emit(raw, FRAME_LEN)));
                     }
                     Err(e) => {
                         self.rescan_prev();
@@ -289,10 +304,12 @@ impl Decoder {
                 let frame = self.head();
                 self.prev = frame;
                 self.consume(FRAME_LEN);
-                self.rescan = self.rescan.saturating_sub(FRAME_LEN);
+                // re-examined bytes of the previous frame now in this one are not new
+                let reused = self.rescan.min(FRAME_LEN);
+                self.rescan -= reused;
                 self.locked = true;
                 let raw = RawFrame::parse_unchecked(&frame, self.order);
-                return Some(Ok(self.emit(raw)));
+                return Some(Ok(self.emit(raw, FRAME_LEN - reused)));
             }
             self.stats.candidates_rejected += 1;
             self.skip_one();
@@ -359,8 +376,9 @@ impl Decoder {
         Ok(RawFrame::parse_unchecked(frame, self.order))
     }
 
+    /// Counts an emitted frame, `new_bytes` of whose bytes were in no emitted frame before.
     #[inline]
-    fn emit(&mut self, raw: RawFrame) -> Lm10Sample {
+    fn emit(&mut self, raw: RawFrame, new_bytes: usize) -> Lm10Sample {
         if let Some(prev) = self.last_counter {
             let expected = prev.wrapping_add(1);
             if raw.counter != expected {
@@ -374,6 +392,7 @@ impl Decoder {
         }
         self.last_counter = Some(raw.counter);
         self.stats.frames += 1;
+        self.stats.frame_bytes += new_bytes as u64;
         self.scale.sample(raw)
     }
 

@@ -127,7 +127,8 @@ impl<P: Read> Lm10Port<P> {
                 }
                 Ok(n) => {
                     self.start = 0;
-                    self.end = n;
+                    // a reader that claims more than the buffer holds gets the buffer
+                    self.end = n.min(READ_BUF);
                     self.read_at = Instant::now();
                 }
                 Err(e)

@@ -244,3 +244,25 @@ fn req_open_by_path_on_a_pty() {
     // Nothing more arrives: a timeout, not a hang.
     assert!(matches!(port.read_sample(), Err(Lm10Error::Timeout { .. })));
 }
+
+/// A `Read` that breaks its contract and returns more bytes than the buffer holds sliced
+/// the transport's buffer out of bounds (a panic); its count is now clamped to the buffer.
+#[test]
+fn bad_input_reader_that_claims_more_than_the_buffer() {
+    struct Liar(Vec<u8>);
+    impl Read for Liar {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            let n = buf.len().min(self.0.len());
+            buf[..n].copy_from_slice(&self.0[..n]);
+            self.0.drain(..n);
+            Ok(buf.len() + 100)
+        }
+    }
+    let cfg = Config::default();
+    let mut sim = SimulatedLm10::new(&cfg, at_rest).unwrap();
+    let bytes: Vec<u8> = (0..40).flat_map(|_| sim.next_frame()).collect();
+    let mut port = Lm10Port::new(Liar(bytes), &cfg, PortOptions::default()).unwrap();
+    for counter in 0..3u8 {
+        assert_eq!(port.read_sample().unwrap().sample.counter(), counter);
+    }
+}
