@@ -4,12 +4,13 @@
 
 mod common;
 
+use common::outln;
 use mav::aero::thesis::thesis_mav;
 use mav::aero::{AeroInput, AirData, Surfaces, Wrench};
 
 fn row(name: &str, w: &Wrench) {
     let (f, m) = (w.force_n, w.moment_nm);
-    println!(
+    outln!(
         "{name:<16} {:>9.5} {:>9.5} {:>9.5}   {:>9.5} {:>9.5} {:>9.5}",
         f.x(),
         f.y(),
@@ -43,17 +44,17 @@ fn main() -> Result<(), mav::aero::AeroError> {
         thrust_n: thrust,
     };
     let b = mav.aero.breakdown(&input)?;
-    println!(
+    outln!(
         "{} at the level trim: V = 15 m/s, alpha = theta = {alpha} rad, T = {thrust} N",
         mav.name
     );
-    println!(
+    outln!(
         "duct: induced {:.4} m/s, exit {:.4} m/s, n = {:.5} (reference 1.48936)",
         b.duct.induced_mps,
         b.duct.exit_mps,
         b.duct.n().unwrap_or(f64::NAN)
     );
-    println!("\nbody axes          Fx [N]    Fy [N]    Fz [N]      L [Nm]    M [Nm]    N [Nm]");
+    outln!("\nbody axes          Fx [N]    Fy [N]    Fz [N]      L [Nm]    M [Nm]    N [Nm]");
     row("wing-body", &b.wing_body);
     row("horizontal tail", &b.horizontal_tail);
     row("vertical tail", &b.vertical_tail);
@@ -69,7 +70,7 @@ fn main() -> Result<(), mav::aero::AeroError> {
     };
     row("thrust+gravity", &thrust_and_gravity);
     row("sum (residual)", &(total + thrust_and_gravity));
-    println!(
+    outln!(
         "\nenvelope: {}",
         if b.envelope.is_inside() {
             "inside the fits"

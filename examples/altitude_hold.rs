@@ -10,6 +10,7 @@
 
 mod common;
 
+use common::outln;
 use mav::control::{LoopSet, PidGains};
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::simulation::SimOptions;
@@ -21,7 +22,7 @@ use mav::sim::flights::{
     FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, in_constant_wind,
     profile_trims, thesis_aircraft,
 };
-use mav::sim::report::{Run, metrics, print_claim, settling_time_s, write_group};
+use mav::sim::report::{Run, metrics, settling_time_s, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = common::out_only(
@@ -42,11 +43,11 @@ fn main() -> Result<(), FlightError> {
         bank: true,
         ..LoopSet::NONE
     };
-    println!(
+    outln!(
         "Altitude hold (thesis ch.4 sec.8.1), 15 m/s at 100 m, trim thrust {:.4} N",
         trims.level.controls.thrust_n
     );
-    print_claim("", "thesis", "ours");
+    common::claim("", "thesis", "ours");
 
     // (i) no wind, altitude controller only (Fig 4.13).
     let calm = fly_with(
@@ -59,7 +60,7 @@ fn main() -> Result<(), FlightError> {
         &Laws::THESIS,
     )?;
     let m = metrics(&calm, 0.0);
-    print_claim(
+    common::claim(
         "(i) no wind: max |h - 100 m| over 100 s",
         "holds (needed 2.46 N)",
         &format!(
@@ -133,12 +134,12 @@ fn main() -> Result<(), FlightError> {
         settling_time_s(&after(&nl), 100.0 + step_m, band),
         settling_time_s(&after(&nl_p), 100.0 + step_m, band),
     );
-    print_claim(
+    common::claim(
         "(ii) 1 m step, 2 % settling: linear / nonlinear",
         "nonlinear ~2x linear",
         &format!("{ts_lin:.1} s / {ts_nl:.1} s ({:.2}x)", ts_nl / ts_lin),
     );
-    print_claim(
+    common::claim(
         "     nonlinear with P doubled (-0.008)",
         "larger P matches linear",
         &format!("{ts_p:.1} s ({:.2}x linear)", ts_p / ts_lin),
@@ -149,7 +150,7 @@ fn main() -> Result<(), FlightError> {
         .iter()
         .map(|s| s.air.airspeed_mps)
         .fold(f64::INFINITY, f64::min);
-    print_claim(
+    common::claim(
         "     airspeed during the step (Table 4.7)",
         "drops",
         &format!("min {vmin:.2} m/s"),
@@ -203,7 +204,7 @@ fn main() -> Result<(), FlightError> {
     ] {
         let f = fly_step(big(), &laws)?;
         let m = metrics(&f, t_step);
-        print_claim(
+        common::claim(
             what,
             "-",
             &format!(
@@ -231,7 +232,7 @@ fn main() -> Result<(), FlightError> {
     let wh = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], 0.0);
     let (ach, sh) = in_constant_wind(&ac, &start, wh);
     let horiz = fly_wind(&ach, &sh, lateral, &Laws::THESIS)?;
-    println!(
+    outln!(
         "  wind NED (2, 3.5, 2.75) m/s = 2 north, 3.5 east, 2.75 down (downdraft), |w| = 4.88 m/s"
     );
     for (what, thesis, f) in [
@@ -256,7 +257,7 @@ fn main() -> Result<(), FlightError> {
             .iter()
             .map(|s| s.state.altitude_m())
             .fold(f64::INFINITY, f64::min);
-        print_claim(
+        common::claim(
             what,
             thesis,
             &format!(
@@ -304,6 +305,6 @@ fn main() -> Result<(), FlightError> {
             flight: &horiz,
         }],
     )?;
-    println!("  wrote CSV and SVG into {}", dir.display());
+    outln!("  wrote CSV and SVG into {}", dir.display());
     Ok(())
 }

@@ -9,13 +9,14 @@
 
 mod common;
 
+use common::outln;
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{
     ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with,
     in_constant_wind, profile_trims, profile_trims_in_wind, thesis_aircraft,
 };
-use mav::sim::report::{Run, metrics, print_claim, write_group};
+use mav::sim::report::{Run, metrics, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = common::out_only(
@@ -32,14 +33,14 @@ fn main() -> Result<(), FlightError> {
         ..Default::default()
     };
     let sched = || climb_schedule(&trims, 100.0, 150.0, 1.0, level_s);
-    println!(
+    outln!(
         "Climb (thesis ch.4 sec.8.2): 100 -> 150 m at 1 m/s from t = {level_s} s; climb trim T {:.4} N, delta_S {:.4} rad (level {:.4} N, {:.4} rad)",
         trims.climb.controls.thrust_n,
         trims.climb.controls.surfaces.delta_s_rad,
         trims.level.controls.thrust_n,
         trims.level.controls.surfaces.delta_s_rad
     );
-    print_claim("", "thesis", "ours");
+    common::claim("", "thesis", "ours");
     let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
     let wh = Vec3::new(w.north(), w.east(), 0.0);
     let calm = fly_with(
@@ -84,7 +85,7 @@ fn main() -> Result<(), FlightError> {
                 .fold(0.0, f64::max)
         };
         let m = metrics(f, 0.0);
-        print_claim(
+        common::claim(
             what,
             thesis,
             &format!(
@@ -133,6 +134,6 @@ fn main() -> Result<(), FlightError> {
         "Climb 100 -> 150 m at 1 m/s, the runs that climb",
         &[runs[0], runs[1], runs[3]],
     )?;
-    println!("  wrote CSV and SVG into {}", dir.display());
+    outln!("  wrote CSV and SVG into {}", dir.display());
     Ok(())
 }

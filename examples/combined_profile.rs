@@ -8,12 +8,13 @@
 
 mod common;
 
+use common::outln;
 use std::fs;
 use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{CombinedProfile, fly, thesis_aircraft};
-use mav::sim::report::{print_claim, profile_figures};
+use mav::sim::report::profile_figures;
 
 fn main() -> Result<(), mav::sim::flights::FlightError> {
     let dir = common::out_only(
@@ -41,7 +42,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     let elapsed = t0.elapsed();
     let rec = &flight.recording;
 
-    println!(
+    outln!(
         "combined profile (thesis ch.4 sec.8.4): {:.1} s of flight in {:.1} ms ({:.0}x real time)",
         rec.final_time_s,
         elapsed.as_secs_f64() * 1e3,
@@ -51,7 +52,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     for (s, m) in rec.samples.iter().zip(&flight.modes) {
         if last != Some(*m) {
             let e = s.state.euler();
-            println!(
+            outln!(
                 "  t = {:6.1} s  {:<7?} h = {:7.2} m  V = {:5.2} m/s  heading = {:7.2} deg  bank = {:6.2} deg  N = {:8.1} E = {:7.1}",
                 s.t_s,
                 m,
@@ -66,7 +67,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         }
     }
     let f = rec.final_state;
-    println!(
+    outln!(
         "  end: h = {:.2} m, heading = {:.1} deg, position N {:.1} E {:.1}, stop: {}",
         f.altitude_m(),
         f.euler().yaw_rad.to_degrees(),
@@ -75,15 +76,15 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         rec.stop
     );
     let p = profile_figures(&flight);
-    print_claim("metric", "thesis (Figs 4.25-4.26)", "ours");
+    common::claim("metric", "thesis (Figs 4.25-4.26)", "ours");
     for (k, leg) in ["cruise (north)", "return (south)"].iter().enumerate() {
-        print_claim(
+        common::claim(
             &format!("{leg}: max |h - h_ref| from entry"),
             "altitude held (goal < 1 m)",
             &format!("{:.3} m", p.cruise_altitude_error_m[k]),
         );
     }
-    print_claim(
+    common::claim(
         "heading reversal: error at return entry / end",
         "reversed (goal < 10 deg)",
         &format!(
@@ -92,19 +93,19 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
             p.reversal_error_rad[1].to_degrees()
         ),
     );
-    print_claim(
+    common::claim(
         "half-turn radius (circle fit of the track)",
         "75 m (sec.8.3 turn)",
         &format!("{:.2} m", p.turn_radius_m),
     );
-    print_claim(
+    common::claim(
         "duration",
         "about 200 s (our schedule)",
         &format!("{:.1} s", p.duration_s),
     );
     fs::create_dir_all(&dir)?;
     mav::sim::report::write_recording_csv(rec, fs::File::create(dir.join("history.csv"))?)?;
-    println!("  wrote {}", dir.join("history.csv").display());
+    outln!("  wrote {}", dir.join("history.csv").display());
     mav::sim::report::write_group(
         &dir,
         "profile",
@@ -114,7 +115,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
             flight: &flight,
         }],
     )?;
-    println!(
+    outln!(
         "  wrote CSV and SVG plots (profile_*) into {}",
         dir.display()
     );

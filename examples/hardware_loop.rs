@@ -9,6 +9,7 @@
 
 mod common;
 
+use common::outln;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -98,7 +99,7 @@ fn main() -> Result<(), FlightError> {
         Some((imu_path, servo_path)) => {
             // no air data on real hardware here: an IMU-only computer (no altitude loop)
             sitl.fcs.air_data.require_baro = false;
-            println!(
+            outln!(
                 "real devices: IMU {imu_path}, servos {servo_path}; no air-data source, so the \
                  altitude loop is off"
             );
@@ -118,7 +119,7 @@ fn main() -> Result<(), FlightError> {
             for p in [&mut imu_m, &mut imu_s, &mut servo_m, &mut servo_s] {
                 p.set_timeout(Duration::from_millis(1))?;
             }
-            println!(
+            outln!(
                 "emulator on pseudo-terminals: IMU {}, servos {}",
                 imu_s.name().unwrap_or_default(),
                 servo_s.name().unwrap_or_default()
@@ -178,9 +179,9 @@ fn main() -> Result<(), FlightError> {
     stop.store(true, Ordering::Relaxed);
     std::thread::sleep(Duration::from_millis(30));
     stop_emulator.store(true, Ordering::Relaxed);
-    println!("runner: {summary}");
-    println!("  flight computer: {}", summary.counters);
-    println!("  IMU decoder: {}", summary.decoder);
+    outln!("runner: {summary}");
+    outln!("  flight computer: {}", summary.counters);
+    outln!("  IMU decoder: {}", summary.decoder);
     if let Some(h) = emulator {
         match h.join() {
             Ok(Ok(run)) => {
@@ -190,9 +191,11 @@ fn main() -> Result<(), FlightError> {
                     .iter()
                     .map(|x| (x.state.altitude_m() - 100.0).abs())
                     .fold(0.0, f64::max);
-                println!(
+                outln!(
                     "  emulator: {} frames written, {} servo bytes received, {} late periods; max |h - 100 m| {worst:.2} m",
-                    run.frames_written, run.servo_bytes, run.late_periods
+                    run.frames_written,
+                    run.servo_bytes,
+                    run.late_periods
                 );
             }
             Ok(Err(e)) => return Err(e.into()),
@@ -202,7 +205,7 @@ fn main() -> Result<(), FlightError> {
     if let (Some(path), Some(mut w)) = (&a.log, log) {
         w.write(&Record::Summary(summary.to_string()))?;
         std::fs::write(path, w.finish()?)?;
-        println!("  wrote the flight log {}", path.display());
+        outln!("  wrote the flight log {}", path.display());
     }
     Ok(())
 }

@@ -19,6 +19,9 @@
 //! The accelerations printed are the specific force in body axes (x forward, y right,
 //! z down): level and at rest they read `[0, 0, −9.81]` m/s².
 
+mod common;
+
+use common::outln;
 use mav::estimation::tilt::roll_pitch_rad;
 use mav::hal_landmark10::simulator::{Lm10Stream, Pacing};
 use mav::hal_landmark10::{
@@ -113,7 +116,7 @@ fn parse_args() -> Result<Args, String> {
                     .map_err(|e| format!("--corrupt-every: {e}"))?
             }
             "--help" | "-h" => {
-                println!("{}", usage());
+                outln!("{}", usage());
                 std::process::exit(0)
             }
             other => return Err(format!("unknown argument {other:?}\n{}", usage())),
@@ -164,7 +167,7 @@ fn monitor<P: Read>(
     let mut next_print = start;
     let mut frames_at_print = 0u64;
     let mut last_print = start;
-    println!(
+    outln!(
         "{:>6} {:>4} | {:>24} | {:>24} | {:>13} | {:>6} {:>6} {:>4} {:>5} {:>4} {:>4}",
         "t s",
         "cnt",
@@ -200,7 +203,7 @@ fn monitor<P: Read>(
             let (roll_rad, pitch_rad) = roll_pitch_rad(&s.accel_body_mps2.into());
             let r = s.rate_body_rps.map(f64::to_degrees);
             let a = s.accel_body_mps2;
-            println!(
+            outln!(
                 "{:6.2} {:4} | {:7.2} {:7.2} {:7.2}  | {:7.3} {:7.3} {:7.3}  | {:6.1} {:6.1} | {:6.1} {:6} {:4} {:5} {:4} {:4}",
                 now.duration_since(start).as_secs_f64(),
                 s.counter(),
@@ -225,7 +228,7 @@ fn monitor<P: Read>(
         }
     }
     let st = port.stats();
-    println!("link statistics: {st}");
+    outln!("link statistics: {st}");
     Ok(())
 }
 

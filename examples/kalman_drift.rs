@@ -9,6 +9,7 @@
 
 mod common;
 
+use common::outln;
 use mav::estimation::tilt::{pitch_full_range_rad, pitch_thesis_rad};
 use mav::estimation::{
     EulerWaypoint, ImuErrorModel, PitchFilter, PitchFilterConfig, ScriptedAttitude, SyntheticImu,
@@ -72,7 +73,7 @@ fn run(clean: bool) -> Result<(), mav::estimation::EstimationError> {
     let mut kt = PitchFilter::new(PitchFilterConfig::thesis(dt), pitch_thesis_rad(f0.x), 0.0)?;
     let mut integrated = pitch_full_range_rad(&f0);
     let (mut sum_err, mut sum_sq, mut sum_bias, mut sum_thesis) = (0.0, 0.0, 0.0, 0.0);
-    println!("   t [s]   integrated [deg]   filter [deg]   bias [rad/s]");
+    outln!("   t [s]   integrated [deg]   filter [deg]   bias [rad/s]");
     for (k, r) in std::iter::once(first).chain(imu).take(n).enumerate() {
         let f = r.sample.specific_force_mps2;
         let (y_full, y_thesis) = (pitch_full_range_rad(&f), pitch_thesis_rad(f.x));
@@ -81,7 +82,7 @@ fn run(clean: bool) -> Result<(), mav::estimation::EstimationError> {
         let e = kf.step(u, y_full)?;
         let et = kt.step(u, y_thesis)?;
         if k % 500 == 0 || k == n - 1 {
-            println!(
+            outln!(
                 "{:8.1} {:18.3} {:14.3} {:14.5}",
                 r.t_s,
                 integrated.to_degrees(),
@@ -98,22 +99,22 @@ fn run(clean: bool) -> Result<(), mav::estimation::EstimationError> {
         }
     }
     let m = (n - last) as f64;
-    println!();
-    println!(
+    outln!();
+    outln!(
         "pure integration drift after 60 s : {:.4} rad (bias x time = 1.2 rad)",
         integrated - FRAC_PI_2
     );
-    println!(
+    outln!(
         "filter, last 20 s, mean angle error: {:+.2e} rad (RMS {:.2e} rad)",
         sum_err / m,
         (sum_sq / m).sqrt()
     );
-    println!(
+    outln!(
         "filter, last 20 s, mean bias       : {:.5} rad/s (truth 0.02, {:+.2} %)",
         sum_bias / m,
         (sum_bias / m / 0.02 - 1.0) * 100.0
     );
-    println!(
+    outln!(
         "same filter on the thesis's asin tilt: mean angle error {:+.2} deg (asin is flat at 90 deg)",
         (sum_thesis / m).to_degrees()
     );

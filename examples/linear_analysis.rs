@@ -8,6 +8,7 @@
 
 mod common;
 
+use common::outln;
 use mav::linear::models::{LateralOptions, LongitudinalOptions, lateral_model, longitudinal_model};
 use mav::linear::quality::{Category, mil_f_8785c_class_i};
 use mav::linear::root_locus::closed_loop;
@@ -25,14 +26,17 @@ fn row(name: &str, thesis: f64, ours: f64) {
     } else {
         ((ours - thesis) / thesis).abs()
     };
-    println!("  {name:<28} {thesis:>14.6} {ours:>14.6} {:>10.2e}", rel);
+    outln!("  {name:<28} {thesis:>14.6} {ours:>14.6} {:>10.2e}", rel);
 }
 
 fn header(title: &str) {
-    println!("\n{title}");
-    println!(
+    outln!("\n{title}");
+    outln!(
         "  {:<28} {:>14} {:>14} {:>10}",
-        "quantity", "thesis", "ours", "rel. err"
+        "quantity",
+        "thesis",
+        "ours",
+        "rel. err"
     );
 }
 
@@ -55,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let lon_h = longitudinal_model(&lon_d, &r, LongitudinalOptions { altitude: true })?;
     let lat = lateral_model(&thesis::table_4_3(), &r, LateralOptions::default())?;
 
-    println!(
+    outln!(
         "Thesis chapter 4 from the printed derivatives (Table 4.2 with M_u as printed, Table 4.3)."
     );
 
@@ -189,7 +193,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         printed::THETA_DHT.1[0],
         th.zeros()[1].re,
     );
-    println!("  ours: u/dHT     = {u:.2}\n  ours: w/dHT     = {w:.2}\n  ours: theta/dHT = {th:.2}");
+    outln!("  ours: u/dHT     = {u:.2}\n  ours: w/dHT     = {w:.2}\n  ours: theta/dHT = {th:.2}");
 
     header("Eq 4.56 theta/dHT coefficients (thesis inconsistent with Table 4.2 by up to 1.5 %)");
     for (k, (t, o)) in printed::EQ_4_56_NUM.iter().zip(th.numerator()).enumerate() {
@@ -252,38 +256,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     row("phi/dS gain", printed::PHI_DS.0, fs.gain());
     row("phi/dS zero pair re", printed::PHI_DS.1.0, fs.zeros()[0].re);
     row("phi/dS zero pair im", printed::PHI_DS.1.1, fs.zeros()[0].im);
-    println!("  ours: beta/dVT = {bv:.2}\n  ours: psi/dVT  = {pv:.2}\n  ours: phi/dS   = {fs:.2}");
+    outln!("  ours: beta/dVT = {bv:.2}\n  ours: psi/dVT  = {pv:.2}\n  ours: phi/dS   = {fs:.2}");
 
     // ---------------------------------------------------------------- Tables 4.4-4.6
-    println!(
-        "\nTable 4.4 (linear column; the non-linear column is the thesis's Simulink estimate)"
-    );
-    println!(
+    outln!("\nTable 4.4 (linear column; the non-linear column is the thesis's Simulink estimate)");
+    outln!(
         "  {:<28} {:>14} {:>14} {:>14}",
-        "quantity", "thesis nonlin", "thesis linear", "ours linear"
+        "quantity",
+        "thesis nonlin",
+        "thesis linear",
+        "ours linear"
     );
-    println!(
+    outln!(
         "  {:<28} {:>14} {:>14} {:>14.4}",
         "zeta_ph",
         0.2,
         0.3117,
         ph.damping_ratio()
     );
-    println!(
+    outln!(
         "  {:<28} {:>14} {:>14} {:>14.4}",
         "omega_ph [rad/s]",
         0.78,
         0.5553,
         ph.natural_frequency()
     );
-    println!(
+    outln!(
         "  {:<28} {:>14} {:>14} {:>14.4}",
         "zeta_sp",
         "N.A.",
         0.378,
         sp.damping_ratio()
     );
-    println!(
+    outln!(
         "  {:<28} {:>14} {:>14} {:>14.4}",
         "omega_d,sp [rad/s]",
         8.38,
@@ -291,14 +296,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sp.damped_frequency()
     );
 
-    println!("\nTables 4.5 / 4.6: peer MAVs (printed) and this MAV (ours)");
-    println!(
+    outln!("\nTables 4.5 / 4.6: peer MAVs (printed) and this MAV (ours)");
+    outln!(
         "  {:<12} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}",
-        "vehicle", "w_sp", "z_sp", "w_ph", "z_ph", "w_dr", "z_dr", "T_s", "T_r"
+        "vehicle",
+        "w_sp",
+        "z_sp",
+        "w_ph",
+        "z_ph",
+        "w_dr",
+        "z_dr",
+        "T_s",
+        "T_r"
     );
     let opt = |v: Option<f64>| v.map_or("-".to_owned(), |x| format!("{x:.2}"));
     for p in thesis::peer_mavs() {
-        println!(
+        outln!(
             "  {:<12} {:>8.2} {:>8.2} {:>8} {:>8} {:>8.2} {:>8.2} {:>8.2} {:>8.2}",
             p.name,
             p.omega_sp,
@@ -311,7 +324,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             p.t_roll
         );
     }
-    println!(
+    outln!(
         "  {:<12} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2}",
         "ours",
         sp.natural_frequency(),
@@ -324,17 +337,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         roll.time_constant()
     );
 
-    println!("\nMIL-F-8785C, Class I (ours)");
+    outln!("\nMIL-F-8785C, Class I (ours)");
     for cat in [Category::A, Category::B, Category::C] {
         let q = mil_f_8785c_class_i(Some(&lm), Some(&am), cat);
         let overall = q
             .overall()
             .map_or("no criterion".to_owned(), |l| l.to_string());
-        println!("  category {cat}: overall {overall}");
+        outln!("  category {cat}: overall {overall}");
         for c in &q.criteria {
-            println!(
+            outln!(
                 "    {:<34} {:>9.4}  {:<18}  ({})",
-                c.name, c.value, c.level, c.paragraph
+                c.name,
+                c.value,
+                c.level,
+                c.paragraph
             );
         }
     }
@@ -376,7 +392,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         mode(&lc, ModeKind::ShortPeriod),
         mode(&lc, ModeKind::Phugoid),
     );
-    println!(
+    outln!(
         "\nWith the corrected M_u = +1.1492: short period {:.4} +- {:.4}i, phugoid {:.4} +- {:.4}i \
          (omega_n {:.3}, zeta {:.3}); Simulink estimate 0.78 rad/s, 0.2",
         spc.eigenvalue.re,
@@ -469,7 +485,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         10.0,
     )?;
     std::fs::write(out.join("step_open_loop.svg"), open.to_svg())?;
-    println!("\nSVG plots written to {}", out.display());
+    outln!("\nSVG plots written to {}", out.display());
     Ok(())
 }
 
@@ -510,17 +526,23 @@ fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Err
             exact_kinematics: true,
         },
     )?)?;
-    println!(
+    outln!(
         "\nOur model at our 15 m/s level trim (alpha {:.4}, d_HT {:.4}, n^2 = {:.4}) beside the \
          thesis tables (Table 4.2 M_u as printed, Table 4.3, N_d = 1.52361)",
-        p.alpha_rad, p.controls.surfaces.delta_ht_rad, di.tail_factor
+        p.alpha_rad,
+        p.controls.surfaces.delta_ht_rad,
+        di.tail_factor
     );
-    println!(
+    outln!(
         "  {:<22} {:>11} {:>11} {:>11} {:>10}",
-        "quantity", "thesis", "ours num.", "ours anal.", "num/thesis"
+        "quantity",
+        "thesis",
+        "ours num.",
+        "ours anal.",
+        "num/thesis"
     );
     let r = |name: &str, t: f64, n: f64, a: f64| {
-        println!(
+        outln!(
             "  {name:<22} {t:>11.4} {n:>11.4} {a:>11.4} {:>+9.1}%",
             100.0 * (n - t) / t.abs()
         );
@@ -577,7 +599,7 @@ fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Err
             a.time_constant(),
         );
     }
-    println!(
+    outln!(
         "  (ours num. = central-difference Jacobian of the 6-DOF model; ours anal. = eqs \
          4.21-4.36 with n^2, which neglect the duct-flow\n   dependence on u and alpha, the \
          body-fixed tail force and the drag rotation with beta: docs/validation.md)"

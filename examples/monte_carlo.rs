@@ -11,6 +11,7 @@
 
 mod common;
 
+use common::outln;
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -129,15 +130,15 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     let ok = out.iter().filter(|o| o.success).count();
     let completed = out.iter().filter(|o| o.completed).count();
     let flown: f64 = out.iter().map(|o| o.duration_s).sum();
-    println!(
+    outln!(
         "Monte Carlo of the combined profile: {runs} runs in {elapsed:.2} s ({:.0} s of flight, {:.0}x real time), physics {physics_hz} Hz",
         flown,
         flown / elapsed
     );
-    println!(
+    outln!(
         "  wind <= 5 m/s any direction, light Dryden (W20 7.72 m/s), +-10 % on 14 aero coefficient curves and 3 inertias; beyond-thesis laws"
     );
-    println!(
+    outln!(
         "  success (all modes, |h - h_ref| < {} m and cross-track < {} m in cruise after {} s): {ok}/{runs} = {:.1} %; completed {completed}/{runs}",
         setup.criteria.altitude_error_m,
         setup.criteria.cross_track_m,
@@ -148,9 +149,13 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     let alt = col(|o| o.altitude_error_m);
     let bank = col(|o| o.bank_rad.to_degrees());
     let xt = col(|o| o.cross_track_m);
-    println!(
+    outln!(
         "  {:<34} {:>9} {:>9} {:>9} {:>9}",
-        "in cruise (after 10 s)", "min", "median", "p95", "max"
+        "in cruise (after 10 s)",
+        "min",
+        "median",
+        "p95",
+        "max"
     );
     for (name, v) in [
         ("max |h - h_ref| [m]", &alt),
@@ -158,7 +163,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         ("max |cross-track| [m]", &xt),
     ] {
         let (a, b, c, d) = quantiles(v);
-        println!("  {name:<34} {a:>9.3} {b:>9.3} {c:>9.3} {d:>9.3}");
+        outln!("  {name:<34} {a:>9.3} {b:>9.3} {c:>9.3} {d:>9.3}");
     }
     let failed: Vec<&Outcome> = out.iter().filter(|o| !o.success).collect();
     for o in failed.iter().take(5) {
@@ -168,14 +173,16 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
             (None, true) => "completed every mode".to_owned(),
             (None, false) => "did not complete the profile".to_owned(),
         };
-        println!(
+        outln!(
             "  failed: seed {}, wind N {n:.2} E {e:.2} D {d:.2} m/s, altitude error {:.2} m, \
              cross-track {:.1} m; {how}",
-            o.dispersion.seed, o.altitude_error_m, o.cross_track_m,
+            o.dispersion.seed,
+            o.altitude_error_m,
+            o.cross_track_m,
         );
     }
     if failed.len() > 5 {
-        println!(
+        outln!(
             "  ... and {} more (runs.csv lists every run)",
             failed.len() - 5
         );
@@ -195,6 +202,6 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         histogram_svg("Monte Carlo: max |cross-track| in cruise", "m", &xt, 30),
     )?;
     mav::sim::monte_carlo::write_outcomes_csv(&out, std::fs::File::create(dir.join("runs.csv"))?)?;
-    println!("  wrote histograms and runs.csv into {}", dir.display());
+    outln!("  wrote histograms and runs.csv into {}", dir.display());
     Ok(())
 }

@@ -10,14 +10,14 @@
 
 mod common;
 
+use common::outln;
 use mav::control::thesis::{ALTITUDE_GAINS, PITCH_GAINS};
 use mav::linear::root_locus::{closed_loop, closed_loop_poles};
 use mav::linear::thesis::printed;
 use mav::linear::{C64, TransferFunction};
 use mav::sim::plot::Plot;
 use mav::sim::report::{
-    PALETTE, ThesisLoci, print_claim, root_locus_svg, settling_time_s, thesis_loci,
-    write_series_csv,
+    PALETTE, ThesisLoci, root_locus_svg, settling_time_s, thesis_loci, write_series_csv,
 };
 
 fn step(
@@ -45,21 +45,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } = thesis_loci()?;
     let first =
         |v: &[mav::linear::root_locus::CriticalPoint]| v.first().map_or(f64::NAN, |c| c.gain);
-    println!(
+    outln!(
         "Pitch and altitude autopilots (thesis ch.4 sec.7.1-7.2), G_c = K_a/(s + 10), 1 + G_c(-G) = 0"
     );
-    print_claim("", "thesis", "ours");
-    print_claim(
+    common::claim("", "thesis", "ours");
+    common::claim(
         "pitch: phugoid reaches the real axis, K_a",
         &format!("about {}", printed::KA_PHUGOID_REAL),
         &format!("{:.3}", first(&rl_p.real_axis)),
     );
-    print_claim(
+    common::claim(
         "pitch: short period enters the RHP, K_a",
         &format!("about {}", printed::KA_SHORT_PERIOD_RHP),
         &format!("{:.3}", first(&rl_p.imaginary_axis)),
     );
-    print_claim(
+    common::claim(
         "altitude: phugoid unstable, K_a",
         &format!("> {}", printed::KA_ALTITUDE_UNSTABLE),
         &format!("{:.4}", first(&rl_h.imaginary_axis)),
@@ -101,7 +101,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .iter()
             .map(|z| z.re)
             .fold(f64::NEG_INFINITY, f64::max);
-        print_claim(
+        common::claim(
             &format!("pitch K_a = {ka}: final value, slowest pole"),
             "stable",
             &format!("{fin:.3}, Re {slow:.3}"),
@@ -119,7 +119,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let pre = TransferFunction::from_coefficients(&[kp, ki], &[kd, kp, ki])?;
     let pid = closed_loop(&lp.series(&c), 1.0)?.series(&pre);
     let y = step(&pid, 10.0)?;
-    print_claim(
+    common::claim(
         "pitch PID (I 0.4, D 0.1, P 1.5 chosen): value at 10 s",
         "tracks",
         &format!("{:.3}", y.last().map_or(f64::NAN, |v| v.1)),
@@ -143,7 +143,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let on_error = step(&cl, 60.0)?;
     let pre = TransferFunction::new(kp / kd, vec![], vec![C64::new(-kp / kd, 0.0)])?;
     let on_meas = step(&cl.series(&pre), 60.0)?;
-    print_claim(
+    common::claim(
         "altitude PD 0.04 + 0.05 s: 2 % settling",
         "about 10 s",
         &format!(
@@ -163,7 +163,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     p = p.line("PD, derivative on error", PALETTE[1], on_error);
     p = p.line("PD, derivative on measurement (ours)", PALETTE[2], on_meas);
     std::fs::write(dir.join("altitude_steps.svg"), p.to_svg())?;
-    println!(
+    outln!(
         "  wrote SVG and CSV (pitch_steps.csv, altitude_steps.csv) into {}",
         dir.display()
     );

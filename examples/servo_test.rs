@@ -20,6 +20,9 @@
 //! 1100–1900 µs; VT neutral 1500 µs, 700 µs/rad reversed, travel 1150–1850 µs (the HT and VT
 //! collide on the thesis's airframe, so both are limited).
 
+mod common;
+
+use common::outln;
 use mav::hal_pololu::transport::MINI_SSC_BAUD;
 use mav::hal_pololu::{
     Addressing, ChannelCalibration, Command, Direction, MiniSscRange, MiniSscSpan, PololuError,
@@ -96,7 +99,7 @@ fn parse_args() -> Result<Args, String> {
             "--amplitude" => a.amplitude_rad = num(&flag, it.next())?,
             "--frequency" => a.frequency_hz = num(&flag, it.next())?,
             "--help" | "-h" => {
-                println!("{USAGE}");
+                outln!("{USAGE}");
                 std::process::exit(0)
             }
             other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
@@ -172,7 +175,7 @@ fn run<W: Write>(
 ) -> Result<(), PololuError> {
     let keys = (args.input == Input::Keys).then(spawn_keys);
     if keys.is_some() {
-        println!("keys: w/s = HT ±0.05 rad, a/d = VT ±0.05 rad, 0 = centre, q = quit (then Enter)");
+        outln!("keys: w/s = HT ±0.05 rad, a/d = VT ±0.05 rad, 0 = centre, q = quit (then Enter)");
     }
     let period = Duration::from_secs_f64(1.0 / args.rate_hz);
     let start = Instant::now();
@@ -212,7 +215,7 @@ fn run<W: Write>(
         let (vt_cmd, vt_p) = chans[1].command(vt_rad)?;
         link.send_all(&[ht_cmd, vt_cmd])?;
         if Instant::now() >= next_print {
-            println!(
+            outln!(
                 "{t:6.2} s  HT {ht_rad:+.3} rad → {:7.1} µs{}  VT {vt_rad:+.3} rad → {:7.1} µs{}  {}",
                 ht_p.pulse.get(),
                 if ht_p.saturated {
@@ -283,7 +286,7 @@ fn main() -> ExitCode {
                     .map_or("off".to_owned(), |us| format!("{us:.1} µs"))
             };
             let fatal = b.fatal().map_or("none".to_owned(), |e| format!("\"{e}\""));
-            println!(
+            outln!(
                 "simulated board: {} bytes, {} commands, {} pulse changes, fatal error: {fatal}; \
                  outputs now HT {}, VT {}",
                 b.received().len(),

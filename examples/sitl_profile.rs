@@ -9,6 +9,7 @@
 
 mod common;
 
+use common::outln;
 use std::fs;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -138,7 +139,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         &sitl_options,
     )?;
     let t_sitl = t1.elapsed();
-    println!(
+    outln!(
         "combined profile (thesis ch.4 sec.8.4): true states {:.1} ms, software in the loop {:.1} ms ({:.1}x), seed {}",
         t_truth.as_secs_f64() * 1e3,
         t_sitl.as_secs_f64() * 1e3,
@@ -146,15 +147,15 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         a.seed
     );
     let (ft, fs_) = (profile_figures(&truth), profile_figures(&sitl.flight));
-    println!(
+    outln!(
         "{}",
         claim_row("metric", "true states", "software in the loop")
     );
     for (what, x, y) in figures_rows(&ft, &fs_) {
-        println!("{}", claim_row(&what, &x, &y));
+        outln!("{}", claim_row(&what, &x, &y));
     }
     let rms = sitl.attitude_rms_rad(0.0);
-    println!(
+    outln!(
         "{}",
         claim_row(
             "attitude estimate RMS error (roll / pitch / heading)",
@@ -167,10 +168,10 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
             ),
         )
     );
-    println!("  flight computer: {}", sitl.counters);
-    println!("  IMU decoder: {}", sitl.decoder);
+    outln!("  flight computer: {}", sitl.counters);
+    outln!("  IMU decoder: {}", sitl.decoder);
     for c in &sitl.changes {
-        println!("  {c}");
+        outln!("  {c}");
     }
     fs::create_dir_all(&a.out)?;
     let csv = a.out.join("sitl.csv");
@@ -201,7 +202,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         ProfileMode::Done,
     ];
     write_sitl_plots(&a.out, "sitl", &sitl, &order)?;
-    println!(
+    outln!(
         "  wrote {}, the flight log sitl.mavlog and CSV / SVG plots (profile_*, sitl_*) into {}",
         csv.display(),
         a.out.display()

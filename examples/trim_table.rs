@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::outln;
 use mav::aero::thesis::thesis_mav;
 use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
@@ -23,11 +24,12 @@ fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
         p.bank_rad,
         p.pitch_rad,
     ];
-    println!(
+    outln!(
         "\n{name}  ({} iterations, residual {:.1e})",
-        p.report.iterations, p.report.residual_norm
+        p.report.iterations,
+        p.report.residual_norm
     );
-    println!("  {:<10} {:>10} {:>10} {:>9}", "", "thesis", "ours", "diff");
+    outln!("  {:<10} {:>10} {:>10} {:>9}", "", "thesis", "ours", "diff");
     for (k, label) in [
         "T [N]", "alpha", "beta", "d_HT", "d_VT", "d_S", "bank", "theta",
     ]
@@ -35,9 +37,9 @@ fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
     .enumerate()
     {
         if thesis[k].is_nan() {
-            println!("  {label:<10} {:>10} {:>10.5}", "-", ours[k]);
+            outln!("  {label:<10} {:>10} {:>10.5}", "-", ours[k]);
         } else {
-            println!(
+            outln!(
                 "  {label:<10} {:>10.4} {:>10.5} {:>+9.5}",
                 thesis[k],
                 ours[k],
@@ -77,9 +79,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             initial_thrust_n: start,
             ..Default::default()
         })?;
-        println!(
+        outln!(
             "\nthesis fixed point (Fig 3.5) from {start} N: T = {:.5} N in {} iterations (thesis: 2.1941 in ~15)",
-            r.thrust_n, r.iterations
+            r.thrust_n,
+            r.iterations
         );
     }
     Ok(())

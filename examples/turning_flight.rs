@@ -7,13 +7,14 @@
 
 mod common;
 
+use common::outln;
 use mav::dynamics::frames::Vec3;
 use mav::dynamics::simulation::SimOptions;
 use mav::sim::flights::{
     FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, in_constant_wind, profile_trims,
     thesis_aircraft, turn_schedule,
 };
-use mav::sim::report::{Run, metrics, print_claim, turn_figures, write_group};
+use mav::sim::report::{Run, metrics, turn_figures, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = common::out_only(
@@ -29,11 +30,13 @@ fn main() -> Result<(), FlightError> {
         duration_s: 200.0,
         ..Default::default()
     };
-    println!(
+    outln!(
         "Turning flight (thesis ch.4 sec.8.3): turn trim T {:.4} N, bank {:.4} rad, alpha {:.4} rad",
-        t.controls.thrust_n, t.bank_rad, t.alpha_rad
+        t.controls.thrust_n,
+        t.bank_rad,
+        t.alpha_rad
     );
-    print_claim("", "thesis", "ours");
+    common::claim("", "thesis", "ours");
     let sched = || turn_schedule(t, 100.0, 3.0);
     let calm = fly_with(
         &ac,
@@ -73,7 +76,7 @@ fn main() -> Result<(), FlightError> {
             format!("{:.3} m", m.max_altitude_error_m),
         ),
     ] {
-        print_claim(what, thesis, &ours);
+        common::claim(what, thesis, &ours);
     }
 
     let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
@@ -95,7 +98,7 @@ fn main() -> Result<(), FlightError> {
         let m = metrics(fl, 20.0);
         let e = fl.recording.final_state.position_ned;
         let fig = turn_figures(fl, w.north(), w.east());
-        print_claim(
+        common::claim(
             what,
             "circular pattern",
             &format!(
@@ -143,6 +146,6 @@ fn main() -> Result<(), FlightError> {
             },
         ],
     )?;
-    println!("  wrote CSV and SVG into {}", dir.display());
+    outln!("  wrote CSV and SVG into {}", dir.display());
     Ok(())
 }

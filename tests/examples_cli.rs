@@ -1,15 +1,17 @@
 //! Every example's command line: `--help` prints the usage on stdout and exits 0; an unknown
-//! argument is refused with a message on stderr and exit status 2, before any work is done.
+//! argument is refused with a message on stderr and exit status 2, before any work is done;
+//! a closed stdout (`example | head`) ends it quietly.
 //! (`cargo test` builds the examples next to the test binaries: `target/<profile>/examples/`.)
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const EXAMPLES: [&str; 13] = [
+const EXAMPLES: [&str; 14] = [
     "aero_breakdown",
     "altitude_hold",
     "climb",
     "combined_profile",
+    "hardware_loop",
     "imu_monitor",
     "kalman_drift",
     "linear_analysis",
@@ -116,4 +118,71 @@ fn bad_input_sitl_profile_refuses_a_bad_configuration_file() {
         assert!(o.stdout.is_empty(), "started work: {:?}", o.stdout);
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `example | head`: every example whose stdout is closed by its reader ends quietly (exit
+/// status 0, or 141 = killed by SIGPIPE) instead of panicking on the broken pipe (Rust ignores
+/// SIGPIPE, so `println!` met EPIPE and panicked with a backtrace). The read end of the pipe
+/// is dropped as soon as the process is spawned, before it prints anything.
+#[test]
+fn bad_input_every_example_ends_quietly_on_a_closed_stdout() {
+    use std::process::Stdio;
+    let dir = std::env::temp_dir().join(format!("mav_closed_stdout_{}", std::process::id()));
+    let out = dir.to_str().unwrap().to_owned();
+    let mut failed = Vec::new();
+    for name in EXAMPLES {
+        let args: &[&str] = match name {
+            "aero_breakdown" | "kalman_drift" | "trim_table" => &[],
+            "imu_monitor" | "servo_test" => &["--simulate", "--seconds", "0.5"],
+            "hardware_loop" => &["--seconds", "0.5"],
+            "monte_carlo" => &["--runs", "2", "--out", &out],
+            _ => &["--out", &out],
+        };
+        let mut child = Command::new(example(name))
+            .args(args)
+            .env_remove("CARGO_TARGET_DIR")
+            .env("RUST_BACKTRACE", "1")
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        drop(child.stdout.take()); // the reader goes away
+        let o = child
+            .wait_with_output()
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let err = String::from_utf8_lossy(&o.stderr);
+        #[cfg(unix)]
+        let by_sigpipe = std::os::unix::process::ExitStatusExt::signal(&o.status) == Some(13);
+        #[cfg(not(unix))]
+        let by_sigpipe = false;
+        let quiet = o.status.code() == Some(0) || o.status.code() == Some(141) || by_sigpipe;
+        if !quiet || err.contains("panicked") {
+            failed.push(format!("{name} {args:?}: {:?}\n{err}", o.status));
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(
+        failed.is_empty(),
+        "{} of {}:\n{}",
+        failed.len(),
+        EXAMPLES.len(),
+        failed.join("\n")
+    );
+}
+
+/// The tests above run every example: `EXAMPLES` lists every file of `examples/` (an example
+/// left out would escape the checks of its command line and of a closed stdout).
+#[test]
+fn req_every_example_is_listed() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut found: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.unwrap().file_name().into_string().unwrap();
+            name.strip_suffix(".rs").map(str::to_owned)
+        })
+        .collect();
+    found.sort();
+    assert_eq!(found, EXAMPLES);
 }

@@ -8,14 +8,52 @@
 //!                error and the usage on stderr, exit status 2
 //! ```
 //! Parsing is `lexopt`'s (no allocation-heavy framework, nothing to compile).
+//!
+//! Everything an example prints on stdout goes through [`outln!`]: when stdout is
+//! closed (`cargo run --example kalman_drift | head`), the write fails with a broken pipe
+//! and the example ends quietly with exit status 0 instead of panicking in `println!`.
 
 #![allow(dead_code)] // each example uses the part it needs
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::str::FromStr;
 
 pub(crate) use lexopt::Arg::{Long, Short};
 pub(crate) use lexopt::Parser;
+
+/// `println!` on stdout that ends the process quietly if stdout is closed ([`write_line`]).
+macro_rules! outln {
+    () => {
+        $crate::common::write_line(format_args!(""))
+    };
+    ($($arg:tt)*) => {
+        $crate::common::write_line(format_args!($($arg)*))
+    };
+}
+
+pub(crate) use outln;
+
+/// Writes `args` and a newline on stdout. A closed stdout (a broken pipe: the reader of
+/// `example | head` has gone) ends the process with status 0 and no message, as a
+/// command-line tool's output cut short by its reader should; any other write error ends it
+/// with the error on stderr and status 1. Never a panic.
+pub(crate) fn write_line(args: std::fmt::Arguments<'_>) {
+    let mut out = std::io::stdout().lock();
+    let written = out.write_fmt(args).and_then(|()| out.write_all(b"\n"));
+    if let Err(e) = written {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        let _ = writeln!(std::io::stderr(), "error: cannot write to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// One "thesis claim vs ours" line on stdout (`mav::sim::report::claim_row`).
+pub(crate) fn claim(what: &str, thesis: &str, ours: &str) {
+    outln!("{}", mav::sim::report::claim_row(what, thesis, ours));
+}
 
 /// Parses the process's arguments with `parse`; on an error prints it with `usage` on
 /// stderr and exits with status 2.
@@ -35,7 +73,7 @@ pub(crate) fn parse_args<T>(
 
 /// Prints `usage` on stdout and exits with status 0 (`--help`).
 pub(crate) fn help(usage: &str) -> ! {
-    println!("{usage}");
+    outln!("{usage}");
     std::process::exit(0)
 }
 
