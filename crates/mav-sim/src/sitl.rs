@@ -300,11 +300,7 @@ where
     let mut record = StepRecord::default();
     let mut log_error: Option<FlightError> = None;
     // the plant's surfaces start at the first mode's trim (the trimmed start)
-    let first_trim = modes
-        .iter()
-        .find(|m| m.id == first)
-        .map(|m| m.trim)
-        .unwrap_or_default();
+    let first_trim = io.computer().scheduler().current().trim;
     let mut plant = Plant::new(sitl, &first_trim)?;
     let dt = mav_control::SampleTime::new(period)?;
     let every = options.record_every.max(1);
