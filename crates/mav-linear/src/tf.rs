@@ -113,11 +113,28 @@ impl TransferFunction {
 
     /// `G(s)` at a complex point (from the factored form).
     pub fn eval(&self, s: C64) -> C64 {
+        self.eval_without(s, |_| false)
+    }
+
+    /// How many zeros and how many poles lie exactly at `s`.
+    fn roots_at(&self, s: C64) -> (usize, usize) {
+        let count = |r: &[C64]| r.iter().filter(|z| **z == s).count();
+        (count(&self.zeros), count(&self.poles))
+    }
+
+    /// `K prod(s - z) / prod(s - p)` over the roots that `skip` does not pick, folded in
+    /// order (zeros, then poles): the one product behind [`Self::eval`], the DC gain and the
+    /// Bode points on a root.
+    fn eval_without(&self, s: C64, skip: impl Fn(&C64) -> bool) -> C64 {
         let num = self
             .zeros
             .iter()
+            .filter(|z| !skip(z))
             .fold(C64::new(self.gain, 0.0), |acc, z| acc * (s - z));
-        self.poles.iter().fold(num, |acc, p| acc / (s - p))
+        self.poles
+            .iter()
+            .filter(|p| !skip(p))
+            .fold(num, |acc, p| acc / (s - p))
     }
 
     /// Steady-state gain `G(0)`.
@@ -128,23 +145,12 @@ impl TransferFunction {
     /// that overflows on the way (zeros and poles far from the origin, e.g. at `1e200`) the
     /// same product in logarithms. Never NaN.
     pub fn dc_gain(&self) -> f64 {
-        let at_origin = |z: &C64| z.re == 0.0 && z.im == 0.0;
-        let count = |r: &[C64]| r.iter().filter(|z| at_origin(z)).count();
-        let (zeros_at_0, poles_at_0) = (count(&self.zeros), count(&self.poles));
+        let origin = C64::new(0.0, 0.0);
+        let at_origin = |z: &C64| *z == origin;
+        let (zeros_at_0, poles_at_0) = self.roots_at(origin);
         // K prod'(0 - z) / prod'(0 - p) without the roots at the origin, as `eval` folds it
         // (with no root at the origin: `eval(0).re`, bit for bit).
-        let s = C64::new(0.0, 0.0);
-        let num = self
-            .zeros
-            .iter()
-            .filter(|z| !at_origin(z))
-            .fold(C64::new(self.gain, 0.0), |acc, z| acc * (s - z));
-        let mut residue = self
-            .poles
-            .iter()
-            .filter(|p| !at_origin(p))
-            .fold(num, |acc, p| acc / (s - p))
-            .re;
+        let mut residue = self.eval_without(origin, at_origin).re;
         if residue.is_nan() {
             residue = self.log_residue();
         }
@@ -268,25 +274,36 @@ impl TransferFunction {
     }
 
     /// Frequency response at the given angular frequencies (rad/s) (any order; the phase is
-    /// unwrapped along the given sequence). At a frequency that is exactly a pole, `G` is not
-    /// finite and that point's magnitude and phase are NaN; the points after it are unwrapped
-    /// from the last finite phase.
+    /// unwrapped along the given sequence).
+    ///
+    /// At a frequency that is exactly a pole or a zero (a root `j omega`), the roots there
+    /// cancel pairwise, as in [`Self::dc_gain`]; a pole left over makes the magnitude
+    /// `+inf` dB, a zero left over `-inf` dB. The phase there is that of the other factors:
+    /// the mean of the limits from either side along the axis (a root's own factor turns by
+    /// 180 deg across it, +-90 deg from the mean), never NaN.
     pub fn bode(&self, omegas_rad_s: &[f64]) -> Vec<BodePoint> {
         let mut out = Vec::with_capacity(omegas_rad_s.len());
         let mut prev: Option<f64> = None;
         for &w in omegas_rad_s {
-            let g = self.eval(C64::new(0.0, w));
+            let s = C64::new(0.0, w);
+            let (zeros_on, poles_on) = self.roots_at(s);
+            let g = self.eval_without(s, |r| *r == s);
+            let magnitude_db = match zeros_on.cmp(&poles_on) {
+                core::cmp::Ordering::Less if g != C64::new(0.0, 0.0) => f64::INFINITY,
+                core::cmp::Ordering::Equal | core::cmp::Ordering::Less => 20.0 * g.norm().log10(),
+                core::cmp::Ordering::Greater => f64::NEG_INFINITY,
+            };
             let mut ph = g.arg().to_degrees();
             if let Some(p) = prev {
                 ph -= 360.0 * ((ph - p) / 360.0).round();
             }
             if ph.is_finite() {
-                // a point where G is not finite (on a pole) does not spoil the unwrapping
+                // a point where G overflowed does not spoil the unwrapping
                 prev = Some(ph);
             }
             out.push(BodePoint {
                 omega_rad_s: w,
-                magnitude_db: 20.0 * g.norm().log10(),
+                magnitude_db,
                 phase_deg: ph,
             });
         }

@@ -248,6 +248,49 @@ fn bad_input_dc_gain_is_never_nan() {
     assert_eq!(tf(2.0, &[-3.0], &[-1.0, -4.0]).dc_gain(), 1.5);
 }
 
+/// A Bode point exactly on a pole gave NaN magnitude and phase (`G(j omega)` divided by
+/// zero). It is `+inf` dB, with the phase of the other factors (the mean of the limits from
+/// either side); on a zero `-inf` dB; a pole and a zero at the same point cancel.
+#[test]
+fn bad_input_bode_exactly_on_a_pole_or_a_zero() {
+    let j = |w: f64| C64::new(0.0, w);
+    // 1/(s^2 + 1), poles +-j. By hand: G(0.5 j) = 1/0.75 (0 deg); at s = j the other factor
+    // is 1/(j - (-j)) = 1/(2 j) (-90 deg); G(2 j) = -1/3 (180 deg, unwrapped to -180 from
+    // -90). Below the pole the phase is 0, above it -180: -90 is their mean.
+    let tf = TransferFunction::new(1.0, vec![], vec![j(1.0), j(-1.0)]).unwrap();
+    let b = tf.bode(&[0.5, 1.0, 2.0]);
+    assert_eq!(b[1].magnitude_db, f64::INFINITY);
+    let phases: Vec<f64> = b.iter().map(|p| p.phase_deg).collect();
+    assert_eq!(phases, [0.0, -90.0, -180.0]);
+    // Magnitudes beside the pole, by hand: 20 log10(4/3) and 20 log10(1/3); 1e-12 dB is a
+    // few ulps.
+    assert!((b[0].magnitude_db - 20.0 * (4.0f64 / 3.0).log10()).abs() < 1e-12);
+    assert!((b[2].magnitude_db - 20.0 * (1.0f64 / 3.0).log10()).abs() < 1e-12);
+
+    // 1/s at omega = 0: +inf dB; the phase is -90 deg for omega > 0, +90 for omega < 0: 0.
+    let integrator = TransferFunction::new(1.0, vec![], real(&[0.0])).unwrap();
+    let b = integrator.bode(&[0.0]);
+    assert_eq!((b[0].magnitude_db, b[0].phase_deg), (f64::INFINITY, 0.0));
+
+    // (s^2 + 4)/(s + 1) at omega = 2, on the zero 2 j: -inf dB, and the phase of
+    // (2 j + 2 j)/(2 j + 1): 90 deg - atan(2) = 26.565... deg (to a few ulps).
+    let notch = TransferFunction::new(1.0, vec![j(2.0), j(-2.0)], real(&[-1.0])).unwrap();
+    let b = notch.bode(&[2.0]);
+    assert_eq!(b[0].magnitude_db, f64::NEG_INFINITY);
+    let want = 90.0 - 2f64.atan().to_degrees();
+    assert!((b[0].phase_deg - want).abs() < 1e-12, "{}", b[0].phase_deg);
+
+    // 2 (s - j)/(s - j) at omega = 1: the pole and the zero cancel, G = 2 (6.0206 dB, 0 deg).
+    let cancelled = TransferFunction::new(2.0, vec![j(1.0)], vec![j(1.0)]).unwrap();
+    let b = cancelled.bode(&[1.0]);
+    assert!((b[0].magnitude_db - 20.0 * 2f64.log10()).abs() < 1e-12);
+    assert_eq!(b[0].phase_deg, 0.0);
+
+    // A zero gain stays zero on a pole: -inf dB, not +inf.
+    let zero = TransferFunction::new(0.0, vec![], real(&[0.0])).unwrap();
+    assert_eq!(zero.bode(&[0.0])[0].magnitude_db, f64::NEG_INFINITY);
+}
+
 /// The root locus of 0/(s + 1) failed with "polynomial coefficient has a non-finite entry
 /// NaN" (the default k_max divided by a zero gain); an improper loop returned Ok with only
 /// the K = 0 point (every gain skipped as a "degree drop").
@@ -385,6 +428,35 @@ fn regress_poles_when_a_column_sum_overflows() {
                 "{p:?}"
             ),
             Err(e) => assert_eq!(e, LinearError::EigenNotConverged { n: 3 }),
+        }
+    }
+}
+
+/// The balancing of the eigenvalue kernel also looped forever when a scaling factor left the
+/// exponent range: row 0's off-diagonal sum is subnormal (2 x 4.9e-324) against a column sum
+/// of 2e300, so balancing it takes a factor f = 2^-1035 whose reciprocal, the row's factor,
+/// is infinite; row 0 became infinite, column 1's sum with it, and `while c > g { c /= 4 }`
+/// never ended (found by the `linear_analysis` fuzz target; a sum that is not finite is now
+/// not balanced).
+#[test]
+fn regress_poles_when_balancing_a_subnormal_row_against_a_huge_column() {
+    let eps = f64::from_bits(1); // the smallest subnormal, 4.9e-324
+    let a = dmatrix![0.0, eps, eps; 1e300, 0.0, 1.0; 1e300, 1.0, 0.0];
+    let sys =
+        StateSpace::new(a, DMatrix::zeros(3, 1), DMatrix::zeros(1, 3), dmatrix![0.0]).unwrap();
+    // By hand: with a zero diagonal, det(lambda I - A) = lambda^3 - (a01 a10 + a02 a20 +
+    // a12 a21) lambda - (a01 a12 a20 + a02 a21 a10) = lambda^3 - (1 + 2 d) lambda - 2 d,
+    // d = 1e300 eps = 4.9e-24, which is (lambda + 1)(lambda^2 - lambda - 2 d): the
+    // eigenvalues are -1, 1 + 2 d and -2 d, i.e. -1, 1 and 0 to within 1e-23.
+    let want = [-1.0, 0.0, 1.0];
+    // The eigenvalues are well conditioned once balanced (their matrix has entries of order
+    // 1); 1e-12 is a few thousand ulps of 1.
+    for r in [sys.poles(), sys.eigen().map(|e| e.values)] {
+        let mut p = r.unwrap();
+        assert_eq!(p.len(), 3);
+        p.sort_by(|x, y| x.re.total_cmp(&y.re));
+        for (z, w) in p.iter().zip(want) {
+            assert!((z.re - w).abs() < 1e-12 && z.im.abs() < 1e-12, "{p:?}");
         }
     }
 }
