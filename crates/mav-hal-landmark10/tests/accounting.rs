@@ -197,7 +197,7 @@ proptest! {
     /// Random streams of valid frames, garbage and forged windows, in random chunks: bytes
     /// in = bytes in accepted frames + bytes skipped + bytes buffered after every call.
     #[test]
-    fn analytic_decoder_statistics_add_up(
+    fn prop_decoder_statistics_add_up(
         pieces in prop::collection::vec(arb_piece(), 0..16),
         cuts in prop::collection::vec(0usize..1200, 0..12),
     ) {
