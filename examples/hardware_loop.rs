@@ -1,28 +1,31 @@
 //! The hardware loop of thesis ch.5 sec.2-3 in real time: the flight computer on the IMU port
 //! and the servo port. With `--simulate` (the default) the plant emulator is the other end of
 //! both cables, over pseudo-terminals; with `--imu PATH --servo PATH` the ports are real
-//! devices (a LandMark 10 at 115 200 8E2, a Pololu board in Mini SSC II mode at 9600 8N1).
+//! devices (a LandMark 10 at 115 200 8E2, a Pololu board in Mini SSC II mode at 9600 8N1) or
+//! the ports of an emulator started alone with `--emulator` in another process.
 //! Level cruise at 100 m with the thesis's loops; prints the timing, the link statistics and
-//! every status change; `--log FILE` records the flight log (replayable, `mav::hil::replay`).
+//! every status change; `--log FILE` records the flight log (replayable, `mav::hil::replay`);
+//! `--telemetry ADDR` sends MAVLink 2 to a ground station (build with `--features mavlink`).
+//! Ctrl-C: the safe positions are written, the log flushed and the summary printed.
 //!
 //! `cargo run --release --example hardware_loop -- --seconds 10 --log flight.mavlog`
 
 mod common;
 
 use common::outln;
+use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use mav::dynamics::simulation::SimOptions;
-use mav::hil::{AirData, ComputerIo, LogWriter, Record, RunOptions};
+use mav::hil::{ComputerIo, LogWriter, Record, Reopening, RunOptions, TelemetryConfig};
 use mav::sim::flights::{
     ALTITUDE_HEADING_BANK, FlightError, HoldMode, Laws, hold_schedule, profile_trims,
     thesis_aircraft,
 };
+use mav::sim::pty::{Bench, PtyOptions, fly_on_ptys, serve_ptys};
 use mav::sim::sitl::{SitlOptions, flight_computer};
-use serialport::{SerialPort, TTYPort};
 
 const USAGE: &str = "\
 The hardware loop in real time: the flight computer on the IMU and servo ports, the plant
@@ -31,30 +34,55 @@ emulator on pseudo-terminals (--simulate) or real devices.
 Usage: cargo run --release --example hardware_loop -- [OPTIONS]
 
 Options:
-  --simulate       the plant emulator on pseudo-terminals (the default)
-  --imu PATH       the LandMark 10's serial port (115200 8E2); needs --servo
-  --servo PATH     the Pololu board's serial port (Mini SSC II, 9600 8N1); needs --imu
-  --seconds S      how long to fly, 0.1 to 3600 s (default 10)
-  --log FILE       write the flight log there
-  -h, --help       this text";
+  --simulate         the plant emulator on pseudo-terminals, in this process (the default)
+  --imu PATH         the LandMark 10's serial port (115200 8E2); needs --servo
+  --servo PATH       the Pololu board's serial port (Mini SSC II, 9600 8N1); needs --imu
+  --emulator         only the plant emulator, on pseudo-terminals whose paths it prints:
+                     connect a flight computer to them (another `hardware_loop --imu PATH
+                     --servo PATH`, or real hardware through a null-modem pair)
+  --seconds S        how long to run, 0.1 to 3600 s (default 10)
+  --log FILE         write the flight log there
+  --telemetry ADDR   MAVLink 2 over UDP to ADDR (e.g. 127.0.0.1:14550 for QGroundControl);
+                     needs a build with `--features mavlink`
+  --servo-retries N  after a failed servo write, write the safe positions up to N more
+                     times, 100 ms apart, re-opening the port (real devices; default 0)
+  -h, --help         this text
+
+Ctrl-C ends the run: safe positions written, log flushed, summary printed (exit status 130).";
+
+enum Ports {
+    Simulate,
+    Devices(String, String),
+    EmulatorOnly,
+}
 
 struct Args {
-    ports: Option<(String, String)>,
+    ports: Ports,
     seconds: f64,
     log: Option<PathBuf>,
+    telemetry: Option<SocketAddr>,
+    servo_retries: u32,
 }
 
 fn args() -> Args {
     use common::{Long, Short};
     common::parse_args(USAGE, |p| {
         let (mut imu, mut servo, mut seconds, mut log) = (None, None, 10.0, None);
+        let (mut telemetry, mut emulator, mut servo_retries) = (None, false, 0u32);
         while let Some(arg) = p.next()? {
             match arg {
                 Long("simulate") => {}
+                Long("emulator") => emulator = true,
                 Long("imu") => imu = Some(common::value::<String>(p, "--imu")?),
                 Long("servo") => servo = Some(common::value::<String>(p, "--servo")?),
                 Long("seconds") => seconds = common::positive(p, "--seconds")?,
                 Long("log") => log = Some(PathBuf::from(p.value()?)),
+                Long("telemetry") => {
+                    telemetry = Some(common::value::<SocketAddr>(p, "--telemetry")?);
+                }
+                Long("servo-retries") => {
+                    servo_retries = common::value::<u32>(p, "--servo-retries")?;
+                }
                 Short('h') | Long("help") => common::help(USAGE),
                 _ => return Err(arg.unexpected()),
             }
@@ -62,21 +90,33 @@ fn args() -> Args {
         if !(0.1..=3600.0).contains(&seconds) {
             return Err(format!("--seconds must be 0.1 to 3600, got {seconds}").into());
         }
-        let ports = match (imu, servo) {
-            (Some(i), Some(s)) => Some((i, s)),
-            (None, None) => None,
+        if servo_retries > 100 {
+            return Err(format!("--servo-retries must be 0 to 100, got {servo_retries}").into());
+        }
+        let ports = match (imu, servo, emulator) {
+            (Some(i), Some(s), false) => Ports::Devices(i, s),
+            (None, None, false) => Ports::Simulate,
+            (None, None, true) => Ports::EmulatorOnly,
+            (_, _, true) => return Err("--emulator takes no --imu or --servo".into()),
             _ => return Err("--imu and --servo go together".into()),
         };
         Ok(Args {
             ports,
             seconds,
             log,
+            telemetry,
+            servo_retries,
         })
     })
 }
 
 fn main() -> Result<(), FlightError> {
     let a = args();
+    // before any other thread starts (the emulator's): Ctrl-C sets `stop`
+    let stop = Arc::new(AtomicBool::new(false));
+    if let Err(e) = mav::hil::stop_on_interrupt(Arc::clone(&stop)) {
+        outln!("Ctrl-C will end the process at once (no handler: {e})");
+    }
     let aircraft = thesis_aircraft();
     let trims = profile_trims(&aircraft, 100.0)?;
     let mut start = trims.level.state;
@@ -91,121 +131,149 @@ fn main() -> Result<(), FlightError> {
     // the failsafe holds the level trim (docs/flight-computer.md, "Failsafe positions")
     sitl.fcs.failsafe.surfaces = trims.level.controls.surfaces;
     sitl.fcs.failsafe.thrust_n = trims.level.controls.thrust_n;
-    let air = Arc::new(Mutex::new(AirData::default()));
-    let stop = Arc::new(AtomicBool::new(false));
-    let stop_emulator = Arc::new(AtomicBool::new(false));
-    type Port = Box<dyn SerialPort>;
-    let (mut imu, mut servo, emulator): (Port, Port, _) = match &a.ports {
-        Some((imu_path, servo_path)) => {
+    let bench = Bench::Flight {
+        start,
+        trim: trims.level.controls,
+    };
+    let telemetry = a.telemetry.map(|address| TelemetryConfig {
+        address,
+        ..TelemetryConfig::default()
+    });
+    if let Ports::EmulatorOnly = a.ports {
+        let run = serve_ptys(&aircraft, &bench, &sitl, a.seconds, &stop, |imu, servo| {
+            outln!("emulator on pseudo-terminals: IMU {imu}, servos {servo}");
+            outln!(
+                "connect a flight computer: cargo run --release --example hardware_loop -- \
+                 --imu {imu} --servo {servo}"
+            );
+        })?;
+        outln!(
+            "emulator: {} frames written, {} servo bytes received, {} late periods{}",
+            run.frames_written,
+            run.servo_bytes,
+            run.late_periods,
+            if stop.load(Ordering::Relaxed) {
+                "; stopped by Ctrl-C"
+            } else {
+                ""
+            }
+        );
+        return Ok(());
+    }
+    let summary;
+    let mut log_bytes = None;
+    match &a.ports {
+        Ports::Devices(imu_path, servo_path) => {
             // no air data on real hardware here: an IMU-only computer (no altitude loop)
             sitl.fcs.air_data.require_baro = false;
             outln!(
-                "real devices: IMU {imu_path}, servos {servo_path}; no air-data source, so the \
+                "devices: IMU {imu_path}, servos {servo_path}; no air-data source, so the \
                  altitude loop is off"
             );
-            let imu = mav::hal_landmark10::transport::serial_builder(imu_path, &sitl.lm10.serial)
-                .timeout(Duration::from_millis(1))
-                .open()
-                .map_err(|e| format!("--imu {imu_path}: {e}"))?;
-            let servo = serialport::new(servo_path, 9600)
-                .timeout(Duration::from_millis(20))
-                .open()
-                .map_err(|e| format!("--servo {servo_path}: {e}"))?;
-            (imu, servo, None)
-        }
-        None => {
-            let (mut imu_m, mut imu_s) = TTYPort::pair()?;
-            let (mut servo_m, mut servo_s) = TTYPort::pair()?;
-            for p in [&mut imu_m, &mut imu_s, &mut servo_m, &mut servo_s] {
-                p.set_timeout(Duration::from_millis(1))?;
-            }
-            outln!(
-                "emulator on pseudo-terminals: IMU {}, servos {}",
-                imu_s.name().unwrap_or_default(),
-                servo_s.name().unwrap_or_default()
-            );
-            let (air, stop, sitl) = (Arc::clone(&air), Arc::clone(&stop_emulator), sitl.clone());
-            let trim = trims.level.controls;
-            let seconds = a.seconds;
-            let handle = std::thread::spawn(move || {
-                let options = SimOptions {
-                    duration_s: seconds + 1.0,
-                    physics_dt_s: 0.01,
+            let mut imu =
+                mav::hal_landmark10::transport::serial_builder(imu_path, &sitl.lm10.serial)
+                    .timeout(Duration::from_millis(1))
+                    .open()
+                    .map_err(|e| format!("--imu {imu_path}: {e}"))?;
+            let path = servo_path.clone();
+            let mut servo = Reopening::new(move || {
+                serialport::new(&path, 9600)
+                    .timeout(Duration::from_millis(20))
+                    .open()
+                    .map_err(std::io::Error::from)
+            })
+            .map_err(|e| format!("--servo {servo_path}: {e}"))?;
+            let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs)?;
+            let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
+            let mut telemetry = match &telemetry {
+                Some(c) => Some(mav::hil::Telemetry::new(c, sitl.fcs.rate_hz)?),
+                None => None,
+            };
+            let mut log = match &a.log {
+                Some(_) => {
+                    let mut w = LogWriter::new(Vec::with_capacity(1 << 20))?;
+                    w.write(&Record::Config(sitl.fcs.to_toml_string()?))?;
+                    Some(w)
+                }
+                None => None,
+            };
+            summary = mav::hil::run(
+                &mut io,
+                &mut imu,
+                &mut servo,
+                |_| mav::hil::AirData::default(),
+                log.as_mut(),
+                &stop,
+                &RunOptions {
+                    duration_s: Some(a.seconds),
+                    servo_retries: a.servo_retries,
                     ..Default::default()
-                };
-                mav::sim::emulator::emulate(
-                    &thesis_aircraft(),
-                    &start,
-                    &trim,
-                    &sitl,
-                    &options,
-                    &mut imu_m,
-                    &mut servo_m,
-                    |x| {
-                        let mut shared = air.lock().unwrap_or_else(|e| e.into_inner());
-                        shared.baro_altitude_m = x.baro_altitude_m.or(shared.baro_altitude_m);
-                        shared.airspeed_mps = x.airspeed_mps.or(shared.airspeed_mps);
-                        shared.gnss = x.gnss.or(shared.gnss);
-                    },
-                    &stop,
-                )
-                .map_err(|e| e.to_string())
-            });
-            (Box::new(imu_s), Box::new(servo_s), Some(handle))
+                },
+                |step, io| {
+                    if let Some(t) = telemetry.as_mut() {
+                        t.update(&step.output, io);
+                    }
+                },
+            );
+            if let Some(mut w) = log {
+                w.write(&Record::Summary(summary.to_string()))?;
+                log_bytes = Some(w.finish()?);
+            }
+            print_runner(&summary);
+            if servo.reopened() > 0 {
+                outln!("  servo port re-opened {} times", servo.reopened());
+            }
         }
-    };
-    let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs)?;
-    let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
-    let mut log = match &a.log {
-        Some(_) => {
-            let mut w = LogWriter::new(Vec::with_capacity(1 << 20))?;
-            w.write(&Record::Config(sitl.fcs.to_toml_string()?))?;
-            Some(w)
+        Ports::Simulate | Ports::EmulatorOnly => {
+            let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs)?;
+            let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
+            let safe = io.computer().safe_servos();
+            let mut options = PtyOptions::new(a.seconds, bench, sitl);
+            options.log = a.log.is_some();
+            options.telemetry = telemetry;
+            let flight = fly_on_ptys(&aircraft, &mut io, &options, &stop, |_, _| {})?;
+            summary = flight.summary;
+            print_runner(&summary);
+            let run = &flight.emulator;
+            let worst = run.max_altitude_error_m(100.0).unwrap_or(0.0);
+            outln!(
+                "  emulator: {} frames written, {} servo bytes received, {} late periods; \
+                 max |h - 100 m| {worst:.2} m",
+                run.frames_written,
+                run.servo_bytes,
+                run.late_periods
+            );
+            let pulses: Vec<String> = run
+                .final_pulse_us
+                .iter()
+                .zip(safe.outputs)
+                .zip(["delta_HT", "delta_VT", "delta_S"])
+                .map(|((got, want), name)| match got {
+                    Some(us) => format!("{name} {us:.0} us (safe {:.0})", want.pulse_us),
+                    None => format!("{name} never commanded"),
+                })
+                .collect();
+            outln!("  board at the end: {}", pulses.join(", "));
+            if options.telemetry.is_some() {
+                let (sent, failed) = flight.telemetry_sent;
+                outln!("  telemetry: {sent} MAVLink datagrams sent, {failed} failed");
+            }
+            log_bytes = flight.log;
         }
-        None => None,
-    };
-    let summary = mav::hil::run(
-        &mut io,
-        &mut imu,
-        &mut servo,
-        |_| std::mem::take(&mut *air.lock().unwrap_or_else(|e| e.into_inner())),
-        log.as_mut(),
-        &stop,
-        &RunOptions {
-            duration_s: Some(a.seconds),
-            ..Default::default()
-        },
-    );
-    stop.store(true, Ordering::Relaxed);
-    std::thread::sleep(Duration::from_millis(30));
-    stop_emulator.store(true, Ordering::Relaxed);
+    }
+    if let (Some(path), Some(bytes)) = (&a.log, log_bytes) {
+        std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        outln!("  wrote the flight log {}", path.display());
+    }
+    if stop.load(Ordering::Relaxed) {
+        outln!("stopped by Ctrl-C");
+        std::process::exit(130);
+    }
+    Ok(())
+}
+
+fn print_runner(summary: &mav::hil::RunSummary) {
     outln!("runner: {summary}");
     outln!("  flight computer: {}", summary.counters);
     outln!("  IMU decoder: {}", summary.decoder);
-    if let Some(h) = emulator {
-        match h.join() {
-            Ok(Ok(run)) => {
-                let worst = run
-                    .recording
-                    .samples
-                    .iter()
-                    .map(|x| (x.state.altitude_m() - 100.0).abs())
-                    .fold(0.0, f64::max);
-                outln!(
-                    "  emulator: {} frames written, {} servo bytes received, {} late periods; max |h - 100 m| {worst:.2} m",
-                    run.frames_written,
-                    run.servo_bytes,
-                    run.late_periods
-                );
-            }
-            Ok(Err(e)) => return Err(e.into()),
-            Err(_) => return Err("the emulator thread panicked".into()),
-        }
-    }
-    if let (Some(path), Some(mut w)) = (&a.log, log) {
-        w.write(&Record::Summary(summary.to_string()))?;
-        std::fs::write(path, w.finish()?)?;
-        outln!("  wrote the flight log {}", path.display());
-    }
-    Ok(())
 }

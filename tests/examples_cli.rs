@@ -6,12 +6,13 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const EXAMPLES: [&str; 14] = [
+const EXAMPLES: [&str; 15] = [
     "aero_breakdown",
     "altitude_hold",
     "climb",
     "combined_profile",
     "hardware_loop",
+    "hil_pitch_test",
     "imu_monitor",
     "kalman_drift",
     "linear_analysis",

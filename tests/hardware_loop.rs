@@ -3,25 +3,13 @@
 //! flight computer on the other, LandMark 10 frames at 100 Hz one way and Mini SSC II
 //! commands the other. docs/flight-computer.md ("The hardware loop") gives the numbers.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
 
-use mav::dynamics::simulation::SimOptions;
-use mav::hil::{AirData, ComputerIo, LogReader, LogWriter, RunEnd, RunOptions, replay};
-use mav::sim::emulator::emulate;
+use mav::hil::{ComputerIo, LogReader, RunEnd, replay};
 use mav::sim::flights::{HoldMode, Laws, hold_schedule, profile_trims, thesis_aircraft};
+use mav::sim::pty::{Bench, PtyFlight, PtyOptions, fly_on_ptys};
 use mav::sim::sitl::{Fault, SitlOptions, flight_computer};
-use serialport::{SerialPort, TTYPort};
-
-/// A reader made of a function (the emulator's end of a cable that can be pulled).
-struct FnReader<'a, F: FnMut(&mut [u8]) -> std::io::Result<usize>>(&'a mut F);
-
-impl<F: FnMut(&mut [u8]) -> std::io::Result<usize>> std::io::Read for FnReader<'_, F> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        (self.0)(buf)
-    }
-}
 
 /// The level cruise at 100 m (thesis sec.8.1 set-up) with the thesis's loops: the start, the
 /// schedule, and the SITL options whose failsafe holds the level trim.
@@ -52,153 +40,37 @@ fn computer() -> ComputerIo<HoldMode> {
     ComputerIo::new(fcs, &sitl.lm10).unwrap()
 }
 
-/// What a pty flight does besides cruising.
-#[derive(Default)]
-struct Events {
-    /// Faults on the emulator's IMU wire.
-    faults: Vec<Fault>,
-    /// The emulator ends (and its ends of both cables close) after this long.
-    close_after_s: Option<f64>,
-    /// The emulator closes only the servo cable after this long.
-    close_servo_after_s: Option<f64>,
-    /// A stop (Ctrl-C) is requested after this long.
-    stop_after_s: Option<f64>,
-    /// Re-arm requests at these times.
-    rearm_at_s: Vec<f64>,
-}
-
-/// Level cruise at 100 m (thesis sec.8.1 set-up) for `seconds` of wall time with `events`;
-/// returns the runner's summary, the emulator's run, the log and the bytes left on the servo
-/// wire after the emulator stopped reading.
 /// The flights run one at a time: each is a real-time loop of two threads, and the 2-core
 /// machine's test harness would otherwise run them side by side.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
-fn fly(
-    seconds: f64,
-    events: Events,
-) -> (
-    mav::hil::RunSummary,
-    mav::sim::emulator::EmulatorRun,
-    Vec<u8>,
-    Vec<u8>,
-) {
+/// Level cruise at 100 m (thesis sec.8.1 set-up) for `seconds` of wall time on pseudo-terminals
+/// with the events of `tweak` (faults, cables pulled, a stop, re-arms), the log recorded.
+fn fly(seconds: f64, tweak: impl FnOnce(&mut PtyOptions)) -> PtyFlight {
     let _serial = ONE_AT_A_TIME
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    let close_imu_after_s = events.close_after_s;
-    let (start, _, mut sitl, trim) = setup();
-    sitl.faults = events.faults;
+    let (start, _, sitl, trim) = setup();
+    let mut options = PtyOptions::new(seconds, Bench::Flight { start, trim }, sitl);
+    options.log = true;
+    tweak(&mut options);
     let mut io = computer();
-    let (mut imu_master, mut imu_slave) = TTYPort::pair().expect("a pty pair");
-    let (mut servo_master, mut servo_slave) = TTYPort::pair().expect("a pty pair");
-    for p in [
-        &mut imu_master,
-        &mut imu_slave,
-        &mut servo_master,
-        &mut servo_slave,
-    ] {
-        p.set_timeout(Duration::from_millis(1)).unwrap();
-    }
-    let air = Arc::new(Mutex::new(AirData::default()));
-    // the runner's stop (Ctrl-C) and the emulator's (the end of the test) are separate
-    let stop = Arc::new(AtomicBool::new(false));
-    let stop_emulator = Arc::new(AtomicBool::new(false));
-    let close_servo = events.close_servo_after_s;
-    let emulator = {
-        let (air, stop, sitl) = (Arc::clone(&air), Arc::clone(&stop_emulator), sitl.clone());
-        std::thread::spawn(move || {
-            let aircraft = thesis_aircraft();
-            let options = SimOptions {
-                duration_s: close_imu_after_s.unwrap_or(seconds + 1.0),
-                physics_dt_s: 0.01,
-                ..Default::default()
-            };
-            // a servo cable that is pulled: the emulator stops reading it and drops its end
-            let t0 = std::time::Instant::now();
-            let mut servo = Some(servo_master);
-            let mut servo_reader = |buf: &mut [u8]| -> std::io::Result<usize> {
-                if close_servo.is_some_and(|t| t0.elapsed().as_secs_f64() >= t) {
-                    servo = None;
-                }
-                match servo.as_mut() {
-                    Some(p) => std::io::Read::read(p, buf),
-                    None => Ok(0),
-                }
-            };
-            let run = emulate(
-                &aircraft,
-                &start,
-                &trim,
-                &sitl,
-                &options,
-                &mut imu_master,
-                &mut FnReader(&mut servo_reader),
-                |a| {
-                    let mut shared = air.lock().unwrap();
-                    shared.baro_altitude_m = a.baro_altitude_m.or(shared.baro_altitude_m);
-                    shared.airspeed_mps = a.airspeed_mps.or(shared.airspeed_mps);
-                    shared.gnss = a.gnss.or(shared.gnss);
-                },
-                &stop,
-            )
-            .unwrap();
-            // the IMU cable is pulled when the emulator ends: drop its end of the pty
-            drop(imu_master);
-            (run, servo)
-        })
-    };
-    let rearms = events.rearm_at_s;
-    let mut rearm_next = 0usize;
-    let stop_after = events.stop_after_s;
-    let t0 = std::time::Instant::now();
-    let mut log = LogWriter::new(Vec::new()).unwrap();
-    let summary = mav::hil::run(
+    fly_on_ptys(
+        &thesis_aircraft(),
         &mut io,
-        &mut imu_slave,
-        &mut servo_slave,
-        |t| {
-            let mut a = std::mem::take(&mut *air.lock().unwrap());
-            // the first step at or after each requested time carries the request
-            if rearm_next < rearms.len() && t >= rearms[rearm_next] {
-                a.rearm = true;
-                rearm_next += 1;
-            }
-            if stop_after.is_some_and(|s| t0.elapsed().as_secs_f64() >= s) {
-                stop.store(true, Ordering::Relaxed);
-            }
-            a
-        },
-        Some(&mut log),
-        &stop,
-        &RunOptions {
-            duration_s: Some(seconds),
-            ..Default::default()
-        },
-    );
-    // let the emulator read what the runner wrote last (the safe positions), then end it
-    std::thread::sleep(Duration::from_millis(50));
-    stop_emulator.store(true, Ordering::Relaxed);
-    let (run, servo_master) = emulator.join().unwrap();
-    // what reached the servo wire after the emulator stopped reading
-    let mut tail = Vec::new();
-    if let Some(mut servo_master) = servo_master {
-        let mut buf = [0u8; 256];
-        while let Ok(n) = std::io::Read::read(&mut servo_master, &mut buf) {
-            if n == 0 {
-                break;
-            }
-            tail.extend_from_slice(&buf[..n]);
-        }
-    }
-    (summary, run, log.finish().unwrap(), tail)
+        &options,
+        &AtomicBool::new(false),
+        |_, _| {},
+    )
+    .unwrap()
 }
 
 /// 4 s of level cruise in real time: no frame lost, never FAILSAFE, altitude within 2 m,
 /// latency p99 within 1 ms; and the recorded log replays the servo bytes bit for bit.
 #[test]
 fn req_pty_level_cruise_in_real_time() {
-    let (s, run, log, _) = fly(4.0, Events::default());
+    let f = fly(4.0, |_| {});
+    let (s, run, log) = (&f.summary, &f.emulator, f.log.as_deref().unwrap());
     println!("runner: {s}");
     println!(
         "emulator: {} frames, {} servo bytes, {} late periods",
@@ -215,18 +87,13 @@ fn req_pty_level_cruise_in_real_time() {
         "{} of {frames}",
         s.frame_steps
     );
-    let worst = run
-        .recording
-        .samples
-        .iter()
-        .map(|x| (x.state.altitude_m() - 100.0).abs())
-        .fold(0.0, f64::max);
+    let worst = run.max_altitude_error_m(100.0).unwrap();
     assert!(worst < 2.0, "altitude off by {worst} m");
     let p99 = s.latency_quantile_us(0.99).unwrap();
     assert!(p99 <= 1000.0, "p99 latency {p99} us");
     // replay
     let mut io = computer();
-    let report = replay(LogReader::new(&log[..]).unwrap(), &mut io).unwrap();
+    let report = replay(LogReader::new(log).unwrap(), &mut io).unwrap();
     println!("replay: {report}");
     assert!(report.identical(), "{report}");
 }
@@ -235,13 +102,8 @@ fn req_pty_level_cruise_in_real_time() {
 /// the last frame, the safe positions reach the servo wire, and the run ends with the error.
 #[test]
 fn req_pty_imu_port_closed_mid_flight() {
-    let (s, run, _, wire) = fly(
-        5.0,
-        Events {
-            close_after_s: Some(2.0),
-            ..Events::default()
-        },
-    );
+    let f = fly(5.0, |o| o.close_imu_after_s = Some(2.0));
+    let (s, run, wire) = (&f.summary, &f.emulator, &f.servo_tail);
     println!("runner: {s}");
     assert!(matches!(s.end, RunEnd::ImuLost(_)), "{}", s.end);
     let fs = s.failsafe.as_deref().expect("failsafe");
@@ -287,17 +149,32 @@ fn safe_pulses() -> [Option<f64>; 3] {
 /// and the log holds every step up to it.
 #[test]
 fn req_pty_servo_port_closed() {
-    let (s, _, log, _) = fly(
-        4.0,
-        Events {
-            close_servo_after_s: Some(1.5),
-            ..Events::default()
-        },
-    );
+    let f = fly(4.0, |o| o.close_servo_after_s = Some(1.5));
+    let (s, log) = (&f.summary, f.log.as_deref().unwrap());
     println!("runner: {s}");
-    assert!(matches!(s.end, RunEnd::ServoLost(_)), "{}", s.end);
+    assert!(matches!(s.end, RunEnd::ServoLost { .. }), "{}", s.end);
+    // no retry configured: the message says so
+    assert!(
+        s.end.to_string().contains("no retry configured"),
+        "{}",
+        s.end
+    );
+    // the computer ends in FAILSAFE: on the lost link, unless it was there already (a loaded
+    // machine can starve the emulator long enough for an IMU silence first)
+    let events: Vec<String> = LogReader::new(log)
+        .unwrap()
+        .filter_map(|r| match r {
+            Ok(mav::hil::Record::Event { text, .. }) => Some(text),
+            _ => None,
+        })
+        .collect();
+    let last = events.last().expect("a status change");
+    assert!(last.contains("-> FAILSAFE"), "{events:?}");
+    if !events.iter().any(|e| e.contains("IMU silent")) {
+        assert!(last.contains("servo link lost"), "{events:?}");
+    }
     assert!(s.end.to_string().contains("servo port lost"), "{}", s.end);
-    let steps = LogReader::new(&log[..])
+    let steps = LogReader::new(log)
         .unwrap()
         .filter(|r| matches!(r, Ok(mav::hil::Record::Step(_))))
         .count() as u64;
@@ -313,16 +190,13 @@ fn req_pty_servo_port_closed() {
 /// failsafe's level trim (altitude within 2 m).
 #[test]
 fn req_pty_one_percent_bit_errors() {
-    let (s, run, _, _) = fly(
-        3.0,
-        Events {
-            faults: vec![Fault::BitErrors {
-                from_s: 0.5,
-                rate: 0.01,
-            }],
-            ..Events::default()
-        },
-    );
+    let f = fly(3.0, |o| {
+        o.sitl.faults = vec![Fault::BitErrors {
+            from_s: 0.5,
+            rate: 0.01,
+        }];
+    });
+    let (s, run) = (&f.summary, &f.emulator);
     println!(
         "runner: {s}; {} bits flipped; decoder: {}; computer: {}",
         run.bit_errors, s.decoder, s.counters
@@ -339,12 +213,7 @@ fn req_pty_one_percent_bit_errors() {
         "{}",
         s.counters
     );
-    let worst = run
-        .recording
-        .samples
-        .iter()
-        .map(|x| (x.state.altitude_m() - 100.0).abs())
-        .fold(0.0, f64::max);
+    let worst = run.max_altitude_error_m(100.0).unwrap();
     assert!(worst < 2.0, "altitude off by {worst} m");
 }
 
@@ -352,21 +221,18 @@ fn req_pty_one_percent_bit_errors() {
 /// back.
 #[test]
 fn req_pty_dropout_200_ms_then_rearm() {
-    let (s, _, log, _) = fly(
-        3.5,
-        Events {
-            faults: vec![Fault::Silence {
-                from_s: 1.0,
-                duration_s: 0.2,
-            }],
-            rearm_at_s: vec![2.45],
-            ..Events::default()
-        },
-    );
+    let f = fly(3.5, |o| {
+        o.sitl.faults = vec![Fault::Silence {
+            from_s: 1.0,
+            duration_s: 0.2,
+        }];
+        o.rearm_at_s = vec![2.45];
+    });
+    let (s, log) = (&f.summary, f.log.as_deref().unwrap());
     println!("runner: {s}");
     let fs = s.failsafe.as_deref().expect("failsafe");
     assert!(fs.contains("IMU silent"), "{fs}");
-    let events: Vec<String> = LogReader::new(&log[..])
+    let events: Vec<String> = LogReader::new(log)
         .unwrap()
         .filter_map(|r| match r {
             Ok(mav::hil::Record::Event { text, .. }) => Some(text),
@@ -384,13 +250,8 @@ fn req_pty_dropout_200_ms_then_rearm() {
 /// positions.
 #[test]
 fn req_pty_stop_writes_the_safe_positions() {
-    let (s, run, _, _) = fly(
-        3.0,
-        Events {
-            stop_after_s: Some(1.0),
-            ..Events::default()
-        },
-    );
+    let f = fly(3.0, |o| o.stop_after_s = Some(1.0));
+    let (s, run) = (&f.summary, &f.emulator);
     println!("runner: {s}");
     assert!(matches!(s.end, RunEnd::Stopped), "{}", s.end);
     // the safe pulses, to the Mini SSC II's resolution (half a step of 1000 us / 254)

@@ -7,6 +7,7 @@ pub mod autopilot;
 pub mod block;
 pub mod displacement;
 pub mod error;
+pub mod excitation;
 pub mod guidance;
 mod math;
 pub mod pid;
@@ -20,6 +21,7 @@ pub use crate::autopilot::{
 pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;
 pub use crate::error::ControlError;
+pub use crate::excitation::{Excitation, ReferenceChannel, SignalShape};
 pub use crate::guidance::{
     CourseHold, Lateral, LateralGuidance, LateralInputs, Track, TrackGuidance, TrackGuidanceOptions,
 };

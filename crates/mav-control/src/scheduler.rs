@@ -7,6 +7,7 @@
 //!      (one switch per update): trim and loops change, newly active loops start as the
 //!      target mode's `transfer` says (bumpless by default)
 //!   2. altitude reference: h_ref, or with a ramp rate r: h_m + sign(h_ref − h_m) min(r (t − t_m), |h_ref − h_m|)
+//!   2b. the mode's test signal, if any, added to its reference ([`Excitation`], at t − t_m)
 //!   3. optional outer loop (`update_with`): the caller may replace the references
 //!   4. autopilot update (trim + loop increments)
 //! ```
@@ -30,6 +31,7 @@ use crate::autopilot::{
 };
 use crate::block::{SampleTime, wrap_angle};
 use crate::error::{ControlError, Result, finite};
+use crate::excitation::Excitation;
 
 /// The most modes a [`Scheduler`] holds.
 pub const MAX_MODES: usize = 16;
@@ -135,6 +137,8 @@ pub struct FlightMode<M> {
     pub altitude_rate_mps: Option<f64>,
     /// How loops switched on by entering this mode start.
     pub transfer: Transfer,
+    /// A test signal added to one reference (a flight test's step, sine or doublet).
+    pub excitation: Option<Excitation>,
     /// The exits; entries from `exits_given` (capped at `MAX_EXITS`) on are unused fillers.
     exits: [Transition<M>; MAX_EXITS],
     /// Exits given to [`then`](Self::then), possibly more than `MAX_EXITS` (then the
@@ -156,6 +160,7 @@ impl<M: Copy> FlightMode<M> {
             references: References::default(),
             altitude_rate_mps: None,
             transfer: Transfer::Bumpless,
+            excitation: None,
             exits: [unused; MAX_EXITS],
             exits_given: 0,
         }
@@ -191,6 +196,13 @@ impl<M> FlightMode<M> {
         self
     }
 
+    /// Builder: a test signal on one reference ([`Excitation`]), timed from the mode's entry.
+    #[must_use]
+    pub fn with_excitation(mut self, excitation: Excitation) -> Self {
+        self.excitation = Some(excitation);
+        self
+    }
+
     /// Builder: add an exit, checked after those added before. A mode holds [`MAX_EXITS`]
     /// exits: beyond that the exit is not stored, and [`Scheduler::new`] rejects the mode
     /// with [`ControlError::TooManyExits`] (the builder itself cannot fail).
@@ -219,6 +231,7 @@ impl<M: PartialEq> PartialEq for FlightMode<M> {
             && self.references == other.references
             && self.altitude_rate_mps == other.altitude_rate_mps
             && self.transfer == other.transfer
+            && self.excitation == other.excitation
             && self.exits_given == other.exits_given
             && self.transitions() == other.transitions()
     }
@@ -233,6 +246,7 @@ impl<M: core::fmt::Debug> core::fmt::Debug for FlightMode<M> {
             .field("references", &self.references)
             .field("altitude_rate_mps", &self.altitude_rate_mps)
             .field("transfer", &self.transfer)
+            .field("excitation", &self.excitation)
             .field("transitions", &self.transitions());
         if self.exits_given > MAX_EXITS {
             d.field("exits_given", &self.exits_given);
@@ -530,6 +544,9 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         if let (Some(rate), Some(h_m)) = (m.altitude_rate_mps, self.entry_altitude_m) {
             let span = r.altitude_m - h_m;
             r.altitude_m = h_m + span.signum() * (rate * self.time_in_mode_s()).min(span.abs());
+        }
+        if let Some(e) = &m.excitation {
+            e.apply(self.time_in_mode_s(), &mut r);
         }
         guide(m, &mut r);
         let commands = self.autopilot.update(dt, &r, y);

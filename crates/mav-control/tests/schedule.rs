@@ -356,6 +356,62 @@ fn analytic_altitude_reference_ramps_at_the_mode_rate() {
     }
 }
 
+/// A mode's test signal reaches the references (and so the loop) timed from the mode's
+/// entry, and ends with the mode: the thesis's sinusoidal pitch command (ch.5 sec.3) in the
+/// second mode of a schedule, closed form `0.05 + 0.5 sin(2π (t − 3 − 1)/4)`.
+#[test]
+fn analytic_excitation_is_timed_from_the_mode_entry() {
+    use mav_control::{Excitation, ReferenceChannel, SignalShape};
+    let pitch = LoopSet {
+        pitch: true,
+        ..LoopSet::NONE
+    };
+    let refs = References {
+        pitch_rad: 0.05,
+        ..Default::default()
+    };
+    let sine = SignalShape::Sine {
+        period_s: 4.0,
+        cycles: 1.0,
+    };
+    let modes = vec![
+        FlightMode::new(0u8, LEVEL)
+            .with_loops(pitch)
+            .with_references(refs)
+            .then(ExitCondition::TimeInMode { seconds: 3.0 }, 1),
+        FlightMode::new(1u8, LEVEL)
+            .with_loops(pitch)
+            .with_references(refs)
+            .with_excitation(Excitation::new(ReferenceChannel::Pitch, sine, 0.5, 1.0).unwrap())
+            .then(ExitCondition::TimeInMode { seconds: 6.0 }, 0),
+    ];
+    let mut s = Scheduler::new(Autopilot::thesis(LEVEL, pitch).unwrap(), &modes, 0).unwrap();
+    let y = Measurements {
+        pitch_rad: 0.05,
+        ..Default::default()
+    };
+    let mut entry_s = None;
+    let mut switches = 0;
+    for k in 0..1000 {
+        let t = k as f64 * 0.01;
+        let step = s.update(dt(), &y);
+        if step.switched == Some((0, 1)) {
+            entry_s = Some(t);
+            switches += 1;
+            // time in mode 0 reaches 3 s at t = 3 s (to one step of summation rounding)
+            assert!((t - 3.0).abs() <= 0.01 + 1e-9, "entered mode 1 at {t} s");
+        }
+        let expected = match (step.mode, entry_s) {
+            (1, Some(t1)) if (0.0..4.0).contains(&(t - t1 - 1.0)) => {
+                0.05 + 0.5 * (std::f64::consts::TAU * (t - t1 - 1.0) / 4.0).sin()
+            }
+            _ => 0.05,
+        };
+        assert_abs_diff_eq!(step.references.pitch_rad, expected, epsilon = 1e-9);
+    }
+    assert_eq!(switches, 1);
+}
+
 #[test]
 fn analytic_scheduler_heading_within_and_time_conditions() {
     let modes = vec![

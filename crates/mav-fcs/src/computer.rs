@@ -81,6 +81,8 @@ pub enum FailsafeCause {
         /// Time since the last valid reading, s.
         silent_s: f64,
     },
+    /// The servo link failed (reported by the runner: [`FlightComputer::servo_link_lost`]).
+    ServoLinkLost,
 }
 
 impl core::fmt::Display for FailsafeCause {
@@ -107,6 +109,7 @@ impl core::fmt::Display for FailsafeCause {
                 "no valid barometric altitude for {:.0} ms",
                 silent_s * 1e3
             ),
+            Self::ServoLinkLost => f.write_str("servo link lost"),
         }
     }
 }
@@ -364,6 +367,16 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         self.status = to;
         self.last_change = Some(c);
         c
+    }
+
+    /// The runner could not write to the servo link at `t_s`: FAILSAFE (from any status; the
+    /// change, or `None` if already in FAILSAFE). Its outputs are the safe positions, for a
+    /// link that comes back.
+    pub fn servo_link_lost(&mut self, t_s: f64) -> Option<StatusChange> {
+        if matches!(self.status, Status::Failsafe(_)) {
+            return None;
+        }
+        Some(self.change(t_s, Status::Failsafe(FailsafeCause::ServoLinkLost), None))
     }
 
     /// Leaves FAILSAFE: the loops restart from the current mode's trim.

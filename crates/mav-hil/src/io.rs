@@ -58,6 +58,12 @@ impl<M: Copy + PartialEq + core::fmt::Debug> ComputerIo<M> {
         &self.fcs
     }
 
+    /// Tells the computer that its servo link failed at `t_s` (FAILSAFE; see
+    /// [`FlightComputer::servo_link_lost`]).
+    pub fn servo_link_lost(&mut self, t_s: f64) -> Option<StatusChange> {
+        self.fcs.servo_link_lost(t_s)
+    }
+
     /// The decoder's statistics.
     #[must_use]
     pub fn decoder_stats(&self) -> Stats {

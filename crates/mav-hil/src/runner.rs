@@ -11,8 +11,13 @@
 //!   per frame step: latency = servo bytes written - IMU read returned; arrival interval
 //! IMU port at end of file or failing: silence steps until FAILSAFE (safe positions on the
 //!   servo wire), then the error
-//! servo port failing: the error, the log flushed
-//! stop requested (Ctrl-C): the safe positions written, the log flushed
+//! servo port failing: FAILSAFE; the safe positions written again up to `servo_retries`
+//!   times, `servo_retry_interval` apart (a port that re-opens itself, [`Reopening`], comes
+//!   back on one of them); then the error (saying whether they reached the port), the log
+//!   flushed
+//! stop requested (Ctrl-C) or the runner dropped mid-run: the safe positions written, the log
+//!   flushed
+//! every step: `observe(step, io)` (telemetry, a recorder)
 //! ```
 //!
 //! The air data and GNSS the flight computer also needs have no cable in the thesis's set-up:
@@ -26,7 +31,7 @@ use std::time::{Duration, Instant};
 use mav_fcs::{GnssFix, Status};
 use mav_hal_landmark10::FRAME_LEN;
 
-use crate::io::ComputerIo;
+use crate::io::{ComputerIo, IoStep};
 use crate::log::{LogError, LogWriter, StepRecord};
 
 /// Air data and GNSS for one step.
@@ -54,7 +59,14 @@ pub enum RunEnd {
     /// written.
     ImuLost(io::Error),
     /// The servo port failed.
-    ServoLost(io::Error),
+    ServoLost {
+        /// The write's error.
+        error: io::Error,
+        /// The retry (1-based) on which the safe positions reached the port, if one did.
+        safe_written_on_retry: Option<u32>,
+        /// Retries made.
+        retries: u32,
+    },
     /// The log could not be written.
     Log(LogError),
 }
@@ -65,7 +77,18 @@ impl core::fmt::Display for RunEnd {
             Self::Duration => f.write_str("the requested duration passed"),
             Self::Stopped => f.write_str("stopped; safe positions written"),
             Self::ImuLost(e) => write!(f, "IMU port lost ({e}); FAILSAFE, safe positions written"),
-            Self::ServoLost(e) => write!(f, "servo port lost ({e})"),
+            Self::ServoLost {
+                error,
+                safe_written_on_retry,
+                retries,
+            } => {
+                write!(f, "servo port lost ({error}); ")?;
+                match (safe_written_on_retry, retries) {
+                    (Some(k), _) => write!(f, "safe positions written on retry {k}"),
+                    (None, 0) => f.write_str("safe positions not written (no retry configured)"),
+                    (None, n) => write!(f, "safe positions not written ({n} retries failed)"),
+                }
+            }
             Self::Log(e) => write!(f, "{e}"),
         }
     }
@@ -155,6 +178,10 @@ pub struct RunOptions {
     pub duration_s: Option<f64>,
     /// The most steps the timing records keep (they are preallocated).
     pub max_records: usize,
+    /// After a failed servo write: how many more times to write the safe positions (0: none).
+    pub servo_retries: u32,
+    /// The wait before each of those retries.
+    pub servo_retry_interval: Duration,
 }
 
 impl Default for RunOptions {
@@ -162,6 +189,103 @@ impl Default for RunOptions {
         Self {
             duration_s: None,
             max_records: 1_000_000,
+            servo_retries: 0,
+            servo_retry_interval: Duration::from_millis(100),
+        }
+    }
+}
+
+/// A port that opens itself again after a failure: `open` makes a new port; a write after a
+/// failed one first re-opens (a USB serial adapter that was unplugged and plugged back in
+/// comes back under its path). Writes fail while it cannot re-open.
+pub struct Reopening<O, F> {
+    port: Option<O>,
+    open: F,
+    reopened: u32,
+}
+
+impl<O: Write, F: FnMut() -> io::Result<O>> Reopening<O, F> {
+    /// Opens the port with `open`.
+    ///
+    /// # Errors
+    /// `open`'s.
+    pub fn new(mut open: F) -> io::Result<Self> {
+        let port = open()?;
+        Ok(Self {
+            port: Some(port),
+            open,
+            reopened: 0,
+        })
+    }
+
+    /// Times the port was re-opened.
+    #[must_use]
+    pub fn reopened(&self) -> u32 {
+        self.reopened
+    }
+
+    fn port(&mut self) -> io::Result<&mut O> {
+        if self.port.is_none() {
+            let p = (self.open)()?;
+            self.reopened += 1;
+            self.port = Some(p);
+        }
+        self.port
+            .as_mut()
+            .ok_or_else(|| io::Error::other("the port is not open"))
+    }
+
+    fn failed<T>(&mut self, r: io::Result<T>) -> io::Result<T> {
+        if r.is_err() {
+            self.port = None;
+        }
+        r
+    }
+}
+
+impl<O: Write, F: FnMut() -> io::Result<O>> Write for Reopening<O, F> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let r = self.port().and_then(|p| p.write(buf));
+        self.failed(r)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        let r = self.port().and_then(Write::flush);
+        self.failed(r)
+    }
+}
+
+impl<O, F> core::fmt::Debug for Reopening<O, F> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Reopening")
+            .field("open", &self.port.is_some())
+            .field("reopened", &self.reopened)
+            .finish()
+    }
+}
+
+/// The servo port, writing the safe positions when dropped while armed: at the end of a run,
+/// and when a panic (in `air` or `observe`, say) unwinds out of it.
+struct SafeOnDrop<'a, O: Write> {
+    port: &'a mut O,
+    safe: [u8; mav_fcs::servo::MAX_SERVO_BYTES],
+    safe_len: usize,
+    armed: bool,
+}
+
+impl<O: Write> SafeOnDrop<'_, O> {
+    fn write_safe(&mut self) -> io::Result<()> {
+        self.port
+            .write_all(&self.safe[..self.safe_len])
+            .and_then(|()| self.port.flush())
+    }
+}
+
+impl<O: Write> Drop for SafeOnDrop<'_, O> {
+    fn drop(&mut self) {
+        if self.armed {
+            // nothing more can be done about a port that fails now
+            let _ = self.write_safe();
         }
     }
 }
@@ -174,7 +298,9 @@ fn is_timeout(e: &io::Error) -> bool {
 }
 
 /// Runs `io` on the ports in real time; see the [module docs](self). The IMU port should
-/// have a read timeout of about a millisecond (`serialport`'s `set_timeout`).
+/// have a read timeout of about a millisecond (`serialport`'s `set_timeout`). `observe` sees
+/// every step (after its servo bytes were written): telemetry, a recorder, or `|_, _| {}`.
+#[allow(clippy::too_many_arguments)]
 pub fn run<M, I, O, W>(
     io: &mut ComputerIo<M>,
     imu: &mut I,
@@ -183,6 +309,7 @@ pub fn run<M, I, O, W>(
     mut log: Option<&mut LogWriter<W>>,
     stop: &AtomicBool,
     options: &RunOptions,
+    mut observe: impl FnMut(&IoStep<M>, &ComputerIo<M>),
 ) -> RunSummary
 where
     M: Copy + PartialEq + core::fmt::Debug,
@@ -208,6 +335,15 @@ where
         failsafe: None,
         counters: mav_fcs::Counters::default(),
         decoder: mav_hal_landmark10::Stats::default(),
+    };
+    let mut safe = [0u8; mav_fcs::servo::MAX_SERVO_BYTES];
+    // the safe positions come from the validated configuration: encoding cannot fail
+    let safe_len = io.computer().safe_servos().encode(&mut safe).unwrap_or(0);
+    let mut guard = SafeOnDrop {
+        port: servo,
+        safe,
+        safe_len,
+        armed: true,
     };
     let t0 = Instant::now();
     let mut record = StepRecord {
@@ -273,7 +409,10 @@ where
                 break;
             }
         }
-        let written = servo.write_all(step.sent()).and_then(|()| servo.flush());
+        let written = guard
+            .port
+            .write_all(step.sent())
+            .and_then(|()| guard.port.flush());
         let done = Instant::now();
         summary.steps += 1;
         if frame {
@@ -322,9 +461,34 @@ where
                 break;
             }
         }
+        observe(&step, io);
         record.imu_bytes.clear();
-        if let Err(e) = written {
-            summary.end = RunEnd::ServoLost(e);
+        if let Err(error) = written {
+            if let Some(c) = io.servo_link_lost(t) {
+                if summary.failsafe.is_none() {
+                    summary.failsafe = Some(c.to_string());
+                }
+                if let Some(w) = log.as_deref_mut() {
+                    // the servo error is what ends the run: a log error here adds nothing
+                    let _ = w.write_event(t, &c.to_string());
+                }
+            }
+            guard.armed = false;
+            let mut safe_written_on_retry = None;
+            let mut retries = 0;
+            while retries < options.servo_retries {
+                std::thread::sleep(options.servo_retry_interval);
+                retries += 1;
+                if guard.write_safe().is_ok() {
+                    safe_written_on_retry = Some(retries);
+                    break;
+                }
+            }
+            summary.end = RunEnd::ServoLost {
+                error,
+                safe_written_on_retry,
+                retries,
+            };
             break;
         }
         if imu_lost.is_some() && matches!(step.output.status, Status::Failsafe(_)) {
@@ -336,15 +500,9 @@ where
             break;
         }
     }
-    // on a stop or a lost IMU, the safe positions go on the wire (a lost servo port cannot
-    // take them)
-    if !matches!(summary.end, RunEnd::ServoLost(_)) {
-        let safe = io.computer().safe_servos();
-        let mut bytes = [0u8; mav_fcs::servo::MAX_SERVO_BYTES];
-        if let Ok(n) = safe.encode(&mut bytes) {
-            let _ = servo.write_all(&bytes[..n]).and_then(|()| servo.flush());
-        }
-    }
+    // on a stop, the end of the duration or a lost IMU, the safe positions go on the wire as
+    // the guard drops (after a lost servo port, only its retries above)
+    drop(guard);
     summary.latency_us.sort_by(f64::total_cmp);
     summary.counters = *io.computer().counters();
     summary.decoder = io.decoder_stats();

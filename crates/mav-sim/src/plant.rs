@@ -44,6 +44,41 @@ impl Sensed {
     }
 }
 
+/// The true motion the sensors measure at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// Body rates p, q, r, rad/s.
+    pub rates_body_rps: [f64; 3],
+    /// Specific force in body axes (what an ideal accelerometer reads), m/s².
+    pub specific_force_body_mps2: [f64; 3],
+    /// Altitude, m (positive up).
+    pub altitude_m: f64,
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Position north, east, down, m.
+    pub position_ned_m: [f64; 3],
+    /// Velocity north, east, down, m/s.
+    pub velocity_ned_mps: [f64; 3],
+}
+
+impl Motion {
+    /// A vehicle at rest at `altitude_m`, pitched `pitch_rad` (wings level, no rotation):
+    /// the accelerometer reads `−Rᵀ g e₃ = [g sin θ, 0, −g cos θ]`. The prototype on the
+    /// table rests at pitch 90 deg (thesis ch.5 sec.3).
+    #[must_use]
+    pub fn at_rest(pitch_rad: f64, altitude_m: f64, gravity_mps2: f64) -> Self {
+        let (s, c) = pitch_rad.sin_cos();
+        Self {
+            rates_body_rps: [0.0; 3],
+            specific_force_body_mps2: [gravity_mps2 * s, 0.0, -gravity_mps2 * c],
+            altitude_m,
+            airspeed_mps: 0.0,
+            position_ned_m: [0.0, 0.0, -altitude_m],
+            velocity_ned_mps: [0.0; 3],
+        }
+    }
+}
+
 /// What the servos did over one period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuated {
@@ -184,9 +219,28 @@ impl Plant {
         state: &State,
         outputs: &Outputs,
     ) -> Result<Sensed, FlightError> {
+        let f = specific_force(aircraft, t_s, state, &self.controls())?;
+        let w = state.rates_body;
+        let p = state.position_ned;
+        let v = state.velocity_ned();
+        Ok(self.sense_motion(
+            t_s,
+            &Motion {
+                rates_body_rps: [w.x(), w.y(), w.z()],
+                specific_force_body_mps2: f,
+                altitude_m: state.altitude_m(),
+                airspeed_mps: outputs.air.airspeed_mps,
+                position_ned_m: [p.north(), p.east(), p.down()],
+                velocity_ned_mps: [v.north(), v.east(), v.down()],
+            },
+        ))
+    }
+
+    /// The sensors at time `t_s` on a motion given directly (a vehicle held by hand or resting
+    /// on a table, with no flight model: see [`Motion::at_rest`]).
+    pub fn sense_motion(&mut self, t_s: f64, m: &Motion) -> Sensed {
         let t = t_s;
         let half = 0.5 * self.period_s;
-        let f = specific_force(aircraft, t, state, &self.controls())?;
         for i in 0..self.faults.len() {
             if let Fault::GyroBiasStep { t_s, step_rps } = self.faults[i] {
                 if self.at(t, t_s) {
@@ -194,10 +248,10 @@ impl Plant {
                 }
             }
         }
-        let w = state.rates_body;
-        let reading = self
-            .imu_errors
-            .corrupt(&Vector3::new(w.x(), w.y(), w.z()), &Vector3::from(f));
+        let reading = self.imu_errors.corrupt(
+            &Vector3::from(m.rates_body_rps),
+            &Vector3::from(m.specific_force_body_mps2),
+        );
         let motion = lm10::Motion {
             rate_body_rps: reading.gyro_rps.into(),
             accel_body_mps2: reading.specific_force_mps2.into(),
@@ -245,20 +299,14 @@ impl Plant {
                 }
             }
         }
-        let p = state.position_ned;
-        let v = state.velocity_ned();
-        Ok(Sensed {
+        Sensed {
             imu_bytes: bytes,
             imu_len: if silent { 0 } else { bytes.len() },
-            baro_altitude_m: self.baro.sample(t, state.altitude_m()),
-            airspeed_mps: self.pitot.sample(t, outputs.air.airspeed_mps),
-            gnss: self.gnss.sample(
-                t,
-                [p.north(), p.east(), p.down()],
-                [v.north(), v.east(), v.down()],
-            ),
+            baro_altitude_m: self.baro.sample(t, m.altitude_m),
+            airspeed_mps: self.pitot.sample(t, m.airspeed_mps),
+            gnss: self.gnss.sample(t, m.position_ned_m, m.velocity_ned_mps),
             nan_sample,
-        })
+        }
     }
 
     /// The servo bytes received at `t_s` and the thrust command; the surfaces over the next

@@ -111,6 +111,10 @@ pub struct SitlOptions {
     pub rearm_at_s: Vec<f64>,
     /// Record a flight log (`mav_hil::log`) into [`SitlFlight::log`].
     pub log: bool,
+    /// Ground-station telemetry of the flight computer's state (MAVLink 2 over UDP; needs the
+    /// `mavlink` feature: [`mav_hil::telemetry`]). The datagrams go out at the flight's pace,
+    /// not the wall clock's.
+    pub telemetry: Option<mav_hil::TelemetryConfig>,
 }
 
 /// The thesis's IMU noise as its Kalman-filter noise matrices imply (ch.5 sec.1.4).
@@ -169,6 +173,7 @@ impl Default for SitlOptions {
             faults: Vec::new(),
             rearm_at_s: Vec::new(),
             log: false,
+            telemetry: None,
         }
     }
 }
@@ -297,6 +302,10 @@ where
         }
         false => None,
     };
+    let mut telemetry = match &sitl.telemetry {
+        Some(c) => Some(mav_hil::Telemetry::new(c, sitl.fcs.rate_hz)?),
+        None => None,
+    };
     let mut record = StepRecord::default();
     let mut log_error: Option<FlightError> = None;
     // the plant's surfaces start at the first mode's trim (the trimmed start)
@@ -346,6 +355,9 @@ where
                 r.gyro_rps[0] = f64::NAN;
             }
         });
+        if let Some(tm) = telemetry.as_mut() {
+            tm.update(&step.output, &io);
+        }
         match &step.rearm {
             Some(Ok(c)) => changes.push(*c),
             Some(Err(e)) => refusals.push((t, e.to_string())),
