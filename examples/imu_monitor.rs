@@ -21,7 +21,7 @@
 
 mod common;
 
-use common::outln;
+use common::{Long, Short, outln};
 use mav::estimation::tilt::roll_pitch_rad;
 use mav::hal_landmark10::simulator::{Lm10Stream, Pacing};
 use mav::hal_landmark10::{
@@ -41,100 +41,77 @@ struct Args {
     config: Config,
 }
 
-fn usage() -> &'static str {
-    "usage: imu_monitor (--simulate | --port PATH) [--seconds S] [--baud N] \
+const USAGE: &str = "usage: imu_monitor (--simulate | --port PATH) [--seconds S] [--baud N] \
      [--parity none|even|odd] [--stop-bits 1|2] [--start-byte 0xNN] [--big-endian] \
      [--gyro-lsb DPS] [--accel-lsb G] [--accel-sign thesis|specific-force] [--print-hz N] \
-     [--corrupt-every N]"
-}
+     [--corrupt-every N]";
 
-fn parse_u8(s: &str) -> Result<u8, String> {
+/// A byte given in decimal or as `0xNN`.
+fn byte(p: &mut common::Parser, option: &str) -> Result<u8, lexopt::Error> {
+    let s: String = common::value(p, option)?;
     let r = match s.strip_prefix("0x").or_else(|| s.strip_prefix("0X")) {
         Some(hex) => u8::from_str_radix(hex, 16),
         None => s.parse(),
     };
-    r.map_err(|e| format!("bad byte {s:?}: {e}"))
+    r.map_err(|e| format!("{option} \"{s}\": {e} (a byte: 0 to 255, or 0x00 to 0xFF)").into())
 }
 
-fn parse_args() -> Result<Args, String> {
-    let mut a = Args {
-        port: None,
-        simulate: false,
-        seconds: None,
-        print_hz: 5.0,
-        corrupt_every: 0,
-        config: Config::default(),
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--simulate" => a.simulate = true,
-            "--port" => a.port = Some(value()?),
-            "--seconds" => {
-                a.seconds = Some(value()?.parse().map_err(|e| format!("--seconds: {e}"))?)
-            }
-            "--baud" => {
-                a.config.serial.baud = value()?.parse().map_err(|e| format!("--baud: {e}"))?
-            }
-            "--parity" => {
-                a.config.serial.parity = match value()?.as_str() {
-                    "none" => Parity::None,
-                    "even" => Parity::Even,
-                    "odd" => Parity::Odd,
-                    other => return Err(format!("--parity: unknown {other:?}")),
+fn parse_args() -> Args {
+    common::parse_args(USAGE, |p| {
+        let mut a = Args {
+            port: None,
+            simulate: false,
+            seconds: None,
+            print_hz: 5.0,
+            corrupt_every: 0,
+            config: Config::default(),
+        };
+        while let Some(arg) = p.next()? {
+            match arg {
+                Long("simulate") => a.simulate = true,
+                Long("port") => a.port = Some(common::value(p, "--port")?),
+                Long("seconds") => a.seconds = Some(common::value(p, "--seconds")?),
+                Long("baud") => a.config.serial.baud = common::value(p, "--baud")?,
+                Long("parity") => {
+                    a.config.serial.parity =
+                        match common::choice(p, "--parity", &["none", "even", "odd"])? {
+                            "none" => Parity::None,
+                            "even" => Parity::Even,
+                            _ => Parity::Odd,
+                        }
                 }
-            }
-            "--stop-bits" => {
-                a.config.serial.stop_bits = match value()?.as_str() {
-                    "1" => StopBits::One,
-                    "2" => StopBits::Two,
-                    other => return Err(format!("--stop-bits: unknown {other:?}")),
+                Long("stop-bits") => {
+                    a.config.serial.stop_bits = match common::choice(p, "--stop-bits", &["1", "2"])?
+                    {
+                        "1" => StopBits::One,
+                        _ => StopBits::Two,
+                    }
                 }
-            }
-            "--start-byte" => a.config.start_byte = parse_u8(&value()?)?,
-            "--big-endian" => a.config.byte_order = ByteOrder::BigEndian,
-            "--gyro-lsb" => {
-                a.config.gyro_lsb_dps = value()?.parse().map_err(|e| format!("--gyro-lsb: {e}"))?
-            }
-            "--accel-lsb" => {
-                a.config.accel_lsb_g = value()?.parse().map_err(|e| format!("--accel-lsb: {e}"))?
-            }
-            "--accel-sign" => {
-                a.config.accel_sign = match value()?.as_str() {
-                    "thesis" => AccelSign::NegatedSpecificForce,
-                    "specific-force" => AccelSign::SpecificForce,
-                    other => return Err(format!("--accel-sign: unknown {other:?}")),
+                Long("start-byte") => a.config.start_byte = byte(p, "--start-byte")?,
+                Long("big-endian") => a.config.byte_order = ByteOrder::BigEndian,
+                Long("gyro-lsb") => a.config.gyro_lsb_dps = common::value(p, "--gyro-lsb")?,
+                Long("accel-lsb") => a.config.accel_lsb_g = common::value(p, "--accel-lsb")?,
+                Long("accel-sign") => {
+                    a.config.accel_sign =
+                        match common::choice(p, "--accel-sign", &["thesis", "specific-force"])? {
+                            "thesis" => AccelSign::NegatedSpecificForce,
+                            _ => AccelSign::SpecificForce,
+                        }
                 }
+                Long("print-hz") => a.print_hz = common::positive(p, "--print-hz")?,
+                Long("corrupt-every") => a.corrupt_every = common::value(p, "--corrupt-every")?,
+                Short('h') | Long("help") => common::help(USAGE),
+                _ => return Err(arg.unexpected()),
             }
-            "--print-hz" => {
-                a.print_hz = value()?.parse().map_err(|e| format!("--print-hz: {e}"))?
-            }
-            "--corrupt-every" => {
-                a.corrupt_every = value()?
-                    .parse()
-                    .map_err(|e| format!("--corrupt-every: {e}"))?
-            }
-            "--help" | "-h" => {
-                outln!("{}", usage());
-                std::process::exit(0)
-            }
-            other => return Err(format!("unknown argument {other:?}\n{}", usage())),
         }
-    }
-    if a.simulate == a.port.is_some() {
-        return Err(format!(
-            "give exactly one of --simulate and --port\n{}",
-            usage()
-        ));
-    }
-    if !(a.print_hz.is_finite() && a.print_hz > 0.0) {
-        return Err("--print-hz must be positive".to_owned());
-    }
-    if a.seconds.is_some_and(|s| !(s.is_finite() && s >= 0.0)) {
-        return Err("--seconds must be non-negative".to_owned());
-    }
-    Ok(a)
+        if a.simulate == a.port.is_some() {
+            return Err("give exactly one of --simulate and --port".into());
+        }
+        if a.seconds.is_some_and(|s| !(s.is_finite() && s >= 0.0)) {
+            return Err("--seconds must be a non-negative number".into());
+        }
+        Ok(a)
+    })
 }
 
 /// A slow pitch oscillation θ(t) = 0.5 sin(0.5 t) rad with some roll, as the IMU would sense
@@ -233,13 +210,7 @@ fn monitor<P: Read>(
 }
 
 fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(msg) => {
-            eprintln!("{msg}");
-            return ExitCode::from(2);
-        }
-    };
+    let args = parse_args();
     let result = if args.simulate {
         let seconds = args.seconds.unwrap_or(3.0);
         let frames = (seconds * 100.0).ceil() as u64;

@@ -22,7 +22,7 @@
 
 mod common;
 
-use common::outln;
+use common::{Long, Short, outln};
 use mav::hal_pololu::transport::MINI_SSC_BAUD;
 use mav::hal_pololu::{
     Addressing, ChannelCalibration, Command, Direction, MiniSscRange, MiniSscSpan, PololuError,
@@ -54,69 +54,55 @@ struct Args {
 const USAGE: &str = "usage: servo_test (--simulate | --port PATH) [--mode mini-ssc|pololu] [--baud N] \
                      [--input sine|keys] [--seconds S] [--rate-hz N] [--amplitude RAD] [--frequency HZ]";
 
-fn num<T: std::str::FromStr>(flag: &str, v: Option<String>) -> Result<T, String>
-where
-    T::Err: std::fmt::Display,
-{
-    let v = v.ok_or(format!("{flag} needs a value"))?;
-    v.parse().map_err(|e| format!("{flag} {v:?}: {e}"))
-}
-
-fn parse_args() -> Result<Args, String> {
-    let mut a = Args {
-        port: None,
-        simulate: false,
-        mode: Protocol::MiniSsc,
-        baud: None,
-        input: Input::Sine,
-        seconds: None,
-        rate_hz: 50.0,
-        amplitude_rad: 0.5,
-        frequency_hz: 0.5,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        match flag.as_str() {
-            "--simulate" => a.simulate = true,
-            "--port" => a.port = Some(it.next().ok_or("--port needs a value")?),
-            "--mode" => {
-                a.mode = match it.next().as_deref() {
-                    Some("mini-ssc") => Protocol::MiniSsc,
-                    Some("pololu") => Protocol::Pololu,
-                    other => return Err(format!("--mode: unknown {other:?}")),
+fn parse_args() -> Args {
+    common::parse_args(USAGE, |p| {
+        let mut a = Args {
+            port: None,
+            simulate: false,
+            mode: Protocol::MiniSsc,
+            baud: None,
+            input: Input::Sine,
+            seconds: None,
+            rate_hz: 50.0,
+            amplitude_rad: 0.5,
+            frequency_hz: 0.5,
+        };
+        while let Some(arg) = p.next()? {
+            match arg {
+                Long("simulate") => a.simulate = true,
+                Long("port") => a.port = Some(common::value(p, "--port")?),
+                Long("mode") => {
+                    a.mode = match common::choice(p, "--mode", &["mini-ssc", "pololu"])? {
+                        "mini-ssc" => Protocol::MiniSsc,
+                        _ => Protocol::Pololu,
+                    }
                 }
-            }
-            "--input" => {
-                a.input = match it.next().as_deref() {
-                    Some("sine") => Input::Sine,
-                    Some("keys") => Input::Keys,
-                    other => return Err(format!("--input: unknown {other:?}")),
+                Long("input") => {
+                    a.input = match common::choice(p, "--input", &["sine", "keys"])? {
+                        "sine" => Input::Sine,
+                        _ => Input::Keys,
+                    }
                 }
+                Long("baud") => a.baud = Some(common::value(p, "--baud")?),
+                Long("seconds") => a.seconds = Some(common::value(p, "--seconds")?),
+                Long("rate-hz") => a.rate_hz = common::value(p, "--rate-hz")?,
+                Long("amplitude") => a.amplitude_rad = common::value(p, "--amplitude")?,
+                Long("frequency") => a.frequency_hz = common::value(p, "--frequency")?,
+                Short('h') | Long("help") => common::help(USAGE),
+                _ => return Err(arg.unexpected()),
             }
-            "--baud" => a.baud = Some(num(&flag, it.next())?),
-            "--seconds" => a.seconds = Some(num(&flag, it.next())?),
-            "--rate-hz" => a.rate_hz = num(&flag, it.next())?,
-            "--amplitude" => a.amplitude_rad = num(&flag, it.next())?,
-            "--frequency" => a.frequency_hz = num(&flag, it.next())?,
-            "--help" | "-h" => {
-                outln!("{USAGE}");
-                std::process::exit(0)
-            }
-            other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
         }
-    }
-    if a.simulate == a.port.is_some() {
-        return Err(format!(
-            "give exactly one of --simulate and --port\n{USAGE}"
-        ));
-    }
-    if !(a.rate_hz.is_finite() && a.rate_hz > 0.0 && a.rate_hz <= 1000.0) {
-        return Err("--rate-hz must be in (0, 1000]".to_owned());
-    }
-    if a.seconds.is_some_and(|s| !(s.is_finite() && s >= 0.0)) {
-        return Err("--seconds must be non-negative".to_owned());
-    }
-    Ok(a)
+        if a.simulate == a.port.is_some() {
+            return Err("give exactly one of --simulate and --port".into());
+        }
+        if !(a.rate_hz.is_finite() && a.rate_hz > 0.0 && a.rate_hz <= 1000.0) {
+            return Err(format!("--rate-hz must be in (0, 1000], got {}", a.rate_hz).into());
+        }
+        if a.seconds.is_some_and(|s| !(s.is_finite() && s >= 0.0)) {
+            return Err("--seconds must be a non-negative number".into());
+        }
+        Ok(a)
+    })
 }
 
 /// The simulated board as a byte sink, stamped with wall-clock time since the start.
@@ -242,13 +228,7 @@ fn run<W: Write>(
 }
 
 fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(msg) => {
-            eprintln!("{msg}");
-            return ExitCode::from(2);
-        }
-    };
+    let args = parse_args();
     let chans = match channels(args.mode) {
         Ok(c) => c,
         Err(e) => {

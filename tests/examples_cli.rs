@@ -121,6 +121,102 @@ fn bad_input_sitl_profile_refuses_a_bad_configuration_file() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The marks of Rust `Debug` formatting in text meant for people (`Some(1500.0)`, `None`,
+/// `Stats { .. }`, `TimedOut`), if any.
+fn debug_text(text: &str) -> Option<&'static str> {
+    [
+        "Some(",
+        "None",
+        "Ok(",
+        "Err(",
+        " { ",
+        "TimedOut",
+        "BrokenPipe",
+    ]
+    .into_iter()
+    .find(|m| text.contains(m))
+}
+
+/// The device examples said a bad or missing choice in Rust `Debug` text (`--mode: unknown
+/// None`, `--input: unknown Some("x")`): now the option, the value and the choices, in words.
+#[test]
+fn bad_input_device_examples_name_a_bad_choice_in_words() {
+    for (name, args, says) in [
+        ("servo_test", &["--simulate", "--mode"][..], "--mode"),
+        (
+            "servo_test",
+            &["--simulate", "--mode", "fast"][..],
+            "--mode \"fast\": not one of mini-ssc, pololu",
+        ),
+        (
+            "servo_test",
+            &["--simulate", "--input", "joystick"][..],
+            "--input \"joystick\": not one of sine, keys",
+        ),
+        (
+            "servo_test",
+            &["--simulate", "--rate-hz", "0"][..],
+            "--rate-hz must be in (0, 1000], got 0",
+        ),
+        (
+            "imu_monitor",
+            &["--simulate", "--parity", "mark"][..],
+            "--parity \"mark\": not one of none, even, odd",
+        ),
+        (
+            "imu_monitor",
+            &["--simulate", "--stop-bits", "3"][..],
+            "--stop-bits \"3\": not one of 1, 2",
+        ),
+        (
+            "imu_monitor",
+            &["--simulate", "--accel-sign", "up"][..],
+            "--accel-sign \"up\": not one of thesis, specific-force",
+        ),
+        (
+            "imu_monitor",
+            &["--simulate", "--start-byte", "0x1FF"][..],
+            "--start-byte \"0x1FF\"",
+        ),
+        (
+            "imu_monitor",
+            &["--simulate", "--port", "/dev/null"][..],
+            "exactly one of",
+        ),
+    ] {
+        let o = run(name, args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name} {args:?}: {o:?}");
+        assert!(err.contains(says), "{name} {args:?}: {err}");
+        assert_eq!(debug_text(&err), None, "{name} {args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{name} {args:?} started work");
+    }
+}
+
+/// The device examples' state lines (pulses, board state, link statistics) in words and
+/// units, never `Debug` text, over a short simulated run.
+#[test]
+fn req_device_examples_print_their_state_in_words() {
+    for (name, args) in [
+        ("servo_test", &["--simulate", "--seconds", "0.5"][..]),
+        (
+            "servo_test",
+            &["--simulate", "--seconds", "0.5", "--mode", "pololu"][..],
+        ),
+        (
+            "imu_monitor",
+            &["--simulate", "--seconds", "0.5", "--corrupt-every", "7"][..],
+        ),
+    ] {
+        let o = run(name, args);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(0), "{name} {args:?}: {o:?}");
+        assert!(out.lines().count() >= 3, "{name} {args:?}: {out}");
+        assert_eq!(debug_text(&out), None, "{name} {args:?}: {out}");
+        assert!(!out.contains("NaN"), "{name} {args:?}: {out}");
+    }
+}
+
 /// `example | head`: every example whose stdout is closed by its reader ends quietly (exit
 /// status 0, or 141 = killed by SIGPIPE) instead of panicking on the broken pipe (Rust ignores
 /// SIGPIPE, so `println!` met EPIPE and panicked with a backtrace). The read end of the pipe

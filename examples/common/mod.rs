@@ -92,6 +92,24 @@ where
         .map_err(|e: T::Err| lexopt::Error::Custom(format!("{option} {text:?}: {e}").into()))
 }
 
+/// The next value of the option just read, which must be one of `allowed`; the error names
+/// the option, the value and the choices in words.
+///
+/// # Errors
+/// A missing value or one that is not in `allowed`.
+pub(crate) fn choice(
+    p: &mut Parser,
+    option: &str,
+    allowed: &[&'static str],
+) -> Result<&'static str, lexopt::Error> {
+    let text: String = value(p, option)?;
+    allowed.iter().copied().find(|&a| a == text).ok_or_else(|| {
+        lexopt::Error::Custom(
+            format!("{option} \"{text}\": not one of {}", allowed.join(", ")).into(),
+        )
+    })
+}
+
 /// A positive finite number option.
 ///
 /// # Errors
