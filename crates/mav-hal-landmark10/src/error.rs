@@ -78,7 +78,7 @@ pub enum Lm10Error {
     },
     /// The port reached end of file or hung up: the device or cable is gone.
     #[cfg(feature = "std")]
-    #[error("serial port disconnected ({kind:?})")]
+    #[error("serial port disconnected ({kind})")]
     Disconnected {
         /// The I/O error kind that signalled it (`UnexpectedEof` for a zero-length read).
         kind: std::io::ErrorKind,

@@ -98,7 +98,7 @@ pub enum PololuError {
     /// The port failed earlier; the link sent the safe positions (best effort) and refuses
     /// further commands until `reattach`.
     #[cfg(feature = "std")]
-    #[error("servo port lost ({kind:?}); safe positions {safe_sent}")]
+    #[error("servo port lost ({kind}); safe positions {safe_sent}")]
     PortLost {
         /// The I/O error kind that lost the port.
         kind: std::io::ErrorKind,

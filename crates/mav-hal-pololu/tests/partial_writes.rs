@@ -89,7 +89,7 @@ fn bad_input_partial_write_resynchronises_the_board() {
     );
     assert_eq!(
         e.to_string(),
-        "servo port lost (TimedOut); safe positions sent"
+        "servo port lost (timed out); safe positions sent"
     );
     let wire = wire.borrow().clone();
     assert_eq!(
