@@ -231,6 +231,11 @@ fn main() -> Result<(), FlightError> {
             let mut options = PtyOptions::new(a.seconds, bench, sitl);
             options.log = a.log.is_some();
             options.telemetry = telemetry;
+            outln!(
+                "level cruise at 100 m for {} s, the plant emulator on pseudo-terminals in this \
+                 process; Ctrl-C ends it",
+                a.seconds
+            );
             let flight = fly_on_ptys(&aircraft, &mut io, &options, &stop, |_, _| {})?;
             summary = flight.summary;
             print_runner(&summary);

@@ -263,3 +263,342 @@ fn req_pty_stop_writes_the_safe_positions() {
         );
     }
 }
+
+/// The IMU side of a bench without ports: LandMark 10 frames of the vehicle at rest in level
+/// attitude, one per read (then the end of the stream).
+struct Frames {
+    plant: mav::sim::plant::Plant,
+    k: u32,
+    n: u32,
+}
+
+impl std::io::Read for Frames {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if self.k >= self.n {
+            return Ok(0);
+        }
+        let t = f64::from(self.k) * 0.01;
+        self.k += 1;
+        let at_rest = mav::sim::plant::Motion::at_rest(0.1, 100.0, 9.80665);
+        let s = self.plant.sense_motion(t, &at_rest);
+        buf[..s.imu_len].copy_from_slice(s.imu());
+        Ok(s.imu_len)
+    }
+}
+
+/// A servo port that fails `failures` writes in a row from write number `fail_at` on, and
+/// records what it was given.
+struct FlakyServo {
+    writes: usize,
+    fail_at: usize,
+    failures: usize,
+    after_failure: Vec<u8>,
+}
+
+impl std::io::Write for FlakyServo {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.writes += 1;
+        if self.writes >= self.fail_at && self.writes < self.fail_at + self.failures {
+            return Err(std::io::ErrorKind::BrokenPipe.into());
+        }
+        if self.writes >= self.fail_at {
+            self.after_failure.extend_from_slice(buf);
+        }
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+fn imu_only_computer() -> (ComputerIo<HoldMode>, SitlOptions) {
+    let (_, modes, mut sitl, _) = setup();
+    // no barometer on this bench: the computer engages on the IMU alone
+    sitl.fcs.air_data.require_baro = false;
+    let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs).unwrap();
+    (ComputerIo::new(fcs, &sitl.lm10).unwrap(), sitl)
+}
+
+/// A servo write fails at the 50th step and twice more: the computer goes FAILSAFE on the
+/// lost link, the runner writes the safe positions again, and the second retry reaches the
+/// port with exactly the safe positions' bytes; the end says so. With no retry configured
+/// nothing more is written.
+#[test]
+fn req_servo_write_failure_retries_the_safe_positions() {
+    let (_, _, _, trim) = setup();
+    for (retries, want) in [(3, Some(2)), (0, None)] {
+        let (mut io, sitl) = imu_only_computer();
+        let safe = {
+            let mut b = [0u8; mav::fcs::servo::MAX_SERVO_BYTES];
+            let n = io.computer().safe_servos().encode(&mut b).unwrap();
+            b[..n].to_vec()
+        };
+        let mut imu = Frames {
+            plant: mav::sim::plant::Plant::new(&sitl, &trim).unwrap(),
+            k: 0,
+            n: 400,
+        };
+        let mut servo = FlakyServo {
+            writes: 0,
+            fail_at: 50,
+            failures: 2,
+            after_failure: Vec::new(),
+        };
+        let s = mav::hil::run(
+            &mut io,
+            &mut imu,
+            &mut servo,
+            |_| mav::hil::AirData::default(),
+            None::<&mut mav::hil::LogWriter<Vec<u8>>>,
+            &AtomicBool::new(false),
+            &mav::hil::RunOptions {
+                servo_retries: retries,
+                servo_retry_interval: std::time::Duration::from_millis(1),
+                ..Default::default()
+            },
+            |_, _| {},
+        );
+        println!("retries {retries}: {s}");
+        match &s.end {
+            RunEnd::ServoLost {
+                safe_written_on_retry,
+                retries: made,
+                ..
+            } => {
+                assert_eq!(*safe_written_on_retry, want);
+                assert_eq!(*made, if want.is_some() { 2 } else { 0 });
+            }
+            other => panic!("{other}"),
+        }
+        let fs = s.failsafe.as_deref().expect("failsafe");
+        assert!(fs.contains("servo link lost"), "{fs}");
+        let expected = if want.is_some() {
+            safe.clone()
+        } else {
+            Vec::new()
+        };
+        assert_eq!(servo.after_failure, expected);
+    }
+}
+
+/// A port that re-opens itself: the first port breaks at its 30th write; the runner's first
+/// retry re-opens it (a new port) and the safe positions reach that one.
+#[test]
+fn req_reopening_port_takes_the_safe_positions() {
+    let (_, _, _, trim) = setup();
+    let (mut io, sitl) = imu_only_computer();
+    let opened = std::cell::Cell::new(0);
+    let received = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
+    struct Port {
+        first: bool,
+        writes: usize,
+        got: std::rc::Rc<std::cell::RefCell<Vec<u8>>>,
+    }
+    impl std::io::Write for Port {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.writes += 1;
+            if self.first && self.writes >= 30 {
+                return Err(std::io::ErrorKind::BrokenPipe.into());
+            }
+            if !self.first {
+                self.got.borrow_mut().extend_from_slice(buf);
+            }
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let mut servo = mav::hil::Reopening::new(|| {
+        opened.set(opened.get() + 1);
+        Ok(Port {
+            first: opened.get() == 1,
+            writes: 0,
+            got: std::rc::Rc::clone(&received),
+        })
+    })
+    .unwrap();
+    let mut imu = Frames {
+        plant: mav::sim::plant::Plant::new(&sitl, &trim).unwrap(),
+        k: 0,
+        n: 200,
+    };
+    let s = mav::hil::run(
+        &mut io,
+        &mut imu,
+        &mut servo,
+        |_| mav::hil::AirData::default(),
+        None::<&mut mav::hil::LogWriter<Vec<u8>>>,
+        &AtomicBool::new(false),
+        &mav::hil::RunOptions {
+            servo_retries: 1,
+            servo_retry_interval: std::time::Duration::from_millis(1),
+            ..Default::default()
+        },
+        |_, _| {},
+    );
+    println!("{s}");
+    assert!(
+        matches!(
+            s.end,
+            RunEnd::ServoLost {
+                safe_written_on_retry: Some(1),
+                ..
+            }
+        ),
+        "{}",
+        s.end
+    );
+    assert_eq!(servo.reopened(), 1);
+    let mut safe = [0u8; mav::fcs::servo::MAX_SERVO_BYTES];
+    let n = io.computer().safe_servos().encode(&mut safe).unwrap();
+    assert_eq!(&received.borrow()[..], &safe[..n]);
+}
+
+/// The example `hardware_loop` as built by `cargo test` (target/<profile>/examples/).
+fn example_binary() -> std::path::PathBuf {
+    let exe = std::env::current_exe().expect("the test binary's path");
+    let dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .expect("target/<profile>/deps")
+        .join("examples");
+    dir.join(format!("hardware_loop{}", std::env::consts::EXE_SUFFIX))
+}
+
+/// Ctrl-C (here its twin SIGTERM) on the example mid-flight: the run ends as stopped, the safe positions reach the
+/// (emulated) board, the summary is printed, the log is written and replays bit for bit, and
+/// the process exits with status 130 (interrupted).
+#[test]
+#[cfg(unix)]
+fn req_ctrl_c_writes_the_safe_positions_and_the_log() {
+    use std::io::BufRead;
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let log = std::env::temp_dir().join(format!("mav_ctrl_c_{}.mavlog", std::process::id()));
+    let mut child = std::process::Command::new(example_binary())
+        .args(["--seconds", "30", "--log"])
+        .arg(&log)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("the hardware_loop example (built by cargo test)");
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    out.read_line(&mut first).unwrap(); // "level cruise ...": the loop is starting
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    // SIGINT is Ctrl-C; a background job of a non-interactive shell (a CI runner's, say)
+    // starts with SIGINT ignored, so the test sends SIGTERM, which takes the same handler
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut out, &mut rest).unwrap();
+    let status = child.wait().unwrap();
+    println!("{first}{rest}");
+    assert_eq!(status.code(), Some(130), "{rest}");
+    assert!(rest.contains("stopped; safe positions written"), "{rest}");
+    assert!(rest.contains("stopped by Ctrl-C"), "{rest}");
+    // the board's last pulses are the safe ones: "delta_HT 1425 us (safe 1425)"
+    let board = rest
+        .lines()
+        .find(|l| l.contains("board at the end"))
+        .expect("the board's state");
+    for part in board.split(", ") {
+        let nums: Vec<&str> = part
+            .split(|c: char| !c.is_ascii_digit())
+            .filter(|s| !s.is_empty())
+            .collect();
+        assert_eq!(nums.len(), 2, "{part}");
+        assert_eq!(nums[0], nums[1], "{board}");
+    }
+    let bytes = std::fs::read(&log).expect("the log was written");
+    std::fs::remove_file(&log).ok();
+    let mut io = computer();
+    let report = replay(LogReader::new(&bytes[..]).unwrap(), &mut io).unwrap();
+    assert!(report.identical(), "{report}");
+    assert!(
+        report
+            .summary
+            .as_deref()
+            .is_some_and(|s| s.contains("stopped")),
+        "{report:?}"
+    );
+}
+
+/// The emulator alone in one process (`hardware_loop --emulator`), the flight computer in
+/// this one on the pty paths it prints: frames flow at 100 Hz across the process boundary
+/// and the emulator's board receives the servo commands.
+#[test]
+#[cfg(unix)]
+fn req_emulator_alone_serves_another_process() {
+    use std::io::BufRead;
+    use std::time::Duration;
+    let _serial = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut child = std::process::Command::new(example_binary())
+        .args(["--emulator", "--seconds", "4"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("the hardware_loop example (built by cargo test)");
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    out.read_line(&mut line).unwrap();
+    // "emulator on pseudo-terminals: IMU /dev/pts/N, servos /dev/pts/M"
+    let imu_path = line
+        .split("IMU ")
+        .nth(1)
+        .and_then(|r| r.split(',').next())
+        .expect("the IMU path")
+        .trim()
+        .to_owned();
+    let servo_path = line
+        .split("servos ")
+        .nth(1)
+        .expect("the servo path")
+        .trim()
+        .to_owned();
+    let mut imu = serialport::new(&imu_path, 115_200)
+        .timeout(Duration::from_millis(1))
+        .open()
+        .unwrap();
+    let mut servo = serialport::new(&servo_path, 9600)
+        .timeout(Duration::from_millis(20))
+        .open()
+        .unwrap();
+    let (mut io, _) = imu_only_computer();
+    let s = mav::hil::run(
+        &mut io,
+        &mut imu,
+        &mut servo,
+        |_| mav::hil::AirData::default(),
+        None::<&mut mav::hil::LogWriter<Vec<u8>>>,
+        &AtomicBool::new(false),
+        &mav::hil::RunOptions {
+            duration_s: Some(2.0),
+            ..Default::default()
+        },
+        |_, _| {},
+    );
+    drop((imu, servo));
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut out, &mut rest).unwrap();
+    let status = child.wait().unwrap();
+    println!("runner: {s}\n{line}{rest}");
+    assert!(status.success(), "{rest}");
+    assert!(matches!(s.end, RunEnd::Duration), "{}", s.end);
+    // 2 s at 100 Hz, less the frames in flight at the ends
+    assert!(s.frame_steps >= 190, "{} frames", s.frame_steps);
+    // the emulator's summary: "... N servo bytes received ..."
+    let received: u64 = rest
+        .split(" servo bytes received")
+        .next()
+        .and_then(|r| r.rsplit(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("the emulator's byte count");
+    assert!(received >= 190 * 9, "{received} servo bytes");
+}

@@ -2,53 +2,47 @@
 //! [`RunEnd::Stopped`](crate::RunEnd::Stopped) — safe positions written, log flushed, summary
 //! printed; a second one ends the process at once (status 130).
 //!
-//! Safe code only: the two signals are blocked in the calling thread (and so in every thread
-//! it starts afterwards) and a dedicated thread takes them with `sigwait`. Call
-//! [`stop_on_interrupt`] first thing in `main`, before any other thread is started: a thread
-//! started earlier keeps the default action, and a Ctrl-C delivered to it ends the process.
+//! The handler only stores to the flag (async-signal-safe); it is `signal-hook`'s, the
+//! ecosystem's safe wrapper around `sigaction` (this workspace forbids unsafe code). A read
+//! blocked on a serial port returns `Interrupted` when the signal comes, and the runner goes
+//! on to see the flag. A signal the process was started with ignored (a background job of a
+//! non-interactive shell ignores SIGINT) stays ignored: SIGTERM still works then.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
-/// Sets `stop` on the first Ctrl-C (SIGINT) or SIGTERM; see the [module docs](self).
+/// Sets `stop` on the first Ctrl-C (SIGINT) or SIGTERM, and exits with status 130 on the next;
+/// see the [module docs](self).
 ///
 /// # Errors
-/// The operating system's, blocking the signals or starting the thread; on a platform other
-/// than Unix, [`std::io::ErrorKind::Unsupported`].
+/// The operating system's, installing the handlers; on a platform other than Unix,
+/// [`std::io::ErrorKind::Unsupported`].
 pub fn stop_on_interrupt(stop: Arc<AtomicBool>) -> std::io::Result<()> {
     imp::install(stop)
 }
 
 #[cfg(unix)]
 mod imp {
-    use super::{Arc, AtomicBool, Ordering};
-    use nix::sys::signal::{SigSet, Signal};
+    use super::{Arc, AtomicBool};
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::flag;
 
     pub(super) fn install(stop: Arc<AtomicBool>) -> std::io::Result<()> {
-        let mut set = SigSet::empty();
-        set.add(Signal::SIGINT);
-        set.add(Signal::SIGTERM);
-        set.thread_block().map_err(std::io::Error::from)?;
-        std::thread::Builder::new()
-            .name("interrupt".into())
-            .spawn(move || {
-                if set.wait().is_ok() {
-                    stop.store(true, Ordering::SeqCst);
-                }
-                if set.wait().is_ok() {
-                    std::process::exit(130);
-                }
-            })?;
+        for sig in [SIGINT, SIGTERM] {
+            // registered first, so that it sees the flag before the first signal sets it
+            flag::register_conditional_shutdown(sig, 130, Arc::clone(&stop))?;
+            flag::register(sig, Arc::clone(&stop))?;
+        }
         Ok(())
     }
 }
 
 #[cfg(not(unix))]
 mod imp {
-    use super::{Arc, AtomicBool, Ordering};
+    use super::{Arc, AtomicBool};
 
     pub(super) fn install(stop: Arc<AtomicBool>) -> std::io::Result<()> {
-        let _ = (stop, Ordering::SeqCst);
+        let _ = stop;
         Err(std::io::ErrorKind::Unsupported.into())
     }
 }
