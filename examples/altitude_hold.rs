@@ -22,7 +22,7 @@ use mav::sim::flights::{
     FlightError, HoldMode, Laws, THESIS_WIND_NED, fly_with, hold_schedule, in_constant_wind,
     profile_trims, thesis_aircraft,
 };
-use mav::sim::report::{Run, metrics, settling_time_s, write_group};
+use mav::sim::report::{Run, Table, metrics, number, settling_time_s, stop_text, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = common::out_only(
@@ -47,7 +47,7 @@ fn main() -> Result<(), FlightError> {
         "Altitude hold (thesis ch.4 sec.8.1), 15 m/s at 100 m, trim thrust {:.4} N",
         trims.level.controls.thrust_n
     );
-    common::claim("", "thesis", "ours");
+    let mut claims = common::Claims::new();
 
     // (i) no wind, altitude controller only (Fig 4.13).
     let calm = fly_with(
@@ -60,13 +60,10 @@ fn main() -> Result<(), FlightError> {
         &Laws::THESIS,
     )?;
     let m = metrics(&calm, 0.0);
-    common::claim(
+    claims.add(
         "(i) no wind: max |h - 100 m| over 100 s",
         "holds (needed 2.46 N)",
-        &format!(
-            "{:.3} m at {:.4} N",
-            m.max_altitude_error_m, m.thrust_range_n.1
-        ),
+        &format!("{} at {:.4} N", m.altitude_hold_text(3), m.thrust_range_n.1),
     );
     write_group(
         &dir,
@@ -134,12 +131,12 @@ fn main() -> Result<(), FlightError> {
         settling_time_s(&after(&nl), 100.0 + step_m, band),
         settling_time_s(&after(&nl_p), 100.0 + step_m, band),
     );
-    common::claim(
+    claims.add(
         "(ii) 1 m step, 2 % settling: linear / nonlinear",
         "nonlinear ~2x linear",
         &format!("{ts_lin:.1} s / {ts_nl:.1} s ({:.2}x)", ts_nl / ts_lin),
     );
-    common::claim(
+    claims.add(
         "     nonlinear with P doubled (-0.008)",
         "larger P matches linear",
         &format!("{ts_p:.1} s ({:.2}x linear)", ts_p / ts_lin),
@@ -150,7 +147,7 @@ fn main() -> Result<(), FlightError> {
         .iter()
         .map(|s| s.air.airspeed_mps)
         .fold(f64::INFINITY, f64::min);
-    common::claim(
+    claims.add(
         "     airspeed during the step (Table 4.7)",
         "drops",
         &format!("min {vmin:.2} m/s"),
@@ -204,16 +201,15 @@ fn main() -> Result<(), FlightError> {
     ] {
         let f = fly_step(big(), &laws)?;
         let m = metrics(&f, t_step);
-        common::claim(
+        claims.add(
             what,
             "-",
             &format!(
-                "{} at {:.0} s, V min {:.2} m/s, alpha max {:.2} rad, end h {:.1} m",
-                f.recording.stop,
-                m.duration_s,
+                "{}; V min {:.2} m/s, alpha max {:.2} rad, end h {}",
+                stop_text(&f.recording, "schedule complete"),
                 m.airspeed_range_mps.0,
                 m.alpha_range_rad.1,
-                m.final_altitude_m
+                number(m.final_altitude_m, 1, "m", "-")
             ),
         );
     }
@@ -232,12 +228,22 @@ fn main() -> Result<(), FlightError> {
     let wh = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], 0.0);
     let (ach, sh) = in_constant_wind(&ac, &start, wh);
     let horiz = fly_wind(&ach, &sh, lateral, &Laws::THESIS)?;
+    claims.print();
     outln!(
         "  wind NED (2, 3.5, 2.75) m/s = 2 north, 3.5 east, 2.75 down (downdraft), |w| = 4.88 m/s"
     );
+    let mut t = Table::new(&[
+        "(iii) in wind (Figs 4.16-4.19)",
+        "thesis",
+        "how it ended",
+        "h min [m]",
+        "|h - 100 m|",
+        "V [m/s]",
+        "end N, E [m]",
+    ]);
     for (what, thesis, f) in [
         (
-            "(iii) thesis set-up, altitude loop only",
+            "thesis set-up, altitude loop only",
             "drifts off heading",
             &no_heading,
         ),
@@ -251,32 +257,24 @@ fn main() -> Result<(), FlightError> {
     ] {
         let m = metrics(f, 20.0);
         let e = f.recording.final_state.position_ned;
-        let h_min = f
-            .recording
-            .samples
-            .iter()
-            .map(|s| s.state.altitude_m())
-            .fold(f64::INFINITY, f64::min);
-        common::claim(
-            what,
+        t.row(&[
+            what.trim_start(),
             thesis,
+            &stop_text(&f.recording, "schedule complete"),
+            &number(m.min_altitude_m, 1, "", "-"),
+            &m.altitude_hold_text(2),
             &format!(
-                "{} at {:.0} s: h min {:.1} m, |h-100| after 20 s {:.2} m, V {:.1}-{:.1} m/s, end N {:.0} E {:.0} m",
-                f.recording.stop,
-                m.duration_s,
-                h_min,
-                if m.duration_s > 20.0 {
-                    m.max_altitude_error_m
-                } else {
-                    f64::NAN
-                },
-                m.airspeed_range_mps.0,
-                m.airspeed_range_mps.1,
-                e.north(),
-                e.east()
+                "{:.1}-{:.1}",
+                m.airspeed_range_mps.0, m.airspeed_range_mps.1
             ),
-        );
+            &format!(
+                "{}, {}",
+                number(e.north(), 0, "", "-"),
+                number(e.east(), 0, "", "-")
+            ),
+        ]);
     }
+    outln!("{t}");
     write_group(
         &dir,
         "wind",

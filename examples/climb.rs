@@ -16,7 +16,7 @@ use mav::sim::flights::{
     ClimbMode, Flight, FlightError, Laws, THESIS_WIND_NED, climb_schedule, fly_with,
     in_constant_wind, profile_trims, profile_trims_in_wind, thesis_aircraft,
 };
-use mav::sim::report::{Run, metrics, write_group};
+use mav::sim::report::{Run, Table, metrics, number, stop_text, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = common::out_only(
@@ -40,7 +40,6 @@ fn main() -> Result<(), FlightError> {
         trims.level.controls.thrust_n,
         trims.level.controls.surfaces.delta_s_rad
     );
-    common::claim("", "thesis", "ours");
     let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
     let wh = Vec3::new(w.north(), w.east(), 0.0);
     let calm = fly_with(
@@ -71,13 +70,26 @@ fn main() -> Result<(), FlightError> {
         climb_schedule(&wind_trims, 100.0, 150.0, 1.0, level_s),
         &Laws::beyond_thesis(),
     )?;
-    let report = |what: &str, thesis: &str, f: &Flight<ClimbMode>| {
+    let mut table = Table::new(&[
+        "climb 100 -> 150 m",
+        "thesis",
+        "how it ended",
+        "150 m at",
+        "end h [m]",
+        "max |bank| / from 20 s [rad]",
+        "max cross-track [m]",
+        "end E [m]",
+    ]);
+    let mut report = |what: &str, thesis: &str, f: &Flight<ClimbMode>| {
         let s = &f.recording.samples;
         let top = f
             .modes
             .iter()
             .position(|m| *m == ClimbMode::Top)
-            .map_or(f64::NAN, |i| s[i].t_s);
+            .map_or_else(
+                || "not reached".to_owned(),
+                |i| number(s[i].t_s, 1, "s", "-"),
+            );
         let bank_after = |t0: f64| {
             s.iter()
                 .filter(|x| x.t_s >= t0)
@@ -85,21 +97,21 @@ fn main() -> Result<(), FlightError> {
                 .fold(0.0, f64::max)
         };
         let m = metrics(f, 0.0);
-        common::claim(
+        table.row(&[
             what,
             thesis,
+            &stop_text(&f.recording, "schedule complete"),
+            &top,
+            &number(m.final_altitude_m, 2, "", "-"),
             &format!(
-                "{} at {:.0} s: 150 m at t {:.1} s, end h {:.2} m, |bank| max {:.3} rad ({:.3} after 20 s), max cross-track {:.1} m, end E {:.0} m",
-                f.recording.stop,
-                m.duration_s,
-                top,
-                m.final_altitude_m,
-                m.max_bank_rad,
-                bank_after(20.0),
-                m.max_cross_track_m,
-                f.recording.final_state.position_ned.east()
+                "{} / {}",
+                number(m.max_bank_rad, 3, "", "-"),
+                number(bank_after(20.0), 3, "", "-")
             ),
-        );
+            &m.max_cross_track_m
+                .map_or_else(|| "no track".to_owned(), |v| number(v, 1, "", "-")),
+            &number(f.recording.final_state.position_ned.east(), 0, "", "-"),
+        ]);
     };
     report("calm air, thesis set-up", "reaches 150 m", &calm);
     report("horizontal wind (2, 3.5, 0), thesis set-up", "-", &horiz);
@@ -114,6 +126,7 @@ fn main() -> Result<(), FlightError> {
         "|bank| < 0.05 rad throughout",
         &beyond_trimmed,
     );
+    outln!("{table}");
     let runs = [
         ("calm_thesis", &calm),
         ("horizontal_wind_thesis", &horiz),

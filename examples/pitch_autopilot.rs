@@ -17,7 +17,7 @@ use mav::linear::thesis::printed;
 use mav::linear::{C64, TransferFunction};
 use mav::sim::plot::Plot;
 use mav::sim::report::{
-    PALETTE, ThesisLoci, root_locus_svg, settling_time_s, thesis_loci, write_series_csv,
+    PALETTE, ThesisLoci, number, root_locus_svg, settling_time_s, thesis_loci, write_series_csv,
 };
 
 fn step(
@@ -43,26 +43,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         altitude: lh,
         altitude_locus: rl_h,
     } = thesis_loci()?;
-    let first =
-        |v: &[mav::linear::root_locus::CriticalPoint]| v.first().map_or(f64::NAN, |c| c.gain);
+    let first = |v: &[mav::linear::root_locus::CriticalPoint], d| match v.first() {
+        Some(c) => number(c.gain, d, "", "not reached"),
+        None => "not reached".to_owned(),
+    };
     outln!(
         "Pitch and altitude autopilots (thesis ch.4 sec.7.1-7.2), G_c = K_a/(s + 10), 1 + G_c(-G) = 0"
     );
-    common::claim("", "thesis", "ours");
-    common::claim(
+    let mut claims = common::Claims::new();
+    claims.add(
         "pitch: phugoid reaches the real axis, K_a",
         &format!("about {}", printed::KA_PHUGOID_REAL),
-        &format!("{:.3}", first(&rl_p.real_axis)),
+        &first(&rl_p.real_axis, 3),
     );
-    common::claim(
+    claims.add(
         "pitch: short period enters the RHP, K_a",
         &format!("about {}", printed::KA_SHORT_PERIOD_RHP),
-        &format!("{:.3}", first(&rl_p.imaginary_axis)),
+        &first(&rl_p.imaginary_axis, 3),
     );
-    common::claim(
+    claims.add(
         "altitude: phugoid unstable, K_a",
         &format!("> {}", printed::KA_ALTITUDE_UNSTABLE),
-        &format!("{:.4}", first(&rl_h.imaginary_axis)),
+        &first(&rl_h.imaginary_axis, 4),
     );
     std::fs::write(
         dir.join("root_locus_pitch.svg"),
@@ -101,10 +103,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .iter()
             .map(|z| z.re)
             .fold(f64::NEG_INFINITY, f64::max);
-        common::claim(
+        claims.add(
             &format!("pitch K_a = {ka}: final value, slowest pole"),
             "stable",
-            &format!("{fin:.3}, Re {slow:.3}"),
+            &format!(
+                "{}, Re {}",
+                number(fin, 3, "", "-"),
+                number(slow, 3, "", "-")
+            ),
         );
         p = p.line(&format!("K_a = {ka}"), PALETTE[i], y);
     }
@@ -119,10 +125,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let pre = TransferFunction::from_coefficients(&[kp, ki], &[kd, kp, ki])?;
     let pid = closed_loop(&lp.series(&c), 1.0)?.series(&pre);
     let y = step(&pid, 10.0)?;
-    common::claim(
+    claims.add(
         "pitch PID (I 0.4, D 0.1, P 1.5 chosen): value at 10 s",
         "tracks",
-        &format!("{:.3}", y.last().map_or(f64::NAN, |v| v.1)),
+        &number(y.last().map_or(f64::NAN, |v| v.1), 3, "", "no samples"),
     );
     pitch_csv.push(("theta_pid".to_owned(), y.clone()));
     p = p.line("PID (P 1.5, I 0.4, D 0.1)", PALETTE[3], y);
@@ -143,7 +149,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let on_error = step(&cl, 60.0)?;
     let pre = TransferFunction::new(kp / kd, vec![], vec![C64::new(-kp / kd, 0.0)])?;
     let on_meas = step(&cl.series(&pre), 60.0)?;
-    common::claim(
+    claims.add(
         "altitude PD 0.04 + 0.05 s: 2 % settling",
         "about 10 s",
         &format!(
@@ -163,6 +169,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     p = p.line("PD, derivative on error", PALETTE[1], on_error);
     p = p.line("PD, derivative on measurement (ours)", PALETTE[2], on_meas);
     std::fs::write(dir.join("altitude_steps.svg"), p.to_svg())?;
+    claims.print();
     outln!(
         "  wrote SVG and CSV (pitch_steps.csv, altitude_steps.csv) into {}",
         dir.display()

@@ -14,7 +14,7 @@ use mav::sim::flights::{
     FlightError, Laws, THESIS_WIND_NED, TurnMode, fly_with, in_constant_wind, profile_trims,
     thesis_aircraft, turn_schedule,
 };
-use mav::sim::report::{Run, metrics, turn_figures, write_group};
+use mav::sim::report::{Run, Table, metrics, number, stop_text, turn_figures, write_group};
 
 fn main() -> Result<(), FlightError> {
     let dir = common::out_only(
@@ -36,7 +36,7 @@ fn main() -> Result<(), FlightError> {
         t.bank_rad,
         t.alpha_rad
     );
-    common::claim("", "thesis", "ours");
+    let mut claims = common::Claims::new();
     let sched = || turn_schedule(t, 100.0, 3.0);
     let calm = fly_with(
         &ac,
@@ -70,13 +70,9 @@ fn main() -> Result<(), FlightError> {
             "nearly identical",
             format!("within {:.2} m", f.circle_gap_m),
         ),
-        (
-            "calm: max |h - 100 m|",
-            "-",
-            format!("{:.3} m", m.max_altitude_error_m),
-        ),
+        ("calm: max |h - 100 m|", "-", m.altitude_hold_text(3)),
     ] {
-        common::claim(what, thesis, &ours);
+        claims.add(what, thesis, &ours);
     }
 
     let w = Vec3::new(THESIS_WIND_NED[0], THESIS_WIND_NED[1], THESIS_WIND_NED[2]);
@@ -90,34 +86,44 @@ fn main() -> Result<(), FlightError> {
     let wh = Vec3::new(w.north(), w.east(), 0.0);
     let (ach, sh) = in_constant_wind(&ac, &start, wh);
     let horiz = fly_wind(&ach, &sh, &Laws::THESIS)?;
+    claims.print();
+    let mut t = Table::new(&[
+        "in wind (thesis: circular pattern)",
+        "how it ended",
+        "h min [m]",
+        "|h - 100 m|",
+        "radius in the air mass [m]",
+        "rate [rad/s]",
+        "end N, E [m]",
+    ]);
     for (what, fl) in [
         ("horizontal wind (2, 3.5, 0), thesis set-up", &horiz),
-        ("wind, thesis set-up (thrust fixed)", &thesis_wind),
-        ("wind, airspeed on thrust + PID", &beyond),
+        ("full wind, thesis set-up (thrust fixed)", &thesis_wind),
+        ("full wind, airspeed on thrust + PID", &beyond),
     ] {
         let m = metrics(fl, 20.0);
         let e = fl.recording.final_state.position_ned;
         let fig = turn_figures(fl, w.north(), w.east());
-        common::claim(
+        // A departed flight's "circles" are a spin: no radius or rate to speak of.
+        let circle = |v: f64, d| match m.departure {
+            Some(_) => "-".to_owned(),
+            None => number(v, d, "", "-"),
+        };
+        t.row(&[
             what,
-            "circular pattern",
+            &stop_text(&fl.recording, "three circles turned"),
+            &number(m.min_altitude_m, 1, "", "-"),
+            &m.altitude_hold_text(2),
+            &circle(fig.radius_m, 1),
+            &circle(fig.rate_radps, 3),
             &format!(
-                "{} at {:.0} s, h min {:.1} m; in the air mass: radius {:.1} m, {:.3} rad/s; |h-100| after 20 s {:.2} m; end N {:.0} E {:.0} m",
-                fl.recording.stop,
-                m.duration_s,
-                fl.recording
-                    .samples
-                    .iter()
-                    .map(|s| s.state.altitude_m())
-                    .fold(f64::INFINITY, f64::min),
-                fig.radius_m,
-                fig.rate_radps,
-                m.max_altitude_error_m,
-                e.north(),
-                e.east()
+                "{}, {}",
+                number(e.north(), 0, "", "-"),
+                number(e.east(), 0, "", "-")
             ),
-        );
+        ]);
     }
+    outln!("{t}");
     write_group(
         &dir,
         "calm",

@@ -101,7 +101,7 @@ fn req_thesis_laws_fixed_thrust_cannot_hold_a_downdraft() {
         "{:?}",
         m.airspeed_range_mps
     );
-    assert!(m.max_altitude_error_m > 10.0, "{}", m.max_altitude_error_m);
+    assert!(m.max_altitude_error_m.unwrap() > 10.0, "{m:?}");
     // The same with the airspeed loop on thrust holds it: thrust rises by the trim's extra
     // thrust (5 %: the loops settle onto the climb trim; the altitude integral is still moving).
     let laws = Laws {
@@ -113,7 +113,7 @@ fn req_thesis_laws_fixed_thrust_cannot_hold_a_downdraft() {
     let t_end = f.recording.samples.last().unwrap().controls.thrust_n;
     eprintln!("airspeed on thrust in downdraft: {m:?}, final thrust {t_end}");
     assert_eq!(f.recording.stop, StopReason::Time);
-    assert!(m.max_altitude_error_m < 1.0, "{}", m.max_altitude_error_m);
+    assert!(m.max_altitude_error_m.unwrap() < 1.0, "{m:?}");
     let dt = t_end - level.controls.thrust_n;
     assert!(
         (dt / extra - 1.0).abs() < 0.05,
@@ -137,7 +137,7 @@ fn req_thesis_laws_heading_hold_drifts_in_crosswind() {
         end.north()
     );
     assert!((end.east() - 350.0).abs() < 0.02 * 350.0, "{}", end.east());
-    assert!((m.final_cross_track_m - 350.0).abs() < 0.02 * 350.0);
+    assert!((m.final_cross_track_m.unwrap() - 350.0).abs() < 0.02 * 350.0);
 }
 
 /// Beyond the thesis, in the full wind vector: airspeed on thrust, altitude PID, course hold
@@ -152,8 +152,8 @@ fn req_beyond_thesis_altitude_and_track_hold_in_full_wind() {
     assert_eq!(f.recording.stop, StopReason::Time);
     let end = f.recording.final_state.position_ned;
     assert!(end.north() > 1500.0, "only {} m north", end.north());
-    assert!(m.max_altitude_error_m < 1.0, "{}", m.max_altitude_error_m);
-    assert!(m.max_cross_track_m < 10.0, "{}", m.max_cross_track_m);
+    assert!(m.max_altitude_error_m.unwrap() < 1.0, "{m:?}");
+    assert!(m.max_cross_track_m.unwrap() < 10.0, "{m:?}");
     // Independent of the flight code's cross-track value: the track is north through the
     // start (east = 0), so the east position itself is the deviation.
     let e0 = f.recording.samples[0].state.position_ned.east();
@@ -307,7 +307,7 @@ fn req_turning_flight_in_wind_runs_and_drifts_with_the_wind() {
     let s = &f.recording.samples;
     let period = s.last().unwrap().t_s / 3.0;
     eprintln!("turn in wind: {m:?}, period {period} s");
-    assert!(m.max_altitude_error_m < 2.0, "{}", m.max_altitude_error_m);
+    assert!(m.max_altitude_error_m.unwrap() < 2.0, "{m:?}");
     // The air-relative turn is unchanged: the period stays near the calm-air 2 pi / 0.2 s
     // within 15 % (the course, not the heading, counts the circles).
     assert!(
@@ -423,7 +423,8 @@ fn regress_track_guidance_lookahead_in_crosswind() {
     for (l, m) in [50.0, 100.0, 200.0, 400.0].iter().zip(&result) {
         let m = m.unwrap_or_else(|| panic!("lookahead {l} m failed"));
         assert!(
-            m.max_cross_track_m < 10.0 && m.final_cross_track_m.abs() < 0.5,
+            m.max_cross_track_m.is_some_and(|v| v < 10.0)
+                && m.final_cross_track_m.is_some_and(|v| v.abs() < 0.5),
             "lookahead {l} m: {m:?}"
         );
     }

@@ -50,9 +50,26 @@ pub(crate) fn write_line(args: std::fmt::Arguments<'_>) {
     }
 }
 
-/// One "thesis claim vs ours" line on stdout (`mav::sim::report::claim_row`).
-pub(crate) fn claim(what: &str, thesis: &str, ours: &str) {
-    outln!("{}", mav::sim::report::claim_row(what, thesis, ours));
+/// A "claim: thesis / ours" table (`mav::sim::report::Table`), printed aligned once it is
+/// complete, so no column overflows into the next.
+pub(crate) struct Claims(mav::sim::report::Table);
+
+impl Claims {
+    /// An empty table headed "", "thesis", "ours".
+    pub(crate) fn new() -> Self {
+        Self(mav::sim::report::Table::new(&["", "thesis", "ours"]))
+    }
+
+    /// Adds one claim.
+    pub(crate) fn add(&mut self, what: &str, thesis: &str, ours: &str) {
+        self.0.row(&[what, thesis, ours]);
+    }
+
+    /// Prints the table and a blank line on stdout and empties it.
+    pub(crate) fn print(&mut self) {
+        outln!("{}\n", self.0);
+        self.0 = mav::sim::report::Table::new(&["", "thesis", "ours"]);
+    }
 }
 
 /// Parses the process's arguments with `parse`; on an error prints it with `usage` on

@@ -641,3 +641,22 @@ mod tests {
         }
     }
 }
+
+/// `Display` of a mode enum: the mode's name in words, as the summaries, CSVs and plots
+/// print it.
+macro_rules! mode_names {
+    ($($ty:ty { $($variant:ident => $name:literal),+ $(,)? })+) => {$(
+        impl core::fmt::Display for $ty {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.pad(match self { $(Self::$variant => $name),+ })
+            }
+        }
+    )+};
+}
+
+mode_names! {
+    ProfileMode { Climb => "climb", Cruise => "cruise", Turn => "half turn", Return => "return", Done => "done" }
+    HoldMode { Hold => "hold", Stepped => "stepped" }
+    ClimbMode { Level => "level", Climb => "climb", Top => "level at top" }
+    TurnMode { Circling => "circling", Done => "done" }
+}

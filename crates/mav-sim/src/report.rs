@@ -15,7 +15,8 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use mav_dynamics::simulation::Recording;
+use mav_dynamics::frames::Euler321;
+use mav_dynamics::simulation::{RecordedSample, Recording};
 use mav_linear::root_locus::{RootLocus, RootLocusOptions, root_locus, thesis_loop};
 use mav_linear::thesis::printed;
 use mav_linear::{LinearError, TransferFunction};
@@ -32,23 +33,75 @@ pub const PALETTE: [&str; 6] = [
 /// At most this many points per series in an SVG (keeps a plot below ~60 kB).
 pub const MAX_PLOT_POINTS: usize = 1200;
 
-/// Summary numbers of one flight (see the [module docs](self)).
+/// How far below or above its reference a flight may be before it counts as departed, m:
+/// ten times the 1 m the thesis's holds are judged by (ch.4 sec.8), well beyond any
+/// transient of a flight that is still flying its schedule (the 5 m altitude step of
+/// sec.8.1 starts 5 m off).
+pub const DEPARTURE_ALTITUDE_ERROR_M: f64 = 10.0;
+
+/// The moment a flight left controlled flight ([`Metrics::departure`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Departure {
+    /// Time, s.
+    pub t_s: f64,
+    /// Altitude then, m.
+    pub altitude_m: f64,
+    /// Why it counts as departed.
+    pub reason: DepartureReason,
+}
+
+/// Why a flight counts as departed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum DepartureReason {
+    /// More than [`DEPARTURE_ALTITUDE_ERROR_M`] from the altitude reference (this error, m).
+    AltitudeLost {
+        /// |h − h_ref|, m.
+        error_m: f64,
+    },
+    /// The run ended on the ground.
+    GroundContact,
+}
+
+impl core::fmt::Display for Departure {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self.reason {
+            DepartureReason::AltitudeLost { error_m } => write!(
+                f,
+                "departed at {:.1} s ({:.0} m from the altitude reference, h {:.1} m)",
+                self.t_s, error_m, self.altitude_m
+            ),
+            DepartureReason::GroundContact => {
+                write!(f, "departed: ground contact at {:.1} s", self.t_s)
+            }
+        }
+    }
+}
+
+/// Summary numbers of one flight (see the [module docs](self)). `None` where a figure has
+/// no samples to come from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metrics {
     /// Flight time, s.
     pub duration_s: f64,
-    /// Largest |h − h_ref| after the settling time, m.
-    pub max_altitude_error_m: f64,
-    /// |h − h_ref| at the end, m.
-    pub final_altitude_error_m: f64,
+    /// Start of the altitude-error window, s (the settling time asked for).
+    pub window_start_s: f64,
+    /// Recorded samples in the window.
+    pub window_samples: usize,
+    /// Largest |h − h_ref| in the window, m (`None`: no sample in it).
+    pub max_altitude_error_m: Option<f64>,
+    /// |h − h_ref| at the end, m (`None`: no samples).
+    pub final_altitude_error_m: Option<f64>,
     /// Final altitude, m.
     pub final_altitude_m: f64,
+    /// Lowest altitude, m.
+    pub min_altitude_m: f64,
     /// Largest |bank|, rad.
     pub max_bank_rad: f64,
-    /// Largest |cross-track|, m (NaN without a track).
-    pub max_cross_track_m: f64,
-    /// Cross-track distance at the end, m (NaN without a track).
-    pub final_cross_track_m: f64,
+    /// Largest |cross-track|, m (`None` without a track).
+    pub max_cross_track_m: Option<f64>,
+    /// Cross-track distance at the end, m (`None` without a track).
+    pub final_cross_track_m: Option<f64>,
     /// Distance flown over the ground (north-east plane), m.
     pub ground_distance_m: f64,
     /// Smallest and largest airspeed, m/s.
@@ -57,6 +110,30 @@ pub struct Metrics {
     pub alpha_range_rad: (f64, f64),
     /// Smallest and largest applied thrust, N.
     pub thrust_range_n: (f64, f64),
+    /// The first moment the flight left controlled flight (more than
+    /// [`DEPARTURE_ALTITUDE_ERROR_M`] from its altitude reference, or on the ground), if it
+    /// did, whether before the window or in it.
+    pub departure: Option<Departure>,
+}
+
+impl Metrics {
+    /// The altitude hold in words: "0.25 m from 20 s", or why there is no such figure
+    /// ("departed at 12.3 s (...)", "no samples from 20.0 s: the flight ended at 17.0 s").
+    #[must_use]
+    pub fn altitude_hold_text(&self, decimals: usize) -> String {
+        match (self.departure, self.max_altitude_error_m) {
+            (Some(d), _) => d.to_string(),
+            (None, Some(e)) => format!(
+                "{} from {}",
+                number(e, decimals, "m", "-"),
+                number(self.window_start_s, 0, "s", "-")
+            ),
+            (None, None) => format!(
+                "no samples from {:.1} s: the flight ended at {:.1} s",
+                self.window_start_s, self.duration_s
+            ),
+        }
+    }
 }
 
 fn range(it: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -68,19 +145,19 @@ fn range(it: impl Iterator<Item = f64>) -> (f64, f64) {
 /// The metrics of a flight, the altitude error counted from `settle_s` on.
 #[must_use]
 pub fn metrics<M>(flight: &Flight<M>, settle_s: f64) -> Metrics {
+    use mav_dynamics::StopReason;
     let s = &flight.recording.samples;
     let alt_err = |i: usize| (s[i].state.altitude_m() - flight.references[i].altitude_m).abs();
-    let max_altitude_error_m = (0..s.len())
-        .filter(|&i| s[i].t_s >= settle_s)
-        .map(alt_err)
-        .fold(0.0, f64::max);
+    let window = (0..s.len()).filter(|&i| s[i].t_s >= settle_s);
+    let window_samples = window.clone().count();
+    let max_altitude_error_m = window.map(alt_err).reduce(f64::max);
     let mut xt = flight
         .cross_track_m
         .iter()
         .copied()
         .filter(|v| v.is_finite());
-    let max_cross_track_m = xt.clone().map(f64::abs).fold(f64::NAN, f64::max);
-    let final_cross_track_m = xt.next_back().unwrap_or(f64::NAN);
+    let max_cross_track_m = xt.clone().map(f64::abs).reduce(f64::max);
+    let final_cross_track_m = xt.next_back();
     let ground_distance_m = s
         .windows(2)
         .map(|w| {
@@ -88,16 +165,34 @@ pub fn metrics<M>(flight: &Flight<M>, settle_s: f64) -> Metrics {
             (b.north() - a.north()).hypot(b.east() - a.east())
         })
         .sum();
-    let last = s.len().saturating_sub(1);
+    let lost = (0..s.len()).find(|&i| alt_err(i) > DEPARTURE_ALTITUDE_ERROR_M);
+    let rec = &flight.recording;
+    let departure = match lost {
+        Some(i) => Some(Departure {
+            t_s: s[i].t_s,
+            altitude_m: s[i].state.altitude_m(),
+            reason: DepartureReason::AltitudeLost {
+                error_m: alt_err(i),
+            },
+        }),
+        None if rec.stop == StopReason::GroundContact => Some(Departure {
+            t_s: rec.final_time_s,
+            altitude_m: rec.final_state.altitude_m(),
+            reason: DepartureReason::GroundContact,
+        }),
+        None => None,
+    };
     Metrics {
-        duration_s: flight.recording.final_time_s,
+        duration_s: rec.final_time_s,
+        window_start_s: settle_s,
+        window_samples,
         max_altitude_error_m,
-        final_altitude_error_m: if s.is_empty() {
-            f64::NAN
-        } else {
-            alt_err(last)
-        },
-        final_altitude_m: flight.recording.final_state.altitude_m(),
+        final_altitude_error_m: s.len().checked_sub(1).map(alt_err),
+        final_altitude_m: rec.final_state.altitude_m(),
+        min_altitude_m: s
+            .iter()
+            .map(|x| x.state.altitude_m())
+            .fold(rec.final_state.altitude_m(), f64::min),
         max_bank_rad: s
             .iter()
             .map(|x| x.state.euler().roll_rad.abs())
@@ -108,6 +203,7 @@ pub fn metrics<M>(flight: &Flight<M>, settle_s: f64) -> Metrics {
         airspeed_range_mps: range(s.iter().map(|x| x.air.airspeed_mps)),
         alpha_range_rad: range(s.iter().map(|x| x.air.alpha_rad)),
         thrust_range_n: range(s.iter().map(|x| x.controls.thrust_n)),
+        departure,
     }
 }
 
@@ -120,134 +216,156 @@ pub struct Run<'a, M> {
     pub flight: &'a Flight<M>,
 }
 
-/// Writes a flight as CSV ([`crate::csv`]): time, mode, position, altitude and its
-/// reference, air data, Euler angles, course, cross-track distance, thrust and surfaces.
+/// One numeric column of the CSVs: header (name and unit), decimals (`None`: the shortest
+/// text that reads back to the same bits, [`Cell::Number`]), the value of a sample.
+/// (The Euler angles of the sample come computed once per row.)
+type SampleColumn = (
+    &'static str,
+    Option<u8>,
+    fn(&RecordedSample, &Euler321) -> f64,
+);
+
+/// The columns of a recorded sample, after `t_s` (3 decimals: 1 ms): position and altitude to
+/// 1 mm, velocities to 0.1 mm/s, angles and surfaces to 1 µrad, rates to 1 µrad/s. Far finer
+/// than the model's accuracy (`docs/model.md`, "Tolerances") and than the differences between
+/// physics rates (`tests/physics_rate.rs`: 1 cm). The thrust is written exactly (shortest
+/// round trip): under the thesis laws it is a trim's value held for a whole mode, and a
+/// replay needs those bits.
+const SAMPLE_COLUMNS: [SampleColumn; 19] = [
+    ("north_m", Some(3), |s, _| s.state.position_ned.north()),
+    ("east_m", Some(3), |s, _| s.state.position_ned.east()),
+    ("altitude_m", Some(3), |s, _| s.state.altitude_m()),
+    ("u_mps", Some(4), |s, _| s.state.velocity_body.x()),
+    ("v_mps", Some(4), |s, _| s.state.velocity_body.y()),
+    ("w_mps", Some(4), |s, _| s.state.velocity_body.z()),
+    ("roll_rad", Some(6), |_, e| e.roll_rad),
+    ("pitch_rad", Some(6), |_, e| e.pitch_rad),
+    ("yaw_rad", Some(6), |_, e| e.yaw_rad),
+    ("p_radps", Some(6), |s, _| s.state.rates_body.x()),
+    ("q_radps", Some(6), |s, _| s.state.rates_body.y()),
+    ("r_radps", Some(6), |s, _| s.state.rates_body.z()),
+    ("airspeed_mps", Some(4), |s, _| s.air.airspeed_mps),
+    ("alpha_rad", Some(6), |s, _| s.air.alpha_rad),
+    ("beta_rad", Some(6), |s, _| s.air.beta_rad),
+    ("thrust_n", None, |s, _| s.controls.thrust_n),
+    ("delta_ht_rad", Some(6), |s, _| {
+        s.controls.surfaces.delta_ht_rad
+    }),
+    ("delta_vt_rad", Some(6), |s, _| {
+        s.controls.surfaces.delta_vt_rad
+    }),
+    ("delta_s_rad", Some(6), |s, _| {
+        s.controls.surfaces.delta_s_rad
+    }),
+];
+
+fn cell_of(c: &SampleColumn, x: &RecordedSample, e: &Euler321) -> Cell<'static> {
+    match c.1 {
+        Some(d) => Cell::Fixed(c.2(x, e), d),
+        None => Cell::Number(c.2(x, e)),
+    }
+}
+
+/// Decimals of the time column (1 ms).
+const TIME_DECIMALS: u8 = 3;
+
+/// The rate of the CSV time histories, Hz, unless an example is told otherwise: the
+/// autopilot's control rate (`SimOptions::control_dt_s` = 10 ms), one row per control period.
+pub const DEFAULT_CSV_HZ: f64 = 100.0;
+
+/// Every how many recorded samples a CSV at `hz` writes a row, for samples `sample_dt_s`
+/// apart.
+///
+/// # Errors
+/// A rate that is not finite and positive, above the recording's rate, or not the
+/// recording's rate divided by a whole number (the numbers in the message).
+pub fn csv_stride(sample_dt_s: f64, hz: f64) -> Result<usize, String> {
+    let recorded_hz = 1.0 / sample_dt_s;
+    let k = recorded_hz / hz;
+    let whole = k.round();
+    if !(hz.is_finite() && hz > 0.0) || whole < 1.0 || (k - whole).abs() > 1e-6 * k {
+        return Err(format!(
+            "a CSV rate of {hz} Hz is not the recording's {recorded_hz} Hz divided by a whole number"
+        ));
+    }
+    Ok(whole as usize)
+}
+
+/// Writes a flight as CSV ([`crate::csv`]), every `stride`-th recorded sample (1: every
+/// sample; [`csv_stride`]) and the last: time, mode, the recorded sample's columns (position,
+/// altitude, body velocity, Euler angles, body rates, air data, thrust, surfaces), then the
+/// altitude and heading references, the course over the ground and the cross-track distance
+/// (empty in modes without a track).
 ///
 /// # Errors
 /// The writer's.
-pub fn write_csv<M: core::fmt::Debug, W: std::io::Write>(
+pub fn write_csv<M: core::fmt::Display + PartialEq, W: std::io::Write>(
     flight: &Flight<M>,
+    stride: usize,
     w: W,
 ) -> std::io::Result<()> {
-    let mut csv = CsvWriter::new(
-        w,
-        &[
-            "t_s",
-            "mode",
-            "north_m",
-            "east_m",
-            "altitude_m",
-            "altitude_ref_m",
-            "airspeed_mps",
-            "alpha_rad",
-            "beta_rad",
-            "roll_rad",
-            "pitch_rad",
-            "yaw_rad",
-            "course_rad",
-            "heading_ref_rad",
-            "cross_track_m",
-            "thrust_n",
-            "delta_ht_rad",
-            "delta_vt_rad",
-            "delta_s_rad",
-        ],
-    )?;
+    let mut header = vec!["t_s", "mode"];
+    header.extend(SAMPLE_COLUMNS.iter().map(|c| c.0));
+    header.extend([
+        "altitude_ref_m",
+        "heading_ref_rad",
+        "course_rad",
+        "cross_track_m",
+    ]);
+    let mut csv = CsvWriter::new(w, &header)?;
     let mut mode = String::new();
-    for ((s, m), (r, xt)) in flight
-        .recording
-        .samples
-        .iter()
-        .zip(&flight.modes)
-        .zip(flight.references.iter().zip(&flight.cross_track_m))
-    {
-        let x = &s.state;
-        let e = x.euler();
-        let c = &s.controls;
-        mode.clear();
-        write!(mode, "{m:?}").map_err(std::io::Error::other)?;
-        csv.row(&[
-            s.t_s.into(),
-            mode.as_str().into(),
-            x.position_ned.north().into(),
-            x.position_ned.east().into(),
-            x.altitude_m().into(),
-            r.altitude_m.into(),
-            s.air.airspeed_mps.into(),
-            s.air.alpha_rad.into(),
-            s.air.beta_rad.into(),
-            e.roll_rad.into(),
-            e.pitch_rad.into(),
-            e.yaw_rad.into(),
-            x.ground_track_rad().into(),
-            r.heading_rad.into(),
-            (*xt).into(),
-            c.thrust_n.into(),
-            c.surfaces.delta_ht_rad.into(),
-            c.surfaces.delta_vt_rad.into(),
-            c.surfaces.delta_s_rad.into(),
-        ])?;
+    let mut written = None;
+    let s = &flight.recording.samples;
+    const N: usize = 2 + SAMPLE_COLUMNS.len() + 4;
+    for i in rows(s.len(), stride) {
+        let (x, r) = (&s[i], &flight.references[i]);
+        // The mode's text, formatted again only when it differs from the last row's.
+        if written.is_none_or(|l| flight.modes[l] != flight.modes[i]) {
+            mode.clear();
+            write!(mode, "{}", flight.modes[i]).map_err(std::io::Error::other)?;
+        }
+        written = Some(i);
+        let mut row = [Cell::Empty; N];
+        row[0] = Cell::Fixed(x.t_s, TIME_DECIMALS);
+        row[1] = Cell::Text(&mode);
+        let e = x.state.euler();
+        for (cell, c) in row[2..].iter_mut().zip(&SAMPLE_COLUMNS) {
+            *cell = cell_of(c, x, &e);
+        }
+        row[N - 4..].copy_from_slice(&[
+            Cell::Fixed(r.altitude_m, 3),
+            Cell::Fixed(r.heading_rad, 6),
+            Cell::Fixed(x.state.ground_track_rad(), 6),
+            Cell::Fixed(flight.cross_track_m[i], 3),
+        ]);
+        csv.row(&row)?;
     }
     csv.finish().map(drop)
 }
 
-/// Writes a 6-DOF time history as CSV ([`crate::csv`]): time, position, altitude, body
-/// velocity, Euler angles, body rates, air data, thrust and surfaces.
+/// The indices `0, stride, 2 stride, ...` below `n`, and `n - 1`.
+fn rows(n: usize, stride: usize) -> impl Iterator<Item = usize> {
+    let stride = stride.max(1);
+    let last = n.checked_sub(1).filter(|l| l % stride != 0);
+    (0..n).step_by(stride).chain(last)
+}
+
+/// Writes a 6-DOF time history as CSV ([`crate::csv`]), every recorded sample: time and the
+/// recorded sample's columns of [`write_csv`].
 ///
 /// # Errors
 /// The writer's.
 pub fn write_recording_csv<W: std::io::Write>(recording: &Recording, w: W) -> std::io::Result<()> {
-    let mut csv = CsvWriter::new(
-        w,
-        &[
-            "t_s",
-            "north_m",
-            "east_m",
-            "altitude_m",
-            "u_mps",
-            "v_mps",
-            "w_mps",
-            "roll_rad",
-            "pitch_rad",
-            "yaw_rad",
-            "p_radps",
-            "q_radps",
-            "r_radps",
-            "airspeed_mps",
-            "alpha_rad",
-            "beta_rad",
-            "thrust_n",
-            "delta_ht_rad",
-            "delta_vt_rad",
-            "delta_s_rad",
-        ],
-    )?;
-    for s in &recording.samples {
-        let x = &s.state;
-        let e = x.euler();
-        let c = &s.controls;
-        csv.row(&[
-            s.t_s.into(),
-            x.position_ned.north().into(),
-            x.position_ned.east().into(),
-            x.altitude_m().into(),
-            x.velocity_body.x().into(),
-            x.velocity_body.y().into(),
-            x.velocity_body.z().into(),
-            e.roll_rad.into(),
-            e.pitch_rad.into(),
-            e.yaw_rad.into(),
-            x.rates_body.x().into(),
-            x.rates_body.y().into(),
-            x.rates_body.z().into(),
-            s.air.airspeed_mps.into(),
-            s.air.alpha_rad.into(),
-            s.air.beta_rad.into(),
-            c.thrust_n.into(),
-            c.surfaces.delta_ht_rad.into(),
-            c.surfaces.delta_vt_rad.into(),
-            c.surfaces.delta_s_rad.into(),
-        ])?;
+    let mut header = vec!["t_s"];
+    header.extend(SAMPLE_COLUMNS.iter().map(|c| c.0));
+    let mut csv = CsvWriter::new(w, &header)?;
+    let mut row = Vec::with_capacity(header.len());
+    for x in &recording.samples {
+        row.clear();
+        row.push(Cell::Fixed(x.t_s, TIME_DECIMALS));
+        let e = x.state.euler();
+        row.extend(SAMPLE_COLUMNS.iter().map(|c| cell_of(c, x, &e)));
+        csv.row(&row)?;
     }
     csv.finish().map(drop)
 }
@@ -295,13 +413,12 @@ fn channels<M>() -> [Channel<M>; 6] {
     ]
 }
 
-/// Writes one CSV per run (`<prefix>_<name>.csv`) and the comparison plots
-/// `<prefix>_{altitude,alpha,beta,bank,airspeed,thrust,track}.svg` into `dir` (created if
-/// needed); `title` heads every plot. Returns the files written.
+/// Writes one CSV per run (`<prefix>_<name>.csv`, every sample: [`write_csv`]) and the
+/// plots of [`write_plots`] into `dir` (created if needed). Returns the files written.
 ///
 /// # Errors
 /// File-system errors.
-pub fn write_group<M: core::fmt::Debug>(
+pub fn write_group<M: core::fmt::Display + PartialEq>(
     dir: &Path,
     prefix: &str,
     title: &str,
@@ -311,9 +428,27 @@ pub fn write_group<M: core::fmt::Debug>(
     let mut files = Vec::new();
     for r in runs {
         let p = dir.join(format!("{prefix}_{}.csv", r.name));
-        write_csv(r.flight, std::fs::File::create(&p)?)?;
+        write_csv(r.flight, 1, std::fs::File::create(&p)?)?;
         files.push(p);
     }
+    files.extend(write_plots(dir, prefix, title, runs)?);
+    Ok(files)
+}
+
+/// Writes the comparison plots `<prefix>_{altitude,alpha,beta,bank,airspeed,thrust,track}.svg`
+/// of `runs` into `dir` (created if needed); `title` heads every plot. Returns the files
+/// written.
+///
+/// # Errors
+/// File-system errors.
+pub fn write_plots<M>(
+    dir: &Path,
+    prefix: &str,
+    title: &str,
+    runs: &[Run<'_, M>],
+) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let mut files = Vec::new();
     for (suffix, what, y_label, value) in channels::<M>() {
         let mut plot = Plot::new(&format!("{title}: {what}"), "t [s]", y_label);
         for (k, r) in runs.iter().enumerate() {
@@ -407,9 +542,152 @@ pub fn claim_row(what: &str, thesis: &str, ours: &str) -> String {
     s
 }
 
-/// Prints one [`claim_row`] on stdout.
-pub fn print_claim(what: &str, thesis: &str, ours: &str) {
-    println!("{}", claim_row(what, thesis, ours));
+/// A table for people: every column as wide as its widest cell (the header's included), two
+/// spaces apart, indented by two; a column whose cells are all a number, alone or with a
+/// unit ("73.93 m"), is aligned right, any other left. Widths count characters (`µ`, `°`, `≤` are one).
+///
+/// ```text
+///   metric                     thesis   ours
+///   -------------------------  -------  -------
+///   half-turn radius           75 m     73.93 m
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Table {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// A table with these column headings.
+    #[must_use]
+    pub fn new(header: &[&str]) -> Self {
+        Self {
+            header: header.iter().map(|h| (*h).to_owned()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Adds a row (missing cells are empty, extra cells are dropped).
+    pub fn row(&mut self, cells: &[&str]) -> &mut Self {
+        let mut r: Vec<String> = cells.iter().map(|c| (*c).to_owned()).collect();
+        r.resize(self.header.len(), String::new());
+        self.rows.push(r);
+        self
+    }
+}
+
+fn is_number(s: &str) -> bool {
+    let mut words = s.split(' ');
+    let n = words.next().unwrap_or("");
+    n.strip_prefix('-')
+        .unwrap_or(n)
+        .starts_with(|c: char| c.is_ascii_digit())
+        && n.parse::<f64>().is_ok()
+        && words.count() <= 1
+}
+
+impl core::fmt::Display for Table {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let n = self.header.len();
+        let width = |k: usize| {
+            self.rows
+                .iter()
+                .map(|r| r[k].chars().count())
+                .chain([self.header[k].chars().count()])
+                .max()
+                .unwrap_or(0)
+        };
+        let widths: Vec<usize> = (0..n).map(width).collect();
+        let right: Vec<bool> = (0..n)
+            .map(|k| !self.rows.is_empty() && self.rows.iter().all(|r| is_number(&r[k])))
+            .collect();
+        let line = |cells: &[String], head: bool| {
+            let mut text = String::from(" ");
+            for (k, c) in cells.iter().enumerate() {
+                let w = widths[k];
+                let _ = if right[k] && !head {
+                    write!(text, " {c:>w$} ")
+                } else {
+                    write!(text, " {c:<w$} ")
+                };
+            }
+            text.trim_end().to_owned()
+        };
+        let rule: Vec<String> = widths.iter().map(|w| "-".repeat(*w)).collect();
+        // No newline after the last line: the caller's println! adds it.
+        write!(f, "{}\n{}", line(&self.header, true), line(&rule, true))?;
+        for r in &self.rows {
+            write!(f, "\n{}", line(r, false))?;
+        }
+        Ok(())
+    }
+}
+
+/// `v` with `decimals` decimals and its unit (`"73.93 m"`), for people: never `-0.00` (a
+/// value that rounds to zero is unsigned), and `missing` in place of a non-finite value
+/// ("not reached", "leg not flown").
+#[must_use]
+pub fn number(v: f64, decimals: usize, unit: &str, missing: &str) -> String {
+    if !v.is_finite() {
+        return missing.to_owned();
+    }
+    let mut s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s[1..].bytes().all(|b| b == b'0' || b == b'.') {
+        s.remove(0);
+    }
+    if !unit.is_empty() {
+        s.push(' ');
+        s.push_str(unit);
+    }
+    s
+}
+
+/// Why a flight ended, in words with the time: `done` (what the schedule's end means:
+/// "profile complete") when the control law ended it, else "ground contact at 17.0 s" or
+/// "end time reached at 200.0 s".
+#[must_use]
+pub fn stop_text(recording: &Recording, done: &str) -> String {
+    use mav_dynamics::StopReason;
+    let t = recording.final_time_s;
+    match recording.stop {
+        StopReason::ControlLaw => format!("{done} at {t:.1} s"),
+        StopReason::GroundContact => format!("ground contact at {t:.1} s"),
+        StopReason::Time => format!("end time reached at {t:.1} s"),
+    }
+}
+
+/// The mode changes of a flight as a [`Table`]: time, mode, altitude, airspeed, heading,
+/// bank and position at each mode's entry.
+#[must_use]
+pub fn mode_changes<M: PartialEq + core::fmt::Display>(flight: &Flight<M>) -> Table {
+    let mut t = Table::new(&[
+        "t [s]",
+        "mode entered",
+        "h [m]",
+        "V [m/s]",
+        "heading [deg]",
+        "bank [deg]",
+        "north [m]",
+        "east [m]",
+    ]);
+    let s = &flight.recording.samples;
+    for (i, x) in s.iter().enumerate() {
+        if i > 0 && flight.modes[i] == flight.modes[i - 1] {
+            continue;
+        }
+        let e = x.state.euler();
+        t.row(&[
+            &number(x.t_s, 1, "", "-"),
+            &flight.modes[i].to_string(),
+            &number(x.state.altitude_m(), 2, "", "-"),
+            &number(x.air.airspeed_mps, 2, "", "-"),
+            &number(e.yaw_rad.to_degrees(), 2, "", "-"),
+            &number(e.roll_rad.to_degrees(), 2, "", "-"),
+            &number(x.state.position_ned.north(), 1, "", "-"),
+            &number(x.state.position_ned.east(), 1, "", "-"),
+        ]);
+    }
+    t
 }
 
 /// The displacement-autopilot loops of thesis ch.4 sec.7 on the printed transfer functions and
