@@ -50,6 +50,12 @@ pub(crate) fn write_line(args: std::fmt::Arguments<'_>) {
     }
 }
 
+/// One "thesis claim vs ours" line on stdout at fixed widths (`mav::sim::report::claim_row`),
+/// for an example that prints its claims one at a time; [`Claims`] aligns a whole table.
+pub(crate) fn claim(what: &str, thesis: &str, ours: &str) {
+    outln!("{}", mav::sim::report::claim_row(what, thesis, ours));
+}
+
 /// A "claim: thesis / ours" table (`mav::sim::report::Table`), printed aligned once it is
 /// complete, so no column overflows into the next.
 pub(crate) struct Claims(mav::sim::report::Table);
