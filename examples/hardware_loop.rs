@@ -25,7 +25,7 @@ use mav::sim::flights::{
     thesis_aircraft,
 };
 use mav::sim::pty::{Bench, PtyOptions, fly_on_ptys, serve_ptys};
-use mav::sim::sitl::{SitlOptions, flight_computer};
+use mav::sim::sitl::{Fault, SitlOptions, flight_computer};
 
 const USAGE: &str = "\
 The hardware loop in real time: the flight computer on the IMU and servo ports, the plant
@@ -48,6 +48,15 @@ Options:
                      times, 100 ms apart, re-opening the port (real devices; default 0)
   -h, --help         this text
 
+Faults the emulator injects (--simulate; times in s from the start):
+  --bit-errors RATE      from 1 s on, every bit on the IMU wire flips with probability RATE
+                         (0 to 0.5)
+  --dropout START,LEN    the IMU silent for LEN s from START
+  --garbage START,BYTES  BYTES bytes of garbage on the IMU wire from START (1 to 100000)
+  --close-imu-after S    the emulator pulls the IMU cable after S
+  --close-servo-after S  the board stops reading and its cable is pulled after S
+  --rearm-at S           a ground station's re-arm request at S (may be repeated)
+
 Ctrl-C ends the run: safe positions written, log flushed, summary printed (exit status 130).";
 
 enum Ports {
@@ -57,6 +66,10 @@ enum Ports {
 }
 
 struct Args {
+    faults: Vec<Fault>,
+    close_imu_after_s: Option<f64>,
+    close_servo_after_s: Option<f64>,
+    rearm_at_s: Vec<f64>,
     ports: Ports,
     seconds: f64,
     log: Option<PathBuf>,
@@ -69,6 +82,8 @@ fn args() -> Args {
     common::parse_args(USAGE, |p| {
         let (mut imu, mut servo, mut seconds, mut log) = (None, None, 10.0, None);
         let (mut telemetry, mut emulator, mut servo_retries) = (None, false, 0u32);
+        let (mut faults, mut close_imu_after_s, mut close_servo_after_s) = (Vec::new(), None, None);
+        let mut rearm_at_s = Vec::new();
         while let Some(arg) = p.next()? {
             match arg {
                 Long("simulate") => {}
@@ -83,6 +98,38 @@ fn args() -> Args {
                 Long("servo-retries") => {
                     servo_retries = common::value::<u32>(p, "--servo-retries")?;
                 }
+                Long("bit-errors") => {
+                    let rate: f64 = common::value(p, "--bit-errors")?;
+                    if !(rate > 0.0 && rate <= 0.5) {
+                        return Err(format!(
+                            "--bit-errors must be above 0 and at most 0.5, got {rate}"
+                        )
+                        .into());
+                    }
+                    faults.push(Fault::BitErrors { from_s: 1.0, rate });
+                }
+                Long("dropout") => {
+                    let (from_s, duration_s) = pair(p, "--dropout")?;
+                    faults.push(Fault::Silence { from_s, duration_s });
+                }
+                Long("garbage") => {
+                    let (t_s, bytes) = pair(p, "--garbage")?;
+                    if !(1.0..=1e5).contains(&bytes) || bytes.fract() != 0.0 {
+                        return Err(format!(
+                            "--garbage: BYTES must be a whole number from 1 to 100000, got {bytes}"
+                        )
+                        .into());
+                    }
+                    faults.push(Fault::CorruptBytes {
+                        t_s,
+                        bytes: bytes as usize,
+                    });
+                }
+                Long("close-imu-after") => close_imu_after_s = Some(time(p, "--close-imu-after")?),
+                Long("close-servo-after") => {
+                    close_servo_after_s = Some(time(p, "--close-servo-after")?);
+                }
+                Long("rearm-at") => rearm_at_s.push(time(p, "--rearm-at")?),
                 Short('h') | Long("help") => common::help(USAGE),
                 _ => return Err(arg.unexpected()),
             }
@@ -100,7 +147,17 @@ fn args() -> Args {
             (_, _, true) => return Err("--emulator takes no --imu or --servo".into()),
             _ => return Err("--imu and --servo go together".into()),
         };
+        if !matches!(ports, Ports::Simulate)
+            && (!faults.is_empty() || close_imu_after_s.is_some() || close_servo_after_s.is_some())
+        {
+            return Err("the fault options need the emulator in this process (--simulate)".into());
+        }
+        rearm_at_s.sort_by(f64::total_cmp);
         Ok(Args {
+            faults,
+            close_imu_after_s,
+            close_servo_after_s,
+            rearm_at_s,
             ports,
             seconds,
             log,
@@ -108,6 +165,25 @@ fn args() -> Args {
             servo_retries,
         })
     })
+}
+
+/// A time in seconds, finite and >= 0.
+fn time(p: &mut common::Parser, option: &str) -> Result<f64, lexopt::Error> {
+    let t: f64 = common::value(p, option)?;
+    if !(t.is_finite() && t >= 0.0) {
+        return Err(format!("{option} must be a time >= 0 s, got {t}").into());
+    }
+    Ok(t)
+}
+
+/// `A,B`: two numbers, finite and >= 0.
+fn pair(p: &mut common::Parser, option: &str) -> Result<(f64, f64), lexopt::Error> {
+    let text: String = common::value(p, option)?;
+    let parsed = text.split_once(',').and_then(|(a, b)| {
+        let (a, b) = (a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?);
+        (a.is_finite() && b.is_finite() && a >= 0.0 && b >= 0.0).then_some((a, b))
+    });
+    parsed.ok_or_else(|| format!("{option} takes two numbers >= 0 as A,B, got {text:?}").into())
 }
 
 fn main() -> Result<(), FlightError> {
@@ -216,7 +292,7 @@ fn main() -> Result<(), FlightError> {
                 },
             );
             if let Some(mut w) = log {
-                w.write(&Record::Summary(summary.to_string()))?;
+                w.write(&Record::Summary(summary.log_summary()))?;
                 log_bytes = Some(w.finish()?);
             }
             print_runner(&summary);
@@ -228,15 +304,22 @@ fn main() -> Result<(), FlightError> {
             let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs)?;
             let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
             let safe = io.computer().safe_servos();
+            sitl.faults = a.faults.clone();
             let mut options = PtyOptions::new(a.seconds, bench, sitl);
             options.log = a.log.is_some();
+            options.close_imu_after_s = a.close_imu_after_s;
+            options.close_servo_after_s = a.close_servo_after_s;
+            options.rearm_at_s = a.rearm_at_s.clone();
             options.telemetry = telemetry;
-            outln!(
-                "level cruise at 100 m for {} s, the plant emulator on pseudo-terminals in this \
-                 process; Ctrl-C ends it",
-                a.seconds
-            );
-            let flight = fly_on_ptys(&aircraft, &mut io, &options, &stop, |_, _| {})?;
+            let seconds = a.seconds;
+            let ready = |imu: &str, servo: &str| {
+                outln!(
+                    "level cruise at 100 m for {seconds} s, the plant emulator on pseudo-terminals \
+                     in this process (the flight computer's IMU port {imu}, servo port {servo}); \
+                     Ctrl-C ends it"
+                );
+            };
+            let flight = fly_on_ptys(&aircraft, &mut io, &options, &stop, ready, |_, _| {})?;
             summary = flight.summary;
             print_runner(&summary);
             let run = &flight.emulator;

@@ -127,7 +127,10 @@ fn main() -> Result<(), FlightError> {
     );
     let mut samples = Vec::with_capacity((seconds * sitl.fcs.rate_hz) as usize + 16);
     let options = PtyOptions::new(seconds, bench, sitl);
-    let flight = fly_on_ptys(&aircraft, &mut io, &options, &stop, |step, _| {
+    let ready = |imu: &str, servo: &str| {
+        outln!("the flight computer on pseudo-terminals: IMU {imu}, servos {servo}");
+    };
+    let flight = fly_on_ptys(&aircraft, &mut io, &options, &stop, ready, |step, _| {
         if samples.len() < samples.capacity() {
             samples.push(PitchSample::of(&step.output));
         }

@@ -61,6 +61,7 @@ fn fly(seconds: f64, tweak: impl FnOnce(&mut PtyOptions)) -> PtyFlight {
         &options,
         &AtomicBool::new(false),
         |_, _| {},
+        |_, _| {},
     )
     .unwrap()
 }

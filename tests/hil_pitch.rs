@@ -58,6 +58,7 @@ fn fly(test: &PitchTest, table: bool) -> (PitchTestResult, Vec<PitchSample>) {
             &mut io,
             &options,
             &AtomicBool::new(false),
+            |_, _| {},
             |step, _| {
                 if samples.len() < samples.capacity() {
                     samples.push(PitchSample::of(&step.output));

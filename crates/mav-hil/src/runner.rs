@@ -147,6 +147,19 @@ impl RunSummary {
     }
 }
 
+impl RunSummary {
+    /// The text a flight log ends with: the run ([`Display`](core::fmt::Display)), the IMU
+    /// link's statistics (frames, checksum failures, resyncs, bytes skipped, missed frames)
+    /// and the computer's counters (samples accepted and rejected by kind, failsafes).
+    #[must_use]
+    pub fn log_summary(&self) -> String {
+        format!(
+            "{self}; IMU decoder: {}; flight computer: {}",
+            self.decoder, self.counters
+        )
+    }
+}
+
 impl core::fmt::Display for RunSummary {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(

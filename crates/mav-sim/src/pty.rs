@@ -206,7 +206,9 @@ fn merge(cell: &Mutex<AirData>, x: AirData) {
 }
 
 /// Flies `io` against the emulator over two pty pairs; see the [module docs](self). `stop`
-/// is the runner's stop (Ctrl-C); `observe` sees every step (after the telemetry, if any).
+/// is the runner's stop (Ctrl-C); `ready` gets the paths of the flight computer's IMU and
+/// servo ports before the flight starts; `observe` sees every step (after the telemetry, if
+/// any).
 ///
 /// # Errors
 /// The pseudo-terminals', the emulator's (a bad configuration, a diverging state), a bad
@@ -216,6 +218,7 @@ pub fn fly_on_ptys<M, A, W, E>(
     io: &mut ComputerIo<M>,
     options: &PtyOptions,
     stop: &AtomicBool,
+    ready: impl FnOnce(&str, &str),
     mut observe: impl FnMut(&IoStep<M>, &ComputerIo<M>),
 ) -> Result<PtyFlight, FlightError>
 where
@@ -226,6 +229,10 @@ where
 {
     let o = options;
     let (mut imu_m, mut imu_s, servo_m, mut servo_s) = pty_pairs()?;
+    ready(
+        &imu_s.name().unwrap_or_default(),
+        &servo_s.name().unwrap_or_default(),
+    );
     let mut telemetry = match &o.telemetry {
         Some(c) => Some(mav_hil::Telemetry::new(c, o.sitl.fcs.rate_hz).map_err(|e| e.to_string())?),
         None => None,
@@ -319,7 +326,7 @@ where
     }
     let log = match log {
         Some(mut w) => {
-            w.write(&Record::Summary(summary.to_string()))
+            w.write(&Record::Summary(summary.log_summary()))
                 .map_err(|e| e.to_string())?;
             Some(w.finish().map_err(|e| e.to_string())?)
         }
