@@ -32,9 +32,12 @@ Options:
                   defaults; docs/flight-computer.md lists them)
   --out DIR       output directory (default $CARGO_TARGET_DIR/mav-out/sitl_profile,
                   else target/mav-out/sitl_profile)
+  --telemetry ADDR  MAVLink 2 over UDP to ADDR (e.g. 127.0.0.1:14550), at the flight's pace
+                  (about 50 times real time); needs a build with `--features mavlink`
   -h, --help      this text";
 
 struct Args {
+    telemetry: Option<std::net::SocketAddr>,
     seed: u64,
     config: FcsConfig,
     out: PathBuf,
@@ -44,6 +47,7 @@ fn args() -> Args {
     use common::{Long, Short};
     common::parse_args(USAGE, |p| {
         let (mut seed, mut config, mut out) = (1, FcsConfig::default(), None);
+        let mut telemetry = None;
         while let Some(arg) = p.next()? {
             match arg {
                 Long("seed") => seed = common::value(p, "--seed")?,
@@ -55,11 +59,13 @@ fn args() -> Args {
                         .map_err(|e| format!("--config {}: {e}", path.display()))?;
                 }
                 Long("out") => out = Some(PathBuf::from(p.value()?)),
+                Long("telemetry") => telemetry = Some(common::value(p, "--telemetry")?),
                 Short('h') | Long("help") => common::help(USAGE),
                 _ => return Err(arg.unexpected()),
             }
         }
         Ok(Args {
+            telemetry,
             seed,
             config,
             out: common::out_dir("sitl_profile", out),
@@ -125,6 +131,10 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         seed: a.seed,
         fcs: a.config,
         log: true,
+        telemetry: a.telemetry.map(|address| mav::hil::TelemetryConfig {
+            address,
+            ..Default::default()
+        }),
         ..Default::default()
     };
     let t1 = Instant::now();

@@ -118,6 +118,7 @@ const MESSAGES: usize = 5;
 
 /// The telemetry sender; see the [module docs](self).
 #[derive(Debug)]
+#[cfg_attr(not(feature = "mavlink"), allow(dead_code))]
 pub struct Telemetry {
     config: TelemetryConfig,
     #[cfg(feature = "mavlink")]
@@ -126,9 +127,7 @@ pub struct Telemetry {
     period_s: [f64; MESSAGES],
     /// When each message is next due, s (`None`: at the first step).
     due_s: [Option<f64>; MESSAGES],
-    #[cfg_attr(not(feature = "mavlink"), allow(dead_code))]
     sequence: u8,
-    #[cfg_attr(not(feature = "mavlink"), allow(dead_code))]
     last_position: Option<(f64, [f64; 2])>,
     sent: u64,
     failed: u64,
@@ -161,9 +160,11 @@ impl Telemetry {
                 *slot = 1.0 / value;
             }
         }
-        Ok(Self {
+        #[cfg(not(feature = "mavlink"))]
+        let built = Err(TelemetryError::NotBuilt);
+        #[cfg(feature = "mavlink")]
+        let built = Ok(Self {
             config: *config,
-            #[cfg(feature = "mavlink")]
             socket: open(config.address)?,
             period_s,
             due_s: [None; MESSAGES],
@@ -171,7 +172,8 @@ impl Telemetry {
             last_position: None,
             sent: 0,
             failed: 0,
-        })
+        });
+        built
     }
 
     /// Datagrams sent.
@@ -409,5 +411,19 @@ mod encode {
             Some(_) => tm.sent += 1,
             None => tm.failed += 1,
         }
+    }
+}
+
+#[cfg(all(test, not(feature = "mavlink")))]
+mod tests {
+    use super::*;
+
+    /// Without the feature, asking for telemetry is an error that names the flag (run with
+    /// `cargo test -p mav-hil`: the workspace's test build turns the feature on).
+    #[test]
+    fn bad_input_telemetry_without_the_feature() {
+        let e = Telemetry::new(&TelemetryConfig::default(), 100.0).unwrap_err();
+        assert!(matches!(e, TelemetryError::NotBuilt));
+        assert!(e.to_string().contains("--features mavlink"), "{e}");
     }
 }
