@@ -262,7 +262,9 @@ fn main() -> Result<(), FlightError> {
             let fcs = flight_computer(&modes, HoldMode::Hold, &Laws::THESIS, &sitl.fcs)?;
             let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
             let mut telemetry = match &telemetry {
-                Some(c) => Some(mav::hil::Telemetry::new(c, sitl.fcs.rate_hz)?),
+                Some(c) => {
+                    Some(mav::hil::Telemetry::new(c, sitl.fcs.rate_hz).map_err(|e| e.to_string())?)
+                }
                 None => None,
             };
             let mut log = match &a.log {

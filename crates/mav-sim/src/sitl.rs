@@ -303,7 +303,7 @@ where
         false => None,
     };
     let mut telemetry = match &sitl.telemetry {
-        Some(c) => Some(mav_hil::Telemetry::new(c, sitl.fcs.rate_hz)?),
+        Some(c) => Some(mav_hil::Telemetry::new(c, sitl.fcs.rate_hz).map_err(|e| e.to_string())?),
         None => None,
     };
     let mut record = StepRecord::default();
