@@ -19,10 +19,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use mav::hil::ComputerIo;
 use mav::sim::flights::{FlightError, Laws, profile_trims, thesis_aircraft};
-use mav::sim::pitch_test::{PitchSample, PitchTest, PitchTestMode, analyse};
-use mav::sim::plant::Motion;
+use mav::sim::pitch_test::{PitchSample, PitchTest, PitchTestMode, analyse, setup};
 use mav::sim::plot::Plot;
-use mav::sim::pty::{Bench, PtyOptions, fly_on_ptys};
+use mav::sim::pty::{PtyOptions, fly_on_ptys};
 use mav::sim::report::PALETTE;
 use mav::sim::sitl::{SitlOptions, flight_computer};
 
@@ -84,31 +83,16 @@ fn main() -> Result<(), FlightError> {
     // the failsafe holds the level trim (docs/flight-computer.md, "Failsafe positions")
     sitl.fcs.failsafe.surfaces = level.controls.surfaces;
     sitl.fcs.failsafe.thrust_n = level.controls.thrust_n;
-    let (test, bench, modes) = if a.table {
-        let test = PitchTest {
-            period_s: a.period_s,
-            ..PitchTest::THESIS_PROTOTYPE
-        };
-        let rest = std::f64::consts::FRAC_PI_2;
-        let bench = Bench::Table {
-            motion: Motion::at_rest(rest, 0.0, aircraft.gravity_mps2()),
-            trim: level.controls,
-        };
-        (test, bench, test.schedule(level.controls, rest, false)?)
+    let base = if a.table {
+        PitchTest::THESIS_PROTOTYPE
     } else {
-        let test = PitchTest {
-            period_s: a.period_s,
-            ..PitchTest::THESIS_SIMULATION
-        };
-        let mut start = level.state;
-        start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
-        let bench = Bench::Flight {
-            start,
-            trim: level.controls,
-        };
-        let theta = level.state.euler().pitch_rad;
-        (test, bench, test.schedule(level.controls, theta, true)?)
+        PitchTest::THESIS_SIMULATION
     };
+    let test = PitchTest {
+        period_s: a.period_s,
+        ..base
+    };
+    let (bench, modes) = setup(&test, level, a.table, aircraft.gravity_mps2())?;
     let fcs = flight_computer(&modes, PitchTestMode::Hold, &Laws::THESIS, &sitl.fcs)?;
     let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
     // the computer aligns in a few steps; the test then runs its schedule, and ends held

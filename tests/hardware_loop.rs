@@ -321,13 +321,43 @@ fn imu_only_computer() -> (ComputerIo<HoldMode>, SitlOptions) {
     (ComputerIo::new(fcs, &sitl.lm10).unwrap(), sitl)
 }
 
+/// The runner on in-memory cables: `frames` IMU frames at rest, the servo writer given, up
+/// to `servo_retries` retries 1 ms apart.
+fn run_on(
+    io: &mut ComputerIo<HoldMode>,
+    sitl: &SitlOptions,
+    frames: u32,
+    servo: &mut impl std::io::Write,
+    servo_retries: u32,
+) -> mav::hil::RunSummary {
+    let (_, _, _, trim) = setup();
+    let mut imu = Frames {
+        plant: mav::sim::plant::Plant::new(sitl, &trim).unwrap(),
+        k: 0,
+        n: frames,
+    };
+    mav::hil::run(
+        io,
+        &mut imu,
+        servo,
+        |_| mav::hil::AirData::default(),
+        None::<&mut mav::hil::LogWriter<Vec<u8>>>,
+        &AtomicBool::new(false),
+        &mav::hil::RunOptions {
+            servo_retries,
+            servo_retry_interval: std::time::Duration::from_millis(1),
+            ..Default::default()
+        },
+        |_, _| {},
+    )
+}
+
 /// A servo write fails at the 50th step and twice more: the computer goes FAILSAFE on the
 /// lost link, the runner writes the safe positions again, and the second retry reaches the
 /// port with exactly the safe positions' bytes; the end says so. With no retry configured
 /// nothing more is written.
 #[test]
 fn req_servo_write_failure_retries_the_safe_positions() {
-    let (_, _, _, trim) = setup();
     for (retries, want) in [(3, Some(2)), (0, None)] {
         let (mut io, sitl) = imu_only_computer();
         let safe = {
@@ -335,31 +365,13 @@ fn req_servo_write_failure_retries_the_safe_positions() {
             let n = io.computer().safe_servos().encode(&mut b).unwrap();
             b[..n].to_vec()
         };
-        let mut imu = Frames {
-            plant: mav::sim::plant::Plant::new(&sitl, &trim).unwrap(),
-            k: 0,
-            n: 400,
-        };
         let mut servo = FlakyServo {
             writes: 0,
             fail_at: 50,
             failures: 2,
             after_failure: Vec::new(),
         };
-        let s = mav::hil::run(
-            &mut io,
-            &mut imu,
-            &mut servo,
-            |_| mav::hil::AirData::default(),
-            None::<&mut mav::hil::LogWriter<Vec<u8>>>,
-            &AtomicBool::new(false),
-            &mav::hil::RunOptions {
-                servo_retries: retries,
-                servo_retry_interval: std::time::Duration::from_millis(1),
-                ..Default::default()
-            },
-            |_, _| {},
-        );
+        let s = run_on(&mut io, &sitl, 400, &mut servo, retries);
         println!("retries {retries}: {s}");
         match &s.end {
             RunEnd::ServoLost {
@@ -387,7 +399,6 @@ fn req_servo_write_failure_retries_the_safe_positions() {
 /// retry re-opens it (a new port) and the safe positions reach that one.
 #[test]
 fn req_reopening_port_takes_the_safe_positions() {
-    let (_, _, _, trim) = setup();
     let (mut io, sitl) = imu_only_computer();
     let opened = std::cell::Cell::new(0);
     let received = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
@@ -420,25 +431,7 @@ fn req_reopening_port_takes_the_safe_positions() {
         })
     })
     .unwrap();
-    let mut imu = Frames {
-        plant: mav::sim::plant::Plant::new(&sitl, &trim).unwrap(),
-        k: 0,
-        n: 200,
-    };
-    let s = mav::hil::run(
-        &mut io,
-        &mut imu,
-        &mut servo,
-        |_| mav::hil::AirData::default(),
-        None::<&mut mav::hil::LogWriter<Vec<u8>>>,
-        &AtomicBool::new(false),
-        &mav::hil::RunOptions {
-            servo_retries: 1,
-            servo_retry_interval: std::time::Duration::from_millis(1),
-            ..Default::default()
-        },
-        |_, _| {},
-    );
+    let s = run_on(&mut io, &sitl, 200, &mut servo, 1);
     println!("{s}");
     assert!(
         matches!(

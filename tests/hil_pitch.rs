@@ -10,9 +10,10 @@ use std::sync::atomic::AtomicBool;
 use mav::control::thesis::PITCH_GAINS;
 use mav::hil::ComputerIo;
 use mav::sim::flights::{Laws, profile_trims, thesis_aircraft};
-use mav::sim::pitch_test::{PitchSample, PitchTest, PitchTestMode, PitchTestResult, analyse};
-use mav::sim::plant::Motion;
-use mav::sim::pty::{Bench, PtyOptions, fly_on_ptys};
+use mav::sim::pitch_test::{
+    PitchSample, PitchTest, PitchTestMode, PitchTestResult, analyse, setup,
+};
+use mav::sim::pty::{PtyOptions, fly_on_ptys};
 use mav::sim::sitl::{SitlOptions, flight_computer};
 
 /// One real-time flight at a time (two threads each, on a 2-core machine).
@@ -30,23 +31,7 @@ fn fly(test: &PitchTest, table: bool) -> (PitchTestResult, Vec<PitchSample>) {
     let mut sitl = SitlOptions::default();
     sitl.fcs.failsafe.surfaces = level.controls.surfaces;
     sitl.fcs.failsafe.thrust_n = level.controls.thrust_n;
-    let (bench, modes) = if table {
-        let rest = std::f64::consts::FRAC_PI_2;
-        let bench = Bench::Table {
-            motion: Motion::at_rest(rest, 0.0, aircraft.gravity_mps2()),
-            trim: level.controls,
-        };
-        (bench, test.schedule(level.controls, rest, false).unwrap())
-    } else {
-        let mut start = level.state;
-        start.position_ned = mav::dynamics::frames::Vec3::new(0.0, 0.0, -100.0);
-        let bench = Bench::Flight {
-            start,
-            trim: level.controls,
-        };
-        let theta = level.state.euler().pitch_rad;
-        (bench, test.schedule(level.controls, theta, true).unwrap())
-    };
+    let (bench, modes) = setup(test, &level, table, aircraft.gravity_mps2()).unwrap();
     let options = PtyOptions::new(test.duration_s() + 1.0, bench, sitl.clone());
     let mut last = String::new();
     for attempt in 1..=2 {

@@ -26,8 +26,11 @@ use mav_control::{
 };
 use mav_dynamics::Controls;
 use mav_fcs::Status;
+use mav_trim::TrimPoint;
 
 use crate::flights::FlightError;
+use crate::plant::Motion;
+use crate::pty::Bench;
 
 /// The test's modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -164,6 +167,38 @@ impl PitchTest {
                 .then(time(self.step_s), PitchTestMode::End),
             mode(PitchTestMode::End),
         ])
+    }
+}
+
+/// Where a test is flown: level cruise at 100 m from the `level` trim (the thesis's
+/// simulation), or the prototype at rest on the table at 90 deg pitch (`gravity_mps2` for its
+/// accelerometer); the bench and the schedule for [`crate::pty::fly_on_ptys`], the failsafe
+/// positions left to the caller.
+///
+/// # Errors
+/// A bad test ([`PitchTest::schedule`]).
+pub fn setup(
+    test: &PitchTest,
+    level: &TrimPoint,
+    table: bool,
+    gravity_mps2: f64,
+) -> Result<(Bench, Vec<FlightMode<PitchTestMode>>), FlightError> {
+    if table {
+        let rest = core::f64::consts::FRAC_PI_2;
+        let bench = Bench::Table {
+            motion: Motion::at_rest(rest, 0.0, gravity_mps2),
+            trim: level.controls,
+        };
+        Ok((bench, test.schedule(level.controls, rest, false)?))
+    } else {
+        let mut start = level.state;
+        start.position_ned = mav_frames::Vec3::new(0.0, 0.0, -100.0);
+        let bench = Bench::Flight {
+            start,
+            trim: level.controls,
+        };
+        let theta = level.state.euler().pitch_rad;
+        Ok((bench, test.schedule(level.controls, theta, true)?))
     }
 }
 
