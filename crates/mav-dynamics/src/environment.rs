@@ -12,18 +12,22 @@
 //! low altitude (h in ft):  L_w = h, L_u = L_v = h/(0.177 + 0.000823 h)^1.2,
 //!                          s_w = 0.1 W20, s_u = s_v = s_w/(0.177 + 0.000823 h)^0.4
 //! ```
-//! Turbulence is generated once, on a time grid, at construction (frozen along the flight
-//! path: Taylor's hypothesis at the nominal airspeed), then interpolated: the wind is a pure
-//! function of time, identical at every integrator stage and from run to run for a seed.
-//! The filters run on an internal step of at most the shortest time constant / 50
+//! Turbulence is generated on a time grid as the simulation advances (frozen along the flight
+//! path: Taylor's hypothesis at the nominal airspeed; O(1) memory in the flight's length),
+//! then interpolated: the wind is a pure function of time, identical at every integrator
+//! stage and from run to run for a seed. The white noise is the workspace's generator
+//! (rand's `SmallRng`) through rand_distr's ziggurat `StandardNormal`.
+//! The filters run on an internal step of at most the shortest time constant / 5
 //! ([`DRYDEN_STEPS_PER_TAU`]) and are point-sampled at the requested step, so the RMS of
 //! every component (including the rate gusts, whose time constants 4b/(pi V), 3b/(pi V) are
 //! tens of ms for a small span) does not depend on the sample step.
 
 use crate::DynamicsError;
 use crate::frames::{Body, Ned, Vec3};
-use crate::rng::Rng;
 use crate::simulation::within_cap;
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+use rand_distr::StandardNormal;
 
 /// Air density as a function of altitude.
 pub trait Atmosphere {
@@ -245,38 +249,80 @@ impl DrydenParameters {
     }
 }
 
-/// Internal filter steps per shortest Dryden time constant (see [`Dryden::new`]).
-pub const DRYDEN_STEPS_PER_TAU: f64 = 50.0;
+/// Internal filter steps per shortest Dryden time constant (see [`Dryden::new`]): 5, where
+/// the filters' discretisation moves the rate gusts' RMS by at most 0.2 % (computed from the
+/// discrete filters' impulse responses, `docs/monte-carlo.md`), a fifth of the 1 % the
+/// MIL-F-8785C RMS tests (`analytic_dryden_rate_gusts_rms`) allow for it. Coarser steps pass
+/// too (2: 0.6 %) but leave little of that allowance; the earlier 50 cost ten times the work.
+pub const DRYDEN_STEPS_PER_TAU: f64 = 5.0;
 
-/// Most samples a [`Dryden`] series may hold (`duration_s / sample_dt_s + 1`): 1e7 rows of
-/// six values, 480 MB (28 hours at 10 ms). More is refused with
-/// [`DynamicsError::CapExceeded`] before anything is allocated.
-pub const MAX_DRYDEN_SAMPLES: u64 = 10_000_000;
+/// Most filter steps a [`Dryden`] may take over its whole horizon, warm-up included: 1e11
+/// (a few minutes of computing, spread over the flight as it advances; a simulation itself
+/// takes at most 1e9 physics steps). More, from a horizon too long for the internal step or
+/// an internal step too short (a tiny span or scale length: the step is the shortest time
+/// constant over [`DRYDEN_STEPS_PER_TAU`]), is refused with
+/// [`DynamicsError::DrydenTooCostly`] before the filters run.
+pub const MAX_DRYDEN_FILTER_STEPS: u64 = 100_000_000_000;
 
-/// Most filter steps [`Dryden::new`] may take, warm-up included: 1e9 (tens of seconds of
-/// computing). More, from a duration too long for the internal step or an internal step too
-/// short (a tiny span or scale length: the step is the shortest time constant over
-/// [`DRYDEN_STEPS_PER_TAU`]), is refused with [`DynamicsError::DrydenTooCostly`] before the
-/// filters run.
-pub const MAX_DRYDEN_FILTER_STEPS: u64 = 1_000_000_000;
-
-/// Dryden turbulence, generated at construction on a time grid and interpolated.
-#[derive(Debug, Clone, PartialEq)]
+/// Dryden turbulence, generated as the simulation advances (streaming: constant memory in
+/// the flight's length) and interpolated between samples.
+///
+/// The series is a pure function of the seed and the time: the filters' noise is drawn in
+/// order from one [`SmallRng`], and [`sample`](WindField::sample) steps the filters forward
+/// to the requested time, keeping only the two samples around it. That cursor is the one
+/// interior mutability of the models (the trait's `sample(&self)` is called at every
+/// integrator stage): it caches where the stream is, and a request earlier than the cursor
+/// restarts the stream from its start (the warmed-up state kept at construction), so any
+/// order of requests gets the same values. Asking far ahead costs the filter steps in
+/// between (at most [`MAX_DRYDEN_FILTER_STEPS`] over the horizon).
+#[derive(Debug, Clone)]
 pub struct Dryden {
     dt_s: f64,
-    /// Rows of [u, v, w, p, q, r].
-    samples: Vec<[f64; 6]>,
+    /// Index of the last sample (the horizon): held after it.
+    last: u64,
+    /// Internal filter steps per sample.
+    sub: u64,
+    fine: DrydenStep,
+    /// The stream at sample 0.
+    start: DrydenCursor,
+    cursor: core::cell::RefCell<DrydenCursor>,
+}
+
+impl PartialEq for Dryden {
+    /// The same turbulence: the same steps, horizon, filters and stream start (the cursor,
+    /// a cache of where the stream is, does not count).
+    fn eq(&self, o: &Self) -> bool {
+        self.dt_s == o.dt_s
+            && self.last == o.last
+            && self.sub == o.sub
+            && self.fine == o.fine
+            && self.start == o.start
+    }
+}
+
+/// Where the stream is: samples `k - 1` (the same as `k` at the start), `k` and `k + 1` (the
+/// same after the horizon), the filters and the generator after sample `k + 1`. Sample
+/// `k - 1` is kept because the integrator's last stage time and the next step's start, the
+/// same instant computed two ways, may fall on either side of a sample by a rounding.
+#[derive(Debug, Clone, PartialEq)]
+struct DrydenCursor {
+    k: u64,
+    prev: [f64; 6],
+    a: [f64; 6],
+    b: [f64; 6],
+    filters: DrydenFilters,
+    rng: SmallRng,
 }
 
 impl Dryden {
-    /// Generates `duration_s` of turbulence at `sample_dt_s` from `seed` (same seed, same
-    /// turbulence). After `duration_s` the last sample is held.
+    /// Turbulence from `seed` (same seed, same turbulence) sampled every `sample_dt_s` over a
+    /// horizon of `duration_s`; after it the last sample is held. Nothing is stored beyond
+    /// the filters' state: memory does not depend on the horizon.
     ///
     /// # Errors
     /// Non-positive or non-finite parameters, step or duration
-    /// ([`DynamicsError::BadParameter`]); more than [`MAX_DRYDEN_SAMPLES`] samples
-    /// ([`DynamicsError::CapExceeded`]) or [`MAX_DRYDEN_FILTER_STEPS`] filter steps
-    /// ([`DynamicsError::DrydenTooCostly`]).
+    /// ([`DynamicsError::BadParameter`]); more than [`MAX_DRYDEN_FILTER_STEPS`] filter steps
+    /// over the horizon ([`DynamicsError::DrydenTooCostly`]).
     pub fn new(
         params: DrydenParameters,
         duration_s: f64,
@@ -311,15 +357,8 @@ impl Dryden {
                 return Err(DynamicsError::BadParameter { name, value });
             }
         }
-        // Sizes in floating point, checked before any allocation or loop.
+        // Sizes in floating point, checked before any loop.
         let n = (duration_s / sample_dt_s).ceil() + 1.0;
-        if !within_cap(n, MAX_DRYDEN_SAMPLES) {
-            return Err(DynamicsError::CapExceeded {
-                what: "Dryden samples (duration_s / sample_dt_s + 1)",
-                size: n,
-                cap: MAX_DRYDEN_SAMPLES,
-            });
-        }
         let [lu, lv, lw] = length_m;
         let [su, sv, sw] = sigma_mps;
         // Time constants of the forms: u, v, w lags L/V; the rotary lags 4b/(pi V), 3b/(pi V).
@@ -336,9 +375,10 @@ impl Dryden {
             .max(1.0);
         let dt = sample_dt_s / sub;
         // Warm-up so the series starts stationary: the slow filters (tau = L/V, tens of s)
-        // over five of their time constants on a coarse step (tau/50 of the slowest-but-one
-        // scale, at most the sample step), then every filter over five of the rotary time
-        // constants on the fine step, which forgets the coarse step's rotary states (e^-5).
+        // over five of their time constants on a coarse step (the slowest-but-one scale over
+        // DRYDEN_STEPS_PER_TAU, at most the sample step), then every filter over five of the
+        // rotary time constants on the fine step, which forgets the coarse step's rotary
+        // states (e^-5).
         let slow_dt = sample_dt_s.min(tu.min(tv).min(tw) / DRYDEN_STEPS_PER_TAU);
         let coarse_steps = (5.0 * tv.max(tw) / slow_dt).ceil();
         let fine_steps = (5.0 * tp.max(tr) / dt).ceil();
@@ -351,8 +391,8 @@ impl Dryden {
             });
         }
         // Every count below is at most MAX_DRYDEN_FILTER_STEPS: the casts are exact.
-        let (n, sub) = (n as usize, sub as usize);
-        let mut rng = Rng::seed(seed);
+        let (last, sub) = (n as u64 - 1, sub as u64);
+        let mut rng = SmallRng::seed_from_u64(seed);
         // Filter gains (independent of the step).
         let kv = sv * (lv / (core::f64::consts::PI * v)).sqrt();
         let kw = sw * (lw / (core::f64::consts::PI * v)).sqrt();
@@ -360,7 +400,7 @@ impl Dryden {
             / lw.powf(1.0 / 3.0);
         let mut f = DrydenFilters {
             // u: exact AR(1) of the first-order Dryden form, started stationary.
-            u: su * rng.normal(),
+            u: su * rng.sample::<f64, _>(StandardNormal),
             ..DrydenFilters::default()
         };
         let gains = DrydenGains {
@@ -376,40 +416,116 @@ impl Dryden {
             v,
         };
         let coarse = gains.at_step(slow_dt);
-        for _ in 0..coarse_steps as usize {
+        for _ in 0..coarse_steps as u64 {
             f.step(&coarse, &mut rng);
         }
         let fine = gains.at_step(dt);
-        for _ in 0..fine_steps as usize {
+        for _ in 0..fine_steps as u64 {
             f.step(&fine, &mut rng);
         }
-        let mut samples = Vec::with_capacity(n);
-        while samples.len() < n {
-            let mut row = f.step(&fine, &mut rng);
-            for _ in 1..sub {
-                row = f.step(&fine, &mut rng);
-            }
-            samples.push(row);
+        let mut start = DrydenCursor {
+            k: 0,
+            prev: [0.0; 6],
+            a: [0.0; 6],
+            b: [0.0; 6],
+            filters: f,
+            rng,
+        };
+        start.b = next_row(&fine, sub, &mut start);
+        start.a = start.b;
+        start.prev = start.b;
+        if last > 0 {
+            start.b = next_row(&fine, sub, &mut start);
         }
         Ok(Dryden {
             dt_s: sample_dt_s,
-            samples,
+            last,
+            sub,
+            fine,
+            cursor: core::cell::RefCell::new(start.clone()),
+            start,
         })
     }
 
-    /// The generated series: rows of [u, v, w, p, q, r] at the sample step.
-    pub fn samples(&self) -> &[[f64; 6]] {
-        &self.samples
+    /// The series from its start: rows of [u, v, w, p, q, r] at the sample step, up to the
+    /// horizon (generated as the iterator goes; the turbulence's own cursor is left alone).
+    pub fn rows(&self) -> impl Iterator<Item = [f64; 6]> + '_ {
+        let mut c = self.start.clone();
+        let mut done = false;
+        core::iter::from_fn(move || {
+            if done {
+                return None;
+            }
+            let row = c.a;
+            if c.k < self.last {
+                self.advance(&mut c);
+            } else {
+                done = true;
+            }
+            Some(row)
+        })
+    }
+
+    /// Samples in the series (the horizon over the sample step, plus one).
+    pub fn len(&self) -> u64 {
+        self.last + 1
+    }
+
+    /// Never: a series has at least one sample.
+    pub fn is_empty(&self) -> bool {
+        false
     }
 
     /// The sample step, s.
     pub fn sample_dt_s(&self) -> f64 {
         self.dt_s
     }
+
+    /// One sample forward (`c.k < self.last`).
+    #[inline]
+    fn advance(&self, c: &mut DrydenCursor) {
+        c.k += 1;
+        c.prev = c.a;
+        c.a = c.b;
+        if c.k < self.last {
+            c.b = next_row(&self.fine, self.sub, c);
+        }
+    }
+
+    /// Samples `k` and `k + 1` (at most `self.last`), moving the cursor if need be.
+    #[inline]
+    fn pair(&self, c: &mut DrydenCursor, k: u64) -> ([f64; 6], [f64; 6]) {
+        if k + 1 == c.k {
+            return (c.prev, c.a);
+        }
+        self.seek(c, k);
+        (c.a, c.b)
+    }
+
+    /// The cursor moved to sample `k` (at most `self.last`).
+    #[inline]
+    fn seek(&self, c: &mut DrydenCursor, k: u64) {
+        if k < c.k {
+            c.clone_from(&self.start);
+        }
+        while c.k < k {
+            self.advance(c);
+        }
+    }
+}
+
+/// The next sample: `sub` internal steps of the filters.
+#[inline]
+fn next_row(fine: &DrydenStep, sub: u64, c: &mut DrydenCursor) -> [f64; 6] {
+    let mut row = c.filters.step(fine, &mut c.rng);
+    for _ in 1..sub {
+        row = c.filters.step(fine, &mut c.rng);
+    }
+    row
 }
 
 /// Dryden filter gains and time constants (see [`Dryden::new`]).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct DrydenGains {
     su: f64,
     kv: f64,
@@ -424,10 +540,12 @@ struct DrydenGains {
 }
 
 /// The discrete filter coefficients at one step.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct DrydenStep {
     g: DrydenGains,
     noise_sd: f64,
+    /// 1 / (dt V).
+    inv_dt_v: f64,
     au: f64,
     bu: f64,
     av: f64,
@@ -445,6 +563,7 @@ impl DrydenGains {
             g: *self,
             // Unit white noise of one-sided PSD 1 over omega: variance pi/dt per held sample.
             noise_sd: (core::f64::consts::PI / dt).sqrt(),
+            inv_dt_v: 1.0 / (dt * self.v),
             au,
             bu: self.su * (1.0 - au * au).sqrt(),
             av: lag(self.tv),
@@ -458,7 +577,7 @@ impl DrydenGains {
 
 /// Filter states: u (AR(1)), v and w (two cascaded lags and a lead), p, and the lag states
 /// whose derivatives give q and r.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct DrydenFilters {
     u: f64,
     v1: f64,
@@ -473,10 +592,10 @@ struct DrydenFilters {
 impl DrydenFilters {
     /// One step; returns [u, v, w, p, q, r].
     #[inline]
-    fn step(&mut self, c: &DrydenStep, rng: &mut Rng) -> [f64; 6] {
+    fn step(&mut self, c: &DrydenStep, rng: &mut SmallRng) -> [f64; 6] {
         let g = &c.g;
-        let (ev, ew) = rng.normal_pair();
-        let (ep, eu) = rng.normal_pair();
+        let mut normal = || -> f64 { rng.sample(StandardNormal) };
+        let (ev, ew, ep, eu) = (normal(), normal(), normal(), normal());
         let (ev, ew, ep) = (c.noise_sd * ev, c.noise_sd * ew, c.noise_sd * ep);
         self.u = c.au * self.u + c.bu * eu;
         // v, w: two cascaded lags of tau = L/V and the lead (1 + sqrt(3) tau s).
@@ -487,25 +606,35 @@ impl DrydenFilters {
         self.w2 = c.aw * self.w2 + (1.0 - c.aw) * self.w1;
         let wg = g.kw * (self.w2 + 3f64.sqrt() * (self.w1 - self.w2));
         self.p = c.ap * self.p + (1.0 - c.ap) * g.kp * ep;
-        // q_g = (s/V)/(1 + tp s) w_g: the lag state's derivative, over V.
+        // q_g = (s/V)/(1 + tp s) w_g: the lag state's derivative, over V, as its mean over
+        // the step (the change of the exactly discretised lag over dt). The derivative at
+        // the step's start, (w_g - q_f)/tp, read the RMS 0.7 % high at tau/50 and 3.4 % at
+        // tau/10; the mean is within 0.2 % down to tau/5 (docs/monte-carlo.md).
         let q_prev = self.qf;
         self.qf = c.aq * self.qf + (1.0 - c.aq) * wg;
-        let qg = (wg - q_prev) / (g.tp * g.v);
+        let qg = (self.qf - q_prev) * c.inv_dt_v;
         let r_prev = self.rf;
         self.rf = c.ar * self.rf + (1.0 - c.ar) * vg;
-        let rg = -(vg - r_prev) / (g.tr * g.v);
+        let rg = -(self.rf - r_prev) * c.inv_dt_v;
         [self.u, vg, wg, self.p, qg, rg]
     }
 }
 
 impl WindField for Dryden {
     fn sample(&self, t_s: f64, _position: &Vec3<Ned>) -> WindSample {
-        // At least one sample (n >= 1 in `new`), so `last` and both indices are in range.
-        let last = self.samples.len() - 1;
+        // NaN and negative times read sample 0; beyond the horizon the last sample holds.
         let x = (t_s / self.dt_s).max(0.0);
-        let k = (x.floor() as usize).min(last);
-        let (a, b) = (self.samples[k], self.samples[(k + 1).min(last)]);
-        let f = if k < last { x - k as f64 } else { 0.0 };
+        let (k, f) = if x < self.last as f64 {
+            let k = x.floor();
+            (k as u64, x - k)
+        } else {
+            (self.last, 0.0)
+        };
+        let (a, b) = match self.cursor.try_borrow_mut() {
+            Ok(mut c) => self.pair(&mut c, k),
+            // Not reachable (no re-entrant call); a fresh cursor gives the same values.
+            Err(_) => self.pair(&mut self.start.clone(), k),
+        };
         let g = |i: usize| a[i] + f * (b[i] - a[i]);
         WindSample {
             mean_ned: Vec3::zeros(),
@@ -522,5 +651,31 @@ pub struct Sum<A, B>(pub A, pub B);
 impl<A: WindField, B: WindField> WindField for Sum<A, B> {
     fn sample(&self, t_s: f64, position: &Vec3<Ned>) -> WindSample {
         self.0.sample(t_s, position) + self.1.sample(t_s, position)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The simulation's RK4 ends a step at `t + dt` and starts the next at `(k + 1) * dt`: the
+    /// same instant computed two ways, which may round to either side of a sample. The first
+    /// streamed Dryden took the earlier one for a step back in time and restarted the stream
+    /// from its start each time (the Monte Carlo ran at a third of its old speed); the
+    /// cursor now keeps the sample before its own and stays where it is.
+    #[test]
+    fn regress_a_rounding_step_back_restarted_the_stream() {
+        let p = DrydenParameters::low_altitude(100.0, 7.72, 15.0, 0.43);
+        let d = Dryden::new(p, 100.0, 0.01, 5).unwrap();
+        let mut backs = 0;
+        for k in 0..5000u64 {
+            let (end, start) = (k as f64 * 0.01 + 0.01, (k + 1) as f64 * 0.01);
+            backs += u32::from((start / 0.01).floor() < (end / 0.01).floor());
+            d.sample(end, &Vec3::zeros());
+            let ahead = d.cursor.borrow().k;
+            d.sample(start, &Vec3::zeros());
+            assert!(d.cursor.borrow().k >= ahead, "step {k}: restarted");
+        }
+        assert!(backs > 0, "no rounding step back to test");
     }
 }

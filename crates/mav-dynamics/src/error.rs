@@ -69,8 +69,7 @@ pub enum DynamicsError {
     Frame(#[from] mav_frames::FrameError),
     /// A size that the options ask for is beyond its documented cap: the physics steps of a
     /// run ([`MAX_PHYSICS_STEPS`](crate::simulation::MAX_PHYSICS_STEPS)), its recorded samples
-    /// ([`MAX_RECORDED_SAMPLES`](crate::simulation::MAX_RECORDED_SAMPLES)), the samples of a
-    /// Dryden series ([`MAX_DRYDEN_SAMPLES`](crate::environment::MAX_DRYDEN_SAMPLES)), the
+    /// ([`MAX_RECORDED_SAMPLES`](crate::simulation::MAX_RECORDED_SAMPLES)), the
     /// attempts of the adaptive integrator
     /// ([`MAX_ADAPTIVE_STEPS`](crate::integrate::MAX_ADAPTIVE_STEPS)).
     #[error("{what}: {size:?} is more than the cap of {cap}")]
@@ -86,13 +85,14 @@ pub enum DynamicsError {
     /// [`MAX_DRYDEN_FILTER_STEPS`](crate::environment::MAX_DRYDEN_FILTER_STEPS) (a span or
     /// scale length so small that the internal step, the shortest time constant over
     /// [`DRYDEN_STEPS_PER_TAU`](crate::environment::DRYDEN_STEPS_PER_TAU), is tiny; or a
-    /// duration so long).
+    /// horizon so long).
     #[error(
         "Dryden turbulence needs {filter_steps:?} filter steps at its internal step of {internal_dt_s:?} s \
-         (the shortest time constant / 50), more than the cap of {cap}"
+         (the shortest time constant / {per_tau}), more than the cap of {cap}",
+        per_tau = crate::environment::DRYDEN_STEPS_PER_TAU
     )]
     DrydenTooCostly {
-        /// Filter steps the series would take (warm-up included).
+        /// Filter steps the series would take over its horizon (warm-up included).
         filter_steps: f64,
         /// The internal step, s.
         internal_dt_s: f64,

@@ -4,7 +4,6 @@ mod aircraft;
 pub mod environment;
 mod error;
 pub mod integrate;
-pub mod rng;
 pub mod simulation;
 mod state;
 

@@ -287,9 +287,9 @@ fn analytic_dryden_intensities_and_reproducibility() {
         span_m: 0.43,
     };
     let d = Dryden::new(p, 2000.0, 0.01, 7).unwrap();
-    let rms = |i: usize| {
-        (d.samples().iter().map(|s| s[i] * s[i]).sum::<f64>() / d.samples().len() as f64).sqrt()
-    };
+    let rows: Vec<[f64; 6]> = d.rows().collect();
+    assert_eq!(rows.len() as u64, d.len());
+    let rms = |i: usize| (rows.iter().map(|s| s[i] * s[i]).sum::<f64>() / rows.len() as f64).sqrt();
     for (i, sigma) in [1.0, 0.8, 0.6].iter().enumerate() {
         assert!(
             (rms(i) / sigma - 1.0).abs() < 0.1,
@@ -315,6 +315,55 @@ fn analytic_dryden_intensities_and_reproducibility() {
         ),
         Err(DynamicsError::BadParameter { .. })
     ));
+}
+
+/// The streamed Dryden is a pure function of time: sampled on its grid it gives its own
+/// series (to round-off: `k * 0.01 / 0.01` may land a hair below `k`), and the same bits
+/// forwards, backwards and in a shuffled order (a request earlier than the stream's cursor
+/// restarts it from its start); between two samples it is their linear interpolation; after
+/// the horizon the last sample holds.
+#[test]
+fn analytic_streamed_dryden_is_a_function_of_time() {
+    let p = DrydenParameters {
+        sigma_mps: [1.0, 0.8, 0.6],
+        length_m: [50.0, 50.0, 30.0],
+        airspeed_mps: 15.0,
+        span_m: 0.43,
+    };
+    let d = Dryden::new(p, 5.0, 0.01, 3).unwrap();
+    let rows: Vec<[f64; 6]> = d.rows().collect();
+    assert_eq!(rows.len(), 501);
+    let at = |t: f64| {
+        let w = d.sample(t, &Vec3::zeros());
+        let (g, r) = (w.gust_body, w.gust_rates_body);
+        [g.x(), g.y(), g.z(), r.x(), r.y(), r.z()]
+    };
+    let forwards: Vec<[f64; 6]> = (0..rows.len()).map(|k| at(k as f64 * 0.01)).collect();
+    for (k, (got, row)) in forwards.iter().zip(&rows).enumerate() {
+        for i in 0..6 {
+            assert!(
+                (got[i] - row[i]).abs() <= 1e-9 * row[i].abs().max(1e-3),
+                "{k} {i}"
+            );
+        }
+    }
+    let mut order: Vec<usize> = (0..rows.len()).rev().collect();
+    // a fixed shuffle: k -> 211 k mod 501 visits every index once (211 and 501 coprime)
+    order.extend((0..rows.len()).map(|k| 211 * k % 501));
+    for k in order {
+        assert_eq!(at(k as f64 * 0.01), forwards[k], "sample {k}");
+    }
+    let mid = at(1.234);
+    for i in 0..6 {
+        let (a, b) = (rows[123][i], rows[124][i]);
+        // t / dt = 123.4 in floating point: 0.4 of the way up to round-off
+        assert!(
+            (mid[i] - (a + 0.4 * (b - a))).abs() <= 1e-12 * (a.abs() + b.abs()),
+            "{i}"
+        );
+    }
+    assert_eq!(at(1e9), rows[500]);
+    assert_eq!(at(-1.0), rows[0]);
 }
 
 /// Simpson's rule over ln(omega) from 1e-6 to 1e8 rad/s (the integrands below fall off as
@@ -347,8 +396,8 @@ fn integrate_spectrum(f: &dyn Fn(f64) -> f64) -> f64 {
 /// (seed 11), 400 s sampled at 10 ms. Tolerance: the RMS of a record of length T has a
 /// relative standard deviation sqrt(tau_e/(2T)), tau_e = pi int Phi^2 / (int Phi)^2 the
 /// correlation time (Gaussian process; 0.027-0.036 s here, so 0.6-0.7 %); we allow 4 of those
-/// plus 1 % for the generator's discretisation (internal step tau/50: measured bias <= 1 % on
-/// q over several seeds, at 10 ms and 2 ms sampling alike).
+/// plus 1 % for the generator's discretisation (internal step tau/5: a bias of at most 0.2 %
+/// on p, q, r, from the discrete filters' impulse responses, docs/monte-carlo.md).
 #[test]
 fn analytic_dryden_rate_gusts_rms() {
     use core::f64::consts::PI;
@@ -376,7 +425,8 @@ fn analytic_dryden_rate_gusts_rms() {
     assert!((integrate_spectrum(&phi_p) / var_p_closed - 1.0).abs() < 1e-6); // quadrature check
     let duration = 400.0;
     let d = Dryden::new(p, duration, 0.01, 11).unwrap();
-    let n = d.samples().len() as f64;
+    let rows: Vec<[f64; 6]> = d.rows().collect();
+    let n = rows.len() as f64;
     let spectra: [&dyn Fn(f64) -> f64; 3] = [&phi_p, &phi_q, &phi_r];
     for (k, phi) in spectra.iter().enumerate() {
         let var = if k == 0 {
@@ -387,7 +437,7 @@ fn analytic_dryden_rate_gusts_rms() {
         let tau_e = PI * integrate_spectrum(&|w| phi(w).powi(2)) / (var * var);
         let sd = (tau_e / (2.0 * duration)).sqrt();
         let tol = 4.0 * sd + 0.01;
-        let rms = (d.samples().iter().map(|s| s[3 + k] * s[3 + k]).sum::<f64>() / n).sqrt();
+        let rms = (rows.iter().map(|s| s[3 + k] * s[3 + k]).sum::<f64>() / n).sqrt();
         let ratio = rms / var.sqrt();
         assert!(
             (ratio - 1.0).abs() < tol,
@@ -398,8 +448,8 @@ fn analytic_dryden_rate_gusts_rms() {
     }
     // The statistics do not depend on the sample step (the filters run on their own step).
     let fine = Dryden::new(p, 100.0, 0.002, 12).unwrap();
-    let n = fine.samples().len() as f64;
-    let rms_q = (fine.samples().iter().map(|s| s[4] * s[4]).sum::<f64>() / n).sqrt();
+    let n = fine.len() as f64;
+    let rms_q = (fine.rows().map(|s| s[4] * s[4]).sum::<f64>() / n).sqrt();
     let sd_q = (PI * integrate_spectrum(&|w| phi_q(w).powi(2))
         / integrate_spectrum(&phi_q).powi(2)
         / 200.0)

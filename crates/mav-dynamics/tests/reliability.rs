@@ -8,7 +8,6 @@ use common::{NoAero, level_trim_state, thesis_aircraft};
 use mav_aero::{Inertia, MassProperties};
 use mav_dynamics::environment::{
     Calm, ConstantDensity, DRYDEN_STEPS_PER_TAU, Dryden, DrydenParameters, MAX_DRYDEN_FILTER_STEPS,
-    MAX_DRYDEN_SAMPLES,
 };
 use mav_dynamics::frames::{Rot, Vec3};
 use mav_dynamics::integrate::{DormandPrinceOptions, MAX_ADAPTIVE_STEPS, dormand_prince};
@@ -133,44 +132,45 @@ fn dryden(span_m: f64) -> DrydenParameters {
 }
 
 /// Dryden turbulence over 1e9 s allocated 1e11 rows (4.8 TB) and aborted; over 1e22 s the row
-/// count overflowed and the wind sample indexed out of bounds. Now the rows are counted
-/// first and refused beyond `MAX_DRYDEN_SAMPLES` (1e7).
+/// count overflowed and the wind sample indexed out of bounds. The series now streams (two
+/// rows held, whatever the horizon): 1e5 s, once refused for its 1e7 + 1 rows, is built at
+/// once, and 1e9 s and 1e22 s are refused for their work (filter steps over the horizon
+/// beyond `MAX_DRYDEN_FILTER_STEPS`, 1e11) before anything runs.
 #[test]
-fn bad_input_dryden_too_long_is_refused_before_it_allocates() {
-    for (duration_s, rows) in [(1e9, 1e11 + 1.0), (1e22, 1e24 + 1.0)] {
-        assert_eq!(
-            Dryden::new(dryden(0.43), duration_s, 0.01, 1),
-            Err(DynamicsError::CapExceeded {
-                what: "Dryden samples (duration_s / sample_dt_s + 1)",
-                size: rows,
-                cap: 10_000_000,
-            })
+fn bad_input_dryden_too_long_is_refused_before_it_runs() {
+    for duration_s in [1e9, 1e22] {
+        let e = Dryden::new(dryden(0.43), duration_s, 0.01, 1).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                DynamicsError::DrydenTooCostly { filter_steps, cap, .. }
+                    if filter_steps > duration_s / 0.01 && cap == MAX_DRYDEN_FILTER_STEPS
+            ),
+            "{e}"
         );
     }
-    assert_eq!(MAX_DRYDEN_SAMPLES, 10_000_000);
-    // The cap is on what is kept: 1e5 s at 10 ms is exactly 1e7 + 1 rows, one too many.
-    assert!(matches!(
-        Dryden::new(dryden(0.43), 1e5, 0.01, 1),
-        Err(DynamicsError::CapExceeded { size, .. }) if size == 1e7 + 1.0
-    ));
+    assert_eq!(MAX_DRYDEN_FILTER_STEPS, 100_000_000_000);
+    let d = Dryden::new(dryden(0.43), 1e5, 0.01, 1).unwrap();
+    assert_eq!(d.len(), 10_000_001);
 }
 
 /// A span of 1e-9 m made the internal step (the roll-rate time constant 3b/(pi V) over 50,
-/// 1.3e-12 s) so small that `Dryden::new` never returned (7.9e9 filter steps per 10 ms
-/// sample). Now the filter steps are counted first (the two warm-ups and the series) and
-/// refused beyond `MAX_DRYDEN_FILTER_STEPS` (1e9), with the count and the internal step.
+/// then, 1.3e-12 s) so small that `Dryden::new` never returned (7.9e9 filter steps per 10 ms
+/// sample). Now the filter steps are counted first (the two warm-ups and the series over the
+/// horizon) and refused beyond `MAX_DRYDEN_FILTER_STEPS` (1e11), with the count and the
+/// internal step (tau / 5 now: 1.3e-11 s).
 #[test]
 fn bad_input_dryden_with_a_tiny_span_is_refused_before_it_runs() {
     use core::f64::consts::PI;
     let (b, v, dt) = (1e-9, 15.0, 0.01);
     // The construction of `Dryden::new` (its docs and the module's): time constants L/V,
     // 4b/(pi V), 3b/(pi V); internal step = the sample step over ceil(sample step / (shortest
-    // / 50)); warm-ups over 5 time constants.
+    // / DRYDEN_STEPS_PER_TAU)); warm-ups over 5 time constants.
     let (tu, tv, tw) = (50.0 / v, 50.0 / v, 30.0 / v);
     let (tp, tr) = (4.0 * b / (PI * v), 3.0 * b / (PI * v));
     let sub = (dt / (tr / DRYDEN_STEPS_PER_TAU)).ceil();
     let internal = dt / sub;
-    let slow = dt.min(tu.min(tv).min(tw) / 50.0);
+    let slow = dt.min(tu.min(tv).min(tw) / DRYDEN_STEPS_PER_TAU);
     let steps = (5.0 * tv / slow).ceil() + (5.0 * tp / internal).ceil() + 1001.0 * sub;
     let e = Dryden::new(dryden(b), 10.0, dt, 1).unwrap_err();
     let DynamicsError::DrydenTooCostly {
@@ -182,11 +182,11 @@ fn bad_input_dryden_with_a_tiny_span_is_refused_before_it_runs() {
         panic!("{e}");
     };
     assert_eq!(cap, MAX_DRYDEN_FILTER_STEPS);
-    assert_eq!(cap, 1_000_000_000);
+    assert_eq!(cap, 100_000_000_000);
     assert!((internal_dt_s / internal - 1.0).abs() < 1e-12, "{e}");
     assert!((filter_steps / steps - 1.0).abs() < 1e-12, "{e}");
     assert!(
-        (internal_dt_s - 1.27e-12).abs() < 0.01e-12 && filter_steps > 7.8e12,
+        (internal_dt_s - 1.27e-11).abs() < 0.01e-11 && filter_steps > 7.8e11,
         "{e}"
     );
     assert!(e.to_string().starts_with("Dryden turbulence needs"), "{e}");

@@ -24,10 +24,6 @@ mod imp {
         y.atan2(x)
     }
     #[inline]
-    pub(crate) fn ln(x: f64) -> f64 {
-        x.ln()
-    }
-    #[inline]
     pub(crate) fn hypot(x: f64, y: f64) -> f64 {
         x.hypot(y)
     }
@@ -70,10 +66,6 @@ mod imp {
     #[inline]
     pub(crate) fn atan2(y: f64, x: f64) -> f64 {
         libm::atan2(y, x)
-    }
-    #[inline]
-    pub(crate) fn ln(x: f64) -> f64 {
-        libm::log(x)
     }
     #[inline]
     pub(crate) fn hypot(x: f64, y: f64) -> f64 {

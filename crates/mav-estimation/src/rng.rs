@@ -1,99 +1,51 @@
-//! A small deterministic PRNG and Gaussian sampler for the synthetic IMU.
+//! The workspace's seeded generator and Gaussian sampler (the synthetic IMU and the air-data
+//! and GNSS models use it here; `mav-dynamics` draws its Dryden noise and `mav-sim` its
+//! Monte Carlo dispersions from the same generator).
 //!
 //! ```text
-//! seeding:   SplitMix64 (Steele, Lea, Flood 2014) expands one u64 into the state
-//! generator: xoshiro256++ (Blackman & Vigna 2019)
-//! uniform:   (x >> 11) · 2⁻⁵³ ∈ [0, 1)
-//! gaussian:  Box–Muller, r = √(−2 ln(1 − u₁)), pairs (r cos 2πu₂, r sin 2πu₂)
+//! generator: rand's SmallRng = xoshiro256++ (Blackman & Vigna 2019) on 64-bit targets
+//! seeding:   SeedableRng::seed_from_u64, SplitMix64 (Steele, Lea, Flood 2014) expanding one
+//!            u64 into the 256-bit state
+//! uniform:   rand's StandardUniform f64, (x >> 11) · 2⁻⁵³ ∈ [0, 1)
+//! gaussian:  rand_distr's StandardNormal (ziggurat: one u64 per sample in ~99 % of draws,
+//!            no logarithm or sine on that path)
 //! ```
 //!
-//! Not cryptographic. Same seed, same stream, on every platform (with the
-//! same float maths backend: `std` and `libm` may differ in the last ulp).
+//! Not cryptographic. Same seed, same stream, for a given `rand` / `rand_distr` (pinned by
+//! `Cargo.lock`) on 64-bit targets: rand does not promise `SmallRng`'s algorithm across its
+//! versions or on 32-bit targets (where it is xoshiro128++), so the tests below pin it to the
+//! published xoshiro256++ outputs and fail if either changes. The normal sampler's rare tail
+//! and wedge draws call `exp` and `ln` through `libm` with and without `std`, so the `std`
+//! and `no_std` builds draw the same numbers.
 
-use core::f64::consts::TAU;
+pub use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+use rand_distr::StandardNormal;
 
-use crate::math::{cos, ln, sin, sqrt};
-
-/// SplitMix64 step: returns the next output and advances `state`.
+/// The workspace's generator from a seed (`SmallRng::seed_from_u64`).
+#[must_use]
 #[inline]
-pub fn splitmix64(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+pub fn seeded(seed: u64) -> SmallRng {
+    SmallRng::seed_from_u64(seed)
 }
 
-/// The xoshiro256++ generator.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Xoshiro256PlusPlus {
-    s: [u64; 4],
-}
-
-impl Xoshiro256PlusPlus {
-    /// A generator whose state is expanded from `seed` by SplitMix64.
-    pub fn seed_from_u64(seed: u64) -> Self {
-        let mut sm = seed;
-        let s = [
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-            splitmix64(&mut sm),
-        ];
-        Self { s }
-    }
-
-    /// Next 64 random bits.
-    #[inline]
-    pub fn next_u64(&mut self) -> u64 {
-        let s = &mut self.s;
-        let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
-        let t = s[1] << 17;
-        s[2] ^= s[0];
-        s[3] ^= s[1];
-        s[1] ^= s[2];
-        s[0] ^= s[3];
-        s[2] ^= t;
-        s[3] = s[3].rotate_left(45);
-        result
-    }
-
-    /// Uniform in `[0, 1)` with 53 random bits.
-    #[inline]
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-}
-
-/// Standard normal samples by the Box–Muller transform.
+/// Standard normal samples (ziggurat) from a seeded [`SmallRng`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Gaussian {
-    rng: Xoshiro256PlusPlus,
-    spare: Option<f64>,
+    rng: SmallRng,
 }
 
 impl Gaussian {
     /// A sampler seeded with `seed`.
+    #[must_use]
     pub fn new(seed: u64) -> Self {
-        Self {
-            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
-            spare: None,
-        }
+        Self { rng: seeded(seed) }
     }
 
     /// One sample of N(0, 1).
     #[inline]
     pub fn sample(&mut self) -> f64 {
-        if let Some(z) = self.spare.take() {
-            return z;
-        }
-        // 1 − u₁ ∈ (0, 1]: the logarithm is finite
-        let u1 = 1.0 - self.rng.next_f64();
-        let u2 = self.rng.next_f64();
-        let r = sqrt(-2.0 * ln(u1));
-        let (s, c) = (sin(TAU * u2), cos(TAU * u2));
-        self.spare = Some(r * s);
-        r * c
+        self.rng.sample(StandardNormal)
     }
 
     /// A vector of three independent N(0, 1) samples.
@@ -106,23 +58,44 @@ impl Gaussian {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::RngCore;
 
     #[test]
     fn val_vigna_xoshiro256plusplus_first_outputs() {
-        // Reference: the xoshiro256++ C code of Blackman & Vigna with the
-        // state s = [1, 2, 3, 4]: first outputs 41943041, 58720359,
-        // 3588806011781223 (the rand_xoshiro crate tests the same values).
-        let mut g = Xoshiro256PlusPlus { s: [1, 2, 3, 4] };
+        // Reference: the xoshiro256++ C code of Blackman & Vigna with the state
+        // s = [1, 2, 3, 4]: first outputs 41943041, 58720359, 3588806011781223. SmallRng's
+        // 32-byte seed is that state, little-endian: this fails if rand swaps the algorithm.
+        let mut seed = [0u8; 32];
+        for (k, s) in [1u64, 2, 3, 4].iter().enumerate() {
+            seed[8 * k..8 * k + 8].copy_from_slice(&s.to_le_bytes());
+        }
+        let mut g = SmallRng::from_seed(seed);
         assert_eq!(g.next_u64(), 41_943_041);
         assert_eq!(g.next_u64(), 58_720_359);
         assert_eq!(g.next_u64(), 3_588_806_011_781_223);
     }
 
     #[test]
-    fn val_vigna_splitmix64_first_output() {
-        // Reference: Vigna's splitmix64.c with seed 0 starts 0xE220A8397B1DCDAF.
-        let mut s = 0;
-        assert_eq!(splitmix64(&mut s), 0xE220_A839_7B1D_CDAF);
+    fn val_vigna_splitmix64_seeding() {
+        // Reference: Vigna's splitmix64.c from seed 0 starts 0xE220A8397B1DCDAF (published);
+        // the next three outputs of the same C code (its four lines run in Python's integers)
+        // are 0x6E789E6AA1B965F4, 0x06C45D188009454F, 0xF88BB8A8724C81EC. seed_from_u64(0)
+        // must be the xoshiro256++ state made of those four words (this fails if rand changes
+        // its seeding).
+        let words = [
+            0xE220_A839_7B1D_CDAFu64,
+            0x6E78_9E6A_A1B9_65F4,
+            0x06C4_5D18_8009_454F,
+            0xF88B_B8A8_724C_81EC,
+        ];
+        let mut seed = [0u8; 32];
+        for (k, s) in words.iter().enumerate() {
+            seed[8 * k..8 * k + 8].copy_from_slice(&s.to_le_bytes());
+        }
+        let (mut a, mut b) = (seeded(0), SmallRng::from_seed(seed));
+        for _ in 0..8 {
+            assert_eq!(a.next_u64(), b.next_u64());
+        }
     }
 
     #[test]

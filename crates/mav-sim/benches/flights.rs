@@ -75,9 +75,9 @@ fn bench(c: &mut Criterion) {
     .expect("monte carlo set-up");
     group.bench_function("monte carlo, 20 runs, physics 200 Hz", |b| {
         b.iter(|| {
-            let out: Vec<Outcome> = (1..=20u64)
+            let out: Vec<Outcome> = (0..20u64)
                 .into_par_iter()
-                .map(|seed| setup.run(black_box(seed)))
+                .map(|k| setup.run(1, black_box(k)))
                 .collect();
             out
         })

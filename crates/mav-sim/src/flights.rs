@@ -416,18 +416,84 @@ pub fn fly_with<
     options: &SimOptions,
     laws: &Laws,
 ) -> Result<Flight<M>, FlightError> {
-    let modes = laws.apply(modes);
-    let (autopilot, lateral) = laws.autopilot(&modes, first)?;
-    let mut scheduler = Scheduler::new(autopilot, &modes, first)?;
-    let dt = SampleTime::new(options.control_dt_s)?;
     let every = options.record_every.max(1);
     let n_log = (options.duration_s / options.control_dt_s).ceil() as usize / every + 2;
+    // at most the recording's own cap (validated by the simulation)
+    let n_log = n_log.min(1 << 16);
     let mut mode_log = Vec::with_capacity(n_log);
     let mut ref_log = Vec::with_capacity(n_log);
     let mut xt_log = Vec::with_capacity(n_log);
     let mut k = 0usize;
+    let recording = fly_observed(
+        aircraft,
+        start,
+        modes,
+        first,
+        last,
+        options,
+        laws,
+        |tick: &ControlTick<'_, M>| {
+            if k % every == 0 {
+                mode_log.push(tick.mode);
+                ref_log.push(*tick.references);
+                xt_log.push(tick.cross_track_m);
+            }
+            k += 1;
+        },
+    )?;
+    let n = recording.samples.len();
+    Ok(flight_from_logs(
+        recording, mode_log, ref_log, xt_log, first, n,
+    ))
+}
+
+/// What the autopilot saw and decided at one control instant of [`fly_observed`].
+#[derive(Debug, Clone, Copy)]
+pub struct ControlTick<'a, M> {
+    /// Time, s.
+    pub t_s: f64,
+    /// The true state (unity feedback).
+    pub state: &'a State,
+    /// The model's outputs at the state (air data, wind, aerodynamics).
+    pub outputs: &'a Outputs,
+    /// The mode after the scheduler's update.
+    pub mode: M,
+    /// The references the autopilot used (after the altitude ramp and the track guidance).
+    pub references: &'a References,
+    /// Distance right of the mode's track, m (NaN in modes without the heading loop).
+    pub cross_track_m: f64,
+}
+
+/// [`fly_with`] without its logs: `observe` sees every control instant (what a metric needs)
+/// and the recording is whatever `options.record_every` keeps (`usize::MAX`: the first and
+/// the last sample, so memory does not grow with the flight).
+///
+/// # Errors
+/// Bad schedules, bad options, a diverging state.
+#[allow(clippy::too_many_arguments)]
+pub fn fly_observed<A, W, E, M, O>(
+    aircraft: &Aircraft<A, W, E>,
+    start: &State,
+    modes: Vec<FlightMode<M>>,
+    first: M,
+    last: Option<M>,
+    options: &SimOptions,
+    laws: &Laws,
+    mut observe: O,
+) -> Result<Recording, FlightError>
+where
+    A: AeroModel,
+    W: WindField,
+    E: Atmosphere,
+    M: Copy + PartialEq + core::fmt::Debug,
+    O: FnMut(&ControlTick<'_, M>),
+{
+    let modes = laws.apply(modes);
+    let (autopilot, lateral) = laws.autopilot(&modes, first)?;
+    let mut scheduler = Scheduler::new(autopilot, &modes, first)?;
+    let dt = SampleTime::new(options.control_dt_s)?;
     let mut guidance = LateralGuidance::new(lateral);
-    let mut controller = |_t: f64, state: &State, outputs: &Outputs| {
+    let mut controller = |t_s: f64, state: &State, outputs: &Outputs| {
         let y = measure(state, outputs);
         let lateral = LateralInputs {
             north_m: state.position_ned.north(),
@@ -439,22 +505,20 @@ pub fn fly_with<
         let step = scheduler.update_with(dt, &y, |mode, r| {
             xt = guidance.update(dt, mode.loops.heading, &mut r.heading_rad, &lateral);
         });
-        if k % every == 0 {
-            mode_log.push(step.mode);
-            ref_log.push(step.references);
-            xt_log.push(xt.unwrap_or(f64::NAN));
-        }
-        k += 1;
+        observe(&ControlTick {
+            t_s,
+            state,
+            outputs,
+            mode: step.mode,
+            references: &step.references,
+            cross_track_m: xt.unwrap_or(f64::NAN),
+        });
         if Some(step.mode) == last {
             return ControlAction::Stop;
         }
         ControlAction::Hold(step.commands)
     };
-    let recording = simulate(aircraft, start, &mut controller, options)?;
-    let n = recording.samples.len();
-    Ok(flight_from_logs(
-        recording, mode_log, ref_log, xt_log, first, n,
-    ))
+    Ok(simulate(aircraft, start, &mut controller, options)?)
 }
 
 /// A [`Flight`] from a recording and the controller's logs (one entry per recorded sample,

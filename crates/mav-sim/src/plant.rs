@@ -103,7 +103,7 @@ pub struct Plant {
     channels: [ServoChannel; 3],
     servo: [Actuator; 3],
     faults: Vec<Fault>,
-    garbage: mav_dynamics::rng::Rng,
+    garbage: mav_estimation::rng::SmallRng,
     corrupt_left: usize,
     frozen_gyro: Option<[i16; 3]>,
     counter: u8,
@@ -182,7 +182,7 @@ impl Plant {
             channels,
             servo,
             faults: sitl.faults.clone(),
-            garbage: mav_dynamics::rng::Rng::seed(seed ^ 0x5eed_b17e),
+            garbage: mav_estimation::rng::seeded(seed ^ 0x5eed_b17e),
             corrupt_left: 0,
             frozen_gyro: None,
             counter: 0,
@@ -285,13 +285,13 @@ impl Plant {
         let mut bytes = self.encoder.encode(&raw);
         for b in &mut bytes {
             if self.corrupt_left > 0 {
-                *b = self.garbage.next_u64() as u8;
+                *b = rand::RngCore::next_u64(&mut self.garbage) as u8;
                 self.corrupt_left -= 1;
             }
             if bit_error_rate > 0.0 {
                 for bit in 0..8 {
                     // uniform in [0, 1) from the top 53 bits
-                    let u = (self.garbage.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+                    let u: f64 = rand::Rng::random(&mut self.garbage);
                     if u < bit_error_rate {
                         *b ^= 1 << bit;
                         self.bit_errors += 1;
