@@ -153,10 +153,11 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     });
     let shard = a.shard;
     let mine: Vec<u64> = shard.runs(runs).collect();
+    let threads = rayon::current_num_threads();
     eprintln!(
-        "monte carlo: {} of {runs} runs (shard {shard}) on {} threads",
+        "monte carlo: {} of {runs} runs (shard {shard}) on {threads} thread{}",
         mine.len(),
-        rayon::current_num_threads()
+        if threads == 1 { "" } else { "s" }
     );
     let bar = progress(mine.len() as u64);
     let t0 = Instant::now();
