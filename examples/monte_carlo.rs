@@ -283,7 +283,7 @@ fn report(setup: &Setup, s: &Summary, out: &[Outcome]) {
         );
     }
     if !s.causes.is_empty() {
-        outln!("  failures by cause (and the mode they ended in):");
+        outln!("  failures by cause (and the mode where each went wrong):");
     }
     for (cause, n, phases) in &s.causes {
         let modes = ["climb", "cruise", "turn", "return", "done"];

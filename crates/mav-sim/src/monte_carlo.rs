@@ -166,33 +166,50 @@ impl Dispersion {
         p[1] = e;
         p[2] = d;
         p[3] = (n * n + e * e + d * d).sqrt();
-        p[4..4 + N_COEFFICIENTS].copy_from_slice(&self.aero);
-        p[4 + N_COEFFICIENTS..].copy_from_slice(&self.inertia);
+        p[4] = d.abs();
+        p[5..5 + N_COEFFICIENTS].copy_from_slice(&self.aero);
+        p[5 + N_COEFFICIENTS..].copy_from_slice(&self.inertia);
         p
     }
 }
 
-/// Number of dispersed parameters the sensitivity ranks (wind N, E, D, speed; the
-/// coefficient factors; the inertia factors).
-pub const N_PARAMETERS: usize = 4 + N_COEFFICIENTS + 3;
+/// Number of dispersed parameters the sensitivity ranks (wind N, E, D, speed, |D|: up- and
+/// downdrafts alike; the coefficient factors; the inertia factors).
+pub const N_PARAMETERS: usize = 5 + N_COEFFICIENTS + 3;
 
 /// Names of the dispersed parameters, in the order of [`Dispersion::parameters`].
-pub const PARAMETERS: [&str; N_PARAMETERS] = {
-    let mut p = [""; N_PARAMETERS];
-    p[0] = "wind north";
-    p[1] = "wind east";
-    p[2] = "wind down";
-    p[3] = "wind speed";
+pub const PARAMETERS: [&str; N_PARAMETERS] = names(
+    &[
+        "wind north",
+        "wind east",
+        "wind down",
+        "wind speed",
+        "vertical wind |down|",
+    ],
+    &["Ixx", "Iyy", "Izz"],
+);
+
+/// `head`, the coefficient names ([`COEFFICIENTS`]) and `tail` as one array (the constant
+/// tables of names).
+const fn names<const N: usize>(head: &[&'static str], tail: &[&'static str]) -> [&'static str; N] {
+    let mut out = [""; N];
     let mut i = 0;
-    while i < N_COEFFICIENTS {
-        p[4 + i] = COEFFICIENTS[i];
+    while i < head.len() {
+        out[i] = head[i];
         i += 1;
     }
-    p[4 + N_COEFFICIENTS] = "Ixx";
-    p[5 + N_COEFFICIENTS] = "Iyy";
-    p[6 + N_COEFFICIENTS] = "Izz";
-    p
-};
+    let mut j = 0;
+    while j < N_COEFFICIENTS {
+        out[head.len() + j] = COEFFICIENTS[j];
+        j += 1;
+    }
+    let mut k = 0;
+    while k < tail.len() {
+        out[head.len() + N_COEFFICIENTS + k] = tail[k];
+        k += 1;
+    }
+    out
+}
 
 /// What makes a run a success.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -331,7 +348,9 @@ pub struct Outcome {
     pub duration_s: f64,
     /// Met the criteria.
     pub success: bool,
-    /// The mode the run was in when it ended.
+    /// Where it went wrong: the mode of the first stall (for [`FailureCause::Stall`]), of
+    /// the first excess over the criteria (for [`FailureCause::Tracking`]), else the mode
+    /// the run ended in.
     pub phase: ProfileMode,
     /// Why it failed (`None` for a success).
     pub cause: Option<FailureCause>,
@@ -583,7 +602,12 @@ impl Setup {
                         _ => FailureCause::Departure,
                     }
                 };
-                let mut o = fail(d, cause, judge.mode, e.to_string());
+                let phase = if cause == FailureCause::Stall {
+                    judge.stalled_in
+                } else {
+                    judge.mode
+                };
+                let mut o = fail(d, cause, phase, e.to_string());
                 o.duration_s = judge.last_t_s;
                 (o.altitude_error_m, o.bank_rad, o.cross_track_m) = judge.figures();
                 return o;
@@ -604,6 +628,11 @@ impl Setup {
         } else {
             Some(FailureCause::Tracking)
         };
+        let phase = match cause {
+            Some(FailureCause::Stall) => judge.stalled_in,
+            Some(FailureCause::Tracking) => judge.exceeded_in.unwrap_or(judge.mode),
+            _ => judge.mode,
+        };
         Outcome {
             run,
             dispersion: d,
@@ -613,7 +642,7 @@ impl Setup {
             cross_track_m: xt,
             duration_s: recording.final_time_s,
             success,
-            phase: judge.mode,
+            phase,
             cause,
             error: None,
         }
@@ -633,6 +662,10 @@ struct Judge {
     xt: f64,
     judged: usize,
     stalled: bool,
+    /// The mode of the first stall.
+    stalled_in: ProfileMode,
+    /// The mode of the first excess over the criteria in a judged segment.
+    exceeded_in: Option<ProfileMode>,
     last_t_s: f64,
 }
 
@@ -648,6 +681,8 @@ impl Judge {
             xt: 0.0,
             judged: 0,
             stalled: false,
+            stalled_in: ProfileMode::Climb,
+            exceeded_in: None,
             last_t_s: 0.0,
         }
     }
@@ -668,7 +703,10 @@ impl Judge {
         self.mode = mode;
         self.last_t_s = t_s;
         let [lo, hi] = self.alpha_envelope;
-        self.stalled |= !(lo..=hi).contains(&alpha_rad);
+        if !self.stalled && !(lo..=hi).contains(&alpha_rad) {
+            self.stalled = true;
+            self.stalled_in = mode;
+        }
         let cruise = matches!(mode, ProfileMode::Cruise | ProfileMode::Return);
         if cruise && t_s >= self.entered.1 + self.criteria.settle_s {
             self.judged += 1;
@@ -678,6 +716,12 @@ impl Judge {
             self.bank = self.bank.max(state.euler().roll_rad.abs());
             if cross_track_m.is_finite() {
                 self.xt = self.xt.max(cross_track_m.abs());
+            }
+            let c = &self.criteria;
+            if self.exceeded_in.is_none()
+                && (self.alt >= c.altitude_error_m || self.xt >= c.cross_track_m)
+            {
+                self.exceeded_in = Some(mode);
             }
         }
     }
@@ -746,9 +790,12 @@ impl fmt::Display for Shard {
 }
 
 /// The columns of a results file, after the header lines.
-pub const RESULT_COLUMNS: [&str; 13 + N_COEFFICIENTS + 3] = {
-    let head = ["run", "seed", "wind_n_mps", "wind_e_mps", "wind_d_mps"];
-    let tail = [
+pub const RESULT_COLUMNS: [&str; 13 + N_COEFFICIENTS + 3] = names(
+    &["run", "seed", "wind_n_mps", "wind_e_mps", "wind_d_mps"],
+    &[
+        "ixx_factor",
+        "iyy_factor",
+        "izz_factor",
         "completed",
         "success",
         "altitude_error_m",
@@ -757,28 +804,8 @@ pub const RESULT_COLUMNS: [&str; 13 + N_COEFFICIENTS + 3] = {
         "duration_s",
         "phase",
         "cause",
-    ];
-    let mut c = [""; 13 + N_COEFFICIENTS + 3];
-    let mut i = 0;
-    while i < 5 {
-        c[i] = head[i];
-        i += 1;
-    }
-    let mut j = 0;
-    while j < N_COEFFICIENTS {
-        c[5 + j] = COEFFICIENTS[j];
-        j += 1;
-    }
-    c[5 + N_COEFFICIENTS] = "ixx_factor";
-    c[6 + N_COEFFICIENTS] = "iyy_factor";
-    c[7 + N_COEFFICIENTS] = "izz_factor";
-    let mut k = 0;
-    while k < 8 {
-        c[8 + N_COEFFICIENTS + k] = tail[k];
-        k += 1;
-    }
-    c
-};
+    ],
+);
 
 /// Writes a results file: two header lines (`# mav monte_carlo results format 1, mav <ver>`,
 /// `# spec <spec line>`), the shard line (`# shard K/M`), then one CSV row per run (in the
@@ -1087,7 +1114,8 @@ pub struct Summary {
     /// (min, median, p95, max) of the cruise altitude error (m), bank (deg) and cross-track
     /// (m), over the runs that reached a cruise segment.
     pub quantiles: [(f64, f64, f64, f64); 3],
-    /// Failed runs by cause, with the runs per phase (climb, cruise, turn, return, done).
+    /// Failed runs by cause, with the runs per phase (climb, cruise, turn, return, done:
+    /// where each went wrong, [`Outcome::phase`]).
     pub causes: Vec<(FailureCause, usize, [usize; 5])>,
     /// The dispersed parameters, most correlated with success first (by |correlation|);
     /// empty when every run succeeded or every run failed.
