@@ -71,3 +71,30 @@ fn bad_input_merge_refuses_mismatched_shards() {
     assert!(e(&[&a0, &a1[..a1.len() / 2]]).contains("file 2"));
     assert!(e(&[]).contains("no results files"));
 }
+
+/// A campaign flies the SITL too (`Scenario::Sitl`): the same draw through the software
+/// path (its sensors seeded with the run's seed), reproducible, and not the true-state
+/// flight: 75 s reach the cruise leg's judged part (the climb takes about 50 s, then 10 s to
+/// settle), where the estimator's errors and the servo model give another altitude error.
+#[test]
+fn req_a_campaign_flies_the_sitl() {
+    use mav_sim::monte_carlo::Scenario;
+    let mut s = Setup::new(SimOptions {
+        duration_s: 75.0,
+        physics_dt_s: 0.01,
+        ..Default::default()
+    })
+    .unwrap();
+    let truth = s.run(5, 0);
+    s.scenario = Scenario::Sitl;
+    let (a, b) = (s.run(5, 0), s.run(5, 0));
+    assert!(a.error.is_none(), "{a:?}");
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    assert_eq!(a.dispersion, truth.dispersion);
+    assert!(
+        a.altitude_error_m.is_finite() && truth.altitude_error_m.is_finite(),
+        "{a:?} {truth:?}"
+    );
+    assert_ne!(a.altitude_error_m, truth.altitude_error_m);
+    assert!(s.spec_line(1, 5).starts_with("scenario=sitl "));
+}
