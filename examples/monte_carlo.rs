@@ -222,9 +222,10 @@ fn merge(files: &[PathBuf], dir: &std::path::Path) -> Result<(), mav::sim::fligh
     let (merged, out) = merge_results(&refs)?;
     let summary = summarize(&out);
     outln!(
-        "Monte Carlo of the combined profile: {} runs merged from {} files ({:.0} s of flight)",
+        "Monte Carlo of the combined profile: {} runs merged from {} file{} ({:.0} s of flight)",
         out.len(),
         files.len(),
+        if files.len() == 1 { "" } else { "s" },
         summary.flown_s
     );
     let setup = Setup::new(SimOptions::default())?;

@@ -98,6 +98,47 @@ fn bad_input_monte_carlo_validates_its_numbers() {
     }
 }
 
+/// monte_carlo's progress bar is for a terminal: with stderr a pipe (a log file, CI) it writes
+/// no carriage return; its statistics are in words and numbers, never NaN; a shard and the
+/// merge of one shard say what they did; a bad shard is refused with its value.
+#[test]
+fn req_monte_carlo_draws_no_progress_bar_into_a_pipe_and_merges_its_shards() {
+    let dir = std::env::temp_dir().join(format!("mav_mc_cli_{}", std::process::id()));
+    let out = dir.to_str().unwrap().to_owned();
+    let o = run(
+        "monte_carlo",
+        &[
+            "--runs",
+            "2",
+            "--physics-hz",
+            "100",
+            "--shard",
+            "0/1",
+            "--out",
+            &out,
+        ],
+    );
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    assert!(!stderr.contains('\r'), "{stderr:?}");
+    assert!(stdout.contains("success (all modes"), "{stdout}");
+    assert!(!stdout.contains("NaN"), "{stdout}");
+    let runs = dir.join("runs.csv");
+    let m = run(
+        "monte_carlo",
+        &["merge", runs.to_str().unwrap(), "--out", &out],
+    );
+    assert_eq!(m.status.code(), Some(0), "{m:?}");
+    assert!(String::from_utf8_lossy(&m.stdout).contains("2 runs merged from 1 file ("));
+    let bad = run("monte_carlo", &["--shard", "4/4"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("shard 4/4"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn bad_input_sitl_profile_refuses_a_bad_configuration_file() {
     let dir = std::env::temp_dir().join(format!("mav_sitl_cli_{}", std::process::id()));
