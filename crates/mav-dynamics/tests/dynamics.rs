@@ -276,16 +276,22 @@ fn analytic_one_minus_cosine_gust() {
     assert!((at(1.5) - 1.5).abs() < 1e-12);
 }
 
-/// Dryden turbulence reproduces its RMS intensities (stationary variance of the MIL-F-8785C
-/// forms, 10 % over 2000 s) and is the same for the same seed.
-#[test]
-fn analytic_dryden_intensities_and_reproducibility() {
-    let p = DrydenParameters {
+/// The parameters of the Dryden tests: sigma 1, 0.8, 0.6 m/s; L 50, 50, 30 m; 15 m/s; a span
+/// of 0.43 m (the thesis MAV's span order).
+fn dryden_test_parameters() -> DrydenParameters {
+    DrydenParameters {
         sigma_mps: [1.0, 0.8, 0.6],
         length_m: [50.0, 50.0, 30.0],
         airspeed_mps: 15.0,
         span_m: 0.43,
-    };
+    }
+}
+
+/// Dryden turbulence reproduces its RMS intensities (stationary variance of the MIL-F-8785C
+/// forms, 10 % over 2000 s) and is the same for the same seed.
+#[test]
+fn analytic_dryden_intensities_and_reproducibility() {
+    let p = dryden_test_parameters();
     let d = Dryden::new(p, 2000.0, 0.01, 7).unwrap();
     let rows: Vec<[f64; 6]> = d.rows().collect();
     assert_eq!(rows.len() as u64, d.len());
@@ -324,12 +330,7 @@ fn analytic_dryden_intensities_and_reproducibility() {
 /// the horizon the last sample holds.
 #[test]
 fn analytic_streamed_dryden_is_a_function_of_time() {
-    let p = DrydenParameters {
-        sigma_mps: [1.0, 0.8, 0.6],
-        length_m: [50.0, 50.0, 30.0],
-        airspeed_mps: 15.0,
-        span_m: 0.43,
-    };
+    let p = dryden_test_parameters();
     let d = Dryden::new(p, 5.0, 0.01, 3).unwrap();
     let rows: Vec<[f64; 6]> = d.rows().collect();
     assert_eq!(rows.len(), 501);
