@@ -71,6 +71,7 @@ fn main() -> Result<(), FlightError> {
         "Altitude hold, no wind (Fig 4.13)",
         &[Run {
             name: "table_4_7",
+            label: "Table 4.7 PD",
             flight: &calm,
         }],
     )?;
@@ -159,10 +160,12 @@ fn main() -> Result<(), FlightError> {
         &[
             Run {
                 name: "table_4_7",
+                label: "Table 4.7 PD",
                 flight: &nl,
             },
             Run {
                 name: "p_doubled",
+                label: "P doubled (-0.008)",
                 flight: &nl_p,
             },
         ],
@@ -282,14 +285,17 @@ fn main() -> Result<(), FlightError> {
         &[
             Run {
                 name: "thesis_no_heading",
+                label: "thesis set-up, altitude loop only",
                 flight: &no_heading,
             },
             Run {
                 name: "thesis_heading",
+                label: "thesis set-up, heading control",
                 flight: &heading,
             },
             Run {
                 name: "beyond_thesis",
+                label: "beyond thesis (airspeed, track, PID)",
                 flight: &beyond,
             },
         ],
@@ -300,6 +306,7 @@ fn main() -> Result<(), FlightError> {
         "Heading hold in the horizontal wind (2, 3.5, 0) m/s",
         &[Run {
             name: "thesis_heading",
+            label: "thesis set-up, heading control",
             flight: &horiz,
         }],
     )?;

@@ -128,12 +128,20 @@ fn main() -> Result<(), FlightError> {
     );
     outln!("{table}");
     let runs = [
-        ("calm_thesis", &calm),
-        ("horizontal_wind_thesis", &horiz),
-        ("full_wind_thesis", &thesis_wind),
-        ("full_wind_beyond", &beyond),
+        ("calm_thesis", "thesis laws, calm air", &calm),
+        (
+            "horizontal_wind_thesis",
+            "thesis laws, horizontal wind",
+            &horiz,
+        ),
+        ("full_wind_thesis", "thesis laws, full wind", &thesis_wind),
+        ("full_wind_beyond", "beyond thesis, full wind", &beyond),
     ]
-    .map(|(name, flight)| Run { name, flight });
+    .map(|(name, label, flight)| Run {
+        name,
+        label,
+        flight,
+    });
     write_group(
         &dir,
         "climb",

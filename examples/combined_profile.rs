@@ -124,6 +124,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         "Combined profile (Figs 4.25-4.26)",
         &[report::Run {
             name: "thesis_laws",
+            label: "Table 4.7 loops, calm air",
             flight: &flight,
         }],
     )?;

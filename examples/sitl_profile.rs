@@ -196,10 +196,12 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         &[
             mav::sim::report::Run {
                 name: "true_states",
+                label: "true states",
                 flight: &truth,
             },
             mav::sim::report::Run {
                 name: "sitl",
+                label: "software in the loop",
                 flight: &sitl.flight,
             },
         ],

@@ -130,6 +130,7 @@ fn main() -> Result<(), FlightError> {
         "Turning flight, calm air (Fig 4.22)",
         &[Run {
             name: "three_circles",
+            label: "thesis laws, calm air",
             flight: &calm,
         }],
     )?;
@@ -140,14 +141,17 @@ fn main() -> Result<(), FlightError> {
         &[
             Run {
                 name: "thesis_setup_horizontal_wind",
+                label: "thesis set-up, horizontal wind",
                 flight: &horiz,
             },
             Run {
                 name: "thesis_setup",
+                label: "thesis set-up, full wind",
                 flight: &thesis_wind,
             },
             Run {
                 name: "beyond_thesis",
+                label: "beyond thesis, full wind",
                 flight: &beyond,
             },
         ],

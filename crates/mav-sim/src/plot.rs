@@ -1,19 +1,56 @@
-//! A small dependency-free SVG writer: axes with ticks, polylines, markers and a legend.
-//! Enough for root-locus, Bode and step plots.
+//! Plots for a report, drawn with `plotters` (SVG backend only): axes with ticks and a light
+//! grid, lines (solid or dashed) and markers, a legend with the series' names beside the plot
+//! area (never on the data), optional equal axis scales with padding (ground tracks: a metre
+//! across is a metre up), start / end markers and direction arrows along a path, shaded bands
+//! over spans of x (the flight modes of a time plot), and figures of several panels stacked on
+//! one page ([`figure_svg`]).
+//!
+//! ```text
+//! +------------------------------------------------------+----------------+
+//! |                      title                           |  ── series 1   |
+//! |   y |  [band 1    ][band 2          ]                |  - - series 2  |
+//! |     |   ~~~~~~~~~~~~~~~~~~~~~~                       |  ○ start       |
+//! |     +--------------------------------- x             |  □ end         |
+//! +------------------------------------------------------+----------------+
+//! ```
 
-use core::fmt::Write;
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A solid line.
+    Line,
+    /// A dashed line (a reference, a command).
+    Dashed,
+    /// A cross at each point.
+    Markers,
+}
 
 /// One data series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// Legend text.
+    /// Legend text: what it is, in words.
     pub label: String,
-    /// Points `(x, y)`; NaN breaks the line.
+    /// Points `(x, y)`; a non-finite point breaks the line.
     pub points: Vec<(f64, f64)>,
-    /// CSS colour.
+    /// CSS colour, `#rrggbb`.
     pub colour: String,
-    /// Draw markers (`x`) instead of a line.
-    pub markers: bool,
+    /// How it is drawn.
+    pub style: Style,
+}
+
+/// A shaded span of x with its name (a flight mode on a time plot).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// Start, in x units.
+    pub from: f64,
+    /// End, in x units.
+    pub to: f64,
+    /// Name written at the top of the band.
+    pub label: String,
 }
 
 /// A 2-D plot.
@@ -21,9 +58,9 @@ pub struct Series {
 pub struct Plot {
     /// Title.
     pub title: String,
-    /// x-axis label.
+    /// x-axis label, with the unit (`t [s]`).
     pub x_label: String,
-    /// y-axis label.
+    /// y-axis label, with the unit.
     pub y_label: String,
     /// Logarithmic x axis (base 10).
     pub log_x: bool,
@@ -33,28 +70,36 @@ pub struct Plot {
     pub y_range: Option<(f64, f64)>,
     /// Series.
     pub series: Vec<Series>,
+    /// Equal scales on both axes, the data padded by 5 % on every side.
+    pub equal_aspect: bool,
+    /// Mark each solid line's start (circle), end (square) and direction (arrows along it).
+    pub path_marks: bool,
+    /// Shaded spans of x.
+    pub bands: Vec<Band>,
 }
 
-const W: f64 = 640.0;
-const H: f64 = 420.0;
-const L: f64 = 70.0;
-const R: f64 = 20.0;
-const T: f64 = 40.0;
-const B: f64 = 50.0;
+/// Width of a plot, px.
+pub const WIDTH_PX: u32 = 860;
+/// Height of a single plot, px.
+pub const HEIGHT_PX: u32 = 460;
+/// Height of one panel of a [`figure_svg`], px.
+pub const PANEL_HEIGHT_PX: u32 = 230;
+/// Width of the legend column to the right of the plot area, px.
+const LEGEND_PX: u32 = 230;
+/// Margin around the chart, px.
+const MARGIN_PX: u32 = 8;
+/// Height of the x-axis label area, px.
+const X_LABELS_PX: u32 = 40;
+/// Width of the y-axis label area, px.
+const Y_LABELS_PX: u32 = 64;
+/// Characters of a legend line before it wraps.
+const LEGEND_CHARS: usize = 30;
 
-fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let span = (hi - lo).abs().max(1e-300);
-    let raw = span / 6.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
-    let start = (lo / step).ceil() as i64;
-    let end = (hi / step).floor() as i64;
-    (start..=end).map(|i| i as f64 * step).collect()
-}
+/// Band fills, light enough to read the data through.
+const BAND_FILLS: [RGBColor; 2] = [RGBColor(232, 238, 248), RGBColor(246, 240, 228)];
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+type Failed = Box<dyn std::error::Error>;
 
 impl Plot {
     /// A new empty plot.
@@ -67,29 +112,35 @@ impl Plot {
             x_range: None,
             y_range: None,
             series: Vec::new(),
+            equal_aspect: false,
+            path_marks: false,
+            bands: Vec::new(),
         }
     }
 
-    /// Adds a line series.
-    pub fn line(mut self, label: &str, colour: &str, points: Vec<(f64, f64)>) -> Self {
+    fn with(mut self, label: &str, colour: &str, points: Vec<(f64, f64)>, style: Style) -> Self {
         self.series.push(Series {
             label: label.to_owned(),
             points,
             colour: colour.to_owned(),
-            markers: false,
+            style,
         });
         self
     }
 
+    /// Adds a solid line.
+    pub fn line(self, label: &str, colour: &str, points: Vec<(f64, f64)>) -> Self {
+        self.with(label, colour, points, Style::Line)
+    }
+
+    /// Adds a dashed line.
+    pub fn dashed(self, label: &str, colour: &str, points: Vec<(f64, f64)>) -> Self {
+        self.with(label, colour, points, Style::Dashed)
+    }
+
     /// Adds a marker series.
-    pub fn markers(mut self, label: &str, colour: &str, points: Vec<(f64, f64)>) -> Self {
-        self.series.push(Series {
-            label: label.to_owned(),
-            points,
-            colour: colour.to_owned(),
-            markers: true,
-        });
-        self
+    pub fn markers(self, label: &str, colour: &str, points: Vec<(f64, f64)>) -> Self {
+        self.with(label, colour, points, Style::Markers)
     }
 
     fn tx(&self, x: f64) -> f64 {
@@ -97,172 +148,306 @@ impl Plot {
     }
 
     /// Renders the plot as an SVG document.
+    #[must_use]
     pub fn to_svg(&self) -> String {
-        let finite = |v: f64| v.is_finite();
-        let xs = self
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, HEIGHT_PX)).into_drawing_area();
+            // Drawing into a String cannot fail; a failure would leave the part drawn so far.
+            let _ = root
+                .fill(&WHITE)
+                .map_err(Failed::from)
+                .and_then(|()| self.draw(&root, &root));
+        }
+        svg
+    }
+
+    /// The x and y ranges shown, in plotted units (log10 for a log axis).
+    fn ranges(&self, plot_px: (u32, u32)) -> ((f64, f64), (f64, f64)) {
+        let finite = self
             .series
             .iter()
-            .flat_map(|s| s.points.iter().map(|p| self.tx(p.0)))
-            .filter(|v| finite(*v));
-        let ys = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1))
-            .filter(|v| finite(*v));
-        let (mut x0, mut x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-        let (mut y0, mut y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
+            .flat_map(|s| s.points.iter().map(|p| (self.tx(p.0), p.1)))
+            .filter(|p| p.0.is_finite() && p.1.is_finite());
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for (x, y) in finite {
+            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+        }
+        let widen = |a: f64, b: f64| {
+            if a.is_finite() && b.is_finite() && b > a {
+                (a, b)
+            } else {
+                let m = if a.is_finite() { a } else { 0.0 };
+                (m - 1.0, m + 1.0)
+            }
+        };
+        let ((mut x0, mut x1), (mut y0, mut y1)) = (widen(x0, x1), widen(y0, y1));
+        let pad = |a: f64, b: f64| (a - 0.05 * (b - a), b + 0.05 * (b - a));
+        (y0, y1) = pad(y0, y1);
+        if self.equal_aspect {
+            (x0, x1) = pad(x0, x1);
+            // One scale for both axes: the larger metres-per-pixel, the other axis widened
+            // about its centre.
+            let (w, h) = (f64::from(plot_px.0.max(1)), f64::from(plot_px.1.max(1)));
+            let s = ((x1 - x0) / w).max((y1 - y0) / h);
+            let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+            (x0, x1) = (cx - s * w / 2.0, cx + s * w / 2.0);
+            (y0, y1) = (cy - s * h / 2.0, cy + s * h / 2.0);
+        }
         if let Some((a, b)) = self.x_range {
-            (x0, x1) = (self.tx(a), self.tx(b));
+            (x0, x1) = widen(self.tx(a), self.tx(b));
         }
         if let Some((a, b)) = self.y_range {
-            (y0, y1) = (a, b);
+            (y0, y1) = widen(a, b);
         }
-        if !(x0.is_finite() && x1.is_finite()) || x1 <= x0 {
-            let m = if x0.is_finite() { x0 } else { 0.0 };
-            (x0, x1) = (m - 1.0, m + 1.0);
-        }
-        if !(y0.is_finite() && y1.is_finite()) || y1 <= y0 {
-            let m = if y0.is_finite() { y0 } else { 0.0 };
-            (y0, y1) = (m - 1.0, m + 1.0);
-        }
-        let pad = 0.05 * (y1 - y0);
-        if self.y_range.is_none() {
-            y0 -= pad;
-            y1 += pad;
-        }
-        let px = |x: f64| L + (x - x0) / (x1 - x0) * (W - L - R);
-        let py = |y: f64| H - B - (y - y0) / (y1 - y0) * (H - T - B);
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+        ((x0, x1), (y0, y1))
+    }
+
+    /// Draws the plot into `area`; `root` is the whole page (pixel coordinates).
+    fn draw(&self, area: &Area<'_>, root: &Area<'_>) -> Result<(), Failed> {
+        let (w, _) = area.dim_in_pixel();
+        let (chart_area, legend) = area.split_horizontally(w.saturating_sub(LEGEND_PX));
+        let chart_area = chart_area.titled(&self.title, ("sans-serif", 15))?;
+        let (cw, ch) = chart_area.dim_in_pixel();
+        let plot_px = (
+            cw.saturating_sub(2 * MARGIN_PX + Y_LABELS_PX),
+            ch.saturating_sub(2 * MARGIN_PX + X_LABELS_PX),
         );
-        let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
-            W / 2.0,
-            esc(&self.title)
-        );
-        // grid and ticks
-        for t in nice_ticks(x0, x1) {
-            let x = px(t);
-            let label = if self.log_x {
-                format!("1e{t}")
-            } else {
-                fmt_tick(t)
-            };
-            let _ = writeln!(
-                s,
-                r##"<line x1="{x:.1}" y1="{T}" x2="{x:.1}" y2="{:.1}" stroke="#ddd"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{label}</text>"##,
-                H - B,
-                H - B + 16.0
-            );
+        let ((x0, x1), (y0, y1)) = self.ranges(plot_px);
+        let mut chart = ChartBuilder::on(&chart_area)
+            .margin(MARGIN_PX)
+            .x_label_area_size(X_LABELS_PX)
+            .y_label_area_size(Y_LABELS_PX)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        let log = self.log_x;
+        let x_fmt = move |v: &f64| if log { tick(10f64.powf(*v)) } else { tick(*v) };
+        let y_fmt = |v: &f64| tick(*v);
+        chart
+            .configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc(self.y_label.as_str())
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .light_line_style(RGBColor(240, 240, 240))
+            .bold_line_style(RGBColor(218, 218, 218))
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 13))
+            .draw()?;
+        for (k, b) in self.bands.iter().enumerate() {
+            let (a, z) = (self.tx(b.from).max(x0), self.tx(b.to).min(x1));
+            if z <= a {
+                continue;
+            }
+            let fill = BAND_FILLS[k % BAND_FILLS.len()].filled();
+            chart.draw_series(std::iter::once(Rectangle::new([(a, y0), (z, y1)], fill)))?;
+            chart.draw_series(std::iter::once(Text::new(
+                b.label.clone(),
+                (a, y1),
+                ("sans-serif", 11).into_font().color(&RGBColor(90, 90, 90)),
+            )))?;
         }
-        for t in nice_ticks(y0, y1) {
-            let y = py(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{L}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
-                W - R,
-                L - 6.0,
-                y + 4.0,
-                fmt_tick(t)
-            );
-        }
-        let _ = writeln!(
-            s,
-            r#"<rect x="{L}" y="{T}" width="{:.1}" height="{:.1}" fill="none" stroke="black"/>"#,
-            W - L - R,
-            H - T - B
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-            (L + W - R) / 2.0,
-            H - 12.0,
-            esc(&self.x_label)
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="16" y="{:.1}" text-anchor="middle" transform="rotate(-90 16 {:.1})">{}</text>"#,
-            (T + H - B) / 2.0,
-            (T + H - B) / 2.0,
-            esc(&self.y_label)
-        );
         let inside = |x: f64, y: f64| {
             x.is_finite() && y.is_finite() && (x0..=x1).contains(&x) && (y0..=y1).contains(&y)
         };
-        for (i, ser) in self.series.iter().enumerate() {
-            if ser.markers {
-                for &(x, y) in &ser.points {
-                    let x = self.tx(x);
-                    if inside(x, y) {
-                        let (a, b) = (px(x), py(y));
-                        let _ = writeln!(
-                            s,
-                            r#"<path d="M{:.1} {:.1}L{:.1} {:.1}M{:.1} {:.1}L{:.1} {:.1}" stroke="{}" stroke-width="2"/>"#,
-                            a - 4.0,
-                            b - 4.0,
-                            a + 4.0,
-                            b + 4.0,
-                            a - 4.0,
-                            b + 4.0,
-                            a + 4.0,
-                            b - 4.0,
-                            ser.colour
-                        );
+        for s in &self.series {
+            let c = colour(&s.colour);
+            let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (self.tx(p.0), p.1)).collect();
+            match s.style {
+                Style::Markers => {
+                    let crosses = pts.iter().filter(|p| inside(p.0, p.1));
+                    chart.draw_series(crosses.map(|p| Cross::new(*p, 4, c.stroke_width(2))))?;
+                }
+                Style::Line | Style::Dashed => {
+                    for seg in pts.split(|p| !inside(p.0, p.1)).filter(|g| g.len() > 1) {
+                        if s.style == Style::Line {
+                            chart.draw_series(LineSeries::new(
+                                seg.iter().copied(),
+                                c.stroke_width(2),
+                            ))?;
+                        } else {
+                            let st = c.stroke_width(1);
+                            chart.draw_series(DashedLineSeries::new(
+                                seg.iter().copied(),
+                                6,
+                                4,
+                                st,
+                            ))?;
+                        }
+                    }
+                    if self.path_marks && s.style == Style::Line {
+                        let px: Vec<(i32, i32)> = pts
+                            .iter()
+                            .filter(|p| inside(p.0, p.1))
+                            .map(|p| chart.backend_coord(p))
+                            .collect();
+                        path_marks(root, &px, c)?;
                     }
                 }
-            } else {
-                let mut d = String::new();
-                let mut pen = false;
-                for &(x, y) in &ser.points {
-                    let x = self.tx(x);
-                    if inside(x, y) {
-                        let _ = write!(
-                            d,
-                            "{}{:.1} {:.1}",
-                            if pen { "L" } else { "M" },
-                            px(x),
-                            py(y)
-                        );
-                        pen = true;
-                    } else {
-                        pen = false;
-                    }
-                }
-                let _ = writeln!(
-                    s,
-                    r#"<path d="{d}" fill="none" stroke="{}" stroke-width="1.5"/>"#,
-                    ser.colour
-                );
             }
-            let ly = T + 14.0 + 16.0 * i as f64;
-            let _ = writeln!(
-                s,
-                r#"<rect x="{:.1}" y="{:.1}" width="12" height="3" fill="{}"/><text x="{:.1}" y="{:.1}">{}</text>"#,
-                W - R - 170.0,
-                ly - 4.0,
-                ser.colour,
-                W - R - 153.0,
-                ly,
-                esc(&ser.label)
-            );
         }
-        s.push_str("</svg>\n");
-        s
+        self.legend(&legend, plot_px.1)
+    }
+
+    /// The legend column: one entry per named series, then the path marks' meaning.
+    fn legend(&self, area: &Area<'_>, _plot_h: u32) -> Result<(), Failed> {
+        let font = ("sans-serif", 12).into_font();
+        let mut y = 40;
+        let mut entry = |draw: &dyn Fn(&Area<'_>, i32) -> Result<(), Failed>, text: &str| {
+            draw(area, y)?;
+            for line in wrap(text, LEGEND_CHARS) {
+                area.draw(&Text::new(line, (42, y - 7), font.clone()))?;
+                y += 15;
+            }
+            y += 5;
+            Ok::<(), Failed>(())
+        };
+        for s in self.series.iter().filter(|s| !s.label.is_empty()) {
+            let c = colour(&s.colour);
+            match s.style {
+                Style::Line => entry(
+                    &|a, y| Ok(a.draw(&PathElement::new(vec![(8, y), (36, y)], c.stroke_width(2)))?),
+                    &s.label,
+                )?,
+                Style::Dashed => entry(
+                    &|a, y| {
+                        let p =
+                            DashedPathElement::new(vec![(8, y), (36, y)], 6, 4, c.stroke_width(1));
+                        Ok(a.draw(&p)?)
+                    },
+                    &s.label,
+                )?,
+                Style::Markers => entry(
+                    &|a, y| Ok(a.draw(&Cross::new((22, y), 4, c.stroke_width(2)))?),
+                    &s.label,
+                )?,
+            }
+        }
+        if self.path_marks {
+            let grey = RGBColor(60, 60, 60);
+            entry(
+                &|a, y| Ok(a.draw(&Circle::new((22, y), 5, grey.stroke_width(2)))?),
+                "start",
+            )?;
+            entry(
+                &|a, y| Ok(a.draw(&Rectangle::new([(17, y - 5), (27, y + 5)], grey.filled()))?),
+                "end",
+            )?;
+            entry(
+                &|a, y| {
+                    Ok(a.draw(&Polygon::new(
+                        arrow((22.0, y as f64), (1.0, 0.0)),
+                        grey.filled(),
+                    ))?)
+                },
+                "direction of flight",
+            )?;
+        }
+        Ok(())
     }
 }
 
-fn fmt_tick(t: f64) -> String {
-    if t == 0.0 {
+/// A figure of `panels` stacked top to bottom under one `title` (the thesis's multi-signal
+/// figures), each panel with its own axes, bands and legend.
+#[must_use]
+pub fn figure_svg(title: &str, panels: &[Plot]) -> String {
+    let n = u32::try_from(panels.len().max(1)).unwrap_or(u32::MAX);
+    let height = 36 + PANEL_HEIGHT_PX.saturating_mul(n);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, height)).into_drawing_area();
+        let drawn = (|| -> Result<(), Failed> {
+            root.fill(&WHITE)?;
+            let body = root.titled(title, ("sans-serif", 17))?;
+            for (p, area) in panels
+                .iter()
+                .zip(body.split_evenly((panels.len().max(1), 1)))
+            {
+                p.draw(&area, &root)?;
+            }
+            Ok(())
+        })();
+        let _ = drawn; // into a String it cannot fail
+    }
+    svg
+}
+
+/// Start circle, end square and about six arrows along the path `px` (pixels).
+fn path_marks(root: &Area<'_>, px: &[(i32, i32)], c: RGBColor) -> Result<(), Failed> {
+    let (Some(&first), Some(&last)) = (px.first(), px.last()) else {
+        return Ok(());
+    };
+    let length: f64 = px.windows(2).map(|w| dist(w[0], w[1])).sum();
+    if length > 0.0 {
+        let every = length / 6.0;
+        let mut next = every / 2.0;
+        let mut run = 0.0;
+        for w in px.windows(2) {
+            let d = dist(w[0], w[1]);
+            while d > 0.0 && run + d >= next {
+                let f = (next - run) / d;
+                let at = (
+                    f64::from(w[0].0) + f * f64::from(w[1].0 - w[0].0),
+                    f64::from(w[0].1) + f * f64::from(w[1].1 - w[0].1),
+                );
+                let dir = (
+                    f64::from(w[1].0 - w[0].0) / d,
+                    f64::from(w[1].1 - w[0].1) / d,
+                );
+                root.draw(&Polygon::new(arrow(at, dir), c.filled()))?;
+                next += every;
+            }
+            run += d;
+        }
+    }
+    root.draw(&Circle::new(first, 6, WHITE.filled()))?;
+    root.draw(&Circle::new(first, 6, c.stroke_width(2)))?;
+    root.draw(&Rectangle::new(
+        [(last.0 - 5, last.1 - 5), (last.0 + 5, last.1 + 5)],
+        c.filled(),
+    ))?;
+    Ok(())
+}
+
+fn dist(a: (i32, i32), b: (i32, i32)) -> f64 {
+    f64::from(b.0 - a.0).hypot(f64::from(b.1 - a.1))
+}
+
+/// A filled arrow head at `at` pointing along the unit vector `dir` (pixels).
+fn arrow(at: (f64, f64), dir: (f64, f64)) -> Vec<(i32, i32)> {
+    let (l, w) = (9.0, 4.5);
+    let tip = (at.0 + dir.0 * l / 2.0, at.1 + dir.1 * l / 2.0);
+    let back = (at.0 - dir.0 * l / 2.0, at.1 - dir.1 * l / 2.0);
+    let n = (-dir.1, dir.0);
+    [
+        tip,
+        (back.0 + n.0 * w, back.1 + n.1 * w),
+        (back.0 - n.0 * w, back.1 - n.1 * w),
+    ]
+    .iter()
+    .map(|p| (p.0.round() as i32, p.1.round() as i32))
+    .collect()
+}
+
+/// `#rrggbb` as a colour (anything else is black).
+fn colour(css: &str) -> RGBColor {
+    let hex = css.strip_prefix('#').filter(|h| h.len() == 6);
+    let byte = |k: usize| hex.and_then(|h| u8::from_str_radix(&h[k..k + 2], 16).ok());
+    match (byte(0), byte(2), byte(4)) {
+        (Some(r), Some(g), Some(b)) => RGBColor(r, g, b),
+        _ => BLACK,
+    }
+}
+
+/// A tick label: no trailing zeros, no `-0`, an exponent only for very large or small values.
+fn tick(t: f64) -> String {
+    if t.abs() < 1e-12 {
         "0".to_owned()
-    } else if t.abs() >= 1e4 || t.abs() < 1e-3 {
+    } else if t.abs() >= 1e5 || t.abs() < 1e-3 {
         format!("{t:.1e}")
     } else {
         let s = format!("{t:.4}");
@@ -270,28 +455,112 @@ fn fmt_tick(t: f64) -> String {
     }
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+/// `text` in lines of at most `n` characters, broken at spaces.
+fn wrap(text: &str, n: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split(' ') {
+        let cur = lines.last_mut().expect("never empty");
+        if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > n {
+            lines.push(word.to_owned());
+        } else {
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+    }
+    lines
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// The polyline of colour `#hex` in `svg`, as pixel points.
+    fn polyline(svg: &str, hex: &str) -> Vec<(f64, f64)> {
+        let tag = svg
+            .split("<polyline")
+            .find(|t| t.contains(&format!("stroke=\"{hex}\"")))
+            .expect("the series' polyline");
+        let pts = tag
+            .split("points=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        pts.split_whitespace()
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect()
+    }
+
+    fn extent(p: &[(f64, f64)]) -> (f64, f64) {
+        let span = |f: fn(&(f64, f64)) -> f64| {
+            let (a, b) = p
+                .iter()
+                .map(f)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+            b - a
+        };
+        (span(|q| q.0), span(|q| q.1))
+    }
+
+    /// A 400 m x 100 m rectangle flown as a track: with equal scales its pixel width is 4 times
+    /// its pixel height (within the 1 px rounding of the SVG's integer coordinates over about
+    /// 130 px: 1.5 %); without, the plot area's own aspect stretches it.
     #[test]
-    fn analytic_svg_is_well_formed() {
-        let svg = Plot::new("t <1>", "x", "y")
+    fn analytic_equal_aspect_from_the_svg_coordinates() {
+        let rect = vec![
+            (0.0, 0.0),
+            (400.0, 0.0),
+            (400.0, 100.0),
+            (0.0, 100.0),
+            (0.0, 0.0),
+        ];
+        let mut p = Plot::new("track", "east [m]", "north [m]").line("track", "#1f77b4", rect);
+        p.equal_aspect = true;
+        p.path_marks = true;
+        let (w, h) = extent(&polyline(&p.to_svg(), "#1F77B4"));
+        assert!((w / h - 4.0).abs() < 0.015 * 4.0, "{w} x {h} px");
+        p.equal_aspect = false;
+        let (w, h) = extent(&polyline(&p.to_svg(), "#1F77B4"));
+        assert!((w / h - 4.0).abs() > 0.5, "{w} x {h} px");
+    }
+
+    #[test]
+    fn analytic_svg_is_well_formed_with_legend_bands_and_marks() {
+        let mut p = Plot::new("t <1>", "x", "y")
             .line(
-                "a",
-                "red",
+                "first & only",
+                "#d62728",
                 vec![(0.0, 0.0), (1.0, 1.0), (f64::NAN, 0.0), (2.0, 0.5)],
             )
-            .markers("b", "blue", vec![(0.5, 0.5)])
-            .to_svg();
+            .dashed("reference", "#999999", vec![(0.0, 0.5), (2.0, 0.5)])
+            .markers("b", "#1f77b4", vec![(0.5, 0.5)]);
+        p.bands = vec![Band {
+            from: 0.0,
+            to: 1.0,
+            label: "climb".into(),
+        }];
+        p.path_marks = true;
+        let svg = p.to_svg();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-        assert!(svg.contains("t &lt;1&gt;"));
-        assert_eq!(svg.matches("<path").count(), 2);
+        assert!(svg.contains("t &lt;1&gt;") && svg.contains("first &amp; only"));
+        assert!(svg.contains("climb") && svg.contains("direction of flight"));
+        let f = figure_svg("two", &[p.clone(), p]);
+        assert_eq!(f.matches("reference").count(), 2);
+    }
+
+    #[test]
+    fn analytic_ticks_and_wrapping() {
+        assert_eq!(tick(-1e-15), "0");
+        assert_eq!(tick(2.5), "2.5");
+        assert_eq!(tick(-100.0), "-100");
+        assert_eq!(wrap("a bb ccc dddd", 6), ["a bb", "ccc", "dddd"]);
     }
 }

@@ -1,7 +1,7 @@
 //! Output of the flight examples: CSV time histories, SVG plots that correspond to the
 //! thesis figures (altitude, alpha, beta, bank, ground track, airspeed, thrust), metrics, and
-//! histograms. One piece of code for every example; the SVGs come from the dependency-free
-//! writer of [`crate::plot`].
+//! histograms. One piece of code for every example; the SVGs come from [`crate::plot`]
+//! (`plotters`, SVG backend).
 //!
 //! Metric definitions (all over the recorded samples):
 //!
@@ -23,7 +23,7 @@ use mav_linear::{LinearError, TransferFunction};
 
 use crate::csv::{Cell, CsvWriter};
 use crate::flights::Flight;
-use crate::plot::Plot;
+use crate::plot::{Band, Plot};
 
 /// Colours of successive runs in a plot.
 pub const PALETTE: [&str; 6] = [
@@ -210,8 +210,10 @@ pub fn metrics<M>(flight: &Flight<M>, settle_s: f64) -> Metrics {
 /// A named flight of one plot group.
 #[derive(Debug, Clone, Copy)]
 pub struct Run<'a, M> {
-    /// File-name stem of its CSV and its legend text (letters, digits, `_`, `-`).
+    /// File-name stem of its CSV (letters, digits, `_`, `-`).
     pub name: &'a str,
+    /// Its name in the plots' legends, in words ("thesis laws, full wind").
+    pub label: &'a str,
     /// The flight.
     pub flight: &'a Flight<M>,
 }
@@ -435,13 +437,16 @@ pub fn write_group<M: core::fmt::Display + PartialEq>(
     Ok(files)
 }
 
-/// Writes the comparison plots `<prefix>_{altitude,alpha,beta,bank,airspeed,thrust,track}.svg`
-/// of `runs` into `dir` (created if needed); `title` heads every plot. Returns the files
-/// written.
+/// Writes the plots of `runs` into `dir` (created if needed), `title` heading each one:
+/// `<prefix>_{altitude,alpha,beta,bank,airspeed,thrust}.svg` against time, the first run's
+/// flight modes as shaded bands; `<prefix>_track.svg`, the ground tracks at equal scales with
+/// start, end and direction marks; `<prefix>_overview.svg`, altitude, heading, bank, airspeed
+/// and thrust in one figure of five panels on one time axis (the thesis shows its flights
+/// this way, Figs 4.13-4.26). Legends carry the runs' labels. Returns the files written.
 ///
 /// # Errors
 /// File-system errors.
-pub fn write_plots<M>(
+pub fn write_plots<M: PartialEq + core::fmt::Display>(
     dir: &Path,
     prefix: &str,
     title: &str,
@@ -449,30 +454,60 @@ pub fn write_plots<M>(
 ) -> std::io::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir)?;
     let mut files = Vec::new();
-    for (suffix, what, y_label, value) in channels::<M>() {
+    let bands = runs
+        .first()
+        .map(|r| mode_bands(r.flight))
+        .unwrap_or_default();
+    let t_end = runs
+        .iter()
+        .map(|r| r.flight.recording.final_time_s)
+        .fold(0.0, f64::max);
+    let time_plot = |what: &str, y_label: &str, series: &SeriesOf<'_, M>| {
         let mut plot = Plot::new(&format!("{title}: {what}"), "t [s]", y_label);
         for (k, r) in runs.iter().enumerate() {
+            let pts = decimate(series(r.flight));
+            plot = plot.line(r.label, PALETTE[k % PALETTE.len()], pts);
+        }
+        plot.bands.clone_from(&bands);
+        plot.x_range = Some((0.0, t_end.max(1e-3)));
+        plot
+    };
+    let with_reference = |mut plot: Plot| {
+        if let Some(r) = runs.first() {
             let f = r.flight;
             let pts = (0..f.recording.samples.len())
-                .map(|i| (f.recording.samples[i].t_s, value(f, i)))
+                .map(|i| (f.recording.samples[i].t_s, f.references[i].altitude_m))
                 .collect();
-            plot = plot.line(r.name, PALETTE[k % PALETTE.len()], decimate(pts));
+            let label = if runs.len() > 1 {
+                format!("altitude reference ({})", r.label)
+            } else {
+                "altitude reference".to_owned()
+            };
+            plot = plot.dashed(&label, "#555555", decimate(pts));
         }
-        if suffix == "altitude" {
-            // The reference of the first run, dashed in grey.
-            if let Some(r) = runs.first() {
-                let f = r.flight;
-                let pts = (0..f.recording.samples.len())
-                    .map(|i| (f.recording.samples[i].t_s, f.references[i].altitude_m))
-                    .collect();
-                plot = plot.line("reference", "#999999", decimate(pts));
-            }
-        }
-        let p = dir.join(format!("{prefix}_{suffix}.svg"));
-        std::fs::write(&p, plot.to_svg())?;
+        plot
+    };
+    let mut write = |name: &str, svg: String| -> std::io::Result<()> {
+        let p = dir.join(format!("{prefix}_{name}.svg"));
+        std::fs::write(&p, svg)?;
         files.push(p);
+        Ok(())
+    };
+    let per_sample = |value: fn(&Flight<M>, usize) -> f64| {
+        move |f: &Flight<M>| -> Vec<(f64, f64)> {
+            (0..f.recording.samples.len())
+                .map(|i| (f.recording.samples[i].t_s, value(f, i)))
+                .collect()
+        }
+    };
+    for (suffix, what, y_label, value) in channels::<M>() {
+        let mut plot = time_plot(what, y_label, &per_sample(value));
+        if suffix == "altitude" {
+            plot = with_reference(plot);
+        }
+        write(suffix, plot.to_svg())?;
     }
-    let mut plot = Plot::new(&format!("{title}: ground track"), "east [m]", "north [m]");
+    let mut track = Plot::new(&format!("{title}: ground track"), "east [m]", "north [m]");
     for (k, r) in runs.iter().enumerate() {
         let pts = r
             .flight
@@ -481,12 +516,66 @@ pub fn write_plots<M>(
             .iter()
             .map(|s| (s.state.position_ned.east(), s.state.position_ned.north()))
             .collect();
-        plot = plot.line(r.name, PALETTE[k % PALETTE.len()], decimate(pts));
+        track = track.line(r.label, PALETTE[k % PALETTE.len()], decimate(pts));
     }
-    let p = dir.join(format!("{prefix}_track.svg"));
-    std::fs::write(&p, plot.to_svg())?;
-    files.push(p);
+    track.equal_aspect = true;
+    track.path_marks = true;
+    write("track", track.to_svg())?;
+    let [altitude, _, _, bank, airspeed, thrust] = channels::<M>();
+    let panels = [
+        with_reference(time_plot("altitude", altitude.2, &per_sample(altitude.3))),
+        time_plot("heading", "psi [deg]", &unwrapped_heading_deg),
+        time_plot("bank", bank.2, &per_sample(bank.3)),
+        time_plot("airspeed", airspeed.2, &per_sample(airspeed.3)),
+        time_plot("thrust", thrust.2, &per_sample(thrust.3)),
+    ]
+    .map(|mut p| {
+        p.title = p.title.rsplit(": ").next().unwrap_or_default().to_owned();
+        p
+    });
+    write("overview", crate::plot::figure_svg(title, &panels))?;
     Ok(files)
+}
+
+/// A time series of a flight: `(t, value)` per recorded sample.
+type SeriesOf<'a, M> = dyn Fn(&Flight<M>) -> Vec<(f64, f64)> + 'a;
+
+/// The first run's modes as bands over the time axis (none for a flight of one mode).
+fn mode_bands<M: PartialEq + core::fmt::Display>(f: &Flight<M>) -> Vec<Band> {
+    let s = &f.recording.samples;
+    let mut bands = Vec::new();
+    let mut start = 0;
+    for i in 1..=s.len() {
+        if i == s.len() || f.modes[i] != f.modes[start] {
+            let to = s.get(i).map_or(f.recording.final_time_s, |x| x.t_s);
+            bands.push(Band {
+                from: s[start].t_s,
+                to,
+                label: f.modes[start].to_string(),
+            });
+            start = i;
+        }
+    }
+    if bands.len() < 2 { Vec::new() } else { bands }
+}
+
+/// The heading against time in degrees, continuous through ±180° (the turns add up).
+fn unwrapped_heading_deg<M>(f: &Flight<M>) -> Vec<(f64, f64)> {
+    let mut last = None;
+    let mut psi = 0.0;
+    f.recording
+        .samples
+        .iter()
+        .map(|s| {
+            let yaw = s.state.euler().yaw_rad;
+            psi = match last {
+                None => yaw,
+                Some(prev) => psi + mav_control::wrap_angle(yaw - prev),
+            };
+            last = Some(yaw);
+            (s.t_s, psi.to_degrees())
+        })
+        .collect()
 }
 
 /// A histogram of `values` (non-finite ones skipped) in `bins` equal bins, as SVG.
