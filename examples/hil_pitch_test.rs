@@ -161,45 +161,45 @@ fn main() -> Result<(), FlightError> {
     std::fs::write(dir.join("pitch_test.svg"), svg)?;
     outln!("wrote {} and pitch_test.svg", csv.display());
     let r = analyse(&samples)?;
-    common::claim("", "thesis", "ours");
+    let mut claims = common::Claims::new();
     if a.table {
-        common::claim(
+        claims.add(
             "sine 0.8 rad: delta_HT at the command's crest (Fig 5.13)",
             "negative (nose-up moment)",
             &format!("{:+.3} rad", r.sine.delta_ht_at_peak_rad),
         );
-        common::claim(
+        claims.add(
             "sine 0.8 rad: largest delta_HT change",
             "not stated",
             &format!("{:.3} rad", r.sine.delta_ht_rad),
         );
-        common::claim(
+        claims.add(
             "step 0.5 rad: largest delta_HT change (Fig 5.15)",
             "same pattern as Fig 5.14",
             &format!("{:.3} rad", r.step.delta_ht_rad),
         );
-        common::claim(
+        claims.add(
             "pitch change on the table (held still)",
             "none",
             &format!("{:.4} rad", r.sine.pitch_rad.max(r.step.pitch_rad)),
         );
     } else {
-        common::claim(
+        claims.add(
             "sine 0.5 rad: pitch change (Fig 5.12)",
             "about 0.3 rad",
             &format!("{:.3} rad", r.sine.pitch_rad),
         );
-        common::claim(
+        claims.add(
             "sine 0.5 rad: delta_HT change (Fig 5.12)",
             "about 0.02 rad",
             &format!("{:.3} rad", r.sine.delta_ht_rad),
         );
-        common::claim(
+        claims.add(
             "step 0.1 rad: pitch change (Fig 5.14)",
             "not stated",
             &format!("{:.3} rad", r.step.pitch_rad),
         );
-        common::claim(
+        claims.add(
             "step 0.1 rad: largest delta_HT change (Fig 5.14)",
             "not stated",
             &format!("{:.3} rad", r.step.delta_ht_rad),
@@ -209,11 +209,12 @@ fn main() -> Result<(), FlightError> {
         flight.summary.latency_quantile_us(0.5),
         flight.summary.latency_quantile_us(0.99),
     ) {
-        common::claim(
+        claims.add(
             "loop rate; IMU frame to servo bytes latency p50 / p99",
             "<= 50 Hz (35-byte wait, ch.5)",
             &format!("100 Hz; {p50:.0} / {p99:.0} us"),
         );
     }
+    claims.print();
     Ok(())
 }

@@ -66,11 +66,26 @@ fn fly(seconds: f64, tweak: impl FnOnce(&mut PtyOptions)) -> PtyFlight {
     .unwrap()
 }
 
+/// As [`fly`], flown once more if the first flight was starved: the emulator woke up late by
+/// more than half a period (a shared machine descheduling it), so what the test checks was
+/// not what the loop did. The reason is printed; a second starved flight is returned as is.
+fn fly_unstarved(seconds: f64, tweak: impl Fn(&mut PtyOptions)) -> PtyFlight {
+    let f = fly(seconds, &tweak);
+    if f.emulator.late_periods == 0 {
+        return f;
+    }
+    println!(
+        "starved ({} late periods; runner: {}): flying once more",
+        f.emulator.late_periods, f.summary
+    );
+    fly(seconds, &tweak)
+}
+
 /// 4 s of level cruise in real time: no frame lost, never FAILSAFE, altitude within 2 m,
 /// latency p99 within 1 ms; and the recorded log replays the servo bytes bit for bit.
 #[test]
 fn req_pty_level_cruise_in_real_time() {
-    let f = fly(4.0, |_| {});
+    let f = fly_unstarved(4.0, |_| {});
     let (s, run, log) = (&f.summary, &f.emulator, f.log.as_deref().unwrap());
     println!("runner: {s}");
     println!(
@@ -222,7 +237,7 @@ fn req_pty_one_percent_bit_errors() {
 /// back.
 #[test]
 fn req_pty_dropout_200_ms_then_rearm() {
-    let f = fly(3.5, |o| {
+    let f = fly_unstarved(3.5, |o| {
         o.sitl.faults = vec![Fault::Silence {
             from_s: 1.0,
             duration_s: 0.2,
