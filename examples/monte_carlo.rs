@@ -42,8 +42,12 @@ Options:
                      IMU bytes, decoder, flight computer, servo bytes, servo model)
   --physics-hz HZ    RK4 physics rate, a whole multiple of the 100 Hz control rate
                      (default 200)
-  --airspeed-kp K    airspeed-loop P gain (default mav-control's AIRSPEED_GAINS)
-  --airspeed-ki K    airspeed-loop I gain (default mav-control's AIRSPEED_GAINS)
+  --laws NAME        energy (total-energy control with envelope protection, the
+                     default), separate (altitude on the tail, airspeed on thrust) or
+                     thesis (Table 4.7, thrust at trim)
+  --airspeed-kp K    airspeed-loop P gain of the separate laws (default mav-control's
+                     AIRSPEED_GAINS)
+  --airspeed-ki K    airspeed-loop I gain of the separate laws (default AIRSPEED_GAINS)
   --out DIR          output directory (default $CARGO_TARGET_DIR/mav-out/monte_carlo,
                      else target/mav-out/monte_carlo)
   -h, --help         this text
@@ -61,6 +65,7 @@ struct Args {
     physics_hz: f64,
     airspeed_kp: f64,
     airspeed_ki: f64,
+    laws: String,
     merge: Option<Vec<PathBuf>>,
     out: PathBuf,
 }
@@ -81,6 +86,7 @@ fn args() -> Args {
             physics_hz: 200.0,
             airspeed_kp: g.kp,
             airspeed_ki: g.ki,
+            laws: "energy".to_owned(),
             merge: None,
             out: PathBuf::new(),
         };
@@ -100,6 +106,10 @@ fn args() -> Args {
                 Long("physics-hz") => a.physics_hz = common::positive(p, "--physics-hz")?,
                 Long("airspeed-kp") => a.airspeed_kp = common::value(p, "--airspeed-kp")?,
                 Long("airspeed-ki") => a.airspeed_ki = common::value(p, "--airspeed-ki")?,
+                Long("laws") => {
+                    a.laws =
+                        common::choice(p, "--laws", &["energy", "separate", "thesis"])?.to_owned();
+                }
                 Long("out") => out = Some(PathBuf::from(p.value()?)),
                 Short('h') | Long("help") => common::help(USAGE),
                 lexopt::Arg::Value(v) if a.merge.is_none() && v == "merge" => {
@@ -145,6 +155,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         ..Default::default()
     })?;
     setup.scenario = a.scenario;
+    setup.set_laws(&a.laws)?;
     // Airspeed-loop gains (default: mav-control's AIRSPEED_GAINS, the ones of the wind tests).
     setup.laws.airspeed_gains = Some(mav::control::PidGains {
         kp: a.airspeed_kp,
@@ -228,7 +239,12 @@ fn merge(files: &[PathBuf], dir: &std::path::Path) -> Result<(), mav::sim::fligh
         if files.len() == 1 { "" } else { "s" },
         summary.flown_s
     );
-    let setup = Setup::new(SimOptions::default())?;
+    let mut setup = Setup::new(SimOptions::default())?;
+    // the laws the campaign flew, from its spec line (`laws=NAME`)
+    let spec = merged.lines().nth(1).unwrap_or_default();
+    if let Some(name) = spec.split(' ').find_map(|kv| kv.strip_prefix("laws=")) {
+        setup.set_laws(name)?;
+    }
     report(&setup, &summary, &out);
     std::fs::create_dir_all(dir)?;
     std::fs::write(dir.join("runs.csv"), merged)?;
@@ -240,8 +256,13 @@ fn merge(files: &[PathBuf], dir: &std::path::Path) -> Result<(), mav::sim::fligh
 /// The statistics, the failures in words and the sensitivity ranking.
 fn report(setup: &Setup, s: &Summary, out: &[Outcome]) {
     let runs = s.runs;
+    let laws = match mav::sim::monte_carlo::laws_name(&setup.laws) {
+        "energy" => "total-energy control with envelope protection",
+        "thesis" => "the thesis laws (Table 4.7, thrust at trim)",
+        _ => "separate altitude (tail) and airspeed (thrust) loops",
+    };
     outln!(
-        "  wind <= 5 m/s any direction, light Dryden (W20 7.72 m/s), +-10 % on 14 aero coefficient curves and 3 inertias; beyond-thesis laws"
+        "  wind <= 5 m/s any direction, light Dryden (W20 7.72 m/s), +-10 % on 14 aero coefficient curves and 3 inertias; {laws}"
     );
     outln!(
         "  success (all modes, |h - h_ref| < {} m and cross-track < {} m in cruise after {} s): {}/{runs} = {:.1} %; completed {}/{runs}",
@@ -281,6 +302,34 @@ fn report(setup: &Setup, s: &Summary, out: &[Outcome]) {
             cell(b),
             cell(c),
             cell(d)
+        );
+    }
+    // the angle of attack against the envelope, and what the protections did
+    let alpha_max = out
+        .iter()
+        .map(|o| o.alpha_max_rad)
+        .filter(|a| a.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let model_hi = setup.vehicle.aero.spec().envelope.alpha_rad[1];
+    let limit = setup.laws.envelope.map_or(String::new(), |e| {
+        format!(", alpha limit {:.3} rad", e.alpha_max_rad)
+    });
+    if alpha_max.is_finite() {
+        outln!(
+            "  largest angle of attack of any run: {alpha_max:.3} rad ({:.1} deg; model's data end at {model_hi:.3} rad{limit})",
+            alpha_max.to_degrees()
+        );
+    }
+    if setup.laws.envelope.is_some() {
+        let protected: Vec<f64> = out
+            .iter()
+            .map(|o| o.protected_s)
+            .filter(|t| *t > 0.0)
+            .collect();
+        outln!(
+            "  envelope protection (alpha limiter, underspeed, bank limit) acted in {} of {runs} runs, {:.1} s in all",
+            protected.len(),
+            protected.iter().sum::<f64>()
         );
     }
     if !s.causes.is_empty() {

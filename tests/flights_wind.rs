@@ -145,8 +145,18 @@ fn req_thesis_laws_heading_hold_drifts_in_crosswind() {
 /// < 10 m over 1500 m (thesis Fig 4.19: "within 10 m over 1500 m").
 #[test]
 fn req_beyond_thesis_altitude_and_track_hold_in_full_wind() {
+    altitude_and_track_hold_in_full_wind(&Laws::beyond_thesis());
+}
+
+/// The same with the total-energy control and envelope protection ([`Laws::energy`]).
+#[test]
+fn req_energy_control_altitude_and_track_hold_in_full_wind() {
+    altitude_and_track_hold_in_full_wind(&Laws::energy(weight_n(&mav::aero::thesis::thesis_mav())));
+}
+
+fn altitude_and_track_hold_in_full_wind(laws: &Laws) {
     let w = THESIS_WIND_NED;
-    let f = hold_in_wind(w, 100.0, &Laws::beyond_thesis());
+    let f = hold_in_wind(w, 100.0, laws);
     let m = metrics(&f, 20.0);
     eprintln!("beyond thesis, full wind: {m:?}");
     assert_eq!(f.recording.stop, StopReason::Time);
@@ -180,6 +190,16 @@ fn req_beyond_thesis_altitude_and_track_hold_in_full_wind() {
 /// change thrust, hence motor torque, and the stator trim together).
 #[test]
 fn req_beyond_thesis_climb_in_full_wind() {
+    climb_in_full_wind(&Laws::beyond_thesis());
+}
+
+/// The same with the total-energy control and envelope protection ([`Laws::energy`]).
+#[test]
+fn req_energy_control_climb_in_full_wind() {
+    climb_in_full_wind(&Laws::energy(weight_n(&mav::aero::thesis::thesis_mav())));
+}
+
+fn climb_in_full_wind(laws: &Laws) {
     let ac = thesis_aircraft();
     let w = THESIS_WIND_NED;
     // Trimmed in the wind: level over the ground is a 2.75 m/s climb through the air.
@@ -197,7 +217,7 @@ fn req_beyond_thesis_climb_in_full_wind() {
         ClimbMode::Level,
         None,
         &options(level_s + 50.0 + 40.0),
-        &Laws::beyond_thesis(),
+        laws,
     )
     .unwrap();
     let s = &f.recording.samples;
@@ -232,6 +252,18 @@ fn req_beyond_thesis_climb_in_full_wind() {
 /// switches; 150 +- 1 m at the end.
 #[test]
 fn req_beyond_thesis_climb_from_still_air_trim_in_full_wind() {
+    climb_from_still_air_trim_in_full_wind(&Laws::beyond_thesis());
+}
+
+/// The same with the total-energy control and envelope protection ([`Laws::energy`]).
+#[test]
+fn req_energy_control_climb_from_still_air_trim_in_full_wind() {
+    climb_from_still_air_trim_in_full_wind(&Laws::energy(weight_n(
+        &mav::aero::thesis::thesis_mav(),
+    )));
+}
+
+fn climb_from_still_air_trim_in_full_wind(laws: &Laws) {
     let ac = thesis_aircraft();
     let w = THESIS_WIND_NED;
     let trims = profile_trims(&ac, 100.0).unwrap();
@@ -246,7 +278,7 @@ fn req_beyond_thesis_climb_from_still_air_trim_in_full_wind() {
         ClimbMode::Level,
         None,
         &options(level_s + 50.0 + 40.0),
-        &Laws::beyond_thesis(),
+        laws,
     )
     .unwrap();
     let s = &f.recording.samples;
@@ -280,6 +312,16 @@ fn req_beyond_thesis_climb_from_still_air_trim_in_full_wind() {
 /// |(2, 3.5)| m/s x one period each.
 #[test]
 fn req_turning_flight_in_wind_runs_and_drifts_with_the_wind() {
+    turning_flight_in_wind(&Laws::beyond_thesis());
+}
+
+/// The same with the total-energy control and envelope protection ([`Laws::energy`]).
+#[test]
+fn req_energy_control_turning_flight_in_wind() {
+    turning_flight_in_wind(&Laws::energy(weight_n(&mav::aero::thesis::thesis_mav())));
+}
+
+fn turning_flight_in_wind(laws: &Laws) {
     let ac = thesis_aircraft();
     let trims = profile_trims(&ac, 100.0).unwrap();
     let w = THESIS_WIND_NED;
@@ -295,7 +337,7 @@ fn req_turning_flight_in_wind_runs_and_drifts_with_the_wind() {
         TurnMode::Circling,
         Some(TurnMode::Done),
         &options(200.0),
-        &Laws::beyond_thesis(),
+        laws,
     )
     .unwrap();
     assert_eq!(

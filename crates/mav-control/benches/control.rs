@@ -60,6 +60,7 @@ fn benches(c: &mut Criterion) {
         bank_rad: 0.0,
         airspeed_mps: 15.0,
         pitch_rad: 0.0,
+        ..Default::default()
     };
     let mut k = 0u32;
     c.bench_function("autopilot_update_4_loops", |b| {
@@ -72,6 +73,7 @@ fn benches(c: &mut Criterion) {
                 bank_rad: -e,
                 airspeed_mps: 15.0 - e,
                 pitch_rad: 0.0,
+                ..Default::default()
             };
             ap.update(black_box(dt), black_box(&r), black_box(&y))
         })
@@ -98,6 +100,7 @@ fn benches(c: &mut Criterion) {
                 bank_rad: -e,
                 airspeed_mps: 15.0 - e,
                 pitch_rad: 0.0,
+                ..Default::default()
             };
             s.update(black_box(dt), black_box(&y))
         })

@@ -7,7 +7,15 @@
 //! T        = T_trim        + airspeed PID       (beyond the thesis; K > 0, N per m/s)
 //! delta_S += k_TS (T − T_trim)                  (beyond the thesis: motor-torque cross-feed,
 //!                                                off by default, k_TS = 0)
+//!
+//! energy control (beyond the thesis, LoopSet::energy, in place of altitude, pitch and
+//! airspeed):
+//! (T, theta_dem) = TECS(h_ref, hdot_ff, V_ref; h, hdot, V, theta, alpha)   (crate::energy)
+//! delta_HT = delta_HT,trim + pitch PID(theta_dem − theta)
 //! ```
+//! With an [`Envelope`] ([`Autopilot::set_envelope`]) the bank reference is clipped to the
+//! bank limit, and the energy control keeps the angle of attack and the airspeed inside it;
+//! [`Autopilot::protections`] says what acted in the last update.
 //! The cross-feed moves the stators with the thrust the airspeed loop adds, as the trims do
 //! between level flight and climb (thesis Table 3.1: 0.0904 rad at 2.1941 N, 0.1001 rad at
 //! 2.5663 N, i.e. k_TS = 0.026 rad/N), so the motor reaction torque `k_Q T` stays balanced
@@ -23,6 +31,7 @@
 use mav_frames::Surfaces;
 
 use crate::block::{Controller, Limits, Reset, SampleTime};
+use crate::energy::{EnergyInputs, Envelope, Protections, Tecs};
 use crate::error::{ControlError, Result};
 use crate::pid::{Pid, PidGains, PidOptions};
 use crate::thesis;
@@ -45,6 +54,10 @@ pub struct LoopSet {
     pub bank: bool,
     /// Airspeed via thrust.
     pub airspeed: bool,
+    /// Altitude and airspeed together via thrust and pitch: the total-energy control
+    /// ([`crate::energy`]; excludes altitude, pitch and airspeed; needs
+    /// [`Autopilot::set_energy_control`]).
+    pub energy: bool,
 }
 
 impl LoopSet {
@@ -55,6 +68,7 @@ impl LoopSet {
         heading: false,
         bank: false,
         airspeed: false,
+        energy: false,
     };
 }
 
@@ -71,11 +85,29 @@ pub struct References {
     pub bank_rad: f64,
     /// Airspeed, m/s.
     pub airspeed_mps: f64,
+    /// Climb-rate feed-forward, m/s (positive up): read by the energy control only; the
+    /// scheduler sets it to the altitude ramp's rate while the ramp runs.
+    pub climb_rate_mps: f64,
 }
 
-/// Measurements fed back (only those of active loops are read). Same fields as
-/// [`References`].
-pub type Measurements = References;
+/// Measurements fed back (only those the active loops need are read).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurements {
+    /// Altitude, m (positive up).
+    pub altitude_m: f64,
+    /// Pitch angle, rad.
+    pub pitch_rad: f64,
+    /// Heading (or course), rad.
+    pub heading_rad: f64,
+    /// Bank angle, rad.
+    pub bank_rad: f64,
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Climb rate, m/s (positive up; the energy control).
+    pub climb_rate_mps: f64,
+    /// Angle of attack, rad (the energy control's alpha limiter; NaN: no limiting).
+    pub alpha_rad: f64,
+}
 
 /// The five loops.
 #[derive(Debug, Clone, PartialEq)]
@@ -174,6 +206,9 @@ pub struct Autopilot {
     transfer: Transfer,
     last: Controls,
     thrust_to_stator_rad_per_n: f64,
+    energy: Option<Tecs>,
+    envelope: Option<Envelope>,
+    protections: Protections,
 }
 
 impl Autopilot {
@@ -197,6 +232,9 @@ impl Autopilot {
             transfer: Transfer::Reset,
             last: trim,
             thrust_to_stator_rad_per_n: 0.0,
+            energy: None,
+            envelope: None,
+            protections: Protections::default(),
         };
         ap.set_mode(trim, active, Transfer::Reset)?;
         ap.last = ap.open_loop();
@@ -224,7 +262,7 @@ impl Autopilot {
     /// [`ControlError::ConflictingLoops`] (mode index 0) if altitude and pitch are both
     /// active, [`ControlError::NonFinite`] for a non-finite trim value. Nothing changes then.
     pub fn set_mode(&mut self, trim: Controls, active: LoopSet, transfer: Transfer) -> Result<()> {
-        check_mode(&trim, &active, 0)?;
+        check_mode(&trim, &active, 0, self.energy.is_some())?;
         let was = self.active;
         // Newly active, or still waiting for its first update after an earlier switch.
         let p = self.pending;
@@ -234,6 +272,7 @@ impl Autopilot {
             heading: active.heading && (!was.heading || p.heading),
             bank: active.bank && (!was.bank || p.bank),
             airspeed: active.airspeed && (!was.airspeed || p.airspeed),
+            energy: active.energy && (!was.energy || p.energy),
         };
         self.trim = trim;
         self.active = active;
@@ -296,8 +335,53 @@ impl Autopilot {
         let transfer = self.transfer;
         let mut p = self.pending;
         let l = &mut self.loops;
+        let mut protections = Protections::default();
+        let envelope = self.envelope.as_ref();
+        // The energy control: thrust, and the pitch demand of the pitch loop.
+        let energy = match (&mut self.energy, self.active.energy) {
+            (Some(tecs), true) => {
+                if p.energy {
+                    match transfer {
+                        Transfer::Reset => tecs.reset(),
+                        _ => tecs.engage(last.thrust_n),
+                    }
+                    // the pitch loop under it starts as a newly active loop
+                    p.pitch = true;
+                }
+                let x = EnergyInputs {
+                    altitude_ref_m: r.altitude_m,
+                    climb_rate_ff_mps: r.climb_rate_mps,
+                    airspeed_ref_mps: r.airspeed_mps,
+                    altitude_m: y.altitude_m,
+                    climb_rate_mps: y.climb_rate_mps,
+                    airspeed_mps: y.airspeed_mps,
+                    pitch_rad: y.pitch_rad,
+                    alpha_rad: y.alpha_rad,
+                    bank_rad: y.bank_rad,
+                };
+                let out = tecs.update(dt, &x, t.thrust_n, self.limits.thrust, envelope);
+                if out.is_some() {
+                    p.energy = false;
+                }
+                Some(out)
+            }
+            _ => None,
+        };
         // `None`: the channel holds its last command.
-        let ht = if self.active.altitude {
+        let ht = if let Some(out) = energy {
+            out.and_then(|o| {
+                protections = o.protections;
+                run(
+                    &mut l.pitch,
+                    &mut p.pitch,
+                    transfer,
+                    dt,
+                    o.pitch_rad,
+                    y.pitch_rad,
+                    ls.delta_ht_rad - ts.delta_ht_rad,
+                )
+            })
+        } else if self.active.altitude {
             run(
                 &mut l.altitude,
                 &mut p.altitude,
@@ -333,13 +417,20 @@ impl Autopilot {
         } else {
             Some(0.0)
         };
+        let bank_ref = match envelope {
+            Some(e) if r.bank_rad.abs() > e.bank_max_rad => {
+                protections.bank_limited = self.active.bank;
+                r.bank_rad.clamp(-e.bank_max_rad, e.bank_max_rad)
+            }
+            _ => r.bank_rad,
+        };
         let st = if self.active.bank {
             run(
                 &mut l.bank,
                 &mut p.bank,
                 transfer,
                 dt,
-                r.bank_rad,
+                bank_ref,
                 y.bank_rad,
                 ls.delta_s_rad
                     - ts.delta_s_rad
@@ -348,7 +439,9 @@ impl Autopilot {
         } else {
             Some(0.0)
         };
-        let th = if self.active.airspeed {
+        let th = if let Some(out) = energy {
+            out.map(|o| o.thrust_n - t.thrust_n)
+        } else if self.active.airspeed {
             run(
                 &mut l.airspeed,
                 &mut p.airspeed,
@@ -362,6 +455,7 @@ impl Autopilot {
             Some(0.0)
         };
         self.pending = p;
+        self.protections = protections;
         let lim = self.limits;
         // A channel command that is held, or (for absurd trims and gains) not finite: the last.
         let channel = |total: Option<f64>, limits: Limits, last: f64| {
@@ -460,6 +554,44 @@ impl Autopilot {
     pub fn thrust_to_stator(&self) -> f64 {
         self.thrust_to_stator_rad_per_n
     }
+
+    /// Installs the total-energy control ([`crate::energy`]) that [`LoopSet::energy`]
+    /// switches on; it starts at the next update in a mode that uses it.
+    pub fn set_energy_control(&mut self, tecs: Tecs) {
+        self.energy = Some(tecs);
+        self.pending.energy = self.active.energy;
+    }
+
+    /// The total-energy control, if installed.
+    #[must_use]
+    pub fn energy_control(&self) -> Option<&Tecs> {
+        self.energy.as_ref()
+    }
+
+    /// Protects `envelope` (`None`: no protection): the bank limit on the bank loop, the
+    /// angle-of-attack and airspeed limits in the energy control.
+    ///
+    /// # Errors
+    /// As [`Envelope::validate`]; nothing changes then.
+    pub fn set_envelope(&mut self, envelope: Option<Envelope>) -> Result<()> {
+        if let Some(e) = &envelope {
+            e.validate()?;
+        }
+        self.envelope = envelope;
+        Ok(())
+    }
+
+    /// The envelope protected, if any.
+    #[must_use]
+    pub fn envelope(&self) -> Option<&Envelope> {
+        self.envelope.as_ref()
+    }
+
+    /// What the protections and limits did in the last update.
+    #[must_use]
+    pub fn protections(&self) -> Protections {
+        self.protections
+    }
 }
 
 impl Reset for Autopilot {
@@ -471,6 +603,10 @@ impl Reset for Autopilot {
         l.heading.reset();
         l.bank.reset();
         l.airspeed.reset();
+        if let Some(tecs) = &mut self.energy {
+            tecs.reset();
+        }
+        self.protections = Protections::default();
         self.pending = LoopSet::NONE;
         self.last = self.open_loop();
     }
@@ -501,9 +637,19 @@ fn run(
     Some(pid.update(dt, r, y))
 }
 
-pub(crate) fn check_mode(trim: &Controls, active: &LoopSet, mode_index: usize) -> Result<()> {
-    if active.altitude && active.pitch {
+pub(crate) fn check_mode(
+    trim: &Controls,
+    active: &LoopSet,
+    mode_index: usize,
+    has_energy: bool,
+) -> Result<()> {
+    if (active.altitude && active.pitch)
+        || (active.energy && (active.altitude || active.pitch || active.airspeed))
+    {
         return Err(ControlError::ConflictingLoops { mode_index });
+    }
+    if active.energy && !has_energy {
+        return Err(ControlError::EnergyControlMissing { mode_index });
     }
     crate::error::finite("trim thrust", trim.thrust_n)?;
     crate::error::finite("trim delta_ht", trim.surfaces.delta_ht_rad)?;

@@ -55,11 +55,24 @@ pub enum ControlError {
         /// Derivative gain.
         kd: f64,
     },
-    /// Both loops that drive the horizontal tail (altitude and pitch) were switched on together.
+    /// Two loops that drive one channel were switched on together: altitude and pitch (both
+    /// drive delta_ht), or the energy control with altitude, pitch or airspeed (it drives
+    /// delta_ht and thrust).
     #[error(
-        "altitude and pitch loops both drive delta_ht: enable at most one (mode index {mode_index})"
+        "two loops drive one channel (altitude and pitch both drive delta_ht; the energy \
+         control drives delta_ht and thrust, in place of altitude, pitch and airspeed): \
+         enable at most one (mode index {mode_index})"
     )]
     ConflictingLoops {
+        /// Index of the offending mode in the schedule (0 for a direct `Autopilot` call).
+        mode_index: usize,
+    },
+    /// A mode switches the energy control on but the autopilot has none installed.
+    #[error(
+        "mode index {mode_index} uses the energy control, but none is installed \
+         (Autopilot::set_energy_control)"
+    )]
+    EnergyControlMissing {
         /// Index of the offending mode in the schedule (0 for a direct `Autopilot` call).
         mode_index: usize,
     },

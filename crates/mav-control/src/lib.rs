@@ -6,6 +6,7 @@ pub mod actuator;
 pub mod autopilot;
 pub mod block;
 pub mod displacement;
+pub mod energy;
 pub mod error;
 pub mod excitation;
 pub mod guidance;
@@ -20,6 +21,10 @@ pub use crate::autopilot::{
 };
 pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;
+pub use crate::energy::{
+    EnergyConfig, EnergyGains, EnergyInputs, EnergyLimits, EnergyOutput, Envelope, Protections,
+    Tecs,
+};
 pub use crate::error::ControlError;
 pub use crate::excitation::{Excitation, ReferenceChannel, SignalShape};
 pub use crate::guidance::{

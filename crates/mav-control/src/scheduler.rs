@@ -30,6 +30,7 @@ use crate::autopilot::{
     Autopilot, Controls, LoopSet, Measurements, References, Transfer, check_mode,
 };
 use crate::block::{SampleTime, wrap_angle};
+use crate::energy::Protections;
 use crate::error::{ControlError, Result, finite};
 use crate::excitation::Excitation;
 
@@ -266,6 +267,8 @@ pub struct Step<M> {
     pub references: References,
     /// Thrust and surface commands.
     pub commands: Controls,
+    /// What the envelope protections and limits did ([`Autopilot::protections`]).
+    pub protections: Protections,
 }
 
 /// The scheduler; see the [module docs](self). Fixed size (no heap): up to [`MAX_MODES`]
@@ -340,7 +343,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
                     reason: "duplicate mode id",
                 });
             }
-            check_mode(&m.trim, &m.loops, i)?;
+            check_mode(&m.trim, &m.loops, i, autopilot.energy_control().is_some())?;
             let r = &m.references;
             for (name, v) in [
                 ("reference altitude", r.altitude_m),
@@ -348,6 +351,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
                 ("reference heading", r.heading_rad),
                 ("reference bank", r.bank_rad),
                 ("reference airspeed", r.airspeed_mps),
+                ("reference climb rate", r.climb_rate_mps),
             ] {
                 finite(name, v)?;
             }
@@ -543,7 +547,12 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
         let mut r = m.references;
         if let (Some(rate), Some(h_m)) = (m.altitude_rate_mps, self.entry_altitude_m) {
             let span = r.altitude_m - h_m;
-            r.altitude_m = h_m + span.signum() * (rate * self.time_in_mode_s()).min(span.abs());
+            let climbed = rate * self.time_in_mode_s();
+            r.altitude_m = h_m + span.signum() * climbed.min(span.abs());
+            // the ramp's rate as the climb-rate feed-forward while it runs
+            if climbed < span.abs() {
+                r.climb_rate_mps = span.signum() * rate;
+            }
         }
         if let Some(e) = &m.excitation {
             e.apply(self.time_in_mode_s(), &mut r);
@@ -556,6 +565,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> Scheduler<M> {
             switched,
             references: r,
             commands,
+            protections: self.autopilot.protections(),
         }
     }
 }

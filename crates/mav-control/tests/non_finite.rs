@@ -257,6 +257,7 @@ const FOUR_LOOPS: LoopSet = LoopSet {
     bank: true,
     airspeed: true,
     pitch: false,
+    energy: false,
 };
 
 fn references() -> References {
@@ -266,6 +267,7 @@ fn references() -> References {
         heading_rad: 0.1,
         bank_rad: 0.0,
         airspeed_mps: 15.0,
+        ..Default::default()
     }
 }
 
@@ -277,7 +279,20 @@ fn measured(k: usize) -> Measurements {
         heading_rad: e,
         bank_rad: -0.5 * e,
         airspeed_mps: 15.0 - e,
+        ..Default::default()
     }
+}
+
+/// [`with_bad`] on the references.
+fn with_bad_reference(r: &References, field: usize, b: f64) -> References {
+    let mut r = *r;
+    match field {
+        0 => r.altitude_m = b,
+        1 => r.heading_rad = b,
+        2 => r.bank_rad = b,
+        _ => r.airspeed_mps = b,
+    }
+    r
 }
 
 /// Which channel each loop drives: index into [`bits`] (thrust, ht, vt, s).
@@ -324,7 +339,7 @@ fn bad_input_autopilot_nan_measurement_holds_its_channel() {
                     if k == K_BAD {
                         let last = bits(a.last_commands());
                         let c = if bad_reference {
-                            a.update(dt(), &with_bad(&r, field, b).0, &y)
+                            a.update(dt(), &with_bad_reference(&r, field, b), &y)
                         } else {
                             a.update(dt(), &r, &with_bad(&y, field, b).0)
                         };
@@ -667,7 +682,7 @@ proptest! {
                 pitch_rad: x[1],
                 heading_rad: x[2],
                 bank_rad: x[3],
-                airspeed_mps: x[4],
+                airspeed_mps: x[4],..Default::default()
             };
             let step = s.update_with(dt(), &y, |_, r| r.heading_rad = x[5]);
             prop_assert!(all_finite(step.commands), "{:?}", step.commands);

@@ -544,6 +544,8 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
                 heading_rad: e.heading_rad,
                 bank_rad: e.roll_rad,
                 airspeed_mps: e.airspeed_mps,
+                climb_rate_mps: e.climb_rate_mps,
+                alpha_rad: alpha_estimate(&e),
             };
             let lateral = e.position_ne_m.map(|[n, east]| LateralInputs {
                 north_m: n,
@@ -589,4 +591,16 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
             references: self.references,
         }
     }
+}
+
+/// The angle of attack for the energy control's alpha limiter: the vehicle has no vane, so
+/// the estimate is pitch minus the flight-path angle, `theta − asin(hdot / V)`, exact with
+/// the wings level in still air (a vertical wind w shifts it by about w / V; a bank by the
+/// factor 1 / cos(phi) it leaves out). NaN (no limiting) below 3 m/s of airspeed.
+fn alpha_estimate(e: &Estimate) -> f64 {
+    if !(e.airspeed_mps >= 3.0) {
+        return f64::NAN;
+    }
+    let sin_gamma = (e.climb_rate_mps / e.airspeed_mps).clamp(-1.0, 1.0);
+    e.pitch_rad - crate::math::atan2(sin_gamma, crate::math::sqrt(1.0 - sin_gamma * sin_gamma))
 }

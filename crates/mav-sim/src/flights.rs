@@ -15,8 +15,9 @@
 use mav_aero::thesis::thesis_mav;
 use mav_aero::{AeroModel, ComponentBuildUp};
 use mav_control::{
-    Autopilot, CourseHold, ExitCondition, FlightMode, Lateral, LateralGuidance, LateralInputs,
-    LoopSet, Measurements, PidGains, References, SampleTime, Scheduler, TrackGuidance,
+    Autopilot, CourseHold, EnergyConfig, Envelope, ExitCondition, FlightMode, Lateral,
+    LateralGuidance, LateralInputs, LoopSet, Measurements, PidGains, Protections, References,
+    SampleTime, Scheduler, Tecs, TrackGuidance,
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
@@ -51,6 +52,12 @@ pub struct ProfileTrims {
     pub climb: TrimPoint,
     /// Coordinated turn at 0.2 rad/s.
     pub turn: TrimPoint,
+}
+
+/// A vehicle's weight `m g`, N (standard gravity), the scale of the energy control's thrust.
+#[must_use]
+pub fn weight_n(vehicle: &mav_aero::Vehicle) -> f64 {
+    vehicle.mass.mass_kg() * 9.806_65
 }
 
 /// The thesis MAV in calm air at sea-level density.
@@ -105,7 +112,8 @@ pub fn profile_trims_in_wind<A: AeroModel, E: Atmosphere>(
     })
 }
 
-/// Unity-feedback measurements of a state.
+/// Unity-feedback measurements of a state (the climb rate over the ground, the angle of
+/// attack of the air data).
 pub fn measure(state: &State, outputs: &Outputs) -> Measurements {
     let e = state.euler();
     Measurements {
@@ -114,6 +122,8 @@ pub fn measure(state: &State, outputs: &Outputs) -> Measurements {
         heading_rad: e.yaw_rad,
         bank_rad: e.roll_rad,
         airspeed_mps: outputs.air.airspeed_mps,
+        climb_rate_mps: -state.velocity_ned().down(),
+        alpha_rad: outputs.air.alpha_rad,
     }
 }
 
@@ -267,6 +277,11 @@ pub struct Laws {
     /// Motor-torque cross-feed, rad of delta_S per N of thrust above trim
     /// ([`mav_control::Autopilot::set_thrust_to_stator`]); 0 for none.
     pub thrust_to_stator_rad_per_n: f64,
+    /// Total-energy control in place of the altitude and airspeed loops in every mode that
+    /// has them ([`mav_control::energy`]; `None`: the separate loops).
+    pub energy: Option<EnergyConfig>,
+    /// Envelope protection ([`mav_control::Envelope`]; `None`: none).
+    pub envelope: Option<Envelope>,
 }
 
 impl Laws {
@@ -277,6 +292,8 @@ impl Laws {
         altitude_gains: None,
         airspeed_gains: None,
         thrust_to_stator_rad_per_n: 0.0,
+        energy: None,
+        envelope: None,
     };
 
     /// Beyond the thesis: airspeed on thrust at 15 m/s, course hold with track guidance
@@ -289,6 +306,21 @@ impl Laws {
             altitude_gains: Some(BEYOND_ALTITUDE_GAINS),
             airspeed_gains: None,
             thrust_to_stator_rad_per_n: THRUST_TO_STATOR_RAD_PER_N,
+            energy: None,
+            envelope: None,
+        }
+    }
+
+    /// Beyond the thesis with total-energy control: [`Laws::beyond_thesis`] with the
+    /// altitude and airspeed loops replaced by TECS at 15 m/s ([`EnergyConfig::for_weight`]
+    /// of the vehicle's weight, N) and the thesis MAV's envelope protected
+    /// ([`Envelope::THESIS_MAV`]).
+    #[must_use]
+    pub fn energy(weight_n: f64) -> Self {
+        Self {
+            energy: Some(EnergyConfig::for_weight(weight_n)),
+            envelope: Some(Envelope::THESIS_MAV),
+            ..Self::beyond_thesis()
         }
     }
 
@@ -318,16 +350,36 @@ impl Laws {
         if let Some(g) = self.airspeed_gains {
             loops.airspeed.set_gains(g)?;
         }
+        if let Some(c) = self.energy {
+            autopilot.set_energy_control(Tecs::new(c)?);
+        }
+        autopilot.set_envelope(self.envelope)?;
         Ok((autopilot, self.lateral))
     }
 
-    /// Applies [`Laws::airspeed_hold_mps`] to a schedule (see [`with_airspeed_hold`]).
+    /// Applies [`Laws::airspeed_hold_mps`] to a schedule (see [`with_airspeed_hold`]), and
+    /// with [`Laws::energy`] replaces every mode's altitude and airspeed loops by the energy
+    /// control.
     #[must_use]
     pub fn apply<M>(&self, modes: Vec<FlightMode<M>>) -> Vec<FlightMode<M>> {
-        match self.airspeed_hold_mps {
+        let modes = match self.airspeed_hold_mps {
             Some(v) => with_airspeed_hold(modes, v),
             None => modes,
+        };
+        if self.energy.is_none() {
+            return modes;
         }
+        modes
+            .into_iter()
+            .map(|mut m| {
+                if m.loops.altitude {
+                    m.loops.altitude = false;
+                    m.loops.airspeed = false;
+                    m.loops.energy = true;
+                }
+                m
+            })
+            .collect()
     }
 }
 
@@ -462,6 +514,8 @@ pub struct ControlTick<'a, M> {
     pub references: &'a References,
     /// Distance right of the mode's track, m (NaN in modes without the heading loop).
     pub cross_track_m: f64,
+    /// What the envelope protections and limits did.
+    pub protections: Protections,
 }
 
 /// [`fly_with`] without its logs: `observe` sees every control instant (what a metric needs)
@@ -512,6 +566,7 @@ where
             mode: step.mode,
             references: &step.references,
             cross_track_m: xt.unwrap_or(f64::NAN),
+            protections: step.protections,
         });
         if Some(step.mode) == last {
             return ControlAction::Stop;

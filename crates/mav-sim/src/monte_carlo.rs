@@ -22,7 +22,9 @@
 //! shard K/M: the runs k = K (mod M); merging the M shard files gives the unsharded file
 //! ```
 //! The autopilot is not told the dispersion: it flies the nominal trims (feed-forward) with the
-//! beyond-thesis laws ([`Laws::beyond_thesis`]). A run succeeds when it completes every mode
+//! total-energy control and envelope protection ([`Laws::energy`]; [`Setup::set_laws`]
+//! `separate` flies the altitude and airspeed loops of [`Laws::beyond_thesis`] instead). A
+//! run succeeds when it completes every mode
 //! and, in the cruise segments (10 s after entering them), keeps |h − h_ref| < 3 m and the
 //! cross-track distance < 20 m ([`SuccessCriteria`]). A failed run has a cause
 //! ([`FailureCause`]) and the mode it was in; [`Summary::sensitivity`] ranks the dispersed
@@ -58,7 +60,7 @@ pub const COEFFICIENTS: [&str; N_COEFFICIENTS] = mav_aero::perturbation::COEFFIC
 pub const N_COEFFICIENTS: usize = mav_aero::perturbation::N_COEFFICIENT_CURVES;
 
 /// The version of the results file format ([`write_results`]).
-pub const RESULTS_FORMAT: u32 = 1;
+pub const RESULTS_FORMAT: u32 = 2;
 
 /// What a campaign disperses, as data (the results file's header records it).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -346,6 +348,11 @@ pub struct Outcome {
     pub cross_track_m: f64,
     /// Flight time, s.
     pub duration_s: f64,
+    /// Largest angle of attack of the whole flight, rad (NaN if the run did not fly).
+    pub alpha_max_rad: f64,
+    /// Time an envelope protection (alpha limiter, underspeed, bank limit) acted, s (0 in
+    /// the SITL scenario, whose record does not carry it).
+    pub protected_s: f64,
     /// Met the criteria.
     pub success: bool,
     /// Where it went wrong: the mode of the first stall (for [`FailureCause::Stall`]), of
@@ -356,6 +363,20 @@ pub struct Outcome {
     pub cause: Option<FailureCause>,
     /// The error, if the run failed to simulate (a diverging state, a limit).
     pub error: Option<String>,
+}
+
+/// The name of a campaign's control laws in its spec line: `energy` (total-energy control,
+/// [`Laws::energy`]), `thesis` ([`Laws::THESIS`]) or `separate` (the separate altitude and
+/// airspeed loops of [`Laws::beyond_thesis`], or any other set of them).
+#[must_use]
+pub fn laws_name(laws: &Laws) -> &'static str {
+    if laws.energy.is_some() {
+        "energy"
+    } else if *laws == Laws::THESIS {
+        "thesis"
+    } else {
+        "separate"
+    }
 }
 
 /// Which flight a campaign flies.
@@ -407,7 +428,8 @@ pub struct Setup {
     pub options: SimOptions,
     /// Success criteria.
     pub criteria: SuccessCriteria,
-    /// Control laws ([`Laws::beyond_thesis`] by default).
+    /// Control laws ([`Laws::energy`] by default: total-energy control with envelope
+    /// protection).
     pub laws: Laws,
     /// The mode that ends a run (`None`: fly on in the last mode until the end time).
     pub last_mode: Option<ProfileMode>,
@@ -423,16 +445,35 @@ impl Setup {
     /// A failing trim.
     pub fn new(options: SimOptions) -> Result<Self, FlightError> {
         let ac = crate::flights::thesis_aircraft();
+        let vehicle = mav_aero::thesis::thesis_mav();
         Ok(Self {
             scenario: Scenario::Profile,
             dispersion: DispersionSpec::default(),
             trims: crate::flights::profile_trims(&ac, 100.0)?,
             options,
             criteria: SuccessCriteria::default(),
-            laws: Laws::beyond_thesis(),
+            laws: Laws::energy(crate::flights::weight_n(&vehicle)),
             last_mode: Some(ProfileMode::Done),
-            vehicle: mav_aero::thesis::thesis_mav(),
+            vehicle,
         })
+    }
+
+    /// Sets the control laws by name ([`laws_name`]): `energy`, `separate` or `thesis`.
+    ///
+    /// # Errors
+    /// An unknown name, with the known ones.
+    pub fn set_laws(&mut self, name: &str) -> Result<(), FlightError> {
+        self.laws = match name {
+            "energy" => Laws::energy(crate::flights::weight_n(&self.vehicle)),
+            "separate" => Laws::beyond_thesis(),
+            "thesis" => Laws::THESIS,
+            _ => {
+                return Err(
+                    format!("unknown control laws {name:?} (energy, separate or thesis)").into(),
+                );
+            }
+        };
+        Ok(())
     }
 
     /// The campaign's spec as one line of `key=value` pairs (numbers that read back to the
@@ -450,7 +491,8 @@ impl Setup {
             s,
             "scenario={} runs={runs} seed={seed} physics_dt_s={} control_dt_s={} duration_s={} \
              max_wind_mps={} aero_spread={} inertia_spread={} turbulence_w20_mps={} \
-             altitude_error_m={} cross_track_m={} settle_s={} airspeed_gains={} last_mode={}",
+             altitude_error_m={} cross_track_m={} settle_s={} laws={} airspeed_gains={} \
+             last_mode={}",
             self.scenario.name(),
             o.physics_dt_s,
             o.control_dt_s,
@@ -462,6 +504,7 @@ impl Setup {
             c.altitude_error_m,
             c.cross_track_m,
             c.settle_s,
+            laws_name(&self.laws),
             gains(self.laws.airspeed_gains),
             self.last_mode.map_or("none", mode_name),
         );
@@ -483,6 +526,8 @@ impl Setup {
             bank_rad: f64::NAN,
             cross_track_m: f64::NAN,
             duration_s: 0.0,
+            alpha_max_rad: f64::NAN,
+            protected_s: 0.0,
             success: false,
             phase,
             cause: Some(cause),
@@ -556,6 +601,7 @@ impl Setup {
                             t.references,
                             t.cross_track_m,
                             t.outputs.air.alpha_rad,
+                            t.protections.any_envelope(),
                         );
                     },
                 )
@@ -585,6 +631,7 @@ impl Setup {
                             &fl.references[k],
                             fl.cross_track_m[k],
                             s.air.alpha_rad,
+                            false,
                         );
                     }
                     f.flight.recording
@@ -609,6 +656,8 @@ impl Setup {
                 };
                 let mut o = fail(d, cause, phase, e.to_string());
                 o.duration_s = judge.last_t_s;
+                o.alpha_max_rad = judge.alpha_max_rad;
+                o.protected_s = judge.protected_s;
                 (o.altitude_error_m, o.bank_rad, o.cross_track_m) = judge.figures();
                 return o;
             }
@@ -641,6 +690,8 @@ impl Setup {
             bank_rad: bank,
             cross_track_m: xt,
             duration_s: recording.final_time_s,
+            alpha_max_rad: judge.alpha_max_rad,
+            protected_s: judge.protected_s,
             success,
             phase,
             cause,
@@ -667,6 +718,8 @@ struct Judge {
     /// The mode of the first excess over the criteria in a judged segment.
     exceeded_in: Option<ProfileMode>,
     last_t_s: f64,
+    alpha_max_rad: f64,
+    protected_s: f64,
 }
 
 impl Judge {
@@ -684,6 +737,8 @@ impl Judge {
             stalled_in: ProfileMode::Climb,
             exceeded_in: None,
             last_t_s: 0.0,
+            alpha_max_rad: f64::NEG_INFINITY,
+            protected_s: 0.0,
         }
     }
 
@@ -696,12 +751,19 @@ impl Judge {
         references: &References,
         cross_track_m: f64,
         alpha_rad: f64,
+        protected: bool,
     ) {
         if mode != self.entered.0 {
             self.entered = (mode, t_s);
         }
         self.mode = mode;
+        if protected {
+            self.protected_s += t_s - self.last_t_s;
+        }
         self.last_t_s = t_s;
+        if alpha_rad > self.alpha_max_rad {
+            self.alpha_max_rad = alpha_rad;
+        }
         let [lo, hi] = self.alpha_envelope;
         if !self.stalled && !(lo..=hi).contains(&alpha_rad) {
             self.stalled = true;
@@ -790,7 +852,7 @@ impl fmt::Display for Shard {
 }
 
 /// The columns of a results file, after the header lines.
-pub const RESULT_COLUMNS: [&str; 13 + N_COEFFICIENTS + 3] = names(
+pub const RESULT_COLUMNS: [&str; 15 + N_COEFFICIENTS + 3] = names(
     &["run", "seed", "wind_n_mps", "wind_e_mps", "wind_d_mps"],
     &[
         "ixx_factor",
@@ -802,6 +864,8 @@ pub const RESULT_COLUMNS: [&str; 13 + N_COEFFICIENTS + 3] = names(
         "bank_rad",
         "cross_track_m",
         "duration_s",
+        "alpha_max_rad",
+        "protected_s",
         "phase",
         "cause",
     ],
@@ -846,6 +910,8 @@ pub fn write_results<W: std::io::Write>(
         cells.push(num(o.bank_rad));
         cells.push(num(o.cross_track_m));
         cells.push(Cell::Number(o.duration_s));
+        cells.push(num(o.alpha_max_rad));
+        cells.push(Cell::Number(o.protected_s));
         cells.push(Cell::Text(mode_name(o.phase)));
         cells.push(o.cause.map_or(Cell::Empty, |c| Cell::Text(c.name())));
         csv.row(&cells)?;
@@ -972,6 +1038,8 @@ fn parse_row(line: &str) -> Result<Outcome, String> {
     let bank_rad = num(cell())?;
     let cross_track_m = num(cell())?;
     let duration_s = num(cell())?;
+    let alpha_max_rad = num(cell())?;
+    let protected_s = num(cell())?;
     let (p, _) = cell();
     let phase = mode_from_name(p).ok_or_else(|| format!("phase {p:?} is not a profile mode"))?;
     let (c, _) = cell();
@@ -992,6 +1060,8 @@ fn parse_row(line: &str) -> Result<Outcome, String> {
         bank_rad,
         cross_track_m,
         duration_s,
+        alpha_max_rad,
+        protected_s,
         success,
         phase,
         cause,
@@ -1256,6 +1326,8 @@ mod tests {
                     bank_rad: 0.0,
                     cross_track_m: 0.0,
                     duration_s: 1.0,
+                    alpha_max_rad: 0.2,
+                    protected_s: 0.0,
                     success: k < 2,
                     phase: ProfileMode::Done,
                     cause: None,
