@@ -498,13 +498,16 @@ fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Err
     use mav::dynamics::environment::{Calm, ConstantDensity};
     use mav::linear::aero_derivatives::{TailFactor, derivative_inputs_at_trim};
     use mav::linear::nonlinear::{LinearizeOptions, linearize_trim};
-    use mav::trim::{TrimCondition, TrimOptions, trim};
+    use mav::trim::{Level, TrimCondition, TrimOptions, trim};
 
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
     let p = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )?;
     let lin = linearize_trim(&ac, &p, &LinearizeOptions::default())?;

@@ -9,7 +9,8 @@ use mav::aero::thesis::thesis_mav;
 use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
 use mav::trim::{
-    FixedPointOptions, TrimCondition, TrimOptions, TrimPoint, thesis_fixed_point, trim,
+    Climb, FixedPointOptions, Level, TrimCondition, TrimOptions, TrimPoint, Turn,
+    thesis_fixed_point, trim,
 };
 
 fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
@@ -47,6 +48,12 @@ fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
             );
         }
     }
+    if let Some(n) = p.duct_factor_n {
+        outln!(
+            "  duct-exit flow factor n = V_exit / V = {n:.5} (tails and stators in n^2 = {:.5} times the free-stream dynamic pressure; the thesis prints none)",
+            n * n
+        );
+    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -61,17 +68,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // thesis Table 3.1 (altitude hold, climb) and eq 3.48 (turn; not reproducible, see docs)
     show(
         "level, 15 m/s",
-        &trim(&ac, &TrimCondition::level(15.0, 100.0), &o)?,
+        &trim(
+            &ac,
+            &TrimCondition::level(Level {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+            }),
+            &o,
+        )?,
         [2.1941, 0.1677, 0.0, -0.052, 0.0, 0.0904, 0.0, 0.1677],
     );
     show(
         "climb 1 m/s",
-        &trim(&ac, &TrimCondition::climb(15.0, 100.0, 1.0), &o)?,
+        &trim(
+            &ac,
+            &TrimCondition::climb(Climb {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+                climb_rate_mps: 1.0,
+            }),
+            &o,
+        )?,
         [2.5663, 0.1653, 0.0, -0.0486, 0.0, 0.1001, 0.0, 0.232],
     );
     show(
         "turn 0.2 rad/s (eq 3.48)",
-        &trim(&ac, &TrimCondition::turn(15.0, 100.0, 0.2), &o)?,
+        &trim(
+            &ac,
+            &TrimCondition::turn(Turn {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+                turn_rate_radps: 0.2,
+            }),
+            &o,
+        )?,
         [2.3946, 0.1836, -0.0055, -0.0544, -0.0002, 0.0956, 0.3, nan],
     );
     for start in [5.0, 1.0] {

@@ -48,8 +48,8 @@ use mav::linear::{
     StateSpace, TransferFunction, lateral_modes, longitudinal_modes,
 };
 use mav::trim::{
-    FixedPointOptions, FixedPointReport, LateralConstraint, TrimCondition, TrimOptions, TrimPoint,
-    thesis_fixed_point, trim,
+    Climb, FixedPointOptions, FixedPointReport, LateralConstraint, Level, TrimCondition,
+    TrimOptions, TrimPoint, Turn, thesis_fixed_point, trim,
 };
 
 const DOC: &str = "docs/validation.md";
@@ -1000,8 +1000,23 @@ fn doc_validation_trim_balance() {
 fn doc_validation_trims() {
     let ac = aircraft();
     let o = TrimOptions::default();
-    let level = trimmed(&ac, &TrimCondition::level(V, 100.0), &o);
-    let climb = trimmed(&ac, &TrimCondition::climb(V, 100.0, 1.0), &o);
+    let level = trimmed(
+        &ac,
+        &TrimCondition::level(Level {
+            airspeed_mps: V,
+            altitude_m: 100.0,
+        }),
+        &o,
+    );
+    let climb = trimmed(
+        &ac,
+        &TrimCondition::climb(Climb {
+            airspeed_mps: V,
+            altitude_m: 100.0,
+            climb_rate_mps: 1.0,
+        }),
+        &o,
+    );
     let mut c = Check::new("Level and climb against Table 3.1", "quantity");
     let rows: [(&str, &[f64]); 9] = [
         ("level T", &[level.controls.thrust_n]),
@@ -1130,7 +1145,11 @@ fn doc_validation_fixed_point() {
 #[test]
 fn doc_validation_turn() {
     let ac = aircraft();
-    let cond = TrimCondition::turn(V, 100.0, 0.2);
+    let cond = TrimCondition::turn(Turn {
+        airspeed_mps: V,
+        altitude_m: 100.0,
+        turn_rate_radps: 0.2,
+    });
     let free = trimmed(&ac, &cond, &TrimOptions::default());
     let banked = trimmed(
         &ac,
@@ -1444,7 +1463,10 @@ fn doc_validation_our_model() {
     let ac = aircraft();
     let p = trimmed(
         &ac,
-        &TrimCondition::level(V, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: V,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     );
     let lin = linearize_trim(&ac, &p, &LinearizeOptions::default()).unwrap();

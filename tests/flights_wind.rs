@@ -70,12 +70,29 @@ fn options(duration_s: f64) -> SimOptions {
 /// (0.825 N); the elevator alone trades airspeed for height until the MAV stalls and falls.
 #[test]
 fn req_thesis_laws_fixed_thrust_cannot_hold_a_downdraft() {
-    use mav::trim::{TrimCondition, TrimOptions, trim};
+    use mav::trim::{Climb, Level, TrimCondition, TrimOptions, trim};
     let closed_form = MASS_KG * G * (2.75 / V); // sin(gamma) = climb rate / airspeed
     let ac0 = thesis_aircraft();
     let o = TrimOptions::default();
-    let level = trim(&ac0, &TrimCondition::level(V, 100.0), &o).unwrap();
-    let climb = trim(&ac0, &TrimCondition::climb(V, 100.0, 2.75), &o).unwrap();
+    let level = trim(
+        &ac0,
+        &TrimCondition::level(Level {
+            airspeed_mps: V,
+            altitude_m: 100.0,
+        }),
+        &o,
+    )
+    .unwrap();
+    let climb = trim(
+        &ac0,
+        &TrimCondition::climb(Climb {
+            airspeed_mps: V,
+            altitude_m: 100.0,
+            climb_rate_mps: 2.75,
+        }),
+        &o,
+    )
+    .unwrap();
     let extra = climb.controls.thrust_n - level.controls.thrust_n;
     eprintln!("trim: extra thrust {extra} N, closed form {closed_form} N");
     // The trim needs 1.00 N, 22 % more than the closed form, which ignores the drag of the

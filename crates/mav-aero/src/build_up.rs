@@ -487,6 +487,16 @@ impl AeroModel for ComponentBuildUp {
             envelope: b.envelope,
         })
     }
+    #[inline]
+    fn duct_flow_at(&self, input: &AeroInput) -> Option<DuctFlow> {
+        let air = &input.air;
+        Some(self.duct_flow(
+            air.airspeed_mps,
+            air.alpha_rad,
+            air.density_kgpm3,
+            input.thrust_n,
+        ))
+    }
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 
 use crate::AeroError;
 use crate::axes::Wrench;
+use crate::build_up::DuctFlow;
 use crate::input::{AeroInput, EnvelopeFlags, FlowAngles};
 
 /// Result of [`AeroModel::evaluate`].
@@ -43,6 +44,16 @@ pub trait AeroModel {
         let _ = angles;
         self.evaluate(input)
     }
+
+    /// The duct-exit flow at an input (thesis eqs 3.14-3.16: exit velocity, the factor
+    /// `n = V_exit / V`), for a model with a duct; `None`, the default, for a model without
+    /// one. [`ComponentBuildUp`](crate::ComponentBuildUp) gives its
+    /// [`duct_flow`](crate::ComponentBuildUp::duct_flow).
+    #[inline]
+    fn duct_flow_at(&self, input: &AeroInput) -> Option<DuctFlow> {
+        let _ = input;
+        None
+    }
 }
 
 impl<M: AeroModel + ?Sized> AeroModel for &M {
@@ -57,5 +68,9 @@ impl<M: AeroModel + ?Sized> AeroModel for &M {
         angles: &FlowAngles,
     ) -> Result<AeroOutput, AeroError> {
         (**self).evaluate_with_angles(input, angles)
+    }
+    #[inline]
+    fn duct_flow_at(&self, input: &AeroInput) -> Option<DuctFlow> {
+        (**self).duct_flow_at(input)
     }
 }

@@ -137,6 +137,50 @@ fn val_thesis_duct_factor_at_trims() {
     assert!((climb - 1.53080).abs() < 1e-4, "climb n = {climb}");
 }
 
+/// The trait's duct flow (what a trim reports) is the flow that acted in the evaluation: the
+/// breakdown's, for the three duct laws, at the level trim (n 1.48936, the constant factor's
+/// n = sqrt(1.52361)) and at zero thrust (n = cos alpha); a bare model without a duct says none.
+#[test]
+fn analytic_duct_flow_at_is_the_evaluated_duct_flow() {
+    struct Bare;
+    impl AeroModel for Bare {
+        fn evaluate(&self, _: &AeroInput) -> Result<mav_aero::AeroOutput, AeroError> {
+            Ok(mav_aero::AeroOutput::default())
+        }
+    }
+    let input = |alpha_rad: f64, thrust_n: f64| AeroInput {
+        air: AirData {
+            airspeed_mps: V,
+            alpha_rad,
+            density_kgpm3: RHO,
+            q_radps: 0.1,
+            ..Default::default()
+        },
+        surfaces: Surfaces {
+            delta_ht_rad: -0.052021,
+            delta_s_rad: 0.090391,
+            ..Default::default()
+        },
+        thrust_n,
+    };
+    let thesis = thesis_mav().aero;
+    let constant = thesis
+        .clone()
+        .with_duct_law(DuctFlowLaw::ConstantFactor { factor: 1.52361 })
+        .unwrap();
+    for (model, i, n) in [
+        (&thesis, input(0.167697, 2.19422), 1.48936),
+        (&thesis, input(0.3, 0.0), 0.3f64.cos()),
+        (&constant, input(0.167697, 2.19422), 1.52361f64.sqrt()),
+    ] {
+        let at = model.duct_flow_at(&i).unwrap();
+        assert_eq!(at, model.breakdown(&i).unwrap().duct);
+        let got = at.n().unwrap();
+        assert!((got - n).abs() < 1e-4, "n {got}, expected {n}");
+    }
+    assert_eq!(Bare.duct_flow_at(&input(0.1, 2.0)), None);
+}
+
 /// qbar S and qbar S b of thesis ch.3 sec.2.1 come out of the preset's geometry and density.
 #[test]
 fn val_thesis_reference_pressures() {

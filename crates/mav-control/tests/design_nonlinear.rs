@@ -30,7 +30,10 @@ fn our_model(altitude: bool) -> StateSpace {
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
     let p = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(mav_trim::Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap();

@@ -554,6 +554,20 @@ impl Channel {
     }
 }
 
+/// A doublet on one control channel, each quantity named: [`Schedule::doublet`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Doublet {
+    /// The channel.
+    pub channel: Channel,
+    /// When the first half starts, s.
+    pub start_s: f64,
+    /// The length of each half, s.
+    pub width_s: f64,
+    /// The deflection of the first half (the second is its negative), in the channel's unit
+    /// (N for thrust, rad for a surface).
+    pub amplitude: f64,
+}
+
 /// Scheduled inputs: [`Controls`] as a piecewise-constant or piecewise-linear function of time,
 /// usable as the driver's [`ControlLaw`] (it never stops the run). Before the first point the
 /// first value holds, after the last the last value.
@@ -565,10 +579,13 @@ impl Channel {
 ///
 /// ```
 /// use mav_dynamics::Controls;
-/// use mav_dynamics::simulation::{Channel, Schedule};
+/// use mav_dynamics::simulation::{Channel, Doublet, Schedule};
 /// let trim = Controls { thrust_n: 2.19422, ..Default::default() };
 /// // +0.05 rad on delta_HT from 1.0 s to 1.5 s, -0.05 rad to 2.0 s, then trim.
-/// let s = Schedule::doublet(trim, Channel::DeltaHt, 1.0, 0.5, 0.05)?;
+/// let s = Schedule::doublet(
+///     trim,
+///     Doublet { channel: Channel::DeltaHt, start_s: 1.0, width_s: 0.5, amplitude: 0.05 },
+/// )?;
 /// assert_eq!(s.at(1.2).surfaces.delta_ht_rad, 0.05);
 /// assert_eq!(s.at(1.7).surfaces.delta_ht_rad, -0.05);
 /// assert_eq!(s.at(2.5), trim);
@@ -639,13 +656,13 @@ impl Schedule {
     /// # Errors
     /// [`DynamicsError::BadParameter`] for a width that is not positive and finite;
     /// [`DynamicsError::BadSchedule`] for non-finite start, trim or amplitude.
-    pub fn doublet(
-        trim: Controls,
-        channel: Channel,
-        start_s: f64,
-        width_s: f64,
-        amplitude: f64,
-    ) -> Result<Self, DynamicsError> {
+    pub fn doublet(trim: Controls, doublet: Doublet) -> Result<Self, DynamicsError> {
+        let Doublet {
+            channel,
+            start_s,
+            width_s,
+            amplitude,
+        } = doublet;
         if !(width_s.is_finite() && width_s > 0.0) {
             return Err(DynamicsError::BadParameter {
                 name: "doublet width_s",

@@ -11,7 +11,8 @@ use mav_dynamics::environment::{
 use mav_dynamics::frames::{Body, Ned, Rot, Vec3};
 use mav_dynamics::integrate::{DormandPrinceOptions, dormand_prince};
 use mav_dynamics::simulation::{
-    Channel, ControlAction, Interpolation, Propulsion, Schedule, SimOptions, StopReason, simulate,
+    Channel, ControlAction, Doublet, Interpolation, Propulsion, Schedule, SimOptions, StopReason,
+    simulate,
 };
 use mav_dynamics::{Aircraft, Controls, DynamicsError, Integrator, State, StateVector, System};
 use nalgebra::{SVector, Vector3};
@@ -823,7 +824,16 @@ fn analytic_schedule_doublet_on_delta_ht_at_the_control_ticks() {
     let ac = thesis_aircraft();
     let (s0, trim) = level_trim_state(100.0);
     let amp = 0.05;
-    let mut schedule = Schedule::doublet(trim, Channel::DeltaHt, 0.5, 0.2, amp).unwrap();
+    let mut schedule = Schedule::doublet(
+        trim,
+        Doublet {
+            channel: Channel::DeltaHt,
+            start_s: 0.5,
+            width_s: 0.2,
+            amplitude: amp,
+        },
+    )
+    .unwrap();
     let o = SimOptions {
         duration_s: 1.2,
         ..Default::default()
@@ -914,7 +924,15 @@ fn analytic_schedule_linear_and_its_bad_input() {
         Err(DynamicsError::BadSchedule { .. })
     ));
     assert!(matches!(
-        Schedule::doublet(c(0.0, 0.0), Channel::DeltaHt, 0.0, -1.0, 0.1),
+        Schedule::doublet(
+            c(0.0, 0.0),
+            Doublet {
+                channel: Channel::DeltaHt,
+                start_s: 0.0,
+                width_s: -1.0,
+                amplitude: 0.1,
+            },
+        ),
         Err(DynamicsError::BadParameter { value, .. }) if value == -1.0
     ));
 }

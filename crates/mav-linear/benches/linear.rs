@@ -81,12 +81,15 @@ fn nonlinear(c: &mut Criterion) {
     use mav_dynamics::Aircraft;
     use mav_dynamics::environment::{Calm, ConstantDensity};
     use mav_linear::nonlinear::{LinearizeOptions, linearize_lateral, linearize_trim};
-    use mav_trim::{TrimCondition, TrimOptions, trim};
+    use mav_trim::{Level, TrimCondition, TrimOptions, trim};
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
     let p = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap();

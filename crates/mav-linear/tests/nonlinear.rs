@@ -35,7 +35,7 @@ use mav_linear::{
     Axes, LateralDerivatives, LongitudinalDerivatives, ModeKind, MuConvention, longitudinal_modes,
     thesis,
 };
-use mav_trim::{TrimCondition, TrimOptions, TrimPoint, trim};
+use mav_trim::{Climb, TrimCondition, TrimOptions, TrimPoint, trim};
 use proptest::prelude::*;
 
 type Craft = Aircraft<ComponentBuildUp, Calm, ConstantDensity>;
@@ -48,7 +48,11 @@ fn aircraft() -> Craft {
 fn trimmed(ac: &Craft, v: f64, climb: f64) -> TrimPoint {
     trim(
         ac,
-        &TrimCondition::climb(v, 100.0, climb),
+        &TrimCondition::climb(Climb {
+            airspeed_mps: v,
+            altitude_m: 100.0,
+            climb_rate_mps: climb,
+        }),
         &TrimOptions::default(),
     )
     .unwrap()

@@ -69,9 +69,32 @@ pub fn profile_trims<A: AeroModel, E: Atmosphere>(
 ) -> Result<ProfileTrims, FlightError> {
     let o = TrimOptions::default();
     Ok(ProfileTrims {
-        level: trim(aircraft, &TrimCondition::level(15.0, altitude_m), &o)?,
-        climb: trim(aircraft, &TrimCondition::climb(15.0, altitude_m, 1.0), &o)?,
-        turn: trim(aircraft, &TrimCondition::turn(15.0, altitude_m, 0.2), &o)?,
+        level: trim(
+            aircraft,
+            &TrimCondition::level(mav_trim::Level {
+                airspeed_mps: 15.0,
+                altitude_m,
+            }),
+            &o,
+        )?,
+        climb: trim(
+            aircraft,
+            &TrimCondition::climb(mav_trim::Climb {
+                airspeed_mps: 15.0,
+                altitude_m,
+                climb_rate_mps: 1.0,
+            }),
+            &o,
+        )?,
+        turn: trim(
+            aircraft,
+            &TrimCondition::turn(mav_trim::Turn {
+                airspeed_mps: 15.0,
+                altitude_m,
+                turn_rate_radps: 0.2,
+            }),
+            &o,
+        )?,
     })
 }
 
@@ -93,11 +116,22 @@ pub fn profile_trims_in_wind<A: AeroModel, E: Atmosphere>(
     let o = TrimOptions::default();
     let on_course = |c: TrimCondition| trim_in_wind(aircraft, &c, wind_ned, Some(course_rad), &o);
     Ok(ProfileTrims {
-        level: on_course(TrimCondition::level(15.0, altitude_m))?,
-        climb: on_course(TrimCondition::climb(15.0, altitude_m, 1.0))?,
+        level: on_course(TrimCondition::level(mav_trim::Level {
+            airspeed_mps: 15.0,
+            altitude_m,
+        }))?,
+        climb: on_course(TrimCondition::climb(mav_trim::Climb {
+            airspeed_mps: 15.0,
+            altitude_m,
+            climb_rate_mps: 1.0,
+        }))?,
         turn: trim_in_wind(
             aircraft,
-            &TrimCondition::turn(15.0, altitude_m, 0.2),
+            &TrimCondition::turn(mav_trim::Turn {
+                airspeed_mps: 15.0,
+                altitude_m,
+                turn_rate_radps: 0.2,
+            }),
             wind_ned,
             None,
             &o,

@@ -56,12 +56,21 @@ pub struct FixedPointReport {
     pub alpha_rad: f64,
     /// Horizontal-tail deflection, rad.
     pub delta_ht_rad: f64,
-    /// Duct factor n^2 at the result.
+    /// Duct factor n^2 at the result (the thesis's printed law of this module's equations,
+    /// `n = cos a + sqrt(T/(rho A))/V`; [`FixedPointReport::duct_factor_n`] is n).
     pub n_squared: f64,
     /// Iterations taken.
     pub iterations: usize,
     /// The thrust of every iteration, N.
     pub history_n: Vec<f64>,
+}
+
+impl FixedPointReport {
+    /// The duct-exit flow factor `n = V_exit / V` at the result (the root of
+    /// [`n_squared`](FixedPointReport::n_squared)).
+    pub fn duct_factor_n(&self) -> f64 {
+        self.n_squared.sqrt()
+    }
 }
 
 /// Runs the thesis's fixed-point thrust iteration.

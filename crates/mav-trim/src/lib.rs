@@ -6,7 +6,7 @@ mod wind;
 
 pub use fixed_point::{FixedPointOptions, FixedPointReport, thesis_fixed_point};
 pub use solver::{
-    LateralConstraint, MAX_ITERATIONS, RESIDUAL_NAMES, TrimCondition, TrimError, TrimLimits,
-    TrimOptions, TrimPoint, TrimReport, UNKNOWN_NAMES, trim,
+    Climb, FlightPath, LateralConstraint, Level, MAX_ITERATIONS, RESIDUAL_NAMES, TrimCondition,
+    TrimError, TrimLimits, TrimOptions, TrimPoint, TrimReport, Turn, UNKNOWN_NAMES, trim,
 };
 pub use wind::{trim_in_wind, trimmed_in_wind, trimmed_in_wind_on_course};

@@ -9,7 +9,7 @@
 //! Newton    J dz = -r (J by forward differences), z += s dz, s halved until |r| decreases
 //! ```
 
-use mav_aero::{AeroModel, Surfaces};
+use mav_aero::{AeroInput, AeroModel, AirData, Surfaces};
 use mav_dynamics::environment::Atmosphere;
 use mav_dynamics::frames::{Euler321, Rot, Vec3};
 use mav_dynamics::{Aircraft, Controls, DynamicsError, State};
@@ -67,7 +67,17 @@ pub struct TrimCondition {
 
 impl TrimCondition {
     /// Straight and level flight.
-    pub fn level(airspeed_mps: f64, altitude_m: f64) -> Self {
+    ///
+    /// ```
+    /// use mav_trim::{Level, TrimCondition};
+    /// let c = TrimCondition::level(Level { airspeed_mps: 15.0, altitude_m: 100.0 });
+    /// assert_eq!((c.climb_rate_mps, c.turn_rate_radps), (0.0, 0.0));
+    /// ```
+    pub fn level(level: Level) -> Self {
+        let Level {
+            airspeed_mps,
+            altitude_m,
+        } = level;
         TrimCondition {
             airspeed_mps,
             altitude_m,
@@ -75,24 +85,92 @@ impl TrimCondition {
             turn_rate_radps: 0.0,
         }
     }
-    /// A straight climb.
-    pub fn climb(airspeed_mps: f64, altitude_m: f64, climb_rate_mps: f64) -> Self {
+    /// A straight climb at a climb rate.
+    pub fn climb(climb: Climb) -> Self {
+        let Climb {
+            airspeed_mps,
+            altitude_m,
+            climb_rate_mps,
+        } = climb;
         TrimCondition {
             climb_rate_mps,
-            ..Self::level(airspeed_mps, altitude_m)
+            ..Self::level(Level {
+                airspeed_mps,
+                altitude_m,
+            })
         }
     }
-    /// A level turn.
-    pub fn turn(airspeed_mps: f64, altitude_m: f64, turn_rate_radps: f64) -> Self {
+    /// A level turn at a turn rate.
+    pub fn turn(turn: Turn) -> Self {
+        let Turn {
+            airspeed_mps,
+            altitude_m,
+            turn_rate_radps,
+        } = turn;
         TrimCondition {
             turn_rate_radps,
-            ..Self::level(airspeed_mps, altitude_m)
+            ..Self::level(Level {
+                airspeed_mps,
+                altitude_m,
+            })
         }
     }
-    /// A climb given by the flight-path angle gamma (climb rate V sin gamma).
-    pub fn with_flight_path(airspeed_mps: f64, altitude_m: f64, gamma_rad: f64) -> Self {
-        Self::climb(airspeed_mps, altitude_m, airspeed_mps * gamma_rad.sin())
+    /// A straight climb given by its flight-path angle gamma (climb rate `V sin gamma`).
+    pub fn with_flight_path(path: FlightPath) -> Self {
+        let FlightPath {
+            airspeed_mps,
+            altitude_m,
+            flight_path_rad,
+        } = path;
+        Self::climb(Climb {
+            airspeed_mps,
+            altitude_m,
+            climb_rate_mps: airspeed_mps * flight_path_rad.sin(),
+        })
     }
+}
+
+/// Straight and level flight, each quantity named: [`TrimCondition::level`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Level {
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+}
+
+/// A straight climb, each quantity named: [`TrimCondition::climb`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Climb {
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Climb rate (up positive), m/s.
+    pub climb_rate_mps: f64,
+}
+
+/// A level turn, each quantity named: [`TrimCondition::turn`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turn {
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Turn rate (right positive), rad/s.
+    pub turn_rate_radps: f64,
+}
+
+/// A straight climb by its flight-path angle, each quantity named:
+/// [`TrimCondition::with_flight_path`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlightPath {
+    /// Airspeed, m/s.
+    pub airspeed_mps: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Flight-path angle gamma (up positive), rad.
+    pub flight_path_rad: f64,
 }
 
 /// The eighth equation that closes the lateral problem.
@@ -195,6 +273,11 @@ pub struct TrimPoint {
     pub bank_rad: f64,
     /// Pitch, rad.
     pub pitch_rad: f64,
+    /// The duct-exit flow factor `n = V_exit / V` of the trimmed state, as the aerodynamic
+    /// model computes it ([`AeroModel::duct_flow_at`]; for the thesis law, eq 3.14,
+    /// `n = cos(alpha) + sqrt(T / (rho A)) / V`); the tails and stators see `n^2` times the
+    /// free-stream dynamic pressure. `None` for a model without a duct.
+    pub duct_factor_n: Option<f64>,
     /// The solver's report.
     pub report: TrimReport,
 }
@@ -582,6 +665,22 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
             beta_rad: z[BETA],
         });
     }
+    // The aerodynamic model's own duct law at the trimmed air data (still air: the rates
+    // relative to the air are the body rates).
+    let rates = state.rates_body;
+    let duct = aircraft.aero().duct_flow_at(&AeroInput {
+        air: AirData {
+            airspeed_mps: out.air.airspeed_mps,
+            alpha_rad: out.air.alpha_rad,
+            beta_rad: out.air.beta_rad,
+            density_kgpm3: out.density_kgpm3,
+            p_radps: rates.x(),
+            q_radps: rates.y(),
+            r_radps: rates.z(),
+        },
+        surfaces: controls.surfaces,
+        thrust_n: controls.thrust_n,
+    });
     Ok(TrimPoint {
         condition: *condition,
         state,
@@ -590,6 +689,7 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
         beta_rad: z[BETA],
         bank_rad: z[BANK],
         pitch_rad: z[PITCH],
+        duct_factor_n: duct.and_then(|d| d.n()),
         report,
     })
 }

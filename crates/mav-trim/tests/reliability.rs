@@ -6,8 +6,8 @@ use mav_aero::thesis::thesis_mav;
 use mav_dynamics::Aircraft;
 use mav_dynamics::environment::{Calm, ConstantDensity};
 use mav_trim::{
-    FixedPointOptions, LateralConstraint, MAX_ITERATIONS, TrimCondition, TrimError, TrimLimits,
-    TrimOptions, thesis_fixed_point, trim,
+    FixedPointOptions, LateralConstraint, Level, MAX_ITERATIONS, TrimCondition, TrimError,
+    TrimLimits, TrimOptions, thesis_fixed_point, trim,
 };
 
 fn aircraft() -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
@@ -20,7 +20,10 @@ fn aircraft() -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
 #[test]
 fn bad_input_nan_tolerance_and_other_meaningless_options() {
     let ac = aircraft();
-    let level = TrimCondition::level(15.0, 100.0);
+    let level = TrimCondition::level(Level {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+    });
     let e = trim(
         &ac,
         &level,
@@ -110,7 +113,10 @@ fn bad_input_nan_tolerance_and_other_meaningless_options() {
 #[test]
 fn bad_input_inverted_control_limits() {
     let ac = aircraft();
-    let level = TrimCondition::level(15.0, 100.0);
+    let level = TrimCondition::level(Level {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+    });
     let o = |limits| TrimOptions {
         limits,
         ..Default::default()

@@ -1,13 +1,13 @@
 //! Trim validation against thesis Table 3.1 / eqs 3.38-3.48 and solver properties.
 
 use mav_aero::thesis::thesis_mav;
-use mav_aero::{ComponentBuildUp, Curve};
+use mav_aero::{AeroError, AeroInput, AeroModel, AeroOutput, ComponentBuildUp, Curve};
 use mav_dynamics::environment::{Calm, ConstantDensity};
 use mav_dynamics::simulation::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State, System};
 use mav_trim::{
-    FixedPointOptions, LateralConstraint, TrimCondition, TrimError, TrimOptions,
-    thesis_fixed_point, trim,
+    Climb, FixedPointOptions, FlightPath, LateralConstraint, Level, TrimCondition, TrimError,
+    TrimOptions, Turn, thesis_fixed_point, trim,
 };
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -26,7 +26,10 @@ const A_TOL: f64 = 2e-4;
 fn val_thesis_level_trim() {
     let p = trim(
         &aircraft(),
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap();
@@ -59,7 +62,11 @@ fn val_thesis_level_trim() {
 fn val_thesis_climb_trim() {
     let p = trim(
         &aircraft(),
-        &TrimCondition::climb(15.0, 100.0, 1.0),
+        &TrimCondition::climb(Climb {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+            climb_rate_mps: 1.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap();
@@ -86,7 +93,11 @@ fn val_thesis_climb_trim() {
 #[test]
 fn val_thesis_turn_trim_physics() {
     let ac = aircraft();
-    let c = TrimCondition::turn(15.0, 100.0, 0.2);
+    let c = TrimCondition::turn(Turn {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+        turn_rate_radps: 0.2,
+    });
     let p = trim(&ac, &c, &TrimOptions::default()).unwrap();
     let e = p.state.euler();
     let w = p.state.rates_body;
@@ -218,11 +229,142 @@ fn val_thesis_fixed_point_iteration() {
             "from {start}: {} iterations",
             r.iterations
         );
+        // n = cos a + sqrt(T/(rho A))/V at its (slightly lower) thrust: the level trim's
+        // 1.48936 (docs/model.md#parameters) to 1e-3.
+        let n = r.duct_factor_n();
+        assert!((n - 1.48936).abs() < 1e-3, "from {start}: n {n}");
+        assert!((n * n - r.n_squared).abs() < 1e-12, "n^2 {}", r.n_squared);
         println!(
             "fixed point from {start} N: T {:.5} in {} iterations",
             r.thrust_n, r.iterations
         );
     }
+}
+
+/// Each named quantity of the condition constructors lands in its own field (distinct values,
+/// so a swap of any two shows); the flight-path form climbs at V sin gamma.
+#[test]
+fn analytic_condition_constructors_keep_each_quantity_in_its_field() {
+    let level = TrimCondition::level(Level {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+    });
+    assert_eq!(
+        [
+            level.airspeed_mps,
+            level.altitude_m,
+            level.climb_rate_mps,
+            level.turn_rate_radps
+        ],
+        [15.0, 100.0, 0.0, 0.0]
+    );
+    let climb = TrimCondition::climb(Climb {
+        airspeed_mps: 14.0,
+        altitude_m: 120.0,
+        climb_rate_mps: 1.5,
+    });
+    assert_eq!(
+        [
+            climb.airspeed_mps,
+            climb.altitude_m,
+            climb.climb_rate_mps,
+            climb.turn_rate_radps
+        ],
+        [14.0, 120.0, 1.5, 0.0]
+    );
+    let turn = TrimCondition::turn(Turn {
+        airspeed_mps: 16.0,
+        altitude_m: 80.0,
+        turn_rate_radps: 0.2,
+    });
+    assert_eq!(
+        [
+            turn.airspeed_mps,
+            turn.altitude_m,
+            turn.climb_rate_mps,
+            turn.turn_rate_radps
+        ],
+        [16.0, 80.0, 0.0, 0.2]
+    );
+    // sin(pi/6) = 1/2: 15 m/s on a 30 deg path climbs at 7.5 m/s
+    let path = TrimCondition::with_flight_path(FlightPath {
+        airspeed_mps: 15.0,
+        altitude_m: 50.0,
+        flight_path_rad: std::f64::consts::FRAC_PI_6,
+    });
+    assert_eq!([path.airspeed_mps, path.altitude_m], [15.0, 50.0]);
+    assert!((path.climb_rate_mps - 7.5).abs() < 1e-12, "{path:?}");
+    assert_eq!(path.turn_rate_radps, 0.0);
+}
+
+/// An aerodynamic model that answers like the thesis MAV's but has no duct (the trait's
+/// default `duct_flow_at`).
+struct WithoutDuct(ComponentBuildUp);
+
+impl AeroModel for WithoutDuct {
+    fn evaluate(&self, input: &AeroInput) -> Result<AeroOutput, AeroError> {
+        self.0.evaluate(input)
+    }
+}
+
+/// The trims carry the duct-exit flow factor n of their state: mav-aero's own value at the
+/// trimmed airspeed, alpha, density and thrust, the thesis law written out here
+/// (cos alpha + sqrt(T/(rho A))/V), and the reconstruction's level and climb figures
+/// (docs/model.md#parameters: 1.48936, 1.53080) to 1e-4. A model without a duct gives none.
+#[test]
+fn val_thesis_trims_carry_the_duct_factor() {
+    let ac = aircraft();
+    let o = TrimOptions::default();
+    let level = TrimCondition::level(Level {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+    });
+    let climb = TrimCondition::climb(Climb {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+        climb_rate_mps: 1.0,
+    });
+    let turn = TrimCondition::turn(Turn {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+        turn_rate_radps: 0.2,
+    });
+    let area = ac.aero().geometry().duct_exit_area_m2;
+    for (c, thesis) in [(level, Some(1.48936)), (climb, Some(1.53080)), (turn, None)] {
+        let p = trim(&ac, &c, &o).unwrap();
+        let n = p.duct_factor_n.expect("the build-up has a duct");
+        let (v, rho, t) = (15.0, 1.225, p.controls.thrust_n);
+        let aero = ac
+            .aero()
+            .duct_flow(v, p.alpha_rad, rho, t)
+            .n()
+            .expect("V > 0");
+        assert!((n - aero).abs() < 1e-12, "{c:?}: n {n}, mav-aero {aero}");
+        let by_hand = p.alpha_rad.cos() + (t / (rho * area)).sqrt() / v;
+        assert!(
+            (n - by_hand).abs() < 1e-12,
+            "{c:?}: n {n}, by hand {by_hand}"
+        );
+        if let Some(thesis) = thesis {
+            assert!((n - thesis).abs() < 1e-4, "{c:?}: n {n}, thesis {thesis}");
+        }
+        // more thrust, more exit flow: the turn (2.275 N) lies above the level trim
+        assert!(n > 1.48, "{c:?}: n {n}");
+    }
+    let v = thesis_mav();
+    let plain = Aircraft::new(
+        WithoutDuct(v.aero),
+        v.mass,
+        Calm,
+        ConstantDensity::SEA_LEVEL,
+    );
+    let p = trim(&plain, &level, &o).unwrap();
+    assert_eq!(p.duct_factor_n, None);
+    assert!(
+        (p.controls.thrust_n - 2.1941).abs() < T_TOL,
+        "T {}",
+        p.controls.thrust_n
+    );
 }
 
 /// A trim holds in the nonlinear simulation: level trim flown 60 s without a controller,
@@ -232,7 +374,10 @@ fn analytic_trim_holds_in_nonlinear_simulation() {
     let ac = aircraft();
     let p = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap();
@@ -269,18 +414,35 @@ fn bad_input_conditions_are_errors_with_numbers() {
     let ac = aircraft();
     let o = TrimOptions::default();
     assert_eq!(
-        trim(&ac, &TrimCondition::level(0.0, 100.0), &o).unwrap_err(),
+        trim(
+            &ac,
+            &TrimCondition::level(Level {
+                airspeed_mps: 0.0,
+                altitude_m: 100.0
+            }),
+            &o
+        )
+        .unwrap_err(),
         TrimError::InvalidCondition {
             name: "airspeed_mps",
             value: 0.0
         }
     );
     assert!(matches!(
-        trim(&ac, &TrimCondition::level(f64::NAN, 100.0), &o),
+        trim(&ac, &TrimCondition::level(Level { airspeed_mps: f64::NAN, altitude_m: 100.0 }), &o),
         Err(TrimError::InvalidCondition { name: "airspeed_mps", value }) if value.is_nan()
     ));
     assert_eq!(
-        trim(&ac, &TrimCondition::climb(15.0, 100.0, 15.0), &o).unwrap_err(),
+        trim(
+            &ac,
+            &TrimCondition::climb(Climb {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+                climb_rate_mps: 15.0
+            }),
+            &o
+        )
+        .unwrap_err(),
         TrimError::InvalidCondition {
             name: "climb_rate_mps",
             value: 15.0
@@ -288,7 +450,10 @@ fn bad_input_conditions_are_errors_with_numbers() {
     );
     let e = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions {
             max_iterations: 1,
             ..o
@@ -317,7 +482,10 @@ fn bad_input_conditions_are_errors_with_numbers() {
 #[test]
 fn bad_input_outside_envelope_carries_alpha() {
     let ac = aircraft();
-    let c = TrimCondition::level(10.0, 100.0);
+    let c = TrimCondition::level(Level {
+        airspeed_mps: 10.0,
+        altitude_m: 100.0,
+    });
     let e = trim(&ac, &c, &TrimOptions::default()).unwrap_err();
     let TrimError::OutsideEnvelope {
         ref inputs,
@@ -364,13 +532,20 @@ fn bad_input_infeasible_names_control_required_and_limit() {
     };
     for (c, control, required, limit) in [
         (
-            TrimCondition::level(8.0, 100.0),
+            TrimCondition::level(Level {
+                airspeed_mps: 8.0,
+                altitude_m: 100.0,
+            }),
             "delta_s_rad",
             0.2369,
             0.174533,
         ),
         (
-            TrimCondition::climb(15.0, 100.0, 14.5),
+            TrimCondition::climb(Climb {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+                climb_rate_mps: 14.5,
+            }),
             "thrust_n",
             7.0785,
             6.0,
@@ -417,7 +592,10 @@ fn bad_input_singular_jacobian_when_a_control_has_no_effect() {
     );
     let e = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap_err();
@@ -464,11 +642,13 @@ proptest! {
     #[test]
     fn prop_infeasible_conditions_fail(v in 3.0..9.0f64, climb in 3.5..6.0f64) {
         let ac = aircraft();
-        prop_assert!(trim(&ac, &TrimCondition::level(v, 100.0), &TrimOptions::default()).is_err());
+        let slow = TrimCondition::level(Level { airspeed_mps: v, altitude_m: 100.0 });
+        prop_assert!(trim(&ac, &slow, &TrimOptions::default()).is_err());
         // With a 3 N motor a climb of 3.5 m/s or more needs more thrust than there is.
         let mut o = TrimOptions::default();
         o.limits.thrust_n = [0.0, 3.0];
-        let e = trim(&ac, &TrimCondition::climb(15.0, 100.0, climb), &o);
+        let steep = TrimCondition::climb(Climb { airspeed_mps: 15.0, altitude_m: 100.0, climb_rate_mps: climb });
+        let e = trim(&ac, &steep, &o);
         prop_assert!(matches!(e, Err(TrimError::Infeasible { control: "thrust_n", limit: 3.0, .. })), "{e:?}");
     }
 }

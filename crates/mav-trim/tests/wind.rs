@@ -9,7 +9,7 @@ use mav_dynamics::frames::{Ned, Vec3};
 use mav_dynamics::simulation::{ControlAction, SimOptions, simulate};
 use mav_dynamics::{Aircraft, Outputs, State};
 use mav_trim::{
-    TrimCondition, TrimError, TrimOptions, trim, trim_in_wind, trimmed_in_wind,
+    Climb, Level, TrimCondition, TrimError, TrimOptions, Turn, trim, trim_in_wind, trimmed_in_wind,
     trimmed_in_wind_on_course,
 };
 
@@ -34,7 +34,11 @@ fn analytic_climb_on_course_in_wind_meets_the_ground_condition() {
     let chi = 30f64.to_radians();
     let p = trim_in_wind(
         &ac,
-        &TrimCondition::climb(15.0, 100.0, 1.0),
+        &TrimCondition::climb(Climb {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+            climb_rate_mps: 1.0,
+        }),
         thesis_wind(),
         Some(chi),
         &o,
@@ -52,7 +56,16 @@ fn analytic_climb_on_course_in_wind_meets_the_ground_condition() {
         -v_g.down()
     );
     // The air-relative velocity is the still-air trim's at the air-relative climb rate.
-    let still = trim(&ac, &TrimCondition::climb(15.0, 100.0, 3.75), &o).unwrap();
+    let still = trim(
+        &ac,
+        &TrimCondition::climb(Climb {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+            climb_rate_mps: 3.75,
+        }),
+        &o,
+    )
+    .unwrap();
     let v_air = v_g - thesis_wind();
     assert!((v_air.norm() - 15.0).abs() < 1e-9);
     assert_eq!(p.controls, still.controls);
@@ -72,7 +85,10 @@ fn analytic_trim_in_wind_is_a_steady_state_of_the_windy_model() {
     let chi = 0.0;
     let p = trim_in_wind(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         w,
         Some(chi),
         &TrimOptions::default(),
@@ -111,7 +127,11 @@ fn analytic_trim_in_wind_is_a_steady_state_of_the_windy_model() {
 fn analytic_calm_air_is_the_still_air_trim() {
     let ac = aircraft();
     let o = TrimOptions::default();
-    let c = TrimCondition::turn(15.0, 100.0, 0.2);
+    let c = TrimCondition::turn(Turn {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+        turn_rate_radps: 0.2,
+    });
     let a = trim_in_wind(&ac, &c, Vec3::ZERO, None, &o).unwrap();
     let b = trim(&ac, &c, &o).unwrap();
     assert_eq!(a.state, b.state);
@@ -123,7 +143,10 @@ fn bad_input_crosswind_faster_than_the_airspeed_is_an_error_with_the_numbers() {
     let ac = aircraft();
     let p = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap();
@@ -147,7 +170,10 @@ fn bad_input_headwind_faster_than_the_airspeed_is_an_error_with_the_numbers() {
     let ac = aircraft();
     let p = trim(
         &ac,
-        &TrimCondition::level(15.0, 100.0),
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
         &TrimOptions::default(),
     )
     .unwrap();
@@ -176,12 +202,19 @@ fn bad_input_headwind_faster_than_the_airspeed_is_an_error_with_the_numbers() {
 fn bad_input_course_of_a_turn_and_non_finite_wind_are_rejected() {
     let ac = aircraft();
     let o = TrimOptions::default();
-    let turn = TrimCondition::turn(15.0, 100.0, 0.2);
+    let turn = TrimCondition::turn(Turn {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+        turn_rate_radps: 0.2,
+    });
     assert!(matches!(
         trim_in_wind(&ac, &turn, Vec3::ZERO, Some(0.0), &o),
         Err(TrimError::InvalidCondition { value, .. }) if value == 0.0
     ));
-    let level = TrimCondition::level(15.0, 100.0);
+    let level = TrimCondition::level(Level {
+        airspeed_mps: 15.0,
+        altitude_m: 100.0,
+    });
     assert!(matches!(
         trim_in_wind(&ac, &level, Vec3::new(f64::NAN, 0.0, 0.0), None, &o),
         Err(TrimError::InvalidCondition {
