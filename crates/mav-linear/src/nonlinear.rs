@@ -127,9 +127,19 @@ pub struct Linearization {
     /// 0 in [`linearize`]).
     pub reference: ReferenceCondition,
     /// `f(x0, u0)`: the minimal-state derivative at the operating point, in the order of
-    /// [`full::STATES`]. At a trim the velocity, rate and attitude entries are zero up to the
-    /// trim tolerance (and the heading rate of a turn); the position entries are not: they
-    /// hold the ground velocity (`north' = V cos(gamma)` heading north, `h'` the climb rate).
+    /// [`full::STATES`]. It is not zero at a trim: at a trim of `mav-trim` (still air,
+    /// heading north) it holds
+    ///
+    /// ```text
+    /// u' v' w' p' q' r' phi' theta'   0, to the trim's tolerance
+    /// psi'                            the turn rate (0 in straight flight)
+    /// north', east'                   the ground velocity, of magnitude V cos(gamma); east' is 0
+    ///                                 in straight flight, -V sin(alpha) sin(phi) in a banked
+    ///                                 turn (beta = 0: the velocity is off the heading)
+    /// h'                              the climb rate
+    /// ```
+    ///
+    /// Only the first eight entries measure how well the point is trimmed.
     pub residual: [f64; full::N_STATES],
     /// Model evaluations used (`2 (12 + 4) + 1`).
     pub evaluations: usize,

@@ -273,6 +273,47 @@ fn analytic_kinematic_rows_of_the_full_linearisation() {
     assert_eq!(lin.evaluations, 33);
 }
 
+/// What `Linearization::residual` holds at a trim, entry by entry, at level, climbing,
+/// descending and turning trims: the eight dynamic entries (u' to theta') are zero; psi' is
+/// the turn rate; north', east' are the ground velocity (|.| = V cos gamma; east' zero when
+/// straight, -V sin(alpha) sin(phi) in the banked turn heading north); h' is the climb rate.
+#[test]
+fn analytic_residual_at_a_trim_is_zero_only_in_the_dynamic_entries() {
+    use full::{EAST, H, NORTH, PSI, STATES};
+    let ac = aircraft();
+    let v = 15.0;
+    for (climb, turn) in [(0.0, 0.0), (1.0, 0.0), (-1.5, 0.0), (0.0, 0.2)] {
+        let c = TrimCondition {
+            airspeed_mps: v,
+            altitude_m: 100.0,
+            climb_rate_mps: climb,
+            turn_rate_radps: turn,
+        };
+        let p = trim(&ac, &c, &TrimOptions::default()).unwrap();
+        let r = linearize_trim(&ac, &p, &LinearizeOptions::default())
+            .unwrap()
+            .residual;
+        for (i, ri) in r.iter().enumerate().take(8) {
+            assert!(ri.abs() < 1e-9, "{c:?}: {}' = {ri}", STATES[i]);
+        }
+        assert!((r[PSI] - turn).abs() < 1e-9, "{c:?}: psi' = {}", r[PSI]);
+        assert!((r[H] - climb).abs() < 1e-9, "{c:?}: h' = {}", r[H]);
+        let ground = r[NORTH].hypot(r[EAST]);
+        let horizontal = (v * v - climb * climb).sqrt();
+        assert!(
+            (ground - horizontal).abs() < 1e-9,
+            "{c:?}: ground speed {ground}, V cos gamma {horizontal}"
+        );
+        let east = -v * p.alpha_rad.sin() * p.bank_rad.sin();
+        assert!((r[EAST] - east).abs() < 1e-9, "{c:?}: east' = {}", r[EAST]);
+        // the navigation entries are far from zero
+        assert!(r[NORTH] > 14.0, "{c:?}: north' = {}", r[NORTH]);
+        if turn != 0.0 {
+            assert!(r[EAST] < -0.5, "{c:?}: east' = {}", r[EAST]);
+        }
+    }
+}
+
 /// The lateral-only linearisation (14 evaluations) is the lateral cut of the full one
 /// (33 evaluations): the same steps and model evaluations, so the same numbers and labels
 /// (checked to 1e-12 relative; they are in fact bit-identical), at level, climbing and
