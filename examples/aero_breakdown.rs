@@ -7,6 +7,7 @@ mod common;
 use common::outln;
 use mav::aero::thesis::thesis_mav;
 use mav::aero::{AeroInput, AirData, Surfaces, Wrench};
+use std::process::ExitCode;
 
 fn row(name: &str, w: &Wrench) {
     let (f, m) = (w.force_n, w.moment_nm);
@@ -21,7 +22,11 @@ fn row(name: &str, w: &Wrench) {
     );
 }
 
-fn main() -> Result<(), mav::aero::AeroError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), mav::aero::AeroError> {
     common::no_options(
         "aero_breakdown",
         "Per-component forces and moments of the thesis MAV at its level trim (thesis Table 3.1, eqs 3.1-3.16).",

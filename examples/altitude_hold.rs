@@ -23,8 +23,13 @@ use mav::sim::flights::{
     profile_trims, thesis_aircraft,
 };
 use mav::sim::report::{Run, Table, metrics, number, settling_time_s, stop_text, write_group};
+use std::process::ExitCode;
 
-fn main() -> Result<(), FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), FlightError> {
     let dir = common::out_only(
         "altitude_hold",
         "Altitude hold on the nonlinear 6-DOF model (thesis ch.4 sec.8.1, Figs 4.13-4.19).",

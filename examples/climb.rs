@@ -17,8 +17,13 @@ use mav::sim::flights::{
     in_constant_wind, profile_trims, profile_trims_in_wind, thesis_aircraft,
 };
 use mav::sim::report::{Run, Table, metrics, number, stop_text, write_group};
+use std::process::ExitCode;
 
-fn main() -> Result<(), FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), FlightError> {
     let dir = common::out_only(
         "climb",
         "Climb 100 -> 150 m at 1 m/s on the nonlinear 6-DOF model (thesis ch.4 sec.8.2, Figs 4.20-4.21).",

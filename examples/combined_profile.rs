@@ -12,6 +12,7 @@ mod common;
 use common::{Long, Short, outln};
 use std::fs;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::time::Instant;
 
 use mav::dynamics::SimOptions;
@@ -20,7 +21,11 @@ use mav::sim::report::{self, DEFAULT_CSV_HZ, Table, profile_figures};
 
 const NAME: &str = "combined_profile";
 
-fn main() -> Result<(), mav::sim::flights::FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     let usage = format!(
         "The thesis's combined profile: climb, cruise, half turn, return (ch.4 sec.8.4, Figs 4.25-4.26).\n\n\
          Usage: cargo run --release --example {NAME} -- [--out DIR] [--csv-hz HZ]\n\n\
@@ -115,7 +120,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
         &report::number(p.duration_s, 1, "s", "not flown"),
     ]);
     outln!("{t}");
-    fs::create_dir_all(&dir)?;
+    fs::create_dir_all(&dir).map_err(mav::sim::report::at(&dir))?;
     let csv = dir.join("profile.csv");
     report::write_csv(&flight, stride, fs::File::create(&csv)?)?;
     let plots = report::write_plots(

@@ -15,6 +15,7 @@ mod common;
 use common::outln;
 use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
@@ -186,7 +187,11 @@ fn pair(p: &mut common::Parser, option: &str) -> Result<(f64, f64), lexopt::Erro
     parsed.ok_or_else(|| format!("{option} takes two numbers >= 0 as A,B, got {text:?}").into())
 }
 
-fn main() -> Result<(), FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), FlightError> {
     let a = args();
     // before any other thread starts (the emulator's): Ctrl-C sets `stop`
     let stop = Arc::new(AtomicBool::new(false));

@@ -14,6 +14,7 @@ mod common;
 use common::outln;
 use std::io::Write;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -68,7 +69,11 @@ fn args() -> Args {
     })
 }
 
-fn main() -> Result<(), FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), FlightError> {
     let a = args();
     let stop = Arc::new(AtomicBool::new(false));
     if let Err(e) = mav::hil::stop_on_interrupt(Arc::clone(&stop)) {

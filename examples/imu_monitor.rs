@@ -231,11 +231,5 @@ fn main() -> ExitCode {
         )
         .and_then(|port| monitor(port, args.seconds, args.print_hz))
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("imu_monitor: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    common::exit_status(result)
 }

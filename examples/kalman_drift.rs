@@ -40,13 +40,7 @@ fn main() -> ExitCode {
         }
         Ok(clean)
     });
-    match run(clean) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    common::exit_status(run(clean))
 }
 
 fn run(clean: bool) -> Result<(), mav::estimation::EstimationError> {

@@ -19,6 +19,7 @@ use mav::linear::{
 };
 use mav::sim::plot::Plot;
 use mav::sim::report::{ThesisLoci, root_locus_svg, thesis_loci};
+use std::process::ExitCode;
 
 fn row(name: &str, thesis: f64, ours: f64) {
     let rel = if thesis == 0.0 {
@@ -48,7 +49,11 @@ fn mode(m: &Modes, k: ModeKind) -> &mav::linear::DynamicMode {
     m.get(k).expect("mode present in the thesis models")
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let out = common::out_only(
         "linear_analysis",
         "Thesis chapter 4 from the printed derivatives: tables beside the thesis, root-locus, Bode and step plots.",
@@ -406,7 +411,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     our_model_modes(&lm, &am)?;
 
     // ---------------------------------------------------------------- plots
-    std::fs::create_dir_all(&out)?;
+    std::fs::create_dir_all(&out).map_err(mav::sim::report::at(&out))?;
     for (file, title, l, rl) in [
         (
             "root_locus_pitch.svg",
@@ -492,7 +497,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// Our model beside the thesis's tables: the numerical linearisation of our nonlinear 6-DOF
 /// model (`mav_linear::nonlinear`) and the thesis's formulas fed from our aero model with the
 /// consistent tail factor n^2 (`mav_linear::aero_derivatives`), both at our 15 m/s level trim.
-fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Error>> {
+fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     use mav::aero::thesis::thesis_mav;
     use mav::dynamics::Aircraft;
     use mav::dynamics::environment::{Calm, ConstantDensity};

@@ -17,6 +17,7 @@ mod common;
 use common::outln;
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
@@ -98,8 +99,8 @@ fn args() -> Args {
                     a.scenario = Scenario::from_name(&s).map_err(custom)?;
                 }
                 Long("physics-hz") => a.physics_hz = common::positive(p, "--physics-hz")?,
-                Long("airspeed-kp") => a.airspeed_kp = common::value(p, "--airspeed-kp")?,
-                Long("airspeed-ki") => a.airspeed_ki = common::value(p, "--airspeed-ki")?,
+                Long("airspeed-kp") => a.airspeed_kp = common::finite(p, "--airspeed-kp")?,
+                Long("airspeed-ki") => a.airspeed_ki = common::finite(p, "--airspeed-ki")?,
                 Long("out") => out = Some(PathBuf::from(p.value()?)),
                 Short('h') | Long("help") => common::help(USAGE),
                 lexopt::Arg::Value(v) if a.merge.is_none() && v == "merge" => {
@@ -133,7 +134,11 @@ fn args() -> Args {
     })
 }
 
-fn main() -> Result<(), mav::sim::flights::FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     let a = args();
     if let Some(files) = &a.merge {
         return merge(files, &a.out);
@@ -181,7 +186,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     );
     report(&setup, &summary, &out);
     let dir = a.out;
-    std::fs::create_dir_all(&dir)?;
+    std::fs::create_dir_all(&dir).map_err(mav::sim::report::at(&dir))?;
     let name = if shard == Shard::ALL {
         "runs.csv".to_owned()
     } else {
@@ -230,7 +235,7 @@ fn merge(files: &[PathBuf], dir: &std::path::Path) -> Result<(), mav::sim::fligh
     );
     let setup = Setup::new(SimOptions::default())?;
     report(&setup, &summary, &out);
-    std::fs::create_dir_all(dir)?;
+    std::fs::create_dir_all(dir).map_err(mav::sim::report::at(dir))?;
     std::fs::write(dir.join("runs.csv"), merged)?;
     histograms(dir, &out)?;
     outln!("  wrote histograms and runs.csv into {}", dir.display());

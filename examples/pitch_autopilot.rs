@@ -19,11 +19,12 @@ use mav::sim::plot::Plot;
 use mav::sim::report::{
     PALETTE, ThesisLoci, number, root_locus_svg, settling_time_s, thesis_loci, write_series_csv,
 };
+use std::process::ExitCode;
 
 fn step(
     tf: &TransferFunction,
     t_final: f64,
-) -> Result<Vec<(f64, f64)>, Box<dyn std::error::Error>> {
+) -> Result<Vec<(f64, f64)>, Box<dyn std::error::Error + Send + Sync>> {
     let n = 2001;
     let r = tf.to_state_space()?.step(0, t_final, n)?;
     Ok((0..n)
@@ -31,12 +32,16 @@ fn step(
         .collect())
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let dir = common::out_only(
         "pitch_autopilot",
         "Pitch and altitude autopilots on the thesis's linear model (ch.4 sec.7.1-7.2, Figs 4.5-4.12).",
     );
-    std::fs::create_dir_all(&dir)?;
+    std::fs::create_dir_all(&dir).map_err(mav::sim::report::at(&dir))?;
     let ThesisLoci {
         pitch: lp,
         pitch_locus: rl_p,

@@ -231,10 +231,7 @@ fn main() -> ExitCode {
     let args = parse_args();
     let chans = match channels(args.mode) {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("servo_test: {e}");
-            return ExitCode::FAILURE;
-        }
+        Err(e) => return common::exit_status(Err(e)),
     };
     let safe: Vec<Command> = chans
         .iter()
@@ -292,11 +289,5 @@ fn main() -> ExitCode {
             },
         )
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("servo_test: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    common::exit_status(result)
 }

@@ -12,6 +12,7 @@ mod common;
 use common::outln;
 use std::fs;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
@@ -108,7 +109,11 @@ fn figures_rows(truth: &ProfileFigures, sitl: &ProfileFigures) -> Vec<(String, S
     rows
 }
 
-fn main() -> Result<(), mav::sim::flights::FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     let a = args();
     let aircraft = thesis_aircraft();
     let profile = CombinedProfile::new(&aircraft)?;
@@ -183,7 +188,7 @@ fn main() -> Result<(), mav::sim::flights::FlightError> {
     for c in &sitl.changes {
         outln!("  {c}");
     }
-    fs::create_dir_all(&a.out)?;
+    fs::create_dir_all(&a.out).map_err(mav::sim::report::at(&a.out))?;
     let csv = a.out.join("sitl.csv");
     write_sitl_csv(&sitl, fs::File::create(&csv)?)?;
     if let Some(log) = &sitl.log {

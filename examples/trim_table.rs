@@ -1,4 +1,5 @@
-//! Level, climb and turn trims of the thesis MAV beside the thesis's values (Table 3.1, eq 3.48).
+//! Level, climb and turn trims of the thesis MAV beside the thesis's values (Table 3.1, eq 3.48),
+//! with the duct-exit flow factor n of each.
 //!
 //! `cargo run --release --example trim_table`
 
@@ -12,6 +13,7 @@ use mav::trim::{
     Climb, FixedPointOptions, Level, TrimCondition, TrimOptions, TrimPoint, Turn,
     thesis_fixed_point, trim,
 };
+use std::process::ExitCode;
 
 fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
     let s = &p.controls.surfaces;
@@ -49,14 +51,15 @@ fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
         }
     }
     if let Some(n) = p.duct_factor_n {
-        outln!(
-            "  duct-exit flow factor n = V_exit / V = {n:.5} (tails and stators in n^2 = {:.5} times the free-stream dynamic pressure; the thesis prints none)",
-            n * n
-        );
+        outln!("  {:<10} {:>10} {:>10.5}", "duct n", "-", n);
     }
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     common::no_options(
         "trim_table",
         "Level, climb and turn trims of the thesis MAV beside the thesis (Table 3.1, eq 3.48).",
@@ -103,6 +106,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &o,
         )?,
         [2.3946, 0.1836, -0.0055, -0.0544, -0.0002, 0.0956, 0.3, nan],
+    );
+    outln!(
+        "\nduct n: the duct-exit flow factor V_exit / V (dimensionless; eq 3.14, the thesis prints \
+         none); tails and stators see n^2 times the free-stream dynamic pressure"
     );
     for start in [5.0, 1.0] {
         let r = thesis_fixed_point(&FixedPointOptions {

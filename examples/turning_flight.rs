@@ -15,8 +15,13 @@ use mav::sim::flights::{
     thesis_aircraft, turn_schedule,
 };
 use mav::sim::report::{Run, Table, metrics, number, stop_text, turn_figures, write_group};
+use std::process::ExitCode;
 
-fn main() -> Result<(), FlightError> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), FlightError> {
     let dir = common::out_only(
         "turning_flight",
         "Three circles at the turn trim on the nonlinear 6-DOF model (thesis ch.4 sec.8.3, Figs 4.22-4.24).",

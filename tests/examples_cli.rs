@@ -1,6 +1,7 @@
 //! Every example's command line: `--help` prints the usage on stdout and exits 0; an unknown
 //! argument is refused with a message on stderr and exit status 2, before any work is done;
-//! a closed stdout (`example | head`) ends it quietly.
+//! a closed stdout (`example | head`) ends it quietly; a failure once running is
+//! `error: <text>` on stderr (never `Debug` text) and exit status 1.
 //! (`cargo test` builds the examples next to the test binaries: `target/<profile>/examples/`.)
 
 use std::path::PathBuf;
@@ -90,6 +91,14 @@ fn bad_input_monte_carlo_validates_its_numbers() {
             "--physics-hz must be a positive number",
         ),
         (&["--seed", "18446744073709551615"][..], "overflows"),
+        (
+            &["--airspeed-kp", "nan"][..],
+            "--airspeed-kp must be a finite number, got NaN",
+        ),
+        (
+            &["--airspeed-ki", "inf"][..],
+            "--airspeed-ki must be a finite number, got inf",
+        ),
     ] {
         let o = run("monte_carlo", args);
         let err = String::from_utf8_lossy(&o.stderr);
@@ -176,6 +185,58 @@ fn debug_text(text: &str) -> Option<&'static str> {
     ]
     .into_iter()
     .find(|m| text.contains(m))
+}
+
+/// An example that fails once running (its arguments parsed) says `error: ` and what went
+/// wrong, with the path and the system's error number, on stderr, in words: no `Debug`
+/// shapes (`Error: Custom { .. }`, `Some(..)`, a quoted string), and exits with status 1.
+/// Provoked by a shard file that does not exist (monte_carlo's merge) and by an output
+/// directory under a plain file (every example that writes creates its directory).
+#[test]
+fn bad_input_examples_say_a_runtime_error_in_words_with_status_1() {
+    let dir = std::env::temp_dir().join(format!("mav_runtime_error_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plain = dir.join("a_file");
+    std::fs::write(&plain, "not a directory").unwrap();
+    let under_file = plain.join("out");
+    let under = under_file.to_str().unwrap();
+    let missing = dir.join("runs-0-of-1.csv");
+    for (name, args, says) in [
+        (
+            "monte_carlo",
+            vec!["merge", missing.to_str().unwrap()],
+            format!(
+                "error: {}: No such file or directory (os error 2)",
+                missing.display()
+            ),
+        ),
+        (
+            "linear_analysis",
+            vec!["--out", under],
+            format!("error: {under}: Not a directory (os error 20)"),
+        ),
+        (
+            "pitch_autopilot",
+            vec!["--out", under],
+            format!("error: {under}: Not a directory (os error 20)"),
+        ),
+        (
+            "combined_profile",
+            vec!["--out", under],
+            format!("error: {under}: Not a directory (os error 20)"),
+        ),
+    ] {
+        let o = run(name, &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{name} {args:?}: {o:?}");
+        assert!(err.contains(&says), "{name} {args:?}: {err}");
+        assert!(err.starts_with("error: "), "{name} {args:?}: {err}");
+        for shape in ["Error: ", "Custom {", "Os {", "kind:", "Some(", "\""] {
+            assert!(!err.contains(shape), "{name} {args:?}: {shape} in {err}");
+        }
+        assert_eq!(debug_text(&err), None, "{name} {args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The device examples said a bad or missing choice in Rust `Debug` text (`--mode: unknown

@@ -6,6 +6,8 @@
 //!                $CARGO_TARGET_DIR/mav-out/<example>, else target/mav-out/<example>
 //! anything else  the example's own options; an unknown argument or a bad value prints the
 //!                error and the usage on stderr, exit status 2
+//! a failure      once running: `error: <what went wrong>` on stderr, exit status 1
+//!                ([`exit_status`])
 //! ```
 //! Parsing is `lexopt`'s (no allocation-heavy framework, nothing to compile).
 //!
@@ -17,6 +19,7 @@
 
 use std::io::Write;
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::str::FromStr;
 
 pub(crate) use lexopt::Arg::{Long, Short};
@@ -48,6 +51,38 @@ pub(crate) fn write_line(args: std::fmt::Arguments<'_>) {
         let _ = writeln!(std::io::stderr(), "error: cannot write to stdout: {e}");
         std::process::exit(1);
     }
+}
+
+/// The end of an example's `main`: `Ok` is exit status 0; an error is printed on stderr as
+/// `error: <text>` ([`error_text`]: the error's `Display`, never its `Debug` form) and is exit
+/// status 1.
+pub(crate) fn exit_status<E>(result: Result<(), E>) -> ExitCode
+where
+    E: Into<Box<dyn std::error::Error + Send + Sync>>,
+{
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "error: {}", error_text(&*e.into()));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// An error's `Display` text followed by that of each of its sources the text does not
+/// already hold, joined by ": " (`trim: model: ...` once, not twice).
+pub(crate) fn error_text(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        let more = s.to_string();
+        if !text.contains(&more) {
+            text.push_str(": ");
+            text.push_str(&more);
+        }
+        source = s.source();
+    }
+    text
 }
 
 /// One "thesis claim vs ours" line on stdout at fixed widths (`mav::sim::report::claim_row`),
@@ -144,6 +179,21 @@ pub(crate) fn positive(p: &mut Parser, option: &str) -> Result<f64, lexopt::Erro
     } else {
         Err(lexopt::Error::Custom(
             format!("{option} must be a positive number, got {v}").into(),
+        ))
+    }
+}
+
+/// A finite number option (a gain, which may be zero or negative but not NaN or infinite).
+///
+/// # Errors
+/// As [`value`], and a value that is not finite.
+pub(crate) fn finite(p: &mut Parser, option: &str) -> Result<f64, lexopt::Error> {
+    let v: f64 = value(p, option)?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(lexopt::Error::Custom(
+            format!("{option} must be a finite number, got {v}").into(),
         ))
     }
 }

@@ -415,6 +415,12 @@ fn channels<M>() -> [Channel<M>; 6] {
     ]
 }
 
+/// The error of a file-system call on `path`, with the path in its text
+/// (`out/plots: Not a directory (os error 20)`); the kind is kept.
+pub fn at(path: &Path) -> impl FnOnce(std::io::Error) -> std::io::Error + '_ {
+    move |e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
+}
+
 /// Writes one CSV per run (`<prefix>_<name>.csv`, every sample: [`write_csv`]) and the
 /// plots of [`write_plots`] into `dir` (created if needed). Returns the files written.
 ///
@@ -426,11 +432,11 @@ pub fn write_group<M: core::fmt::Display + PartialEq>(
     title: &str,
     runs: &[Run<'_, M>],
 ) -> std::io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
+    std::fs::create_dir_all(dir).map_err(at(dir))?;
     let mut files = Vec::new();
     for r in runs {
         let p = dir.join(format!("{prefix}_{}.csv", r.name));
-        write_csv(r.flight, 1, std::fs::File::create(&p)?)?;
+        write_csv(r.flight, 1, std::fs::File::create(&p).map_err(at(&p))?).map_err(at(&p))?;
         files.push(p);
     }
     files.extend(write_plots(dir, prefix, title, runs)?);
@@ -452,7 +458,7 @@ pub fn write_plots<M: PartialEq + core::fmt::Display>(
     title: &str,
     runs: &[Run<'_, M>],
 ) -> std::io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
+    std::fs::create_dir_all(dir).map_err(at(dir))?;
     let mut files = Vec::new();
     let bands = runs
         .first()
@@ -489,7 +495,7 @@ pub fn write_plots<M: PartialEq + core::fmt::Display>(
     };
     let mut write = |name: &str, svg: String| -> std::io::Result<()> {
         let p = dir.join(format!("{prefix}_{name}.svg"));
-        std::fs::write(&p, svg)?;
+        std::fs::write(&p, svg).map_err(at(&p))?;
         files.push(p);
         Ok(())
     };
