@@ -1,15 +1,16 @@
 //! Plots for a report, drawn with `plotters` (SVG backend only): axes with ticks and a light
 //! grid, lines (solid or dashed) and markers, a legend with the series' names beside the plot
 //! area (never on the data), optional equal axis scales with padding (ground tracks: a metre
-//! across is a metre up), start / end markers and direction arrows along a path, shaded bands
-//! over spans of x (the flight modes of a time plot), and figures of several panels stacked on
-//! one page ([`figure_svg`]).
+//! across is a metre up), start / end markers and direction arrows along a path, translucent
+//! bands over spans of x (the flight modes of a time plot) behind the grid and the data, each
+//! named in a strip above the plot area and bounded by a thin line, and figures of several
+//! panels stacked on one page ([`figure_svg`]).
 //!
 //! ```text
 //! +------------------------------------------------------+----------------+
 //! |                      title                           |  ── series 1   |
-//! |   y |  [band 1    ][band 2          ]                |  - - series 2  |
-//! |     |   ~~~~~~~~~~~~~~~~~~~~~~                       |  ○ start       |
+//! |      band 1       |band 2                            |  - - series 2  |
+//! |   y |  ~~~~~~~~~~~|~~~~~~~~~~~                       |  ○ start       |
 //! |     +--------------------------------- x             |  □ end         |
 //! +------------------------------------------------------+----------------+
 //! ```
@@ -95,8 +96,12 @@ const Y_LABELS_PX: u32 = 64;
 /// Characters of a legend line before it wraps.
 const LEGEND_CHARS: usize = 30;
 
-/// Band fills, light enough to read the data through.
-const BAND_FILLS: [RGBColor; 2] = [RGBColor(232, 238, 248), RGBColor(246, 240, 228)];
+/// Band fills, drawn at [`BAND_OPACITY`] behind the grid and the data.
+const BAND_FILLS: [RGBColor; 2] = [RGBColor(176, 198, 234), RGBColor(228, 205, 160)];
+/// Opacity of a band's fill: the grid and every series show through it.
+const BAND_OPACITY: f64 = 0.3;
+/// Height of the strip above the plot area that names the bands (two rows), px.
+const BAND_LABELS_PX: u32 = 28;
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 type Failed = Box<dyn std::error::Error>;
@@ -187,6 +192,13 @@ impl Plot {
             }
         };
         let ((mut x0, mut x1), (mut y0, mut y1)) = (widen(x0, x1), widen(y0, y1));
+        // A nearly constant signal (an airspeed held to 1e-5 m/s) spans at least 1e-3 of its
+        // size, so that its tick labels (4 decimals) differ.
+        let least = 1e-3 * y0.abs().max(y1.abs()).max(1.0);
+        if !self.equal_aspect && y1 - y0 < least {
+            let m = (y0 + y1) / 2.0;
+            (y0, y1) = (m - least / 2.0, m + least / 2.0);
+        }
         let pad = |a: f64, b: f64| (a - 0.05 * (b - a), b + 0.05 * (b - a));
         (y0, y1) = pad(y0, y1);
         if self.equal_aspect {
@@ -214,18 +226,66 @@ impl Plot {
         let (chart_area, legend) = area.split_horizontally(w.saturating_sub(LEGEND_PX));
         let chart_area = chart_area.titled(&self.title, ("sans-serif", 15))?;
         let (cw, ch) = chart_area.dim_in_pixel();
+        let strip = if self.bands.is_empty() {
+            0
+        } else {
+            BAND_LABELS_PX
+        };
         let plot_px = (
             cw.saturating_sub(2 * MARGIN_PX + Y_LABELS_PX),
-            ch.saturating_sub(2 * MARGIN_PX + X_LABELS_PX),
+            ch.saturating_sub(2 * MARGIN_PX + X_LABELS_PX + strip),
         );
         let ((x0, x1), (y0, y1)) = self.ranges(plot_px);
         let mut chart = ChartBuilder::on(&chart_area)
             .margin(MARGIN_PX)
+            .margin_top(MARGIN_PX + strip)
             .x_label_area_size(X_LABELS_PX)
             .y_label_area_size(Y_LABELS_PX)
             .build_cartesian_2d(x0..x1, y0..y1)?;
+        // The bands first: the grid and the data are drawn over them.
+        let mut label_ends = [i32::MIN; 2];
+        for (k, b) in self.bands.iter().enumerate() {
+            let (a, z) = (self.tx(b.from).max(x0), self.tx(b.to).min(x1));
+            if z <= a {
+                continue;
+            }
+            let fill = BAND_FILLS[k % BAND_FILLS.len()].mix(BAND_OPACITY).filled();
+            chart.draw_series(std::iter::once(Rectangle::new([(a, y0), (z, y1)], fill)))?;
+            if a > x0 {
+                let edge = RGBColor(150, 150, 150).stroke_width(1);
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(a, y0), (a, y1)],
+                    edge,
+                )))?;
+            }
+            // The name above the plot area from the band's start, in the lower row of the
+            // strip, or the upper one if it would run into the name before (a name that fits
+            // in neither is left out; the band keeps its edge line).
+            let (left, top) = chart.backend_coord(&(a, y1));
+            let width = 6 * i32::try_from(b.label.chars().count()).unwrap_or(i32::MAX / 8);
+            let x = left + 3;
+            if let Some(row) = (0..label_ends.len()).find(|&r| x > label_ends[r]) {
+                let y = top - 14 - 13 * i32::try_from(row).unwrap_or(0);
+                root.draw(&Text::new(
+                    b.label.clone(),
+                    (x, y),
+                    ("sans-serif", 11).into_font().color(&RGBColor(70, 70, 70)),
+                ))?;
+                label_ends[row] = x + width + 4;
+            }
+        }
         let log = self.log_x;
-        let x_fmt = move |v: &f64| if log { tick(10f64.powf(*v)) } else { tick(*v) };
+        // A log axis is labelled at the decades only (its other ticks, 3.1623 and the like,
+        // keep their grid line).
+        let x_fmt = move |v: &f64| {
+            if !log {
+                tick(*v)
+            } else if (v - v.round()).abs() < 1e-9 {
+                tick(10f64.powf(v.round()))
+            } else {
+                String::new()
+            }
+        };
         let y_fmt = |v: &f64| tick(*v);
         chart
             .configure_mesh()
@@ -238,19 +298,6 @@ impl Plot {
             .label_style(("sans-serif", 12))
             .axis_desc_style(("sans-serif", 13))
             .draw()?;
-        for (k, b) in self.bands.iter().enumerate() {
-            let (a, z) = (self.tx(b.from).max(x0), self.tx(b.to).min(x1));
-            if z <= a {
-                continue;
-            }
-            let fill = BAND_FILLS[k % BAND_FILLS.len()].filled();
-            chart.draw_series(std::iter::once(Rectangle::new([(a, y0), (z, y1)], fill)))?;
-            chart.draw_series(std::iter::once(Text::new(
-                b.label.clone(),
-                (a, y1),
-                ("sans-serif", 11).into_font().color(&RGBColor(90, 90, 90)),
-            )))?;
-        }
         let inside = |x: f64, y: f64| {
             x.is_finite() && y.is_finite() && (x0..=x1).contains(&x) && (y0..=y1).contains(&y)
         };
@@ -554,6 +601,82 @@ mod tests {
         assert!(svg.contains("climb") && svg.contains("direction of flight"));
         let f = figure_svg("two", &[p.clone(), p]);
         assert_eq!(f.matches("reference").count(), 2);
+    }
+
+    /// The mode bands do not hide the data: their fill is translucent and drawn before the
+    /// grid and the series (later SVG elements are on top); each band after the first has an
+    /// edge line, and the names sit above the plot area (above the series' highest pixel).
+    #[test]
+    fn req_bands_are_translucent_behind_the_data_and_named_above_it() {
+        let mut p = Plot::new("bands", "t [s]", "h [m]").line(
+            "altitude",
+            "#d62728",
+            vec![(0.0, 1.0), (5.0, 2.0), (10.0, 2.0)],
+        );
+        p.bands = vec![
+            Band {
+                from: 0.0,
+                to: 5.0,
+                label: "climb".into(),
+            },
+            Band {
+                from: 5.0,
+                to: 10.0,
+                label: "cruise".into(),
+            },
+        ];
+        let svg = p.to_svg();
+        let fills: Vec<usize> = svg.match_indices("opacity=\"0.3\"").map(|m| m.0).collect();
+        assert_eq!(fills.len(), 2, "{svg}");
+        let line = svg.find("stroke=\"#D62728\"").expect("the series");
+        assert!(fills.iter().all(|&f| f < line), "a band over the data");
+        let grid = svg.find("stroke=\"#DADADA\"").expect("the grid");
+        assert!(fills.iter().all(|&f| f < grid), "a band over the grid");
+        assert_eq!(
+            svg.matches("stroke=\"#969696\"").count(),
+            1,
+            "one edge line"
+        );
+        let top = polyline(&svg, "#D62728")
+            .iter()
+            .map(|q| q.1)
+            .fold(f64::INFINITY, f64::min);
+        for name in ["climb", "cruise"] {
+            let text = svg.split("<text").find(|t| t.contains(name)).unwrap();
+            let y: f64 = text
+                .split("y=\"")
+                .nth(1)
+                .and_then(|v| v.split('"').next())
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert!(y < top, "{name} at y {y} px, the data from {top} px");
+        }
+    }
+
+    /// A log axis is labelled at its decades only.
+    #[test]
+    fn analytic_log_axis_labels_the_decades() {
+        let mut p = Plot::new("bode", "omega [rad/s]", "|G| [dB]").line(
+            "G",
+            "#1f77b4",
+            vec![(0.01, 0.0), (1000.0, -60.0)],
+        );
+        p.log_x = true;
+        let svg = p.to_svg();
+        let texts: Vec<&str> = svg
+            .split("<text")
+            .skip(1)
+            .filter_map(|t| t.split('>').nth(1)?.split('<').next())
+            .map(str::trim)
+            .collect();
+        for decade in ["0.01", "0.1", "1", "10", "100", "1000"] {
+            assert!(texts.contains(&decade), "{decade} missing: {texts:?}");
+        }
+        assert!(
+            !texts.iter().any(|t| t.contains("3.1623")),
+            "a label between decades: {texts:?}"
+        );
     }
 
     #[test]
