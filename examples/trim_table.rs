@@ -1,4 +1,5 @@
-//! Level, climb and turn trims of the thesis MAV beside the thesis's values (Table 3.1, eq 3.48).
+//! Level, climb and turn trims of the thesis MAV beside the thesis's values (Table 3.1, eq 3.48),
+//! with the duct-exit flow factor n of each.
 //!
 //! `cargo run --release --example trim_table`
 
@@ -9,8 +10,10 @@ use mav::aero::thesis::thesis_mav;
 use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
 use mav::trim::{
-    FixedPointOptions, TrimCondition, TrimOptions, TrimPoint, thesis_fixed_point, trim,
+    Climb, FixedPointOptions, Level, TrimCondition, TrimOptions, TrimPoint, Turn,
+    thesis_fixed_point, trim,
 };
+use std::process::ExitCode;
 
 fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
     let s = &p.controls.surfaces;
@@ -47,9 +50,16 @@ fn show(name: &str, p: &TrimPoint, thesis: [f64; 8]) {
             );
         }
     }
+    if let Some(n) = p.duct_factor_n {
+        outln!("  {:<10} {:>10} {:>10.5}", "duct n", "-", n);
+    }
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> ExitCode {
+    common::exit_status(try_main())
+}
+
+fn try_main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     common::no_options(
         "trim_table",
         "Level, climb and turn trims of the thesis MAV beside the thesis (Table 3.1, eq 3.48).",
@@ -61,18 +71,45 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // thesis Table 3.1 (altitude hold, climb) and eq 3.48 (turn; not reproducible, see docs)
     show(
         "level, 15 m/s",
-        &trim(&ac, &TrimCondition::level(15.0, 100.0), &o)?,
+        &trim(
+            &ac,
+            &TrimCondition::level(Level {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+            }),
+            &o,
+        )?,
         [2.1941, 0.1677, 0.0, -0.052, 0.0, 0.0904, 0.0, 0.1677],
     );
     show(
         "climb 1 m/s",
-        &trim(&ac, &TrimCondition::climb(15.0, 100.0, 1.0), &o)?,
+        &trim(
+            &ac,
+            &TrimCondition::climb(Climb {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+                climb_rate_mps: 1.0,
+            }),
+            &o,
+        )?,
         [2.5663, 0.1653, 0.0, -0.0486, 0.0, 0.1001, 0.0, 0.232],
     );
     show(
         "turn 0.2 rad/s (eq 3.48)",
-        &trim(&ac, &TrimCondition::turn(15.0, 100.0, 0.2), &o)?,
+        &trim(
+            &ac,
+            &TrimCondition::turn(Turn {
+                airspeed_mps: 15.0,
+                altitude_m: 100.0,
+                turn_rate_radps: 0.2,
+            }),
+            &o,
+        )?,
         [2.3946, 0.1836, -0.0055, -0.0544, -0.0002, 0.0956, 0.3, nan],
+    );
+    outln!(
+        "\nduct n: the duct-exit flow factor V_exit / V (dimensionless; eq 3.14, the thesis prints \
+         none); tails and stators see n^2 times the free-stream dynamic pressure"
     );
     for start in [5.0, 1.0] {
         let r = thesis_fixed_point(&FixedPointOptions {
