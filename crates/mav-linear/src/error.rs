@@ -153,6 +153,16 @@ pub enum LinearError {
         /// Poles of the loop.
         poles: usize,
     },
+    /// An open loop with more zeros than poles given to
+    /// [`TransferFunction::margins`](crate::TransferFunction::margins): `|L(j w)|` grows
+    /// without bound, so its margins are not those of a finite frequency search.
+    #[error("margins need a proper loop (zeros <= poles), got {zeros} zeros and {poles} poles")]
+    ImproperLoop {
+        /// Zeros of the loop.
+        zeros: usize,
+        /// Poles of the loop.
+        poles: usize,
+    },
     /// The root locus used its `max_points` gain samples before reaching `k_max`.
     #[error(
         "the root locus reached K = {gain} of k_max = {k_max} within max_points = {max_points}"

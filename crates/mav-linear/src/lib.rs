@@ -7,6 +7,7 @@ pub mod derivatives;
 mod error;
 pub mod formulas;
 mod linalg;
+pub mod margins;
 pub mod models;
 pub mod modes;
 #[cfg(feature = "nonlinear")]
@@ -28,6 +29,7 @@ pub use derivatives::{
 pub use error::LinearError;
 pub use formulas::DerivativeInputs;
 pub use linalg::C64;
+pub use margins::{GainMargin, Margins, PhaseMargin};
 pub use models::LongitudinalOptions;
 pub use modes::{DynamicMode, ModeKind, Modes, lateral_modes, longitudinal_modes};
 #[cfg(feature = "nonlinear")]

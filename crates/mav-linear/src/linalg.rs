@@ -135,6 +135,15 @@ pub(crate) fn poly_roots(coeffs: &[f64]) -> Result<Vec<C64>> {
         });
     };
     let p = &coeffs[first..];
+    // trailing zero coefficients are exact roots at the origin (an integrator `s` in a
+    // denominator): kept exact rather than left to the eigenvalue iteration (~1e-17 off)
+    let at_origin = p.iter().rev().take_while(|&&x| x == 0.0).count();
+    if at_origin > 0 {
+        crate::error::at_most("polynomial degree", p.len() - 1, crate::MAX_ORDER)?;
+        let mut roots = poly_roots(&p[..p.len() - at_origin])?;
+        roots.extend(core::iter::repeat_n(C64::new(0.0, 0.0), at_origin));
+        return Ok(roots);
+    }
     for (i, &x) in p.iter().enumerate() {
         crate::error::finite("polynomial coefficient", x).map_err(|_| LinearError::NonFinite {
             name: "polynomial coefficient",
