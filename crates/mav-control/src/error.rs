@@ -106,6 +106,40 @@ pub enum ControlError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// A gain schedule with no rows.
+    #[error("a gain schedule needs at least one row")]
+    EmptyGainSchedule,
+    /// A gain schedule with more rows than it holds
+    /// ([`MAX_ROWS`](crate::gain_schedule::MAX_ROWS)).
+    #[error("a gain schedule holds at most {max} rows, got {rows}")]
+    TooManyGainRows {
+        /// Rows given.
+        rows: usize,
+        /// The most a schedule holds.
+        max: usize,
+    },
+    /// A gain-schedule row with a NaN or infinite airspeed or gain.
+    #[error("gain schedule row {row}: {name} must be finite, got {value}")]
+    NonFiniteGainRow {
+        /// Index of the offending row.
+        row: usize,
+        /// `"airspeed"` or the gain (`"pitch kp"`, `"bank ki"`, ...).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// Gain-schedule airspeeds that do not increase strictly.
+    #[error(
+        "gain schedule row {row}: airspeed {airspeed_mps} m/s is not above the previous row's {previous_mps} m/s"
+    )]
+    AirspeedsNotIncreasing {
+        /// Index of the offending row.
+        row: usize,
+        /// The airspeed of the row before, m/s.
+        previous_mps: f64,
+        /// The airspeed of the offending row, m/s.
+        airspeed_mps: f64,
+    },
 }
 
 /// Short for `Result<T, ControlError>`.

@@ -8,6 +8,7 @@ pub mod block;
 pub mod displacement;
 pub mod error;
 pub mod excitation;
+pub mod gain_schedule;
 pub mod guidance;
 mod math;
 pub mod pid;
@@ -22,6 +23,7 @@ pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;
 pub use crate::error::ControlError;
 pub use crate::excitation::{Excitation, ReferenceChannel, SignalShape};
+pub use crate::gain_schedule::{GainRow, GainSchedule, LoopGains};
 pub use crate::guidance::{
     CourseHold, Lateral, LateralGuidance, LateralInputs, Track, TrackGuidance, TrackGuidanceOptions,
 };
