@@ -589,3 +589,109 @@ fn req_altitude_hold_on_delta_ht_fails_at_12_mps_on_the_backside() {
         }
     }
 }
+
+/// docs/gain-scheduling.md, read at compile time (inside the repository).
+const DOC: &str = include_str!("../../../docs/gain-scheduling.md");
+
+/// The lines of the document between `<!-- name -->` and `<!-- /name -->`.
+fn doc_section(name: &str) -> Vec<&'static str> {
+    let (start, end) = (format!("<!-- {name} -->"), format!("<!-- /{name} -->"));
+    let lines: Vec<&str> = DOC.lines().collect();
+    let a = lines.iter().position(|l| l.trim() == start);
+    let b = lines.iter().position(|l| l.trim() == end);
+    match (a, b) {
+        (Some(a), Some(b)) if a < b => lines[a + 1..b].to_vec(),
+        _ => panic!("docs/gain-scheduling.md has no section {start} ... {end}"),
+    }
+}
+
+fn stable(l: &TransferFunction) -> &'static str {
+    let poles = closed_loop_poles(l, 1.0).unwrap();
+    if poles.iter().all(|z| z.re < 0.0) {
+        "stable"
+    } else {
+        "**unstable**"
+    }
+}
+
+/// The gain table of the document, from [`DESIGN_ROWS`].
+fn gains_table() -> Vec<String> {
+    let mut t = vec![
+        "| V (m/s) | pitch: scale; kp, ki, kd | bank: scale; kp, ki, kd | heading: scale; kp, ki, kd | altitude: scale; kp, kd |".to_owned(),
+        "|---|---|---|---|---|".to_owned(),
+    ];
+    for row in &DESIGN_ROWS {
+        let s = row_scales(row);
+        let g = row.gains;
+        let pid = |k: f64, g: PidGains| format!("{k:.4}; {:.4}, {:.4}, {:.5}", g.kp, g.ki, g.kd);
+        t.push(format!(
+            "| {:.0} | {} | {} | {} | {:.4}; {:.5}, {:.5} |",
+            row.airspeed_mps,
+            pid(s[0], g.pitch),
+            pid(s[1], g.bank),
+            pid(s[2], g.heading),
+            s[3],
+            g.altitude.kp,
+            g.altitude.kd
+        ));
+    }
+    t
+}
+
+/// The margins table of the document: scheduled and unscheduled, each loop at each speed.
+fn margins_table(points: &[DesignPoint]) -> Vec<String> {
+    let mut t = vec![
+        "| V (m/s) | loop | GM (dB) | PM (deg) | w_c (rad/s) | closed loop | GM (dB) | PM (deg) | w_c (rad/s) | closed loop |".to_owned(),
+        "|---|---|---|---|---|---|---|---|---|---|".to_owned(),
+    ];
+    let cell = |m: &Margins, l: &TransferFunction| {
+        let g = m.gain.unwrap();
+        let p = m.phase.unwrap();
+        format!(
+            "{:+.2} | {:.2} | {:.3} | {}",
+            g.margin_db,
+            p.margin_deg,
+            p.gain_crossover_rad_s,
+            stable(l)
+        )
+    };
+    for (p, row) in points.iter().zip(&DESIGN_ROWS) {
+        let sl = open_loops(p, &row.gains);
+        let ul = open_loops(p, &LoopGains::THESIS);
+        for (i, name) in ["pitch", "bank", "heading", "altitude"].iter().enumerate() {
+            t.push(format!(
+                "| {:.0} | {name} | {} | {} |",
+                p.airspeed_mps,
+                cell(&sl[i].margins().unwrap(), &sl[i]),
+                cell(&ul[i].margins().unwrap(), &ul[i])
+            ));
+        }
+    }
+    t
+}
+
+/// Every number of the two tables of docs/gain-scheduling.md regenerated: the gains from
+/// [`DESIGN_ROWS`] and the margins of the scheduled and the unscheduled loops at each design
+/// speed, line for line at the printed precision. On a mismatch the test prints the tables
+/// to paste.
+#[test]
+fn doc_gain_scheduling_tables_are_regenerated() {
+    let (points, _) = design_points();
+    let mut differ = Vec::new();
+    for (name, table) in [
+        ("gains-table", gains_table()),
+        ("margins-table", margins_table(&points)),
+    ] {
+        if doc_section(name) != table {
+            differ.push(format!(
+                "<!-- {name} -->\n{}\n<!-- /{name} -->",
+                table.join("\n")
+            ));
+        }
+    }
+    assert!(
+        differ.is_empty(),
+        "docs/gain-scheduling.md differs; regenerated:\n{}",
+        differ.join("\n")
+    );
+}
