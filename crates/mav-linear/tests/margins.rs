@@ -15,7 +15,9 @@
 //! relative, phase margins to 1e-7 deg: four orders of magnitude above those errors, seven
 //! below the smallest difference that matters in a design (0.1 % of a margin).
 
+use mav_linear::root_locus::closed_loop_poles;
 use mav_linear::{C64, LinearError, Margins, TransferFunction};
+use proptest::prelude::*;
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -309,4 +311,82 @@ fn regress_an_integrator_from_coefficients_is_exactly_at_the_origin() {
             .all(|g| g.phase_crossover_rad_s > 0.0),
         "{m:?}"
     );
+}
+
+/// A random loop: gain, one integrator or none, 1-3 real poles and 0-2 lightly to well damped
+/// pole pairs in the left half plane (0.05-50 rad/s), 0-2 real zeros (either half plane).
+fn random_loop() -> impl Strategy<Value = TransferFunction> {
+    (
+        0.01f64..100.0,
+        any::<bool>(),
+        prop::collection::vec(-3.0f64..1.7, 1..=3),
+        prop::collection::vec((-1.3f64..1.7, 0.02f64..0.9), 0..=2),
+        prop::collection::vec((-2.0f64..1.5, any::<bool>()), 0..=2),
+    )
+        .prop_map(|(k, integrator, real, pairs, zeros)| {
+            let mut poles: Vec<C64> = real
+                .iter()
+                .map(|&e| C64::new(-(10f64.powf(e)), 0.0))
+                .collect();
+            for (e, zeta) in pairs {
+                let w = 10f64.powf(e);
+                let re = -zeta * w;
+                let im = w * (1.0 - zeta * zeta).sqrt();
+                poles.push(C64::new(re, im));
+                poles.push(C64::new(re, -im));
+            }
+            if integrator {
+                poles.push(C64::new(0.0, 0.0));
+            }
+            let z: Vec<C64> = zeros
+                .iter()
+                .take(poles.len())
+                .map(|&(e, lhp)| C64::new(if lhp { -1.0 } else { 1.0 } * 10f64.powf(e), 0.0))
+                .collect();
+            TransferFunction::new(k, z, poles).unwrap()
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Two routes to the same facts. The loop gain GM puts a closed-loop pole of
+    /// `1 + GM L = 0` on the imaginary axis at `j w_180` (the characteristic polynomial's
+    /// roots, companion-matrix eigenvalues, no frequency response involved): within
+    /// 1e-6 (1 + w_180), the root accuracy of a polynomial of degree <= 8 with these spreads,
+    /// for the gain margins of 1e-3 to 1e3 (beyond, the polynomial of `1 + GM L` is too badly
+    /// conditioned to check against).
+    /// At every gain crossover `|L(j w_c)| = 1` by `TransferFunction::eval` within 1e-9, and
+    /// the phase margin is `arg L(j w_c) + 180 deg` (mod 360) within 1e-9 deg.
+    #[test]
+    fn prop_margins_agree_with_closed_loop_poles_and_the_frequency_response(l in random_loop()) {
+        let m = l.margins().unwrap();
+        for g in &m.phase_crossovers {
+            prop_assert!(g.margin.is_finite() && g.margin > 0.0, "{g:?}");
+            if !(1e-3..=1e3).contains(&g.margin) {
+                continue; // 1 + GM L at GM = 1e14: its polynomial roots are not an oracle
+            }
+            let w = g.phase_crossover_rad_s;
+            let poles = closed_loop_poles(&l, g.margin).unwrap();
+            let nearest = poles
+                .iter()
+                .map(|p| (p - C64::new(0.0, w)).norm())
+                .fold(f64::INFINITY, f64::min);
+            prop_assert!(nearest <= 1e-6 * (1.0 + w), "{l}: GM {g:?}, poles {poles:?}");
+        }
+        for c in &m.gain_crossovers {
+            let v = l.eval(C64::new(0.0, c.gain_crossover_rad_s));
+            prop_assert!((v.norm() - 1.0).abs() <= 1e-9, "{l}: {c:?}, |L| = {}", v.norm());
+            let pm = (v.arg().to_degrees() + 180.0).rem_euclid(360.0);
+            let pm = if pm >= 180.0 { pm - 360.0 } else { pm };
+            let d = (pm - c.margin_deg).abs();
+            prop_assert!(d <= 1e-9 || (d - 360.0).abs() <= 1e-9, "{l}: {c:?} vs {pm}");
+        }
+        if let Some(g) = m.gain {
+            prop_assert!(m.phase_crossovers.iter().all(|x| x.margin.ln().abs() >= g.margin.ln().abs()));
+        }
+        if let Some(p) = m.phase {
+            prop_assert!(m.gain_crossovers.iter().all(|x| x.margin_deg.abs() >= p.margin_deg.abs()));
+        }
+    }
 }
