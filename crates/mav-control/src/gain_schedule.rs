@@ -21,6 +21,27 @@
 //! linearisations; `tests/gain_schedule.rs` re-derives it and fails if it drifts.
 //!
 //! Fixed capacity, no heap: a schedule holds at most [`MAX_ROWS`] rows.
+//!
+//! ```
+//! use mav_control::{GainRow, GainSchedule, LoopGains, thesis};
+//!
+//! // two rows: the thesis gains at 15 m/s, half of them at 20 m/s
+//! let half = |g: mav_control::PidGains| mav_control::PidGains { kp: g.kp / 2.0, ki: g.ki / 2.0, kd: g.kd / 2.0 };
+//! let t = LoopGains::THESIS;
+//! let fast = LoopGains { pitch: half(t.pitch), bank: half(t.bank), heading: half(t.heading), altitude: half(t.altitude) };
+//! let rows = [
+//!     GainRow { airspeed_mps: 15.0, gains: t },
+//!     GainRow { airspeed_mps: 20.0, gains: fast },
+//! ];
+//! let s = GainSchedule::new(&rows, 15.0)?;
+//! assert!((s.gains_at(17.5).pitch.kp - 0.75 * thesis::PITCH_GAINS.kp).abs() < 1e-15);
+//! assert_eq!(s.gains_at(30.0), fast); // held above the table
+//! assert_eq!(s.gains_at(f64::NAN), t); // a failed pitot: the design-airspeed gains
+//! // the thesis MAV's schedule, applied to a loop (bumpless)
+//! let mut pitch = thesis::pitch_loop();
+//! pitch.set_gains(GainSchedule::thesis().gains_at(18.0).pitch)?;
+//! # Ok::<(), mav_control::ControlError>(())
+//! ```
 
 use crate::error::{ControlError, Result};
 use crate::pid::PidGains;

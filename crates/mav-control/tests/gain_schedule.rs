@@ -695,3 +695,44 @@ fn doc_gain_scheduling_tables_are_regenerated() {
         differ.join("\n")
     );
 }
+
+/// Between the rows: at the midpoints 12.5, 13.5, 14.5, 15.5, 17 and 19 m/s (trimmed and
+/// linearised there, not interpolated) the interpolated gains meet the same requirement as
+/// the rows (the altitude loop from 13 m/s), and each loop's gain crossover stays within 1 %
+/// of its 15 m/s one (0.31 % at worst, the bank loop at 17 m/s): the scale varies smoothly
+/// enough over 1-2 m/s for a straight line.
+#[test]
+fn req_interpolated_gains_keep_the_margins_between_rows() {
+    let (points, k15) = design_points();
+    let wc = design_crossovers_rad_s(&points[k15]);
+    let schedule = GainSchedule::thesis();
+    for v in [12.5, 13.5, 14.5, 15.5, 17.0, 19.0] {
+        let p = design_point(v);
+        let gains = schedule.gains_at(v);
+        let loops = open_loops(&p, &gains);
+        for (i, (l, (name, m))) in loops.iter().zip(loop_margins(&p, &gains)).enumerate() {
+            let w = m.phase.unwrap().gain_crossover_rad_s;
+            eprintln!(
+                "{v} m/s {name}: GM {:+.2} dB, PM {:.2} deg, w_c {w:.3} ({:+.2} %)",
+                m.gain.unwrap().margin_db,
+                m.phase.unwrap().margin_deg,
+                100.0 * (w / wc[i] - 1.0)
+            );
+            if name == "altitude" && v < 13.0 {
+                continue;
+            }
+            assert!((w / wc[i] - 1.0).abs() < 0.01, "{name} at {v} m/s: w_c {w}");
+            let poles = closed_loop_poles(l, 1.0).unwrap();
+            assert!(
+                poles.iter().all(|z| z.re < 0.0),
+                "{name} at {v} m/s: {poles:?}"
+            );
+            for g in &m.phase_crossovers {
+                assert!(g.margin_db.abs() >= 6.0, "{name} at {v} m/s: {g:?}");
+            }
+            for c in &m.gain_crossovers {
+                assert!(c.margin_deg.abs() >= 30.0, "{name} at {v} m/s: {c:?}");
+            }
+        }
+    }
+}

@@ -32,6 +32,24 @@
 //! search stops at the grid's end. A phase that stays at −180 deg over an interval (`L(j w)`
 //! real, e.g. an undamped pole pair with no other dynamics) has no isolated crossover and is
 //! not reported.
+//!
+//! ```
+//! use mav_linear::{C64, TransferFunction};
+//!
+//! // K/(s (s + 1)(s + 2)): the phase is −180 deg at w = sqrt 2, where |L| = K/6
+//! let origin = C64::new(0.0, 0.0);
+//! let l = TransferFunction::new(4.0, vec![], vec![origin, C64::new(-1.0, 0.0), C64::new(-2.0, 0.0)])?;
+//! let m = l.margins()?;
+//! let gm = m.gain.unwrap();
+//! assert!((gm.margin - 1.5).abs() < 1e-12);
+//! assert!((gm.phase_crossover_rad_s - 2f64.sqrt()).abs() < 1e-12);
+//! let pm = m.phase.unwrap();
+//! assert!((pm.margin_deg - 11.425).abs() < 1e-3); // python-control: 11.424981844921433
+//! // 2/(s (s + 1)): the phase never reaches −180 deg, an infinite gain margin
+//! let l = TransferFunction::new(2.0, vec![], vec![origin, C64::new(-1.0, 0.0)])?;
+//! assert!(l.margins()?.gain.is_none());
+//! # Ok::<(), mav_linear::LinearError>(())
+//! ```
 
 use crate::TransferFunction;
 use crate::error::{LinearError, Result};
