@@ -9,6 +9,7 @@ pub mod displacement;
 pub mod energy;
 pub mod error;
 pub mod excitation;
+pub mod gain_schedule;
 pub mod guidance;
 mod math;
 pub mod pid;
@@ -27,6 +28,7 @@ pub use crate::energy::{
 };
 pub use crate::error::ControlError;
 pub use crate::excitation::{Excitation, ReferenceChannel, SignalShape};
+pub use crate::gain_schedule::{GainRow, GainSchedule, LoopGains};
 pub use crate::guidance::{
     CourseHold, Lateral, LateralGuidance, LateralInputs, Track, TrackGuidance, TrackGuidanceOptions,
 };
