@@ -15,7 +15,9 @@
 //! ```
 //! With an [`Envelope`] ([`Autopilot::set_envelope`]) the bank reference is clipped to the
 //! bank limit, and the energy control keeps the angle of attack and the airspeed inside it;
-//! [`Autopilot::protections`] says what acted in the last update.
+//! [`Autopilot::protections`] says what acted in the last update. With a
+//! [`GainSchedule`] ([`Autopilot::set_gain_schedule`]) the pitch, bank, heading and altitude
+//! gains follow the measured airspeed.
 //! The cross-feed moves the stators with the thrust the airspeed loop adds, as the trims do
 //! between level flight and climb (thesis Table 3.1: 0.0904 rad at 2.1941 N, 0.1001 rad at
 //! 2.5663 N, i.e. k_TS = 0.026 rad/N), so the motor reaction torque `k_Q T` stays balanced
@@ -33,6 +35,7 @@ use mav_frames::Surfaces;
 use crate::block::{Controller, Limits, Reset, SampleTime};
 use crate::energy::{EnergyInputs, Envelope, Protections, Tecs};
 use crate::error::{ControlError, Result};
+use crate::gain_schedule::GainSchedule;
 use crate::pid::{Pid, PidGains, PidOptions};
 use crate::thesis;
 
@@ -209,6 +212,7 @@ pub struct Autopilot {
     energy: Option<Tecs>,
     envelope: Option<Envelope>,
     protections: Protections,
+    schedule: Option<GainSchedule>,
 }
 
 impl Autopilot {
@@ -235,6 +239,7 @@ impl Autopilot {
             energy: None,
             envelope: None,
             protections: Protections::default(),
+            schedule: None,
         };
         ap.set_mode(trim, active, Transfer::Reset)?;
         ap.last = ap.open_loop();
@@ -330,6 +335,16 @@ impl Autopilot {
         measurements: &Measurements,
     ) -> Controls {
         let (r, y, t, last) = (references, measurements, self.trim, self.last);
+        if let Some(schedule) = &self.schedule {
+            // the gains at the measured airspeed (a non-finite one: the design speed's);
+            // validated rows, so `set_gains` cannot fail; bumpless (Pid::set_gains)
+            let g = schedule.gains_at(y.airspeed_mps);
+            let l = &mut self.loops;
+            let _ = l.pitch.set_gains(g.pitch);
+            let _ = l.bank.set_gains(g.bank);
+            let _ = l.heading.set_gains(g.heading);
+            let _ = l.altitude.set_gains(g.altitude);
+        }
         let ts = t.surfaces;
         let ls = last.surfaces;
         let transfer = self.transfer;
@@ -585,6 +600,21 @@ impl Autopilot {
     #[must_use]
     pub fn envelope(&self) -> Option<&Envelope> {
         self.envelope.as_ref()
+    }
+
+    /// Schedules the pitch, bank, heading and altitude gains over the measured airspeed
+    /// ([`GainSchedule`], e.g. [`GainSchedule::thesis`]; `None`: fixed gains). From the next
+    /// update on, the schedule's gains replace those of these four loops at every update
+    /// (gains set with [`loops_mut`](Self::loops_mut) are overwritten); the airspeed loop and
+    /// the energy control keep theirs.
+    pub fn set_gain_schedule(&mut self, schedule: Option<GainSchedule>) {
+        self.schedule = schedule;
+    }
+
+    /// The gain schedule, if any.
+    #[must_use]
+    pub fn gain_schedule(&self) -> Option<&GainSchedule> {
+        self.schedule.as_ref()
     }
 
     /// What the protections and limits did in the last update.

@@ -15,9 +15,9 @@
 use mav_aero::thesis::thesis_mav;
 use mav_aero::{AeroModel, ComponentBuildUp};
 use mav_control::{
-    Autopilot, CourseHold, EnergyConfig, Envelope, ExitCondition, FlightMode, Lateral,
-    LateralGuidance, LateralInputs, LoopSet, Measurements, PidGains, Protections, References,
-    SampleTime, Scheduler, Tecs, TrackGuidance,
+    Autopilot, CourseHold, EnergyConfig, Envelope, ExitCondition, FlightMode, GainSchedule,
+    Lateral, LateralGuidance, LateralInputs, LoopSet, Measurements, PidGains, Protections,
+    References, SampleTime, Scheduler, Tecs, TrackGuidance,
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, ConstantWind, WindField};
 use mav_dynamics::frames::{Ned, Vec3};
@@ -316,6 +316,9 @@ pub struct Laws {
     pub energy: Option<EnergyConfig>,
     /// Envelope protection ([`mav_control::Envelope`]; `None`: none).
     pub envelope: Option<Envelope>,
+    /// Pitch, bank, heading and altitude gains scheduled over the airspeed
+    /// ([`mav_control::GainSchedule`]; `None`: fixed gains).
+    pub gain_schedule: Option<GainSchedule>,
 }
 
 impl Laws {
@@ -328,6 +331,7 @@ impl Laws {
         thrust_to_stator_rad_per_n: 0.0,
         energy: None,
         envelope: None,
+        gain_schedule: None,
     };
 
     /// Beyond the thesis: airspeed on thrust at 15 m/s, course hold with track guidance
@@ -342,18 +346,21 @@ impl Laws {
             thrust_to_stator_rad_per_n: THRUST_TO_STATOR_RAD_PER_N,
             energy: None,
             envelope: None,
+            gain_schedule: None,
         }
     }
 
     /// Beyond the thesis with total-energy control: [`Laws::beyond_thesis`] with the
     /// altitude and airspeed loops replaced by TECS at 15 m/s ([`EnergyConfig::for_weight`]
-    /// of the vehicle's weight, N) and the thesis MAV's envelope protected
-    /// ([`Envelope::THESIS_MAV`]).
+    /// of the vehicle's weight, N), the thesis MAV's envelope protected
+    /// ([`Envelope::THESIS_MAV`]) and the pitch, bank and heading gains scheduled over the
+    /// airspeed ([`GainSchedule::thesis`], docs/gain-scheduling.md).
     #[must_use]
     pub fn energy(weight_n: f64) -> Self {
         Self {
             energy: Some(EnergyConfig::for_weight(weight_n)),
             envelope: Some(Envelope::THESIS_MAV),
+            gain_schedule: Some(GainSchedule::thesis()),
             ..Self::beyond_thesis()
         }
     }
@@ -388,6 +395,7 @@ impl Laws {
             autopilot.set_energy_control(Tecs::new(c)?);
         }
         autopilot.set_envelope(self.envelope)?;
+        autopilot.set_gain_schedule(self.gain_schedule);
         Ok((autopilot, self.lateral))
     }
 
