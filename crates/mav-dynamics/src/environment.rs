@@ -218,6 +218,54 @@ impl WindField for DiscreteGust {
     }
 }
 
+/// A sharp-edged change of the wind (a gust front): no wind before `start_s`, the constant
+/// `velocity_ned` from then on. The step tests of the control laws (a 3 m/s downdraft in the
+/// climb, a 4 m/s updraft in the cruise) fly it, alone or on top of another field ([`Sum`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindStep {
+    start_s: f64,
+    velocity_ned: Vec3<Ned>,
+}
+
+impl WindStep {
+    /// A step to `velocity_ned` (NED air velocity over ground, m/s; positive down is a
+    /// downdraft) at `start_s`.
+    ///
+    /// # Errors
+    /// A non-finite start time or velocity.
+    pub fn new(start_s: f64, velocity_ned: Vec3<Ned>) -> Result<Self, DynamicsError> {
+        if !start_s.is_finite() {
+            return Err(DynamicsError::BadParameter {
+                name: "wind step start_s",
+                value: start_s,
+            });
+        }
+        if !velocity_ned.vector().iter().all(|v| v.is_finite()) {
+            return Err(DynamicsError::BadParameter {
+                name: "wind step velocity",
+                value: velocity_ned.norm(),
+            });
+        }
+        Ok(Self {
+            start_s,
+            velocity_ned,
+        })
+    }
+}
+
+impl WindField for WindStep {
+    fn sample(&self, t_s: f64, _position: &Vec3<Ned>) -> WindSample {
+        WindSample {
+            mean_ned: if t_s >= self.start_s {
+                self.velocity_ned
+            } else {
+                Vec3::zeros()
+            },
+            ..Default::default()
+        }
+    }
+}
+
 /// Dryden turbulence intensities and scales.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrydenParameters {

@@ -13,7 +13,7 @@ pub use mav_frames as frames;
 pub use aircraft::{Aircraft, Controls, Outputs, THESIS_GRAVITY_MPS2};
 pub use environment::{
     Atmosphere, Calm, ConstantDensity, ConstantWind, DiscreteGust, Dryden, DrydenParameters, Isa,
-    WindField, WindSample,
+    WindField, WindSample, WindStep,
 };
 pub use error::DynamicsError;
 pub use integrate::{Integrator, System};
