@@ -79,8 +79,16 @@ fn analytic_a_height_error_asks_for_thrust_and_pitch_up_together() {
     let gamma_dem = g.height_per_s * 1.0 / 15.0;
     let thrust = T_TRIM + W * g.thrust_p * gamma_dem;
     let pitch = x0.pitch_rad + gamma_dem + g.pitch_p_rad * gamma_dem;
-    assert!((o.thrust_n - thrust).abs() < 1e-12, "{} vs {thrust}", o.thrust_n);
-    assert!((o.pitch_rad - pitch).abs() < 1e-12, "{} vs {pitch}", o.pitch_rad);
+    assert!(
+        (o.thrust_n - thrust).abs() < 1e-12,
+        "{} vs {thrust}",
+        o.thrust_n
+    );
+    assert!(
+        (o.pitch_rad - pitch).abs() < 1e-12,
+        "{} vs {pitch}",
+        o.pitch_rad
+    );
     assert!(!o.protections.any_envelope());
 }
 
@@ -115,12 +123,15 @@ fn analytic_alpha_limiter_bounds_the_pitch_demand() {
             alpha_rad: alpha,
             ..level()
         };
-        t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e)).unwrap();
+        t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e))
+            .unwrap();
         let x = EnergyInputs {
             altitude_ref_m: 100.0 + dh,
             ..x
         };
-        let o = t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e)).unwrap();
+        let o = t
+            .update(dt(), &x, T_TRIM, thrust_limits(), Some(&e))
+            .unwrap();
         let bound = x.pitch_rad + e.alpha_max_rad - alpha;
         assert!(o.pitch_rad <= bound + 1e-15, "{} > {bound}", o.pitch_rad);
         assert!(o.protections.alpha_high, "{o:?}");
@@ -130,12 +141,15 @@ fn analytic_alpha_limiter_bounds_the_pitch_demand() {
         alpha_rad: 0.05,
         ..level()
     };
-    t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e)).unwrap();
+    t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e))
+        .unwrap();
     let x = EnergyInputs {
         altitude_ref_m: 60.0,
         ..x
     };
-    let o = t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e)).unwrap();
+    let o = t
+        .update(dt(), &x, T_TRIM, thrust_limits(), Some(&e))
+        .unwrap();
     assert!(o.pitch_rad >= x.pitch_rad + e.alpha_min_rad - 0.05 - 1e-15);
     assert!(o.protections.alpha_low, "{o:?}");
 }
@@ -151,15 +165,25 @@ fn analytic_underspeed_overrides_the_height_demand() {
         altitude_ref_m: 120.0,
         ..level()
     };
-    t.update(dt(), &slow, T_TRIM, thrust_limits(), Some(&e)).unwrap();
-    let o = t.update(dt(), &slow, T_TRIM, thrust_limits(), Some(&e)).unwrap();
+    t.update(dt(), &slow, T_TRIM, thrust_limits(), Some(&e))
+        .unwrap();
+    let o = t
+        .update(dt(), &slow, T_TRIM, thrust_limits(), Some(&e))
+        .unwrap();
     assert!(o.protections.underspeed);
     assert_eq!(o.thrust_n, 5.0, "thrust floor raised to the maximum");
-    assert!(o.pitch_rad < slow.pitch_rad, "pitch {} must go down", o.pitch_rad);
+    assert!(
+        o.pitch_rad < slow.pitch_rad,
+        "pitch {} must go down",
+        o.pitch_rad
+    );
     // the same sample without protection climbs
     let mut t = tecs();
-    t.update(dt(), &slow, T_TRIM, thrust_limits(), None).unwrap();
-    let o = t.update(dt(), &slow, T_TRIM, thrust_limits(), None).unwrap();
+    t.update(dt(), &slow, T_TRIM, thrust_limits(), None)
+        .unwrap();
+    let o = t
+        .update(dt(), &slow, T_TRIM, thrust_limits(), None)
+        .unwrap();
     assert!(o.pitch_rad > slow.pitch_rad);
 }
 
@@ -200,11 +224,18 @@ fn bad_input_non_finite_energy_inputs() {
             5 => x.airspeed_mps = f64::NEG_INFINITY,
             6 => x.pitch_rad = f64::NAN,
             _ => {
-                assert!(t.update(dt(), &x, f64::NAN, thrust_limits(), Some(&e)).is_none());
+                assert!(
+                    t.update(dt(), &x, f64::NAN, thrust_limits(), Some(&e))
+                        .is_none()
+                );
                 continue;
             }
         }
-        assert!(t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e)).is_none(), "{field}");
+        assert!(
+            t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e))
+                .is_none(),
+            "{field}"
+        );
     }
     let mut t = tecs();
     let x = EnergyInputs {
@@ -212,7 +243,9 @@ fn bad_input_non_finite_energy_inputs() {
         altitude_ref_m: 150.0,
         ..level()
     };
-    let o = t.update(dt(), &x, T_TRIM, thrust_limits(), Some(&e)).unwrap();
+    let o = t
+        .update(dt(), &x, T_TRIM, thrust_limits(), Some(&e))
+        .unwrap();
     assert!(o.thrust_n.is_finite() && o.pitch_rad.is_finite());
     assert!(!o.protections.alpha_high && !o.protections.alpha_low);
 }
