@@ -598,7 +598,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
 /// the wings level in still air (a vertical wind w shifts it by about w / V; a bank by the
 /// factor 1 / cos(phi) it leaves out). NaN (no limiting) below 3 m/s of airspeed.
 fn alpha_estimate(e: &Estimate) -> f64 {
-    if !(e.airspeed_mps >= 3.0) {
+    if e.airspeed_mps.is_nan() || e.airspeed_mps < 3.0 {
         return f64::NAN;
     }
     let sin_gamma = (e.climb_rate_mps / e.airspeed_mps).clamp(-1.0, 1.0);

@@ -594,15 +594,15 @@ impl Setup {
                     &options,
                     &self.laws,
                     |t: &ControlTick<'_, ProfileMode>| {
-                        judge.observe(
-                            t.t_s,
-                            t.mode,
-                            t.state,
-                            t.references,
-                            t.cross_track_m,
-                            t.outputs.air.alpha_rad,
-                            t.protections.any_envelope(),
-                        );
+                        judge.observe(&Instant {
+                            t_s: t.t_s,
+                            mode: t.mode,
+                            state: t.state,
+                            references: t.references,
+                            cross_track_m: t.cross_track_m,
+                            alpha_rad: t.outputs.air.alpha_rad,
+                            protected: t.protections.any_envelope(),
+                        });
                     },
                 )
             }
@@ -624,15 +624,15 @@ impl Setup {
                 .map(|f| {
                     let fl = &f.flight;
                     for (k, s) in fl.recording.samples.iter().enumerate() {
-                        judge.observe(
-                            s.t_s,
-                            fl.modes[k],
-                            &s.state,
-                            &fl.references[k],
-                            fl.cross_track_m[k],
-                            s.air.alpha_rad,
-                            false,
-                        );
+                        judge.observe(&Instant {
+                            t_s: s.t_s,
+                            mode: fl.modes[k],
+                            state: &s.state,
+                            references: &fl.references[k],
+                            cross_track_m: fl.cross_track_m[k],
+                            alpha_rad: s.air.alpha_rad,
+                            protected: false,
+                        });
                     }
                     f.flight.recording
                 })
@@ -700,6 +700,19 @@ impl Setup {
     }
 }
 
+/// What the judge sees at one control instant.
+#[derive(Debug, Clone, Copy)]
+struct Instant<'a> {
+    t_s: f64,
+    mode: ProfileMode,
+    state: &'a State,
+    references: &'a References,
+    cross_track_m: f64,
+    alpha_rad: f64,
+    /// An envelope protection acted.
+    protected: bool,
+}
+
 /// The cruise metrics of a run, taken at every control instant (the same code for the
 /// true-state and the SITL scenarios).
 #[derive(Debug, Clone, Copy)]
@@ -743,16 +756,16 @@ impl Judge {
     }
 
     #[inline]
-    fn observe(
-        &mut self,
-        t_s: f64,
-        mode: ProfileMode,
-        state: &State,
-        references: &References,
-        cross_track_m: f64,
-        alpha_rad: f64,
-        protected: bool,
-    ) {
+    fn observe(&mut self, x: &Instant<'_>) {
+        let Instant {
+            t_s,
+            mode,
+            state,
+            references,
+            cross_track_m,
+            alpha_rad,
+            protected,
+        } = *x;
         if mode != self.entered.0 {
             self.entered = (mode, t_s);
         }
