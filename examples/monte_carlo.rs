@@ -43,9 +43,11 @@ Options:
                      IMU bytes, decoder, flight computer, servo bytes, servo model)
   --physics-hz HZ    RK4 physics rate, a whole multiple of the 100 Hz control rate
                      (default 200)
-  --laws NAME        energy (total-energy control with envelope protection, the
-                     default), separate (altitude on the tail, airspeed on thrust) or
-                     thesis (Table 4.7, thrust at trim)
+  --laws NAME        energy (total-energy control with envelope protection; the default
+                     of the profile scenario), separate (altitude on the tail, airspeed on
+                     thrust; the default of the sitl scenario: the energy control does not
+                     yet fly on the flight computer's estimates) or thesis (Table 4.7,
+                     thrust at trim)
   --airspeed-kp K    airspeed-loop P gain of the separate laws (default mav-control's
                      AIRSPEED_GAINS)
   --airspeed-ki K    airspeed-loop I gain of the separate laws (default AIRSPEED_GAINS)
@@ -66,7 +68,7 @@ struct Args {
     physics_hz: f64,
     airspeed_kp: f64,
     airspeed_ki: f64,
-    laws: String,
+    laws: Option<String>,
     merge: Option<Vec<PathBuf>>,
     out: PathBuf,
 }
@@ -87,7 +89,7 @@ fn args() -> Args {
             physics_hz: 200.0,
             airspeed_kp: g.kp,
             airspeed_ki: g.ki,
-            laws: "energy".to_owned(),
+            laws: None,
             merge: None,
             out: PathBuf::new(),
         };
@@ -108,8 +110,9 @@ fn args() -> Args {
                 Long("airspeed-kp") => a.airspeed_kp = common::finite(p, "--airspeed-kp")?,
                 Long("airspeed-ki") => a.airspeed_ki = common::finite(p, "--airspeed-ki")?,
                 Long("laws") => {
-                    a.laws =
-                        common::choice(p, "--laws", &["energy", "separate", "thesis"])?.to_owned();
+                    a.laws = Some(
+                        common::choice(p, "--laws", &["energy", "separate", "thesis"])?.to_owned(),
+                    );
                 }
                 Long("out") => out = Some(PathBuf::from(p.value()?)),
                 Short('h') | Long("help") => common::help(USAGE),
@@ -160,7 +163,11 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
         ..Default::default()
     })?;
     setup.scenario = a.scenario;
-    setup.set_laws(&a.laws)?;
+    let default_laws = match a.scenario {
+        Scenario::Sitl => "separate",
+        Scenario::Profile => "energy",
+    };
+    setup.set_laws(a.laws.as_deref().unwrap_or(default_laws))?;
     // Airspeed-loop gains (default: mav-control's AIRSPEED_GAINS, the ones of the wind tests).
     setup.laws.airspeed_gains = Some(mav::control::PidGains {
         kp: a.airspeed_kp,

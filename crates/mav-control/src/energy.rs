@@ -148,6 +148,24 @@ impl Envelope {
         bank_max_rad: 0.5,
     };
 
+    /// The envelope of a vehicle whose aerodynamic data cover `alpha_range_rad` (the
+    /// model's envelope, vehicle data): the alpha limits [`THESIS_MAV`](Self::THESIS_MAV)'s
+    /// margins inside it (0.05 rad at the top, 0.03 at the bottom), its minimum airspeed,
+    /// blend and bank limit.
+    ///
+    /// # Errors
+    /// As [`validate`](Self::validate) (a range narrower than the margins gives inverted
+    /// limits).
+    pub fn from_alpha_range(alpha_range_rad: [f64; 2]) -> Result<Self> {
+        let e = Self {
+            alpha_max_rad: alpha_range_rad[1] - 0.05,
+            alpha_min_rad: alpha_range_rad[0] + 0.03,
+            ..Self::THESIS_MAV
+        };
+        e.validate()?;
+        Ok(e)
+    }
+
     /// # Errors
     /// Non-finite values, `alpha_min_rad > alpha_max_rad`, a negative minimum airspeed, a
     /// margin or bank limit not > 0.

@@ -405,3 +405,16 @@ fn analytic_autopilot_bank_limit_and_energy_channels() {
     assert!((c.thrust_n - T_TRIM).abs() < 1e-12, "{c:?}");
     assert!((c.surfaces.delta_ht_rad - LEVEL.surfaces.delta_ht_rad).abs() < 1e-12);
 }
+
+/// The thesis MAV's envelope is the one its CFD range (thesis App. A: alpha 0 to 20 deg,
+/// 0.349066 rad) gives with the documented margins.
+#[test]
+fn analytic_thesis_envelope_from_the_cfd_range() {
+    let e = Envelope::from_alpha_range([0.0, 0.349_066]).unwrap();
+    assert!((e.alpha_max_rad - Envelope::THESIS_MAV.alpha_max_rad).abs() < 1e-15);
+    assert!((e.alpha_min_rad - 0.03).abs() < 1e-15);
+    assert!(matches!(
+        Envelope::from_alpha_range([0.0, 0.05]),
+        Err(ControlError::InvertedLimits { .. })
+    ));
+}

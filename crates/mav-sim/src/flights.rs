@@ -350,6 +350,21 @@ impl Laws {
         }
     }
 
+    /// [`Laws::energy`] for a vehicle: its weight, and the envelope from its aerodynamic
+    /// data's alpha range ([`Envelope::from_alpha_range`]; the thesis MAV's gives
+    /// [`Envelope::THESIS_MAV`]).
+    ///
+    /// # Errors
+    /// An alpha range narrower than the envelope's margins.
+    pub fn energy_for(vehicle: &mav_aero::Vehicle) -> Result<Self, FlightError> {
+        Ok(Self {
+            envelope: Some(Envelope::from_alpha_range(
+                vehicle.aero.spec().envelope.alpha_rad,
+            )?),
+            ..Self::energy(weight_n(vehicle))
+        })
+    }
+
     /// Beyond the thesis with total-energy control: [`Laws::beyond_thesis`] with the
     /// altitude and airspeed loops replaced by TECS at 15 m/s ([`EnergyConfig::for_weight`]
     /// of the vehicle's weight, N), the thesis MAV's envelope protected

@@ -452,7 +452,7 @@ impl Setup {
             trims: crate::flights::profile_trims(&ac, 100.0)?,
             options,
             criteria: SuccessCriteria::default(),
-            laws: Laws::energy(crate::flights::weight_n(&vehicle)),
+            laws: Laws::energy_for(&vehicle)?,
             last_mode: Some(ProfileMode::Done),
             vehicle,
         })
@@ -464,7 +464,7 @@ impl Setup {
     /// An unknown name, with the known ones.
     pub fn set_laws(&mut self, name: &str) -> Result<(), FlightError> {
         self.laws = match name {
-            "energy" => Laws::energy(crate::flights::weight_n(&self.vehicle)),
+            "energy" => Laws::energy_for(&self.vehicle)?,
             "separate" => Laws::beyond_thesis(),
             "thesis" => Laws::THESIS,
             _ => {
