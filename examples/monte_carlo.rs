@@ -111,7 +111,7 @@ fn args() -> Args {
                 Long("airspeed-ki") => a.airspeed_ki = common::finite(p, "--airspeed-ki")?,
                 Long("laws") => {
                     a.laws = Some(
-                        common::choice(p, "--laws", &["energy", "separate", "thesis"])?.to_owned(),
+                        common::choice(p, "--laws", &mav::sim::flights::Laws::NAMES)?.to_owned(),
                     );
                 }
                 Long("out") => out = Some(PathBuf::from(p.value()?)),

@@ -17,8 +17,8 @@ use std::time::Instant;
 
 use mav::dynamics::simulation::SimOptions;
 use mav::fcs::FcsConfig;
-use mav::sim::flights::{CombinedProfile, Laws, ProfileMode, fly, thesis_aircraft};
-use mav::sim::report::{ProfileFigures, claim_row, profile_figures};
+use mav::sim::flights::{CombinedProfile, Laws, ProfileMode, fly_with, thesis_aircraft};
+use mav::sim::report::{ProfileFigures, Table, profile_figures, stop_text};
 use mav::sim::sitl::{SitlOptions, fly_sitl, write_sitl_csv, write_sitl_plots};
 
 const USAGE: &str = "\
@@ -29,6 +29,9 @@ Usage: cargo run --release --example sitl_profile -- [OPTIONS]
 
 Options:
   --seed N        seed of every sensor's noise (default 1)
+  --laws NAME     thesis (Table 4.7, thrust at trim; the default), separate (altitude on
+                  the tail, airspeed on thrust, track guidance) or energy (total-energy
+                  control with envelope protection); docs/flights.md
   --config FILE   flight-computer configuration, TOML (fields not given keep their
                   defaults; docs/flight-computer.md lists them)
   --out DIR       output directory (default $CARGO_TARGET_DIR/mav-out/sitl_profile,
@@ -38,6 +41,7 @@ Options:
   -h, --help      this text";
 
 struct Args {
+    laws: String,
     telemetry: Option<std::net::SocketAddr>,
     seed: u64,
     config: FcsConfig,
@@ -49,9 +53,11 @@ fn args() -> Args {
     common::parse_args(USAGE, |p| {
         let (mut seed, mut config, mut out) = (1, FcsConfig::default(), None);
         let mut telemetry = None;
+        let mut laws = "thesis".to_owned();
         while let Some(arg) = p.next()? {
             match arg {
                 Long("seed") => seed = common::value(p, "--seed")?,
+                Long("laws") => laws = common::choice(p, "--laws", &Laws::NAMES)?.to_owned(),
                 Long("config") => {
                     let path = PathBuf::from(p.value()?);
                     let text = fs::read_to_string(&path)
@@ -66,6 +72,7 @@ fn args() -> Args {
             }
         }
         Ok(Args {
+            laws,
             telemetry,
             seed,
             config,
@@ -74,38 +81,31 @@ fn args() -> Args {
     })
 }
 
-fn figures_rows(truth: &ProfileFigures, sitl: &ProfileFigures) -> Vec<(String, String, String)> {
+/// The profile's figures of the two flights, for people: a leg not flown reads so, not NaN.
+fn figures_rows(truth: &ProfileFigures, sitl: &ProfileFigures) -> Vec<[String; 3]> {
+    use mav::sim::report::number;
+    let both = |f: &dyn Fn(&ProfileFigures) -> String| [f(truth), f(sitl)];
     let mut rows = Vec::new();
     for (k, leg) in ["cruise (north)", "return (south)"].iter().enumerate() {
-        rows.push((
-            format!("{leg}: max |h - h_ref| from entry"),
-            format!("{:.3} m", truth.cruise_altitude_error_m[k]),
-            format!("{:.3} m", sitl.cruise_altitude_error_m[k]),
-        ));
+        let [a, b] = both(&|p| number(p.cruise_altitude_error_m[k], 3, "m", "leg not flown"));
+        rows.push([format!("{leg}: max |h - h_ref| from entry"), a, b]);
     }
-    rows.push((
-        "heading reversal: error at return entry / 10 s later".into(),
-        format!(
-            "{:.2} / {:.3} deg",
-            truth.reversal_error_rad[0].to_degrees(),
-            truth.reversal_error_rad[1].to_degrees()
-        ),
-        format!(
-            "{:.2} / {:.3} deg",
-            sitl.reversal_error_rad[0].to_degrees(),
-            sitl.reversal_error_rad[1].to_degrees()
-        ),
-    ));
-    rows.push((
-        "half-turn radius (circle fit of the track)".into(),
-        format!("{:.2} m", truth.turn_radius_m),
-        format!("{:.2} m", sitl.turn_radius_m),
-    ));
-    rows.push((
-        "duration".into(),
-        format!("{:.1} s", truth.duration_s),
-        format!("{:.1} s", sitl.duration_s),
-    ));
+    let [a, b] = both(&|p| {
+        let e = p.reversal_error_rad.map(f64::to_degrees);
+        match e[0].is_finite() {
+            true => format!(
+                "{} / {}",
+                number(e[0], 2, "deg", "-"),
+                number(e[1], 3, "deg", "-")
+            ),
+            false => "no return leg".into(),
+        }
+    });
+    rows.push(["heading error at return entry / at the end".into(), a, b]);
+    let [a, b] = both(&|p| number(p.turn_radius_m, 2, "m", "no turn flown"));
+    rows.push(["half-turn radius (circle fit of the track)".into(), a, b]);
+    let [a, b] = both(&|p| number(p.duration_s, 1, "s", "not flown"));
+    rows.push(["duration".into(), a, b]);
     rows
 }
 
@@ -122,14 +122,16 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
         physics_dt_s: 0.01,
         ..Default::default()
     };
+    let laws = Laws::named(&a.laws, &mav::aero::thesis::thesis_mav())?;
     let t0 = Instant::now();
-    let truth = fly(
+    let truth = fly_with(
         &aircraft,
         &profile.start,
         profile.modes.clone(),
         CombinedProfile::FIRST,
         CombinedProfile::LAST,
         &options,
+        &laws,
     )?;
     let t_truth = t0.elapsed();
     let sitl_options = SitlOptions {
@@ -150,39 +152,38 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
         CombinedProfile::FIRST,
         CombinedProfile::LAST,
         &options,
-        &Laws::THESIS,
+        &laws,
         &sitl_options,
     )?;
     let t_sitl = t1.elapsed();
+    let stop = |f: &mav::sim::flights::Flight<ProfileMode>| {
+        let m = mav::sim::report::metrics(f, 0.0);
+        match m.departure {
+            Some(d) => format!("DEPARTED: {d}"),
+            None => stop_text(&f.recording, "profile complete"),
+        }
+    };
     outln!(
-        "combined profile (thesis ch.4 sec.8.4): true states {:.1} ms, software in the loop {:.1} ms ({:.1}x), seed {}",
+        "Combined profile (thesis ch.4 sec.8.4), {} laws, sensor seed {}: true states {:.1} ms, software in the loop {:.1} ms ({:.1}x)",
+        a.laws,
+        a.seed,
         t_truth.as_secs_f64() * 1e3,
         t_sitl.as_secs_f64() * 1e3,
         t_sitl.as_secs_f64() / t_truth.as_secs_f64(),
-        a.seed
     );
     let (ft, fs_) = (profile_figures(&truth), profile_figures(&sitl.flight));
-    outln!(
-        "{}",
-        claim_row("metric", "true states", "software in the loop")
-    );
-    for (what, x, y) in figures_rows(&ft, &fs_) {
-        outln!("{}", claim_row(&what, &x, &y));
+    let mut t = Table::new(&["metric", "true states", "software in the loop"]);
+    t.row(&["flight", &stop(&truth), &stop(&sitl.flight)]);
+    for [what, x, y] in figures_rows(&ft, &fs_) {
+        t.row(&[&what, &x, &y]);
     }
-    let rms = sitl.attitude_rms_rad(0.0);
-    outln!(
-        "{}",
-        claim_row(
-            "attitude estimate RMS error (roll / pitch / heading)",
-            "exact (true states)",
-            &format!(
-                "{:.2} / {:.2} / {:.2} deg",
-                rms[0].to_degrees(),
-                rms[1].to_degrees(),
-                rms[2].to_degrees()
-            ),
-        )
-    );
+    let rms = sitl.attitude_rms_rad(0.0).map(f64::to_degrees);
+    t.row(&[
+        "attitude estimate RMS error (roll / pitch / heading)",
+        "exact (true states)",
+        &format!("{:.2} / {:.2} / {:.2} deg", rms[0], rms[1], rms[2]),
+    ]);
+    outln!("{t}");
     outln!("  flight computer: {}", sitl.counters);
     outln!("  IMU decoder: {}", sitl.decoder);
     for c in &sitl.changes {

@@ -349,6 +349,11 @@ fn req_sitl_with_perfect_sensors_flies_the_true_state_profile() {
     o.servo.time_constant_s = 0.0;
     o.servo.rate_limit_per_s = None;
     o.fcs.servos.protocol = mav::fcs::ServoProtocol::Pololu { bank: 0 };
+    // a perfect IMU, quantised by the LandMark 10's frame, reads the same gyro words for
+    // whole seconds of a steady climb: to the stuck-gyro check that is a stuck gyro (it
+    // failed the flight at 39.5 s once the airspeed estimate was filtered); a real gyro's
+    // noise never holds still that long
+    o.fcs.imu.stuck_samples = 100_000;
     let f = profile(60.0, &o);
     let aircraft = thesis_aircraft();
     let p = CombinedProfile::new(&aircraft).unwrap();

@@ -213,6 +213,11 @@ pub struct Autopilot {
     envelope: Option<Envelope>,
     protections: Protections,
     schedule: Option<GainSchedule>,
+    /// The energy control is held off: its modes fly the altitude and airspeed loops.
+    energy_standby: bool,
+    /// The energy control engages from the last commands whatever the transfer (the end of
+    /// a standby).
+    energy_handover: bool,
 }
 
 impl Autopilot {
@@ -240,6 +245,8 @@ impl Autopilot {
             envelope: None,
             protections: Protections::default(),
             schedule: None,
+            energy_standby: false,
+            energy_handover: false,
         };
         ap.set_mode(trim, active, Transfer::Reset)?;
         ap.last = ap.open_loop();
@@ -268,22 +275,68 @@ impl Autopilot {
     /// active, [`ControlError::NonFinite`] for a non-finite trim value. Nothing changes then.
     pub fn set_mode(&mut self, trim: Controls, active: LoopSet, transfer: Transfer) -> Result<()> {
         check_mode(&trim, &active, 0, self.energy.is_some())?;
-        let was = self.active;
-        // Newly active, or still waiting for its first update after an earlier switch.
-        let p = self.pending;
-        self.pending = LoopSet {
-            altitude: active.altitude && (!was.altitude || p.altitude),
-            pitch: active.pitch && (!was.pitch || p.pitch),
-            heading: active.heading && (!was.heading || p.heading),
-            bank: active.bank && (!was.bank || p.bank),
-            airspeed: active.airspeed && (!was.airspeed || p.airspeed),
-            energy: active.energy && (!was.energy || p.energy),
-        };
+        self.switch(active, self.energy_standby);
         self.trim = trim;
-        self.active = active;
         self.transfer = transfer;
         self.apply_limits();
         Ok(())
+    }
+
+    /// The loops that run: the mode's, with the energy control's replaced by the altitude
+    /// and airspeed loops while it is on standby.
+    fn running(active: LoopSet, standby: bool) -> LoopSet {
+        if active.energy && standby {
+            LoopSet {
+                energy: false,
+                altitude: true,
+                airspeed: true,
+                ..active
+            }
+        } else {
+            active
+        }
+    }
+
+    /// Moves to the mode's `active` loops and the `standby` state: loops that start to run
+    /// are pending (they start at the next update).
+    fn switch(&mut self, active: LoopSet, standby: bool) {
+        let was = Self::running(self.active, self.energy_standby);
+        let now = Self::running(active, standby);
+        // Newly running, or still waiting for its first update after an earlier switch.
+        let p = self.pending;
+        self.pending = LoopSet {
+            altitude: now.altitude && (!was.altitude || p.altitude),
+            pitch: now.pitch && (!was.pitch || p.pitch),
+            heading: now.heading && (!was.heading || p.heading),
+            bank: now.bank && (!was.bank || p.bank),
+            airspeed: now.airspeed && (!was.airspeed || p.airspeed),
+            energy: now.energy && (!was.energy || p.energy),
+        };
+        if now.energy && !was.energy && self.energy_standby && !standby {
+            self.energy_handover = true;
+        }
+        self.active = active;
+        self.energy_standby = standby;
+    }
+
+    /// Holds the energy control off (`true`) or lets it fly (`false`, the default). On
+    /// standby, modes with [`LoopSet::energy`] fly the separate loops in its place: altitude
+    /// on the tail (with the altitude loop's gains) and airspeed on thrust (with the
+    /// airspeed reference); they start as the mode's transfer says. When the standby ends,
+    /// the energy control engages bumplessly from the last commands (its thrust and the
+    /// measured pitch), whatever the transfer. A flight computer holds the energy control on
+    /// standby until its attitude estimate has settled: the pitch loop under the energy
+    /// control flies the estimated pitch, the altitude loop does not.
+    pub fn set_energy_standby(&mut self, standby: bool) {
+        if standby != self.energy_standby {
+            self.switch(self.active, standby);
+        }
+    }
+
+    /// Whether the energy control is on standby ([`set_energy_standby`](Self::set_energy_standby)).
+    #[must_use]
+    pub fn energy_standby(&self) -> bool {
+        self.energy_standby
     }
 
     /// The loops' output limits: the channel limits about the trim.
@@ -318,7 +371,7 @@ impl Autopilot {
     /// transfers start from the autopilot's own last commands
     /// ([`last_commands`](Self::last_commands)), not the failsafe's.
     pub fn reengage(&mut self, transfer: Transfer) {
-        self.pending = self.active;
+        self.pending = Self::running(self.active, self.energy_standby);
         self.transfer = transfer;
     }
 
@@ -352,12 +405,14 @@ impl Autopilot {
         let l = &mut self.loops;
         let mut protections = Protections::default();
         let envelope = self.envelope.as_ref();
+        let act = Self::running(self.active, self.energy_standby);
+        let handover = core::mem::take(&mut self.energy_handover);
         // The energy control: thrust, and the pitch demand of the pitch loop.
-        let energy = match (&mut self.energy, self.active.energy) {
+        let energy = match (&mut self.energy, act.energy) {
             (Some(tecs), true) => {
                 if p.energy {
                     match transfer {
-                        Transfer::Reset => tecs.reset(),
+                        Transfer::Reset if !handover => tecs.reset(),
                         _ => tecs.engage(last.thrust_n),
                     }
                     // the pitch loop under it starts as a newly active loop
@@ -396,7 +451,7 @@ impl Autopilot {
                     ls.delta_ht_rad - ts.delta_ht_rad,
                 )
             })
-        } else if self.active.altitude {
+        } else if act.altitude {
             run(
                 &mut l.altitude,
                 &mut p.altitude,
@@ -406,7 +461,7 @@ impl Autopilot {
                 y.altitude_m,
                 ls.delta_ht_rad - ts.delta_ht_rad,
             )
-        } else if self.active.pitch {
+        } else if act.pitch {
             run(
                 &mut l.pitch,
                 &mut p.pitch,
@@ -419,7 +474,7 @@ impl Autopilot {
         } else {
             Some(0.0)
         };
-        let vt = if self.active.heading {
+        let vt = if act.heading {
             run(
                 &mut l.heading,
                 &mut p.heading,
@@ -434,12 +489,12 @@ impl Autopilot {
         };
         let bank_ref = match envelope {
             Some(e) if r.bank_rad.abs() > e.bank_max_rad => {
-                protections.bank_limited = self.active.bank;
+                protections.bank_limited = act.bank;
                 r.bank_rad.clamp(-e.bank_max_rad, e.bank_max_rad)
             }
             _ => r.bank_rad,
         };
-        let st = if self.active.bank {
+        let st = if act.bank {
             run(
                 &mut l.bank,
                 &mut p.bank,
@@ -456,7 +511,7 @@ impl Autopilot {
         };
         let th = if let Some(out) = energy {
             out.map(|o| o.thrust_n - t.thrust_n)
-        } else if self.active.airspeed {
+        } else if act.airspeed {
             run(
                 &mut l.airspeed,
                 &mut p.airspeed,
@@ -470,6 +525,8 @@ impl Autopilot {
             Some(0.0)
         };
         self.pending = p;
+        // a handover that could not engage (a non-finite input) waits with the energy control
+        self.energy_handover = handover && p.energy;
         self.protections = protections;
         let lim = self.limits;
         // A channel command that is held, or (for absurd trims and gains) not finite: the last.
@@ -574,7 +631,7 @@ impl Autopilot {
     /// switches on; it starts at the next update in a mode that uses it.
     pub fn set_energy_control(&mut self, tecs: Tecs) {
         self.energy = Some(tecs);
-        self.pending.energy = self.active.energy;
+        self.pending.energy = Self::running(self.active, self.energy_standby).energy;
     }
 
     /// The total-energy control, if installed.

@@ -418,3 +418,61 @@ fn analytic_thesis_envelope_from_the_cfd_range() {
         Err(ControlError::InvertedLimits { .. })
     ));
 }
+
+/// On standby the energy control's modes fly the separate loops: the commands are those of
+/// a twin whose mode has the altitude and airspeed loops in its place, sample for sample.
+/// When the standby ends the energy control engages from the last commands: the first
+/// thrust is the last one, and the pitch loop under it starts from the last delta_HT (its
+/// demand starts at the measured pitch).
+#[test]
+fn analytic_energy_standby_flies_the_separate_loops_and_hands_over_bumplessly() {
+    let separate = LoopSet {
+        energy: false,
+        altitude: true,
+        airspeed: true,
+        ..ENERGY
+    };
+    let mut ap = Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap();
+    ap.set_energy_control(tecs());
+    ap.set_energy_standby(true);
+    ap.set_mode(LEVEL, ENERGY, mav_control::Transfer::Bumpless)
+        .unwrap();
+    let mut twin = Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap();
+    twin.set_mode(LEVEL, separate, mav_control::Transfer::Bumpless)
+        .unwrap();
+    let r = References {
+        altitude_m: 100.0,
+        airspeed_mps: 15.0,
+        ..Default::default()
+    };
+    // a climb through the reference and a speed deficit: every loop acts
+    let y = |k: usize| Measurements {
+        altitude_m: 99.0 + 0.01 * k as f64,
+        pitch_rad: 0.1677 + 0.001 * k as f64,
+        airspeed_mps: 14.0 + 0.005 * k as f64,
+        climb_rate_mps: 1.0,
+        alpha_rad: 0.1677,
+        ..Default::default()
+    };
+    let mut last = Controls::default();
+    for k in 0..100 {
+        let c = ap.update(dt(), &r, &y(k));
+        assert_eq!(c, twin.update(dt(), &r, &y(k)), "sample {k}");
+        last = c;
+    }
+    assert!(ap.energy_standby());
+    assert!(
+        (last.thrust_n - T_TRIM).abs() > 0.05,
+        "the airspeed loop acted: {last:?}"
+    );
+    ap.set_energy_standby(false);
+    let c = ap.update(dt(), &r, &y(100));
+    assert!(!ap.energy_standby());
+    assert!(
+        (c.thrust_n - last.thrust_n).abs() < 1e-12,
+        "{c:?} after {last:?}"
+    );
+    // the pitch PID engaged on the last delta_HT with error 0 (demand = measured pitch)
+    let ht = (c.surfaces.delta_ht_rad - last.surfaces.delta_ht_rad).abs();
+    assert!(ht < 1e-12, "delta_HT jumped by {ht} rad");
+}

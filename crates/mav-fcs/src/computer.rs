@@ -227,7 +227,12 @@ pub struct FlightComputer<M> {
     counters: Counters,
     last_imu_s: Option<f64>,
     last_baro_s: Option<f64>,
+    last_airspeed_s: Option<f64>,
     healthy_since_s: Option<f64>,
+    /// When the attitude was last (re)aligned, s.
+    aligned_at_s: Option<f64>,
+    /// The estimate has settled since the last alignment (latched until the next).
+    settled: bool,
     references: References,
     last_change: Option<StatusChange>,
 }
@@ -286,10 +291,13 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         let limits = config.limits.applied_to(autopilot.limits())?;
         autopilot.set_limits(limits);
         let dt = SampleTime::new(config.period_s())?;
+        let scheduler = Scheduler::new(autopilot, modes, initial)?;
+        // before it engages, the references of the mode it will fly
+        let references = scheduler.current().references;
         Ok(Self {
             config: *config,
             dt,
-            scheduler: Scheduler::new(autopilot, modes, initial)?,
+            scheduler,
             guidance: LateralGuidance::new(lateral),
             nav: Navigator::new(config.estimator, config.period_s()),
             checker: ImuChecker::new(config.imu),
@@ -298,8 +306,11 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
             counters: Counters::default(),
             last_imu_s: None,
             last_baro_s: None,
+            last_airspeed_s: None,
             healthy_since_s: None,
-            references: References::default(),
+            aligned_at_s: None,
+            settled: false,
+            references,
             last_change: None,
         })
     }
@@ -320,6 +331,14 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
     #[must_use]
     pub fn counters(&self) -> &Counters {
         &self.counters
+    }
+
+    /// Whether the attitude estimate has settled since the last alignment
+    /// (`estimator.settle_s` and `estimator.settled_attitude_std_rad`): until then the
+    /// total-energy control is on standby.
+    #[must_use]
+    pub fn estimate_settled(&self) -> bool {
+        self.settled
     }
 
     /// The navigation estimate.
@@ -465,13 +484,6 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         let verdict = self.verdict(t_s, inputs.imu.as_ref());
         let limits = self.config.air_data;
         // 2. estimation, accepted data only
-        if let Some(v) = inputs.airspeed_mps {
-            if v.is_finite() && (0.0..=limits.max_airspeed_mps).contains(&v) {
-                self.nav.airspeed(v);
-            } else {
-                bump(&mut self.counters.airspeed_rejected);
-            }
-        }
         let accepted = verdict == SampleVerdict::Accepted;
         if let (true, Some(r)) = (accepted, inputs.imu.as_ref()) {
             let gap = self.last_imu_s.map(|t0| t_s - t0);
@@ -486,9 +498,23 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
                     let heading = self.nav.alignment_heading();
                     let bias = self.nav.bias();
                     self.nav.align(&r.specific_force_mps2, heading, bias);
+                    self.aligned_at_s = Some(t_s);
+                    self.settled = false;
                 }
             }
             self.last_imu_s = Some(t_s);
+        }
+        // the pitot after the IMU: the filter compares it with the airspeed propagated to now
+        if let Some(v) = inputs.airspeed_mps {
+            if v.is_finite() && (0.0..=limits.max_airspeed_mps).contains(&v) {
+                let dt_p = self
+                    .last_airspeed_s
+                    .map_or(period, |t0| (t_s - t0).max(period));
+                self.nav.airspeed(v, dt_p);
+                self.last_airspeed_s = Some(t_s);
+            } else {
+                bump(&mut self.counters.airspeed_rejected);
+            }
         }
         if let Some(fix) = inputs.gnss {
             if crate::nav::plausible(
@@ -538,6 +564,15 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         // 4. commands
         let (commands, mode_change) = if self.status == Status::Engaged {
             let e = *self.nav.estimate();
+            let c = &self.config.estimator;
+            self.settled |= self
+                .aligned_at_s
+                .is_some_and(|t0| t_s - t0 >= c.settle_s - 1e-9)
+                && e.tilt_std_rad <= c.settled_attitude_std_rad;
+            // the energy control flies the estimated pitch: only on a settled estimate
+            self.scheduler
+                .autopilot_mut()
+                .set_energy_standby(!self.settled);
             let y = Measurements {
                 altitude_m: e.altitude_m,
                 pitch_rad: e.pitch_rad,
@@ -563,6 +598,13 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
             self.references = step.references;
             (step.commands, step.switched)
         } else {
+            if self.status == Status::Aligning && self.nav.has_altitude() {
+                // not engaged yet: the mode's references, at the altitude it will start from
+                self.references = References {
+                    altitude_m: self.nav.estimate().altitude_m,
+                    ..self.scheduler.current().references
+                };
+            }
             let f = &self.config.failsafe;
             (
                 Controls {

@@ -163,6 +163,9 @@ pub struct EstimatorConfig {
     /// Bandwidth of the barometric / inertial altitude filter, rad/s (default 1.0; critically
     /// damped: gains 2 ω dt and ω² dt per barometer reading).
     pub altitude_bandwidth_rps: f64,
+    /// Bandwidth of the pitot / accelerometer airspeed filter, rad/s (default 1.0; critically
+    /// damped: gains 2 ω dt and ω² dt per pitot reading).
+    pub airspeed_bandwidth_rps: f64,
     /// Airspeed used for the centripetal correction until the pitot has read, m/s
     /// (default 15, the cruise).
     pub nominal_airspeed_mps: f64,
@@ -175,6 +178,13 @@ pub struct EstimatorConfig {
     /// Complementary-filter time constant of the roll estimate of
     /// [`EstimatorKind::ThesisPitch`], s (default 2).
     pub roll_time_constant_s: f64,
+    /// The attitude estimate counts as settled this long after an alignment, s (default 5:
+    /// the initial transient of the bias and tilt estimates after an alignment in flight).
+    /// Until then the total-energy control, which flies the estimated pitch, is on standby
+    /// and the separate altitude and airspeed loops fly in its place.
+    pub settle_s: f64,
+    /// ... and once its tilt standard deviation is at most this, rad (default 0.02).
+    pub settled_attitude_std_rad: f64,
 }
 
 impl Default for EstimatorConfig {
@@ -192,10 +202,13 @@ impl Default for EstimatorConfig {
             heading_min_ground_speed_mps: 5.0,
             initial_heading_rad: 0.0,
             altitude_bandwidth_rps: 1.0,
+            airspeed_bandwidth_rps: 1.0,
             nominal_airspeed_mps: 15.0,
             max_attitude_std_rad: 0.2,
             max_gated_in_a_row: 300,
             roll_time_constant_s: 2.0,
+            settle_s: 5.0,
+            settled_attitude_std_rad: 0.02,
         }
     }
 }
@@ -524,10 +537,16 @@ impl FcsConfig {
         )?;
         finite("estimator.initial_heading_rad", e.initial_heading_rad)?;
         positive("estimator.altitude_bandwidth_rps", e.altitude_bandwidth_rps)?;
+        positive("estimator.airspeed_bandwidth_rps", e.airspeed_bandwidth_rps)?;
         non_negative("estimator.nominal_airspeed_mps", e.nominal_airspeed_mps)?;
         positive("estimator.max_attitude_std_rad", e.max_attitude_std_rad)?;
         count("estimator.max_gated_in_a_row", e.max_gated_in_a_row)?;
         positive("estimator.roll_time_constant_s", e.roll_time_constant_s)?;
+        non_negative("estimator.settle_s", e.settle_s)?;
+        positive(
+            "estimator.settled_attitude_std_rad",
+            e.settled_attitude_std_rad,
+        )?;
         let f = &self.failsafe;
         count("failsafe.silence_samples", f.silence_samples)?;
         let s = f.surfaces;

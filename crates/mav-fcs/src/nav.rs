@@ -12,7 +12,10 @@
 //!             heading update with χ + ψ̇ (t − t_fix)  (course advanced over the fix's age)
 //!   altitude: a_up = −(R f_m)_z − g;  h += v dt + a_up dt²/2;  v += a_up dt
 //!             on a barometer reading h_b:  e = h_b − h;  h += 2 ω_h dt_b e;  v += ω_h² dt_b e
-//!   airspeed: the last pitot reading (V̂ = nominal until the first)
+//!   airspeed: a_x = f_x + g d_x                      (body-x acceleration; d: body axes'
+//!                                                     components of "down")
+//!             V̂ += (a_x + b̂_V) dt;  on a pitot reading V_p:  e = V_p − V̂;
+//!             V̂ += 2 ω_V dt_p e;  b̂_V += ω_V² dt_p e      (V̂ = nominal until the first)
 //!   position: the last GNSS fix advanced by its velocity to now
 //! ```
 //!
@@ -20,7 +23,11 @@
 //! aided by the GNSS course, so in a crosswind the heading estimate reads the course (the
 //! crab angle is not observable without a magnetometer); the centripetal correction takes the
 //! air velocity along body x (α and β neglected: at α = 0.17 rad it leaves about 3 % of the
-//! correction).
+//! correction). The airspeed filter takes the body-x acceleration for the airspeed's rate:
+//! the angle of attack, the rate terms (q w) and gusts make a slowly varying difference,
+//! which `b̂_V` absorbs at the filter's bandwidth. Its point is the airspeed's rate: the
+//! pitot's noise (0.2 m/s in the SITL), differentiated by the energy control, would move
+//! the thrust and the pitch demand sample to sample.
 
 pub use mav_estimation::GnssFix;
 use mav_estimation::{
@@ -65,8 +72,10 @@ pub struct Estimate {
     pub altitude_m: f64,
     /// Climb rate, m/s (positive up).
     pub climb_rate_mps: f64,
-    /// Airspeed, m/s.
+    /// Airspeed, m/s (the complementary filter of the pitot and the accelerometer).
     pub airspeed_mps: f64,
+    /// Rate of the airspeed, m/s² (the filter's: body-x acceleration plus its correction).
+    pub airspeed_rate_mps2: f64,
     /// Horizontal position north, east, m (`None` before the first GNSS fix).
     pub position_ne_m: Option<[f64; 2]>,
     /// Course over the ground of the last GNSS fix, rad (`None` before the first fix).
@@ -96,6 +105,9 @@ pub(crate) struct Navigator {
     climb_mps: f64,
     altitude_aligned: bool,
     airspeed_mps: f64,
+    /// Correction of the body-x acceleration to the airspeed's rate, m/s².
+    airspeed_bias_mps2: f64,
+    airspeed_aligned: bool,
     fix: Option<GnssFix>,
     estimate: Estimate,
     /// The third row of the attitude matrix (body → NED): body axes' components of "down".
@@ -129,6 +141,8 @@ impl Navigator {
             climb_mps: 0.0,
             altitude_aligned: false,
             airspeed_mps: config.nominal_airspeed_mps,
+            airspeed_bias_mps2: 0.0,
+            airspeed_aligned: false,
             fix: None,
             estimate: Estimate {
                 airspeed_mps: config.nominal_airspeed_mps,
@@ -147,6 +161,11 @@ impl Navigator {
     /// The attitude has been aligned (it is propagated, not realigned, on the next sample).
     pub(crate) fn has_attitude(&self) -> bool {
         self.attitude.is_some()
+    }
+
+    /// The altitude channel has a barometer reading to start from.
+    pub(crate) fn has_altitude(&self) -> bool {
+        self.altitude_aligned
     }
 
     pub(crate) fn is_aligned(&self, require_baro: bool) -> bool {
@@ -333,11 +352,22 @@ impl Navigator {
             self.altitude_m += self.climb_mps * dt_s + 0.5 * a_up * dt_s * dt_s;
             self.climb_mps += a_up * dt_s;
         }
+        // airspeed channel: the body-x acceleration a = f + g d
+        let airspeed_rate = f[0] + g * r[0] + self.airspeed_bias_mps2;
+        if self.airspeed_aligned {
+            self.airspeed_mps += airspeed_rate * dt_s;
+        }
         let b = self.estimate.gyro_bias_rps;
         let e = &mut self.estimate;
         e.body_rate_rps = [gyro[0] - b[0], gyro[1] - b[1], gyro[2] - b[2]];
         e.altitude_m = self.altitude_m;
         e.climb_rate_mps = self.climb_mps;
+        e.airspeed_mps = self.airspeed_mps;
+        e.airspeed_rate_mps2 = if self.airspeed_aligned {
+            airspeed_rate
+        } else {
+            0.0
+        };
         NavStep { accel_used }
     }
 
@@ -358,10 +388,21 @@ impl Navigator {
         self.estimate.climb_rate_mps = self.climb_mps;
     }
 
-    /// An airspeed reading (validated).
-    pub(crate) fn airspeed(&mut self, airspeed_mps: f64) {
-        self.airspeed_mps = airspeed_mps;
-        self.estimate.airspeed_mps = airspeed_mps;
+    /// An airspeed reading (validated), `dt_p_s` since the previous one.
+    pub(crate) fn airspeed(&mut self, airspeed_mps: f64, dt_p_s: f64) {
+        if !self.airspeed_aligned || self.attitude.is_none() {
+            // no attitude: no acceleration to integrate, the reading is the estimate
+            self.airspeed_mps = airspeed_mps;
+            self.airspeed_bias_mps2 = 0.0;
+            self.airspeed_aligned = self.attitude.is_some();
+        } else {
+            let w = self.config.airspeed_bandwidth_rps;
+            let e = airspeed_mps - self.airspeed_mps;
+            // critically damped; the gains saturate at 1 for a slow pitot (as the altitude's)
+            self.airspeed_mps += (2.0 * w * dt_p_s).min(1.0) * e;
+            self.airspeed_bias_mps2 += (w * w * dt_p_s).min(1.0 / dt_p_s.max(1e-9)) * e;
+        }
+        self.estimate.airspeed_mps = self.airspeed_mps;
     }
 
     /// A GNSS fix (validated) arriving at `t_s`, valid at `fix.t_s`: heading aiding and the

@@ -384,3 +384,116 @@ fn req_without_a_barometer_when_configured_so() {
         assert_eq!(out.status, Status::Engaged, "no altitude-lost failsafe");
     }
 }
+
+/// The energy control flies the estimated pitch, so the computer keeps it on standby (the
+/// separate altitude and airspeed loops in its place) until the estimate has settled:
+/// `estimator.settle_s` after the alignment and a tilt standard deviation within
+/// `estimator.settled_attitude_std_rad`; then it stays settled (no toggling on the filter's
+/// noise) until the next alignment.
+#[test]
+fn req_energy_control_waits_for_a_settled_estimate() {
+    use mav_control::{EnergyConfig, Tecs};
+    let trim = Controls {
+        thrust_n: 2.1942,
+        ..Default::default()
+    };
+    let loops = LoopSet {
+        energy: true,
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let modes = [FlightMode::new(0u8, trim).with_loops(loops)];
+    let mut ap = Autopilot::thesis(trim, LoopSet::NONE).unwrap();
+    ap.set_energy_control(Tecs::new(EnergyConfig::for_weight(4.5)).unwrap());
+    let config = FcsConfig::default();
+    let settle_s = config.estimator.settle_s;
+    let mut fcs = FlightComputer::new(&config, ap, &modes, 0, Lateral::Heading).unwrap();
+    let mut handed_over_at = None;
+    for k in 0..1000 {
+        let input = Inputs {
+            airspeed_mps: Some(15.0),
+            ..inputs(k)
+        };
+        let out = fcs.step(t(k), &input);
+        assert_eq!(out.status, Status::Engaged);
+        let standby = fcs.scheduler().autopilot().energy_standby();
+        assert_eq!(standby, !fcs.estimate_settled());
+        if !standby && handed_over_at.is_none() {
+            handed_over_at = Some(t(k));
+        }
+        if handed_over_at.is_some() {
+            assert!(!standby, "settled stays settled (t = {} s)", t(k));
+        }
+    }
+    let t_h = handed_over_at.expect("the estimate settles at rest");
+    // aligned at t = 0: not before settle_s, and at rest the tilt deviation is small by then
+    assert!(
+        (settle_s - 1e-9..settle_s + 0.5).contains(&t_h),
+        "handed over at {t_h} s"
+    );
+}
+
+/// The airspeed estimate is a complementary filter of the pitot and the body-x
+/// acceleration (docs/flight-computer.md): on consistent data (level, an accelerometer
+/// reading a constant 0.5 m/s² along x, a pitot reading V₀ + a t) it converges to the true
+/// airspeed and its rate to a; on a pitot with white noise of 0.2 m/s (the SITL's) the rate
+/// stays far quieter than the differentiated pitot.
+#[test]
+fn req_airspeed_filter_follows_an_acceleration_and_quietens_the_pitot() {
+    let a = 0.5;
+    let run = |noise: f64| {
+        let mut fcs = computer(&FcsConfig::default());
+        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut rates = Vec::new();
+        let mut last = None;
+        for k in 0..3000u64 {
+            let tk = t(k);
+            let imu = ImuReading {
+                specific_force_mps2: [a, 0.0, -G],
+                ..sample(k)
+            };
+            // 50 Hz pitot; uniform noise of standard deviation `noise` (width √12 σ)
+            let pitot = (k % 2 == 0).then(|| 15.0 + a * tk + noise * 12f64.sqrt() * uniform());
+            let out = fcs.step(
+                tk,
+                &Inputs {
+                    imu: Some(imu),
+                    airspeed_mps: pitot,
+                    baro_altitude_m: Some(100.0),
+                    ..Default::default()
+                },
+            );
+            if tk >= 20.0 {
+                rates.push(out.estimate.airspeed_rate_mps2);
+            }
+            last = Some((tk, out.estimate));
+        }
+        let (tk, e) = last.unwrap();
+        (e.airspeed_mps - (15.0 + a * tk), rates)
+    };
+    let (err, rates) = run(0.0);
+    // consistent data: the filter's steady state is exact (round-off over 3000 steps); the
+    // rate within 1e-3 m/s²: the samples' gyro jitter (1e-4 rad/s) moves the tilt estimate,
+    // and a constant x-acceleration reads as a pitch of atan(a / g) to the tilt filter, whose
+    // share of g the bias term then carries
+    assert!(err.abs() < 1e-6, "airspeed error {err} m/s");
+    assert!(
+        rates.iter().all(|r| (r - a).abs() < 1e-3),
+        "rate {:?}",
+        &rates[..3]
+    );
+    let (_, rates) = run(0.2);
+    let n = rates.len() as f64;
+    let mean = rates.iter().sum::<f64>() / n;
+    let sd = (rates.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / n).sqrt();
+    // the pitot differenced at 50 Hz: 0.2 √2 / 0.02 = 14 m/s²; the filter (ω = 1 rad/s):
+    // about σ √(ω³ dt_p) ≈ 0.03 m/s²; 0.1 leaves room for the uniform draw
+    assert!(sd < 0.1, "rate standard deviation {sd} m/s²");
+    assert!((mean - a).abs() < 0.05, "rate mean {mean} m/s²");
+}

@@ -365,6 +365,27 @@ impl Laws {
         })
     }
 
+    /// The names [`Laws::named`] knows, in the order the examples list them.
+    pub const NAMES: [&'static str; 3] = ["energy", "separate", "thesis"];
+
+    /// The laws of a name, for `vehicle`: `energy` ([`Laws::energy_for`]), `separate`
+    /// ([`Laws::beyond_thesis`]) or `thesis` ([`Laws::THESIS`]).
+    ///
+    /// # Errors
+    /// An unknown name (the message lists the known ones); as [`Laws::energy_for`].
+    pub fn named(name: &str, vehicle: &mav_aero::Vehicle) -> Result<Self, FlightError> {
+        match name {
+            "energy" => Self::energy_for(vehicle),
+            "separate" => Ok(Self::beyond_thesis()),
+            "thesis" => Ok(Self::THESIS),
+            _ => Err(format!(
+                "unknown control laws \"{name}\" (one of: {})",
+                Self::NAMES.join(", ")
+            )
+            .into()),
+        }
+    }
+
     /// Beyond the thesis with total-energy control: [`Laws::beyond_thesis`] with the
     /// altitude and airspeed loops replaced by TECS at 15 m/s ([`EnergyConfig::for_weight`]
     /// of the vehicle's weight, N), the thesis MAV's envelope protected

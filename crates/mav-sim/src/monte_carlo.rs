@@ -463,16 +463,7 @@ impl Setup {
     /// # Errors
     /// An unknown name, with the known ones.
     pub fn set_laws(&mut self, name: &str) -> Result<(), FlightError> {
-        self.laws = match name {
-            "energy" => Laws::energy_for(&self.vehicle)?,
-            "separate" => Laws::beyond_thesis(),
-            "thesis" => Laws::THESIS,
-            _ => {
-                return Err(
-                    format!("unknown control laws {name:?} (energy, separate or thesis)").into(),
-                );
-            }
-        };
+        self.laws = Laws::named(name, &self.vehicle)?;
         Ok(())
     }
 
