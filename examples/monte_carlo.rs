@@ -45,9 +45,9 @@ Options:
                      (default 200)
   --laws NAME        energy (total-energy control with envelope protection; the default
                      of the profile scenario), separate (altitude on the tail, airspeed on
-                     thrust; the default of the sitl scenario: the energy control does not
-                     yet fly on the flight computer's estimates) or thesis (Table 4.7,
-                     thrust at trim)
+                     thrust; the default of the sitl scenario: in wind the energy control
+                     does worse than the separate loops on the flight computer's estimates,
+                     docs/flights.md) or thesis (Table 4.7, thrust at trim)
   --airspeed-kp K    airspeed-loop P gain of the separate laws (default mav-control's
                      AIRSPEED_GAINS)
   --airspeed-ki K    airspeed-loop I gain of the separate laws (default AIRSPEED_GAINS)
@@ -332,16 +332,20 @@ fn report(setup: &Setup, s: &Summary, out: &[Outcome]) {
             alpha_max.to_degrees()
         );
     }
-    if setup.laws.envelope.is_some() {
+    if setup.laws.envelope.is_some() && setup.scenario == Scenario::Sitl {
+        outln!(
+            "  envelope protection: not recorded by the sitl scenario (the flight computer does not report it yet)"
+        );
+    } else if setup.laws.envelope.is_some() {
         let protected: Vec<f64> = out
             .iter()
             .map(|o| o.protected_s)
             .filter(|t| *t > 0.0)
             .collect();
         outln!(
-            "  envelope protection (alpha limiter, underspeed, bank limit) acted in {} of {runs} runs, {:.1} s in all",
+            "  envelope protection (alpha limiter, underspeed, bank limit) acted in {} of {runs} runs, {} in all",
             protected.len(),
-            protected.iter().sum::<f64>()
+            mav::sim::report::number(protected.iter().sum::<f64>(), 1, "s", "-")
         );
     }
     if !s.causes.is_empty() {
