@@ -43,11 +43,9 @@ Options:
                      IMU bytes, decoder, flight computer, servo bytes, servo model)
   --physics-hz HZ    RK4 physics rate, a whole multiple of the 100 Hz control rate
                      (default 200)
-  --laws NAME        energy (total-energy control with envelope protection; the default
-                     of the profile scenario), separate (altitude on the tail, airspeed on
-                     thrust; the default of the sitl scenario: in wind the energy control
-                     does worse than the separate loops on the flight computer's estimates,
-                     docs/flights.md) or thesis (Table 4.7, thrust at trim)
+  --laws NAME        energy (total-energy control with envelope protection; the default),
+                     separate (altitude on the tail, airspeed on thrust) or thesis
+                     (Table 4.7, thrust at trim); docs/flights.md
   --airspeed-kp K    airspeed-loop P gain of the separate laws (default mav-control's
                      AIRSPEED_GAINS)
   --airspeed-ki K    airspeed-loop I gain of the separate laws (default AIRSPEED_GAINS)
@@ -163,11 +161,7 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
         ..Default::default()
     })?;
     setup.scenario = a.scenario;
-    let default_laws = match a.scenario {
-        Scenario::Sitl => "separate",
-        Scenario::Profile => "energy",
-    };
-    setup.set_laws(a.laws.as_deref().unwrap_or(default_laws))?;
+    setup.set_laws(a.laws.as_deref().unwrap_or("energy"))?;
     // Airspeed-loop gains (default: mav-control's AIRSPEED_GAINS, the ones of the wind tests).
     setup.laws.airspeed_gains = Some(mav::control::PidGains {
         kp: a.airspeed_kp,

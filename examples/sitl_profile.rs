@@ -33,7 +33,8 @@ Options:
                   the tail, airspeed on thrust, track guidance) or energy (total-energy
                   control with envelope protection); docs/flights.md
   --config FILE   flight-computer configuration, TOML (fields not given keep their
-                  defaults; docs/flight-computer.md lists them)
+                  defaults; docs/flight-computer.md lists them; default: the defaults with
+                  the thesis MAV's normal-load angle of attack)
   --out DIR       output directory (default $CARGO_TARGET_DIR/mav-out/sitl_profile,
                   else target/mav-out/sitl_profile)
   --telemetry ADDR  MAVLink 2 over UDP to ADDR (e.g. 127.0.0.1:14550), at the flight's pace
@@ -44,14 +45,15 @@ struct Args {
     laws: String,
     telemetry: Option<std::net::SocketAddr>,
     seed: u64,
-    config: FcsConfig,
+    /// `None`: the default for the vehicle (`fcs_config_for`).
+    config: Option<FcsConfig>,
     out: PathBuf,
 }
 
 fn args() -> Args {
     use common::{Long, Short};
     common::parse_args(USAGE, |p| {
-        let (mut seed, mut config, mut out) = (1, FcsConfig::default(), None);
+        let (mut seed, mut config, mut out) = (1, None, None);
         let mut telemetry = None;
         let mut laws = "thesis".to_owned();
         while let Some(arg) = p.next()? {
@@ -62,8 +64,10 @@ fn args() -> Args {
                     let path = PathBuf::from(p.value()?);
                     let text = fs::read_to_string(&path)
                         .map_err(|e| format!("--config {}: {e}", path.display()))?;
-                    config = FcsConfig::from_toml_str(&text)
-                        .map_err(|e| format!("--config {}: {e}", path.display()))?;
+                    config = Some(
+                        FcsConfig::from_toml_str(&text)
+                            .map_err(|e| format!("--config {}: {e}", path.display()))?,
+                    );
                 }
                 Long("out") => out = Some(PathBuf::from(p.value()?)),
                 Long("telemetry") => telemetry = Some(common::value(p, "--telemetry")?),
@@ -136,7 +140,10 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     let t_truth = t0.elapsed();
     let sitl_options = SitlOptions {
         seed: a.seed,
-        fcs: a.config,
+        fcs: match a.config {
+            Some(c) => c,
+            None => mav::sim::sitl::fcs_config_for(&aircraft)?,
+        },
         log: true,
         telemetry: a.telemetry.map(|address| mav::hil::TelemetryConfig {
             address,

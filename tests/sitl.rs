@@ -295,7 +295,7 @@ fn req_fault_stuck_gyro() {
 }
 
 /// A gyro bias step of 0.05 rad/s on the pitch axis: no failsafe; the estimator follows the
-/// new bias; the pitch error peaks at 4.1 deg (asserted < 5) and is below 1 deg from 10 s after
+/// new bias; the pitch error peaks at 4.6 deg (asserted < 5) and is below 1 deg from 10 s after
 /// the step.
 #[test]
 fn req_fault_gyro_bias_step() {

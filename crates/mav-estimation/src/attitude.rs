@@ -65,6 +65,12 @@ pub struct AttitudeOptions {
     /// The accelerometer update is skipped when `| |f| − g |` exceeds this,
     /// m/s² (`f64::INFINITY` never skips).
     pub accel_gate_mps2: f64,
+    /// The accelerometer's standard deviation grows with the reading's departure from
+    /// gravity: `σ = √(σ₀² + (k (|f| − g))²)`, `σ₀` the
+    /// [`accel_noise_std_mps2`](Self::accel_noise_std_mps2), `k` this (dimensionless; 0, the
+    /// default, keeps `σ = σ₀`). A reading that is not gravity alone (a gust's side or
+    /// normal force) then tilts the estimate less, and the vehicle at rest keeps `σ₀`.
+    pub accel_adaptive_gain: f64,
     /// Gravity, m/s².
     pub gravity_mps2: f64,
     /// Initial attitude standard deviation per axis, rad.
@@ -83,6 +89,7 @@ impl Default for AttitudeOptions {
             gyro_bias_walk: 1e-4,
             accel_noise_std_mps2: 0.1,
             accel_gate_mps2: 2.0,
+            accel_adaptive_gain: 0.0,
             gravity_mps2: GRAVITY_MPS2,
             initial_attitude_std_rad: 0.1,
             initial_bias_std_rps: 0.05,
@@ -101,6 +108,7 @@ impl AttitudeOptions {
                 value: self.accel_gate_mps2,
             });
         }
+        non_negative("accelerometer adaptive gain", self.accel_adaptive_gain)?;
         positive("gravity", self.gravity_mps2)?;
         positive("initial attitude std", self.initial_attitude_std_rad)?;
         positive("initial bias std", self.initial_bias_std_rps)?;
@@ -403,7 +411,8 @@ impl AttitudeEstimator {
         }
         // H_θ = −g Rᵀ [e₃×]: row i is −g [R₁ᵢ, −R₀ᵢ, 0]. Its third column (heading) is
         // exactly zero, and so are the bias columns: only P's first two columns take part.
-        let var = o.accel_noise_std_mps2 * o.accel_noise_std_mps2;
+        let excess = o.accel_adaptive_gain * (norm - g);
+        let var = o.accel_noise_std_mps2 * o.accel_noise_std_mps2 + excess * excess;
         let mut dx = SVector::<f64, 6>::zeros();
         for i in 0..3 {
             let (h0, h1) = (-g * r[(1, i)], g * r[(0, i)]);

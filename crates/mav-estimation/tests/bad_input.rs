@@ -270,6 +270,17 @@ fn bad_input_attitude_estimator_rejects_bad_input_and_keeps_state() {
         ..Default::default()
     };
     assert!(AttitudeEstimator::new(UnitQuaternion::identity(), Vector3::zeros(), bad).is_err());
+    let bad = AttitudeOptions {
+        accel_adaptive_gain: -1.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        AttitudeEstimator::new(UnitQuaternion::identity(), Vector3::zeros(), bad),
+        Err(EstimationError::Negative {
+            name: "accelerometer adaptive gain",
+            value: -1.0
+        })
+    ));
     assert!(matches!(
         AttitudeEstimator::from_static(&[], AttitudeOptions::default()),
         Err(EstimationError::TooFewSamples { needed: 2, got: 0 })

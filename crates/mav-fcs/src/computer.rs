@@ -40,7 +40,7 @@ use mav_control::{
 use mav_frames::{Controls, Surfaces};
 
 use crate::FcsError;
-use crate::config::{FcsConfig, LoopGains};
+use crate::config::{AlphaSource, FcsConfig, LoopGains};
 use crate::health::{Counters, ImuChecker, ImuReading, Rejection, SampleVerdict, bump};
 use crate::nav::{Estimate, GnssFix, Navigator};
 use crate::servo::{ServoMap, Servos};
@@ -229,8 +229,9 @@ pub struct FlightComputer<M> {
     last_baro_s: Option<f64>,
     last_airspeed_s: Option<f64>,
     healthy_since_s: Option<f64>,
-    /// When the attitude was last (re)aligned, s.
-    aligned_at_s: Option<f64>,
+    /// The estimate may count as settled from this time on, s: `estimator.settle_s` after
+    /// an alignment from the accelerometer, at once after one to a known attitude.
+    settle_from_s: Option<f64>,
     /// The estimate has settled since the last alignment (latched until the next).
     settled: bool,
     references: References,
@@ -308,7 +309,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
             last_baro_s: None,
             last_airspeed_s: None,
             healthy_since_s: None,
-            aligned_at_s: None,
+            settle_from_s: None,
             settled: false,
             references,
             last_change: None,
@@ -396,6 +397,38 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
             return None;
         }
         Some(self.change(t_s, Status::Failsafe(FailsafeCause::ServoLinkLost), None))
+    }
+
+    /// Aligns the attitude estimate to a known attitude at `t_s` (roll, pitch, heading, rad)
+    /// with gyro biases `gyro_bias_rps`, instead of from the first accelerometer sample: an
+    /// alignment done before (on the ground at rest, or carried over a restart). The
+    /// estimator's initial standard deviations stay those of the configuration; the estimate
+    /// counts as settled without the wait `estimator.settle_s` of an alignment from the
+    /// accelerometer (its tilt deviation must still be within the bound). The
+    /// status changes at the next step as usual (ENGAGED on the first accepted sample with
+    /// the air data the configuration needs).
+    ///
+    /// # Errors
+    /// [`FcsError::InvalidConfig`] for a non-finite angle or bias; nothing changes then.
+    pub fn align(
+        &mut self,
+        t_s: f64,
+        attitude_rad: [f64; 3],
+        gyro_bias_rps: [f64; 3],
+    ) -> Result<(), FcsError> {
+        let names = ["alignment roll", "alignment pitch", "alignment heading"];
+        for (name, v) in names.into_iter().zip(attitude_rad) {
+            crate::config::finite(name, v)?;
+        }
+        for v in gyro_bias_rps {
+            crate::config::finite("alignment gyro bias", v)?;
+        }
+        crate::config::finite("alignment time", t_s)?;
+        let [roll, pitch, heading] = attitude_rad;
+        self.nav.align_to(roll, pitch, heading, gyro_bias_rps);
+        self.settle_from_s = Some(t_s);
+        self.settled = false;
+        Ok(())
     }
 
     /// Leaves FAILSAFE: the loops restart from the current mode's trim.
@@ -494,11 +527,18 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
                         bump(&mut self.counters.accel_gated);
                     }
                 }
+                // aligned before the first sample ([`FlightComputer::align`])
+                None if self.nav.has_attitude() => {
+                    let s = self.nav.imu(&r.gyro_rps, &r.specific_force_mps2, period);
+                    if !s.accel_used {
+                        bump(&mut self.counters.accel_gated);
+                    }
+                }
                 _ => {
                     let heading = self.nav.alignment_heading();
                     let bias = self.nav.bias();
                     self.nav.align(&r.specific_force_mps2, heading, bias);
-                    self.aligned_at_s = Some(t_s);
+                    self.settle_from_s = Some(t_s + self.config.estimator.settle_s);
                     self.settled = false;
                 }
             }
@@ -565,9 +605,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
         let (commands, mode_change) = if self.status == Status::Engaged {
             let e = *self.nav.estimate();
             let c = &self.config.estimator;
-            self.settled |= self
-                .aligned_at_s
-                .is_some_and(|t0| t_s - t0 >= c.settle_s - 1e-9)
+            self.settled |= self.settle_from_s.is_some_and(|t0| t_s >= t0 - 1e-9)
                 && e.tilt_std_rad <= c.settled_attitude_std_rad;
             // the energy control flies the estimated pitch: only on a settled estimate
             self.scheduler
@@ -580,7 +618,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
                 bank_rad: e.roll_rad,
                 airspeed_mps: e.airspeed_mps,
                 climb_rate_mps: e.climb_rate_mps,
-                alpha_rad: alpha_estimate(&e),
+                alpha_rad: alpha_estimate(&e, &self.config.estimator.alpha),
             };
             let lateral = e.position_ne_m.map(|[n, east]| LateralInputs {
                 north_m: n,
@@ -635,14 +673,22 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
     }
 }
 
-/// The angle of attack for the energy control's alpha limiter: the vehicle has no vane, so
-/// the estimate is pitch minus the flight-path angle, `theta − asin(hdot / V)`, exact with
-/// the wings level in still air (a vertical wind w shifts it by about w / V; a bank by the
-/// factor 1 / cos(phi) it leaves out). NaN (no limiting) below 3 m/s of airspeed.
-fn alpha_estimate(e: &Estimate) -> f64 {
+/// The angle of attack for the energy control's alpha limiter, from `source`
+/// ([`AlphaSource`]); NaN (no limiting) for [`AlphaSource::None`] and below 3 m/s of airspeed.
+fn alpha_estimate(e: &Estimate, source: &AlphaSource) -> f64 {
     if e.airspeed_mps.is_nan() || e.airspeed_mps < 3.0 {
         return f64::NAN;
     }
-    let sin_gamma = (e.climb_rate_mps / e.airspeed_mps).clamp(-1.0, 1.0);
-    e.pitch_rad - crate::math::atan2(sin_gamma, crate::math::sqrt(1.0 - sin_gamma * sin_gamma))
+    match source {
+        AlphaSource::None => f64::NAN,
+        AlphaSource::FlightPath => {
+            let sin_gamma = (e.climb_rate_mps / e.airspeed_mps).clamp(-1.0, 1.0);
+            e.pitch_rad
+                - crate::math::atan2(sin_gamma, crate::math::sqrt(1.0 - sin_gamma * sin_gamma))
+        }
+        AlphaSource::Load(l) => {
+            let q = 0.5 * l.air_density_kgpm3 * e.airspeed_mps * e.airspeed_mps;
+            l.alpha_at_zero_load_rad - l.rad_per_load_per_pa * e.specific_force_mps2[2] / q
+        }
+    }
 }

@@ -131,6 +131,38 @@ pub enum EstimatorKind {
     ThesisPitch,
 }
 
+/// Where the angle of attack of the energy control's alpha limiter comes from (the vehicle
+/// has no vane).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum AlphaSource {
+    /// None: the alpha limiter is off on this computer (the underspeed protection and the
+    /// pitch limits stay). The default.
+    None,
+    /// Pitch minus the flight-path angle, `theta − asin(hdot / V)`: exact with the wings
+    /// level in still air, but a vertical wind w shifts it by about w / V (0.2 rad at 3 m/s
+    /// and 15 m/s), which in the Monte Carlo's wind made the limiter itself the hazard.
+    FlightPath,
+    /// From the normal load: `alpha = alpha_0 + k (−f_z) / q̄`, `q̄ = ½ rho V²` with the
+    /// filtered airspeed (a lift curve through the vehicle's trims: quasi-steady, so a gust's
+    /// alpha is seen at once, and a vertical wind does not bias it).
+    Load(LoadAlpha),
+}
+
+/// The normal-load angle-of-attack calibration of [`AlphaSource::Load`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct LoadAlpha {
+    /// Alpha at zero normal load, rad.
+    pub alpha_at_zero_load_rad: f64,
+    /// Alpha per unit of normal load over dynamic pressure, rad per (m/s² / Pa).
+    pub rad_per_load_per_pa: f64,
+    /// Air density for the dynamic pressure, kg/m³.
+    pub air_density_kgpm3: f64,
+}
+
 /// The estimator: noise model, aiding and the bounds beyond which it is not trusted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -140,14 +172,23 @@ pub struct EstimatorConfig {
     pub kind: EstimatorKind,
     /// Gyro white-noise density, rad/s/√Hz (default 1e-3).
     pub gyro_noise_density: f64,
-    /// Gyro bias random-walk density the filter assumes, rad/s/√s (default 1e-3: lets the
-    /// bias estimate follow a step of a few 0.01 rad/s within seconds).
+    /// Gyro bias random-walk density the filter assumes, rad/s/√s (default 2e-3: lets the
+    /// bias estimate follow a step of a few 0.01 rad/s within seconds, with the accelerometer
+    /// weighted as above).
     pub gyro_bias_walk: f64,
-    /// Accelerometer standard deviation per axis per sample, m/s² (default 0.5: sensor noise
-    /// plus the manoeuvre accelerations the centripetal correction leaves).
+    /// Accelerometer standard deviation per axis per sample, m/s² (default 1.5: sensor noise
+    /// plus what is not gravity in the reading once the centripetal correction is made: in
+    /// light turbulence the gusts' sideslip and angle of attack move the side and normal
+    /// specific force of this MAV by about 3 m/s² each, one standard deviation;
+    /// docs/flight-computer.md, "Estimation". 0.5, which trusted the accelerometer as a
+    /// vertical reference, tilted the estimate by 0.3 rad within 0.3 s of a gust).
     pub accel_noise_std_mps2: f64,
     /// The accelerometer update is skipped when `| |f| − g |` exceeds this, m/s² (default 2).
     pub accel_gate_mps2: f64,
+    /// The accelerometer's standard deviation grows with `| |f| − g |`:
+    /// `σ = √(σ₀² + (k (|f| − g))²)` (default k = 2: a gust that adds 1 m/s² to |f| gives
+    /// σ = 2.5 m/s², and at rest the accelerometer keeps σ₀; `mav_estimation::AttitudeOptions`).
+    pub accel_adaptive_gain: f64,
     /// Gravity, m/s² (default 9.81, the thesis's).
     pub gravity_mps2: f64,
     /// Initial attitude standard deviation, rad (default 0.05).
@@ -178,13 +219,18 @@ pub struct EstimatorConfig {
     /// Complementary-filter time constant of the roll estimate of
     /// [`EstimatorKind::ThesisPitch`], s (default 2).
     pub roll_time_constant_s: f64,
-    /// The attitude estimate counts as settled this long after an alignment, s (default 5:
-    /// the initial transient of the bias and tilt estimates after an alignment in flight).
+    /// The attitude estimate counts as settled this long after an alignment from the
+    /// accelerometer, s (default 5: the transient of the tilt estimate after an alignment
+    /// in flight, from one sample of a specific force that gusts and manoeuvres tilt), at
+    /// once after an alignment to a known attitude ([`crate::FlightComputer::align`]).
     /// Until then the total-energy control, which flies the estimated pitch, is on standby
     /// and the separate altitude and airspeed loops fly in its place.
     pub settle_s: f64,
-    /// ... and once its tilt standard deviation is at most this, rad (default 0.02).
+    /// ... and once its tilt standard deviation is at most this, rad (default 0.05, the
+    /// default initial deviation: the estimate is not diverging).
     pub settled_attitude_std_rad: f64,
+    /// The angle of attack for the alpha limiter (default [`AlphaSource::None`]).
+    pub alpha: AlphaSource,
 }
 
 impl Default for EstimatorConfig {
@@ -192,9 +238,10 @@ impl Default for EstimatorConfig {
         Self {
             kind: EstimatorKind::Mekf,
             gyro_noise_density: 1e-3,
-            gyro_bias_walk: 1e-3,
-            accel_noise_std_mps2: 0.5,
+            gyro_bias_walk: 2e-3,
+            accel_noise_std_mps2: 1.5,
             accel_gate_mps2: 2.0,
+            accel_adaptive_gain: 2.0,
             gravity_mps2: 9.81,
             initial_attitude_std_rad: 0.05,
             initial_bias_std_rps: 0.05,
@@ -208,7 +255,8 @@ impl Default for EstimatorConfig {
             max_gated_in_a_row: 300,
             roll_time_constant_s: 2.0,
             settle_s: 5.0,
-            settled_attitude_std_rad: 0.02,
+            settled_attitude_std_rad: 0.05,
+            alpha: AlphaSource::None,
         }
     }
 }
@@ -475,7 +523,7 @@ fn non_negative(name: &'static str, value: f64) -> Result<(), FcsError> {
     check(name, value, value >= 0.0, "must be finite and >= 0")
 }
 
-fn finite(name: &'static str, value: f64) -> Result<(), FcsError> {
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), FcsError> {
     check(name, value, true, "must be finite")
 }
 
@@ -524,6 +572,7 @@ impl FcsConfig {
                 reason: "must be >= 0 (infinite: never skip)",
             });
         }
+        non_negative("estimator.accel_adaptive_gain", e.accel_adaptive_gain)?;
         positive("estimator.gravity_mps2", e.gravity_mps2)?;
         positive(
             "estimator.initial_attitude_std_rad",
@@ -547,6 +596,20 @@ impl FcsConfig {
             "estimator.settled_attitude_std_rad",
             e.settled_attitude_std_rad,
         )?;
+        if let AlphaSource::Load(l) = e.alpha {
+            finite(
+                "estimator.alpha.load.alpha_at_zero_load_rad",
+                l.alpha_at_zero_load_rad,
+            )?;
+            positive(
+                "estimator.alpha.load.rad_per_load_per_pa",
+                l.rad_per_load_per_pa,
+            )?;
+            positive(
+                "estimator.alpha.load.air_density_kgpm3",
+                l.air_density_kgpm3,
+            )?;
+        }
         let f = &self.failsafe;
         count("failsafe.silence_samples", f.silence_samples)?;
         let s = f.surfaces;

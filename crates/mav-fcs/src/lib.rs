@@ -12,8 +12,9 @@ pub mod servo;
 
 pub use computer::{FailsafeCause, FlightComputer, Inputs, Output, Status, StatusChange};
 pub use config::{
-    AirDataLimits, ChannelConfig, EstimatorConfig, EstimatorKind, FailsafeConfig, FcsConfig,
-    GainsConfig, ImuLimits, LimitsConfig, LoopGains, Range, ServoConfig, ServoProtocol,
+    AirDataLimits, AlphaSource, ChannelConfig, EstimatorConfig, EstimatorKind, FailsafeConfig,
+    FcsConfig, GainsConfig, ImuLimits, LimitsConfig, LoadAlpha, LoopGains, Range, ServoConfig,
+    ServoProtocol,
 };
 pub use error::FcsError;
 pub use health::{Counters, ImuReading, Rejection, SampleVerdict};

@@ -76,6 +76,8 @@ pub struct Estimate {
     pub airspeed_mps: f64,
     /// Rate of the airspeed, m/s² (the filter's: body-x acceleration plus its correction).
     pub airspeed_rate_mps2: f64,
+    /// The last accepted accelerometer reading (specific force, body axes), m/s².
+    pub specific_force_mps2: [f64; 3],
     /// Horizontal position north, east, m (`None` before the first GNSS fix).
     pub position_ne_m: Option<[f64; 2]>,
     /// Course over the ground of the last GNSS fix, rad (`None` before the first fix).
@@ -179,6 +181,7 @@ impl Navigator {
             gyro_bias_walk: c.gyro_bias_walk,
             accel_noise_std_mps2: c.accel_noise_std_mps2,
             accel_gate_mps2: c.accel_gate_mps2,
+            accel_adaptive_gain: c.accel_adaptive_gain,
             gravity_mps2: c.gravity_mps2,
             initial_attitude_std_rad: c.initial_attitude_std_rad,
             initial_bias_std_rps: c.initial_bias_std_rps,
@@ -190,6 +193,11 @@ impl Navigator {
     /// leaves the navigator unaligned (the computer then stays out of ENGAGED).
     pub(crate) fn align(&mut self, f: &[f64; 3], heading_rad: f64, bias: [f64; 3]) {
         let (roll, pitch) = tilt(f);
+        self.align_to(roll, pitch, heading_rad, bias);
+    }
+
+    /// (Re)starts the attitude at a known roll, pitch and heading with `bias`.
+    pub(crate) fn align_to(&mut self, roll: f64, pitch: f64, heading_rad: f64, bias: [f64; 3]) {
         self.broken = false;
         self.gated_in_a_row = 0;
         self.attitude = match self.config.kind {
@@ -363,6 +371,7 @@ impl Navigator {
         e.altitude_m = self.altitude_m;
         e.climb_rate_mps = self.climb_mps;
         e.airspeed_mps = self.airspeed_mps;
+        e.specific_force_mps2 = *f;
         e.airspeed_rate_mps2 = if self.airspeed_aligned {
             airspeed_rate
         } else {

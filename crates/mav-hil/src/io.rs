@@ -58,6 +58,19 @@ impl<M: Copy + PartialEq + core::fmt::Debug> ComputerIo<M> {
         &self.fcs
     }
 
+    /// Aligns the computer to a known attitude ([`FlightComputer::align`]).
+    ///
+    /// # Errors
+    /// As [`FlightComputer::align`].
+    pub fn align(
+        &mut self,
+        t_s: f64,
+        attitude_rad: [f64; 3],
+        gyro_bias_rps: [f64; 3],
+    ) -> Result<(), mav_fcs::FcsError> {
+        self.fcs.align(t_s, attitude_rad, gyro_bias_rps)
+    }
+
     /// Tells the computer that its servo link failed at `t_s` (FAILSAFE; see
     /// [`FlightComputer::servo_link_lost`]).
     pub fn servo_link_lost(&mut self, t_s: f64) -> Option<StatusChange> {

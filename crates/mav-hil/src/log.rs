@@ -11,6 +11,8 @@
 //!   2 sent     t f64 | byte count u16 | servo bytes             (what was written)
 //!   3 event    t f64 | UTF-8 text                               (a status change)
 //!   4 summary  UTF-8 text                                       (the end of a flight)
+//!   5 align    t f64 | roll, pitch, heading 3 f64 | gyro bias 3 f64
+//!                                              (an alignment to a known attitude)
 //! every number little-endian; t in seconds since the start of the flight
 //! ```
 //!
@@ -110,6 +112,15 @@ pub enum Record {
     },
     /// The flight's summary.
     Summary(String),
+    /// The computer was aligned to a known attitude ([`mav_fcs::FlightComputer::align`]).
+    Align {
+        /// Time, s.
+        t_s: f64,
+        /// Roll, pitch, heading, rad.
+        attitude_rad: [f64; 3],
+        /// Gyro biases, rad/s.
+        gyro_bias_rps: [f64; 3],
+    },
 }
 
 /// Writes a flight log.
@@ -190,6 +201,20 @@ impl<W: Write> LogWriter<W> {
             Record::Sent { t_s, bytes } => self.write_sent(*t_s, bytes),
             Record::Event { t_s, text } => self.write_text(3, "event text", Some(*t_s), text),
             Record::Summary(text) => self.write_text(4, "summary", None, text),
+            Record::Align {
+                t_s,
+                attitude_rad,
+                gyro_bias_rps,
+            } => {
+                self.buf.clear();
+                for v in core::iter::once(t_s)
+                    .chain(attitude_rad)
+                    .chain(gyro_bias_rps)
+                {
+                    self.buf.extend_from_slice(&v.to_le_bytes());
+                }
+                self.emit(5, "alignment record payload")
+            }
         }
     }
 
@@ -429,6 +454,20 @@ impl<R: Read> LogReader<R> {
                 }
             }
             4 => Record::Summary(text(&self.payload)?),
+            5 => {
+                let mut v = [0.0; 7];
+                for x in &mut v {
+                    *x = c.f64().ok_or_else(short)?;
+                }
+                if !c.bytes.is_empty() {
+                    return Err(bad("payload longer than its fields"));
+                }
+                Record::Align {
+                    t_s: v[0],
+                    attitude_rad: [v[1], v[2], v[3]],
+                    gyro_bias_rps: [v[4], v[5], v[6]],
+                }
+            }
             _ => return Err(bad("unknown record kind")),
         };
         Ok(Some(r))

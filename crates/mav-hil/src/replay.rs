@@ -78,6 +78,17 @@ pub fn replay<M: Copy + PartialEq + core::fmt::Debug, R: Read>(
                 }
             }
             Record::Summary(s) => report.summary = Some(s),
+            Record::Align {
+                t_s,
+                attitude_rad,
+                gyro_bias_rps,
+            } => {
+                // the writer logged an alignment the computer accepted; a corrupted one
+                // counts as a mismatch of the replay, not an error of the log
+                if io.align(t_s, attitude_rad, gyro_bias_rps).is_err() {
+                    report.mismatches += 1;
+                }
+            }
             Record::Config(_) | Record::Event { .. } => {}
         }
     }

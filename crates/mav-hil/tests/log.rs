@@ -29,6 +29,11 @@ fn sample_log() -> (Vec<Record>, Vec<u8>) {
             text: "t = 0.020 s: ENGAGED -> FAILSAFE (IMU silent for 30 ms)".into(),
         },
         Record::Step(StepRecord::default()),
+        Record::Align {
+            t_s: 0.0,
+            attitude_rad: [0.01, 0.2, -3.1],
+            gyro_bias_rps: [0.02, -0.02, 0.02],
+        },
         Record::Summary("done".into()),
     ];
     let mut w = LogWriter::new(Vec::new()).unwrap();

@@ -435,6 +435,10 @@ pub struct Setup {
     pub last_mode: Option<ProfileMode>,
     /// The nominal vehicle (the thesis MAV), built once.
     pub vehicle: Vehicle,
+    /// The flight computer's configuration in the SITL scenario
+    /// ([`crate::sitl::fcs_config_for`] the nominal vehicle: the flight computer does not
+    /// know the run's dispersed aerodynamics).
+    pub fcs: mav_fcs::FcsConfig,
 }
 
 impl Setup {
@@ -446,6 +450,7 @@ impl Setup {
     pub fn new(options: SimOptions) -> Result<Self, FlightError> {
         let ac = crate::flights::thesis_aircraft();
         let vehicle = mav_aero::thesis::thesis_mav();
+        let fcs = crate::sitl::fcs_config_for(&ac)?;
         Ok(Self {
             scenario: Scenario::Profile,
             dispersion: DispersionSpec::default(),
@@ -455,6 +460,7 @@ impl Setup {
             laws: Laws::energy_for(&vehicle)?,
             last_mode: Some(ProfileMode::Done),
             vehicle,
+            fcs,
         })
     }
 
@@ -600,6 +606,7 @@ impl Setup {
             Scenario::Sitl => {
                 let sitl = crate::sitl::SitlOptions {
                     seed,
+                    fcs: self.fcs,
                     ..Default::default()
                 };
                 crate::sitl::fly_sitl(

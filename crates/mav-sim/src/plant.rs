@@ -113,7 +113,7 @@ pub struct Plant {
 
 /// True specific force of the state under `controls`, body axes, m/s²:
 /// `f = v̇_b + ω × v_b − Rᵀ g e₃` (the accelerometer's reading).
-fn specific_force<A: AeroModel, W: WindField, E: Atmosphere>(
+pub(crate) fn specific_force<A: AeroModel, W: WindField, E: Atmosphere>(
     aircraft: &Aircraft<A, W, E>,
     t_s: f64,
     state: &State,

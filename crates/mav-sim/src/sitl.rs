@@ -104,6 +104,12 @@ pub struct SitlOptions {
     pub servo: ActuatorOptions,
     /// The flight computer's configuration.
     pub fcs: FcsConfig,
+    /// The flight computer starts aligned to the true attitude of the start, with zero gyro
+    /// biases ([`FlightComputer::align`]: as after an alignment at rest before the flight;
+    /// the default), or (`false`) aligns in flight from its first accelerometer sample, which
+    /// in turbulence, or with the motor at the safe thrust while ALIGNING, tilts it by tenths
+    /// of a radian (docs/flight-computer.md, "Estimation").
+    pub aligned_start: bool,
     /// Faults to inject.
     pub faults: Vec<Fault>,
     /// Times at which a re-arm is requested (a ground station's command); refused requests
@@ -170,6 +176,7 @@ impl Default for SitlOptions {
                 rate_limit_per_s: Some(5.0),
             },
             fcs: FcsConfig::default(),
+            aligned_start: true,
             faults: Vec::new(),
             rearm_at_s: Vec::new(),
             log: false,
@@ -241,6 +248,98 @@ impl<M> SitlFlight<M> {
     }
 }
 
+/// A normal-load angle-of-attack calibration ([`mav_fcs::AlphaSource::Load`]) and how well
+/// it fits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadAlphaFit {
+    /// The calibration.
+    pub calibration: mav_fcs::LoadAlpha,
+    /// Largest |alpha − fit| over the trims it was fitted to, rad.
+    pub max_residual_rad: f64,
+    /// Number of trims.
+    pub points: usize,
+}
+
+/// Fits the normal-load alpha of a vehicle: the least-squares line
+/// `alpha = alpha_0 + k (−f_z) / q̄` (`q̄ = ½ rho V²` at `density_kgpm3`, the density the
+/// flight computer will use) through its level trims at 12 to 20 m/s (every 1 m/s) and its
+/// turns at 15 m/s (0.1 to 0.4 rad/s: load factors up to 1.16), at 100 m, `f_z` the trim's
+/// specific force (the accelerometer's reading). The line is the lift curve the trims fly
+/// (wing, tails and duct with their trimmed surfaces and thrust): a gust's alpha, at the
+/// trim's surfaces, departs from it by the tail's share of the lift.
+///
+/// # Errors
+/// A trim that fails, a density not > 0.
+pub fn load_alpha_fit<A: AeroModel, E: Atmosphere>(
+    aircraft: &Aircraft<A, mav_dynamics::environment::Calm, E>,
+    density_kgpm3: f64,
+) -> Result<LoadAlphaFit, FlightError> {
+    use mav_trim::{Level, TrimCondition, TrimOptions, Turn, trim};
+    if !(density_kgpm3.is_finite() && density_kgpm3 > 0.0) {
+        return Err(format!("the air density must be > 0 kg/m^3, got {density_kgpm3}").into());
+    }
+    let o = TrimOptions::default();
+    let mut conditions: Vec<TrimCondition> = (12..=20)
+        .map(|v| {
+            TrimCondition::level(Level {
+                airspeed_mps: f64::from(v),
+                altitude_m: 100.0,
+            })
+        })
+        .collect();
+    conditions.extend([0.1, 0.2, 0.3, 0.4].map(|r| {
+        TrimCondition::turn(Turn {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+            turn_rate_radps: r,
+        })
+    }));
+    let mut pts = Vec::with_capacity(conditions.len());
+    for c in &conditions {
+        let t = trim(aircraft, c, &o)?;
+        let f = crate::plant::specific_force(aircraft, 0.0, &t.state, &t.controls)?;
+        let v = t.state.velocity_body.norm();
+        let q = 0.5 * density_kgpm3 * v * v;
+        pts.push((-f[2] / q, t.alpha_rad));
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+    let (sxy, sxx) = pts.iter().fold((0.0, 0.0), |a, p| {
+        (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx) * (p.0 - mx))
+    });
+    let k = sxy / sxx;
+    let a0 = my - k * mx;
+    let max_residual_rad = pts
+        .iter()
+        .map(|p| (p.1 - (a0 + k * p.0)).abs())
+        .fold(0.0, f64::max);
+    Ok(LoadAlphaFit {
+        calibration: mav_fcs::LoadAlpha {
+            alpha_at_zero_load_rad: a0,
+            rad_per_load_per_pa: k,
+            air_density_kgpm3: density_kgpm3,
+        },
+        max_residual_rad,
+        points: pts.len(),
+    })
+}
+
+/// The default flight-computer configuration for a vehicle: [`FcsConfig::default`] with the
+/// vehicle's normal-load angle of attack for the alpha limiter ([`load_alpha_fit`] at
+/// sea-level density, 1.225 kg/m³).
+///
+/// # Errors
+/// As [`load_alpha_fit`].
+pub fn fcs_config_for<A: AeroModel, E: Atmosphere>(
+    aircraft: &Aircraft<A, mav_dynamics::environment::Calm, E>,
+) -> Result<FcsConfig, FlightError> {
+    let mut c = FcsConfig::default();
+    c.estimator.alpha = mav_fcs::AlphaSource::Load(load_alpha_fit(aircraft, 1.225)?.calibration);
+    Ok(c)
+}
+
 /// The flight computer [`fly_sitl`] flies `modes` (already [`Laws::apply`]'d) with: the laws'
 /// autopilot and lateral law, configured by `config`. Build the same computer to replay a
 /// SITL flight's log ([`mav_hil::replay()`]).
@@ -294,10 +393,29 @@ where
     let modes = laws.apply(modes);
     let fcs = flight_computer(&modes, first, laws, &sitl.fcs)?;
     let mut io = ComputerIo::new(fcs, &sitl.lm10)?;
+    let alignment = sitl.aligned_start.then(|| {
+        let e = start.euler();
+        Record::Align {
+            t_s: 0.0,
+            attitude_rad: [e.roll_rad, e.pitch_rad, e.yaw_rad],
+            gyro_bias_rps: [0.0; 3],
+        }
+    });
+    if let Some(Record::Align {
+        t_s,
+        attitude_rad,
+        gyro_bias_rps,
+    }) = alignment
+    {
+        io.align(t_s, attitude_rad, gyro_bias_rps)?;
+    }
     let mut log = match sitl.log {
         true => {
             let mut w = LogWriter::new(Vec::with_capacity(1 << 20))?;
             w.write(&Record::Config(sitl.fcs.to_toml_string()?))?;
+            if let Some(a) = &alignment {
+                w.write(a)?;
+            }
             Some(w)
         }
         false => None,

@@ -85,9 +85,6 @@ fn req_a_campaign_flies_the_sitl() {
         ..Default::default()
     })
     .unwrap();
-    // the separate loops: the energy control does not yet fly the flight computer's estimates
-    // (docs/flights.md, "Control beyond the thesis", limitations)
-    s.set_laws("separate").unwrap();
     let truth = s.run(5, 0);
     s.scenario = Scenario::Sitl;
     let (a, b) = (s.run(5, 0), s.run(5, 0));
