@@ -28,7 +28,7 @@ use crate::curve::{CurveValue, Eval, RangeError};
 use crate::input::{AeroInput, EnvelopeFlags, FlowAngles};
 use crate::model::{AeroModel, AeroOutput};
 use crate::plausibility::{Implausible, Plausibility};
-use crate::spec::{AeroSpec, DuctFlowLaw, ReferenceGeometry, positive};
+use crate::spec::{AeroSpec, DuctFlowLaw, Envelope, PostStall, ReferenceGeometry, positive};
 
 /// The duct-exit flow at one evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -240,6 +240,10 @@ impl ComponentBuildUp {
             DuctFlowLaw::CosAlphaPlusInduced => airspeed_mps * cos_alpha + induced,
             DuctFlowLaw::OnePlusInduced => airspeed_mps + induced,
             DuctFlowLaw::ConstantFactor { factor } => factor.sqrt() * airspeed_mps,
+            DuctFlowLaw::Momentum => {
+                let half = 0.5 * airspeed_mps * cos_alpha;
+                half + half.hypot(induced)
+            }
         };
         let dynamic_pressure_pa = match self.spec.duct_law {
             DuctFlowLaw::ConstantFactor { factor } => factor * qbar,
@@ -328,9 +332,14 @@ impl ComponentBuildUp {
             return Err(input_error(&values));
         }
         let s = &self.spec;
+        let e = &s.envelope;
         let (area, span) = (s.geometry.wing_area_m2, s.geometry.span_m);
         let v = air.airspeed_mps;
-        let (alpha, beta) = (air.alpha_rad, air.beta_rad);
+        let (mut alpha, beta) = (air.alpha_rad, air.beta_rad);
+        // The post-stall model reads alpha modulo 2 pi (its sines and cosines are the same).
+        if s.post_stall.is_some() && outside(e.alpha_rad, alpha) {
+            alpha = wrap_pi(alpha);
+        }
         let (sca, scb) = (angles.alpha, angles.beta);
         let duct = self.duct_flow_cos(v, sca.1, air.density_kgpm3, thrust_n);
         let qs = duct.freestream_dynamic_pressure_pa * area;
@@ -360,14 +369,21 @@ impl ComponentBuildUp {
             cm.value * qsb,
             cn.value * qsb + n_damp,
         );
-        let wing_body = Wrench {
+        let mut wing_body = Wrench {
             force_n: wind_to_body(force_wind, sca, scb),
             moment_nm: stability_to_body(moment_stab, sca),
         };
+        if let Some(plate) = &s.post_stall {
+            if outside(e.alpha_rad, alpha) | outside(e.beta_rad, beta) {
+                wing_body = plate.blend(wing_body, e, alpha, beta, angles, qs, qsb);
+            }
+        }
 
         // Tails and stators in the duct-exit flow along body x (eqs 3.4-3.8, 3.12, 3.14-3.16).
         let qt_s = duct.dynamic_pressure_pa * area;
-        let inv_v_rate = 1.0 / v.max(s.rate_min_airspeed_mps);
+        // The tails' own flow speed bounds the rate term's: at V >= sqrt(T/(rho A)) this is the
+        // thesis's `q l / V`; below, the fan's static exit velocity (docs/vtol.md).
+        let inv_v_rate = 1.0 / v.max(duct.induced_mps).max(s.rate_min_airspeed_mps);
         let tails = DuctExit {
             inv_v_rate,
             qt_s,
@@ -406,7 +422,6 @@ impl ComponentBuildUp {
             moment_nm: Vec3::new(s.motor.torque_per_thrust_m * thrust_n, 0.0, 0.0),
         };
 
-        let e = &s.envelope;
         let mut envelope = EnvelopeFlags::default();
         envelope.set_if(EnvelopeFlags::ALPHA, outside(e.alpha_rad, alpha));
         envelope.set_if(EnvelopeFlags::BETA, outside(e.beta_rad, beta));
@@ -429,7 +444,72 @@ impl ComponentBuildUp {
     }
 }
 
-/// The duct-exit flow over the tails: `q_t S`, the span, `1 / max(V, V_min)`.
+/// `x` modulo 2 pi, in (-pi, pi].
+#[inline]
+fn wrap_pi(x: f64) -> f64 {
+    use core::f64::consts::{PI, TAU};
+    let r = x - TAU * (x / TAU).round();
+    if r <= -PI { r + TAU } else { r }
+}
+
+/// The blend weight of one angle: 1 on `[lo, hi]`, the smooth step `3 t^2 - 2 t^3` over `width`
+/// beyond each end (`t` from 1 at the end to 0 one width out: value and slope continuous), 0
+/// further out.
+#[inline]
+pub(crate) fn blend_weight(x: f64, [lo, hi]: [f64; 2], width: f64) -> f64 {
+    let beyond = (x - hi).max(lo - x).max(0.0);
+    let t = (1.0 - beyond / width).max(0.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+impl PostStall {
+    /// The flat-plate wrench at unit air velocity `u` in body axes (see [`PostStall`]).
+    #[inline]
+    pub(crate) fn plate(&self, angles: &FlowAngles, qs: f64, qsb: f64) -> Wrench {
+        let ((sa, ca), (sb, cb)) = (angles.alpha, angles.beta);
+        let (ux, uy, uz) = (ca * cb, sb, sa * cb);
+        Wrench {
+            force_n: Vec3::new(
+                -qs * self.axial_force_0 * ux,
+                -qs * self.side_force_90 * uy,
+                -qs * self.normal_force_90 * uz,
+            ),
+            moment_nm: Vec3::new(
+                qsb * self.roll_90 * uy,
+                qsb * self.pitch_90 * uz,
+                qsb * self.yaw_90 * uy,
+            ),
+        }
+    }
+
+    /// The fits' wrench blended with the plate's, outside the envelope.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn blend(
+        &self,
+        fit: Wrench,
+        envelope: &Envelope,
+        alpha: f64,
+        beta: f64,
+        angles: &FlowAngles,
+        qs: f64,
+        qsb: f64,
+    ) -> Wrench {
+        let w = blend_weight(alpha, envelope.alpha_rad, self.blend_alpha_rad)
+            * blend_weight(beta, envelope.beta_rad, self.blend_beta_rad);
+        let plate = self.plate(angles, qs, qsb);
+        if w == 0.0 {
+            return plate;
+        }
+        let mix = |a: Vec3<mav_frames::Body>, b: Vec3<mav_frames::Body>| a * w + b * (1.0 - w);
+        Wrench {
+            force_n: mix(fit.force_n, plate.force_n),
+            moment_nm: mix(fit.moment_nm, plate.moment_nm),
+        }
+    }
+}
+
+/// The duct-exit flow over the tails: `q_t S`, the span, `1 / V_rate`.
 struct DuctExit {
     inv_v_rate: f64,
     qt_s: f64,

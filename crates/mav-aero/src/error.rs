@@ -166,6 +166,19 @@ pub enum AeroError {
         /// Upper end of the representable range.
         hi: f64,
     },
+    /// A blend width of [`PostStall`](crate::PostStall) that reaches a pole of the sphere
+    /// (alpha = +-180 deg, beta = +-90 deg) from the envelope's edge.
+    #[error(
+        "{field} = {value} reaches the pole from the envelope's edge: it must be below {max}"
+    )]
+    BlendTooWide {
+        /// Dotted path of the width (`aero.post_stall.blend_alpha_rad`).
+        field: String,
+        /// The width found, rad.
+        value: f64,
+        /// The bound it must stay below, rad.
+        max: f64,
+    },
     /// A range of a [`Plausibility`](crate::Plausibility) with a NaN bound or `lo > hi`.
     #[error("{field} = [{lo:?}, {hi:?}] is not a range (needs lo <= hi and no NaN)")]
     InvalidRange {

@@ -28,6 +28,7 @@ pub use mav_frames::Surfaces;
 pub use model::{AeroModel, AeroOutput};
 pub use plausibility::{Implausible, Plausibility, PlausibilityPolicy, REPRESENTABLE_RANGE};
 pub use spec::{
-    AeroSpec, DuctFlowLaw, DuctSurface, Envelope, Motor, ReferenceGeometry, Stators, WingBody,
+    AeroSpec, DuctFlowLaw, DuctSurface, Envelope, Motor, PostStall, ReferenceGeometry, Stators,
+    WingBody,
 };
 pub use vehicle::{Inertia, MassProperties, Vehicle};

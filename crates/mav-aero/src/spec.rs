@@ -18,7 +18,7 @@ use crate::plausibility::{Implausible, Plausibility};
 
 /// The duct-exit velocity law (thesis eqs 3.14-3.16), a run-time choice.
 ///
-/// In a TOML file: `kind = "cos_alpha_plus_induced"`, `"one_plus_induced"` or
+/// In a TOML file: `kind = "cos_alpha_plus_induced"`, `"one_plus_induced"`, `"momentum"` or
 /// `"constant_factor"` with `factor = ...`; any other key is refused (as everywhere in a vehicle
 /// description), and so is a `factor` beside another kind.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -35,6 +35,12 @@ pub enum DuctFlowLaw {
         /// The dynamic-pressure factor (takes the place of `n^2`).
         factor: f64,
     },
+    /// Momentum theory of a duct with no wake contraction past the exit:
+    /// `T = rho A V_exit (V_exit - V cos(alpha))`, so
+    /// `V_exit = V cos(alpha) / 2 + sqrt((V cos(alpha) / 2)^2 + T/(rho A))`. The same exit flow
+    /// as the first two at `V = 0` (`q_exit = T / (2 A)`); in cruise it gives a smaller exit
+    /// velocity than the thesis's law (docs/vtol.md, "The duct flow at any airspeed").
+    Momentum,
 }
 
 /// The serialised form of a [`DuctFlowLaw`]: one table with a `kind` and, for the constant
@@ -54,6 +60,7 @@ enum DuctLawKind {
     CosAlphaPlusInduced,
     OnePlusInduced,
     ConstantFactor,
+    Momentum,
 }
 
 impl TryFrom<DuctLawSpec> for DuctFlowLaw {
@@ -62,6 +69,7 @@ impl TryFrom<DuctLawSpec> for DuctFlowLaw {
         match (s.kind, s.factor) {
             (DuctLawKind::CosAlphaPlusInduced, None) => Ok(DuctFlowLaw::CosAlphaPlusInduced),
             (DuctLawKind::OnePlusInduced, None) => Ok(DuctFlowLaw::OnePlusInduced),
+            (DuctLawKind::Momentum, None) => Ok(DuctFlowLaw::Momentum),
             (DuctLawKind::ConstantFactor, Some(factor)) => {
                 Ok(DuctFlowLaw::ConstantFactor { factor })
             }
@@ -79,6 +87,7 @@ impl From<DuctFlowLaw> for DuctLawSpec {
             DuctFlowLaw::CosAlphaPlusInduced => (DuctLawKind::CosAlphaPlusInduced, None),
             DuctFlowLaw::OnePlusInduced => (DuctLawKind::OnePlusInduced, None),
             DuctFlowLaw::ConstantFactor { factor } => (DuctLawKind::ConstantFactor, Some(factor)),
+            DuctFlowLaw::Momentum => (DuctLawKind::Momentum, None),
         };
         DuctLawSpec { kind, factor }
     }
@@ -163,12 +172,72 @@ pub struct Stators {
     pub roll: Curve,
 }
 
-/// The motor's reaction torque on the airframe, `L = k_Q T` about body x.
+/// The motor's reaction torque on the airframe, `L = k_Q T` about body x, and the thrust it can
+/// give (data for the controllers and the simulation: the aerodynamic model takes the thrust as
+/// an input and does not clamp it).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Motor {
     /// k_Q, m (negative for the opposite sense of rotation).
     pub torque_per_thrust_m: f64,
+    /// Least thrust the fan gives, N (`None`: not stated).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_thrust_n: Option<f64>,
+    /// Greatest thrust the fan gives, N (`None`: not stated).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_thrust_n: Option<f64>,
+}
+
+impl Motor {
+    /// A motor of torque constant `k_Q` with no thrust limits stated.
+    pub fn new(torque_per_thrust_m: f64) -> Self {
+        Motor {
+            torque_per_thrust_m,
+            min_thrust_n: None,
+            max_thrust_n: None,
+        }
+    }
+
+    /// `[min, max]` thrust, N, the unstated ends as 0 and infinity.
+    pub fn thrust_range_n(&self) -> [f64; 2] {
+        [
+            self.min_thrust_n.unwrap_or(0.0),
+            self.max_thrust_n.unwrap_or(f64::INFINITY),
+        ]
+    }
+}
+
+/// The wing-body outside the CFD range: a flat-plate model in body axes, blended with the fits
+/// (docs/vtol.md, "The model outside the CFD range").
+///
+/// ```text
+/// u = (cos a cos b, sin b, sin a cos b)          (unit air velocity in body axes)
+/// plate:  F = -qbar S [C_X u_x, C_Y u_y, C_N u_z],   M = qbar S b [C_l u_y, C_m u_z, C_n u_y]
+/// weight: w = s(alpha) s(beta),  s = 1 inside the envelope, 3t^2 - 2t^3 over the blend width
+///         (t = 1 at the envelope's edge, 0 one width beyond), 0 further out
+/// wrench = w (fits) + (1 - w) (plate)            (C^1 in alpha and beta)
+/// ```
+/// Inside the envelope the plate is not evaluated: the fits' outputs are unchanged, bit for bit.
+/// Alpha is taken modulo 2 pi into (-pi, pi].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PostStall {
+    /// Flat-plate normal-force coefficient of the wing plane at 90 deg (C_N,90 = C_D,90), on S.
+    pub normal_force_90: f64,
+    /// Axial-force coefficient along body x at 0 deg (the plate's skin friction), on S.
+    pub axial_force_0: f64,
+    /// Side-force coefficient of the side plane (duct, fin) at 90 deg sideslip, on S.
+    pub side_force_90: f64,
+    /// Rolling-moment coefficient per unit side component `u_y` (qbar S b).
+    pub roll_90: f64,
+    /// Pitching-moment coefficient per unit normal component `u_z` (qbar S b).
+    pub pitch_90: f64,
+    /// Yawing-moment coefficient per unit side component `u_y` (qbar S b).
+    pub yaw_90: f64,
+    /// Width beyond the envelope's alpha range over which the fits give way to the plate, rad.
+    pub blend_alpha_rad: f64,
+    /// Width beyond the envelope's beta range over which the fits give way to the plate, rad.
+    pub blend_beta_rad: f64,
 }
 
 /// The description of a component build-up model: plain data, checked by
@@ -182,8 +251,13 @@ pub struct AeroSpec {
     pub duct_law: DuctFlowLaw,
     /// Validity envelope of the fits.
     pub envelope: Envelope,
-    /// Airspeed floor, m/s, of the rate-induced tail incidences `q l / V` (keeps hover finite).
+    /// Floor, m/s, of the speed in the rate-induced tail incidences `q l / V_rate`, with
+    /// `V_rate = max(V, sqrt(T/(rho A)), floor)`: it acts only where there is no flow at all
+    /// (no airspeed and no thrust), and keeps the incidences finite there.
     pub rate_min_airspeed_mps: f64,
+    /// The wing-body outside the CFD range (`None`: the fits, extrapolated by their policies).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub post_stall: Option<PostStall>,
     /// Wing and duct.
     pub wing_body: WingBody,
     /// Horizontal tail.
@@ -249,6 +323,68 @@ impl AeroSpec {
             "aero.motor.torque_per_thrust_m",
             self.motor.torque_per_thrust_m,
         )?;
+        let m = &self.motor;
+        if let Some(t) = m.min_thrust_n {
+            finite("aero.motor.min_thrust_n", t)?;
+        }
+        if let Some(t) = m.max_thrust_n {
+            positive("aero.motor.max_thrust_n", t)?;
+        }
+        let [lo, hi] = m.thrust_range_n();
+        if lo > hi {
+            return Err(AeroError::InvalidRange {
+                field: "aero.motor.max_thrust_n".into(),
+                lo,
+                hi,
+            });
+        }
+        if let Some(p) = &self.post_stall {
+            p.validate(e)?;
+        }
+        Ok(())
+    }
+}
+
+impl PostStall {
+    /// Finite coefficients, a positive plate normal force, and blend widths that keep the blend
+    /// off the poles (alpha = +-180 deg, beta = +-90 deg), where only the plate is defined.
+    fn validate(&self, envelope: &Envelope) -> Result<(), AeroError> {
+        use core::f64::consts::{FRAC_PI_2, PI};
+        positive("aero.post_stall.normal_force_90", self.normal_force_90)?;
+        for (field, v) in [
+            ("aero.post_stall.axial_force_0", self.axial_force_0),
+            ("aero.post_stall.side_force_90", self.side_force_90),
+            ("aero.post_stall.roll_90", self.roll_90),
+            ("aero.post_stall.pitch_90", self.pitch_90),
+            ("aero.post_stall.yaw_90", self.yaw_90),
+        ] {
+            finite(field, v)?;
+        }
+        for (field, width, [lo, hi], pole) in [
+            (
+                "aero.post_stall.blend_alpha_rad",
+                self.blend_alpha_rad,
+                envelope.alpha_rad,
+                PI,
+            ),
+            (
+                "aero.post_stall.blend_beta_rad",
+                self.blend_beta_rad,
+                envelope.beta_rad,
+                FRAC_PI_2,
+            ),
+        ] {
+            positive(field, width)?;
+            // The widest blend that ends before the nearer pole.
+            let max = (pole - hi).min(lo + pole);
+            if width >= max {
+                return Err(AeroError::BlendTooWide {
+                    field: field.to_owned(),
+                    value: width,
+                    max,
+                });
+            }
+        }
         Ok(())
     }
 }

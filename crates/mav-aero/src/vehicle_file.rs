@@ -19,7 +19,8 @@ use crate::build_up::ComponentBuildUp;
 use crate::curve::{Curve, PolynomialSpec, TableSpec};
 use crate::plausibility::{Implausible, Plausibility};
 use crate::spec::{
-    AeroSpec, DuctFlowLaw, DuctSurface, Envelope, Motor, ReferenceGeometry, Stators, WingBody,
+    AeroSpec, DuctFlowLaw, DuctSurface, Envelope, Motor, PostStall, ReferenceGeometry, Stators,
+    WingBody,
 };
 use crate::vehicle::{MassSpec, Vehicle};
 
@@ -38,6 +39,8 @@ struct AeroFile {
     duct_law: DuctFlowLaw,
     envelope: Envelope,
     rate_min_airspeed_mps: f64,
+    #[serde(default)]
+    post_stall: Option<PostStall>,
     wing_body: WingBodyFile,
     horizontal_tail: SurfaceFile,
     vertical_tail: SurfaceFile,
@@ -145,6 +148,7 @@ impl VehicleFile {
             duct_law: a.duct_law,
             envelope: a.envelope,
             rate_min_airspeed_mps: a.rate_min_airspeed_mps,
+            post_stall: a.post_stall,
             wing_body,
             horizontal_tail: a.horizontal_tail.build("horizontal_tail")?,
             vertical_tail: a.vertical_tail.build("vertical_tail")?,
@@ -176,7 +180,9 @@ fn error_path(e: &AeroError) -> Option<String> {
         | AeroError::Unrepresentable { field, .. }
         | AeroError::InertiaNotPositiveDefinite { field, .. }
         | AeroError::InertiaTriangleInequality { field, .. }
-        | AeroError::TableShape { field, .. } => field.clone(),
+        | AeroError::TableShape { field, .. }
+        | AeroError::BlendTooWide { field, .. }
+        | AeroError::InvalidRange { field, .. } => field.clone(),
         AeroError::NonIncreasingAbscissa { field, index, .. } => format!("{field}.x[{index}]"),
         // A range that is not ordered: the curve's `range` (the envelope's ranges are keys
         // themselves, and the search stops at the deepest key that exists).
