@@ -168,9 +168,7 @@ pub enum AeroError {
     },
     /// A blend width of [`PostStall`](crate::PostStall) that reaches a pole of the sphere
     /// (alpha = +-180 deg, beta = +-90 deg) from the envelope's edge.
-    #[error(
-        "{field} = {value} reaches the pole from the envelope's edge: it must be below {max}"
-    )]
+    #[error("{field} = {value} reaches the pole from the envelope's edge: it must be below {max}")]
     BlendTooWide {
         /// Dotted path of the width (`aero.post_stall.blend_alpha_rad`).
         field: String,
