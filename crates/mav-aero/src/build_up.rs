@@ -3,15 +3,19 @@
 //! ```text
 //! qbar = rho V^2 / 2,  q_t = rho V_exit^2 / 2 = n^2 qbar        (duct-exit dynamic pressure)
 //! V_exit = V cos(alpha) + sqrt(T / (rho A))   (eq 3.14, first form: the one that fits the trims)
+//!          (or V cos(alpha)/2 + sqrt((V cos(alpha)/2)^2 + T/(rho A)), momentum theory);
+//!          at V = 0 both give q_t = T / (2 A): the tails and stators keep the fan's flow
 //!
 //! wing-body (wind axes):   [-D, C, -L] = qbar S [-C_D(a), C_y(b), -C_L(a)]
 //!   moments (stability):   [l, m, n]   = qbar S b [C_l(b), C_m(a), C_n(b)]
 //!   strip-theory damping:  l_s += rho V J [-(C_La + C_D) p_s + 2 C_L r_s]          (App. B3)
 //!                          n_s += rho V J [ (C_Da - C_L) p_s - 2 C_D r_s]
-//! horizontal tail, in the duct flow along body x (incidence a_h = d_HT + q l_HT / V):
+//! outside the envelope (with a PostStall table): w (the above) + (1 - w) (flat plate), C^1
+//! horizontal tail, in the duct flow along body x (incidence a_h = d_HT + q l_HT / V_rate,
+//! V_rate = max(V, sqrt(T / (rho A)), V_floor): V in cruise, the fan's exit velocity in hover):
 //!   F = q_t S [-C_D,HT(a_h), 0, -C_L,HT(a_h)]
 //!   M = q_t S b C_m,HT(d_HT) - l_HT q_t S [C_L,HT(a_h) - C_L,HT(d_HT)]          (rate damping)
-//! vertical tail (incidence a_v = d_VT + r l_VT / V):
+//! vertical tail (incidence a_v = d_VT + r l_VT / V_rate):
 //!   F = q_t S [-C_D,VT(a_v), C_Y,VT(a_v), 0],  N = -l_VT F_y  (or a moment curve like the HT)
 //! stators: F = q_t S [-C_D,S(d_S), 0, 0],  L = q_t S b C_l,S(d_S)
 //! motor reaction torque: L = k_Q T
