@@ -37,6 +37,16 @@ fn bench(c: &mut Criterion) {
     c.bench_function("aero/breakdown thesis model", |b| {
         b.iter(|| model.breakdown(black_box(&input)))
     });
+    // Transition: alpha 25 deg, beta 15 deg, 6 m/s, hover thrust: the flat plate blended with
+    // the fits in both angles, outside the CFD envelope (docs/vtol.md).
+    let mut transition = input;
+    transition.air.airspeed_mps = 6.0;
+    transition.air.alpha_rad = 0.436332;
+    transition.air.beta_rad = 0.261799;
+    transition.thrust_n = 4.5;
+    c.bench_function("aero/evaluate thesis model, post-stall blend", |b| {
+        b.iter(|| model.evaluate(black_box(&transition)))
+    });
 }
 
 criterion_group!(benches, bench);

@@ -29,10 +29,10 @@ use crate::AeroError;
 use crate::axes::{Wrench, stability_to_body, wind_to_body};
 use crate::compiled::{Compiled, CurveSet, SurfaceCurves};
 use crate::curve::{CurveValue, Eval, RangeError};
-use crate::input::{AeroInput, EnvelopeFlags, FlowAngles};
+use crate::input::{AeroInput, AirData, EnvelopeFlags, FlowAngles};
 use crate::model::{AeroModel, AeroOutput};
 use crate::plausibility::{Implausible, Plausibility};
-use crate::spec::{AeroSpec, DuctFlowLaw, Envelope, PostStall, ReferenceGeometry, positive};
+use crate::spec::{AeroSpec, DuctFlowLaw, PostStall, ReferenceGeometry, positive};
 
 /// The duct-exit flow at one evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -238,15 +238,16 @@ impl ComponentBuildUp {
         thrust_n: f64,
     ) -> DuctFlow {
         let qbar = 0.5 * density_kgpm3 * airspeed_mps * airspeed_mps;
-        let induced =
-            (thrust_n.max(0.0) / (density_kgpm3 * self.spec.geometry.duct_exit_area_m2)).sqrt();
+        let induced_squared =
+            thrust_n.max(0.0) / (density_kgpm3 * self.spec.geometry.duct_exit_area_m2);
+        let induced = induced_squared.sqrt();
         let exit = match self.spec.duct_law {
             DuctFlowLaw::CosAlphaPlusInduced => airspeed_mps * cos_alpha + induced,
             DuctFlowLaw::OnePlusInduced => airspeed_mps + induced,
             DuctFlowLaw::ConstantFactor { factor } => factor.sqrt() * airspeed_mps,
             DuctFlowLaw::Momentum => {
                 let half = 0.5 * airspeed_mps * cos_alpha;
-                half + half.hypot(induced)
+                half + (half * half + induced_squared).sqrt()
             }
         };
         let dynamic_pressure_pa = match self.spec.duct_law {
@@ -284,14 +285,24 @@ impl ComponentBuildUp {
         input: &AeroInput,
         angles: &FlowAngles,
     ) -> Result<Breakdown, AeroError> {
+        let e = &self.spec.envelope;
+        let (alpha, beta) = (input.air.alpha_rad, input.air.beta_rad);
+        // Beyond the fits' range with a post-stall model: out of line, decided before anything
+        // is computed (a call, even a cold one, in the middle of the build-up cost the thesis
+        // range a quarter of its time).
+        let post_stall = self.spec.post_stall.is_some()
+            & (outside(e.alpha_rad, alpha) | outside(e.beta_rad, beta));
         match &self.compiled {
-            Compiled::Extrapolating(curves) => self.build_up(curves, input, angles),
+            Compiled::Extrapolating(curves) if !post_stall => {
+                self.build_up::<_, false>(curves, input, angles)
+            }
             _ => self.build_up_cold(input, angles),
         }
     }
 
-    /// The build-up on curves with range policies or beyond cubics, kept out of line so that
-    /// the hot path's code and registers are the extrapolating cubics' alone.
+    /// The build-up on curves with range policies or beyond cubics, or beyond the envelope
+    /// with a post-stall model, kept out of line so that the hot path's code and registers are
+    /// the extrapolating cubics' alone.
     #[inline(never)]
     fn build_up_cold(
         &self,
@@ -299,14 +310,17 @@ impl ComponentBuildUp {
         angles: &FlowAngles,
     ) -> Result<Breakdown, AeroError> {
         match &self.compiled {
-            Compiled::Cubic(curves) => self.build_up(curves, input, angles),
-            _ => self.build_up(&CurveSet::of(&self.spec), input, angles),
+            Compiled::Extrapolating(curves) => self.build_up::<_, true>(curves, input, angles),
+            Compiled::Cubic(curves) => self.build_up::<_, true>(curves, input, angles),
+            Compiled::None => self.build_up::<_, true>(&CurveSet::of(&self.spec), input, angles),
         }
     }
 
-    /// The build-up on a set of the spec's curves (as they are, or compiled).
+    /// The build-up on a set of the spec's curves (as they are, or compiled); the post-stall
+    /// model only if `POST_STALL` (otherwise its inputs are inside the envelope, or it has
+    /// none).
     #[inline(always)]
-    fn build_up<C: Eval>(
+    fn build_up<C: Eval, const POST_STALL: bool>(
         &self,
         curves: &CurveSet<C>,
         input: &AeroInput,
@@ -336,58 +350,27 @@ impl ComponentBuildUp {
             return Err(input_error(&values));
         }
         let s = &self.spec;
-        let e = &s.envelope;
         let (area, span) = (s.geometry.wing_area_m2, s.geometry.span_m);
         let v = air.airspeed_mps;
         let (mut alpha, beta) = (air.alpha_rad, air.beta_rad);
-        // The post-stall model reads alpha modulo 2 pi (its sines and cosines are the same).
-        if s.post_stall.is_some() && outside(e.alpha_rad, alpha) {
+        // The post-stall model reads alpha modulo 2 pi (the same sines and cosines).
+        if POST_STALL && s.post_stall.is_some() && alpha.abs() > core::f64::consts::PI {
             alpha = wrap_pi(alpha);
         }
-        let (sca, scb) = (angles.alpha, angles.beta);
+        let sca = angles.alpha;
         let duct = self.duct_flow_cos(v, sca.1, air.density_kgpm3, thrust_n);
         let qs = duct.freestream_dynamic_pressure_pa * area;
         let qsb = qs * span;
-
-        // Wing-body: forces in wind axes, moments in stability axes (eqs 3.1-3.3, 3.9-3.11).
-        let wb = &s.wing_body;
-        let [c_lift, c_drag, c_pitch, c_side, c_roll, c_yaw] = &curves.wing_body;
-        let cl = eval(c_lift, alpha, "alpha")?;
-        let cd = eval(c_drag, alpha, "alpha")?;
-        let cm = eval(c_pitch, alpha, "alpha")?;
-        let cy = eval(c_side, beta, "beta")?;
-        let croll = eval(c_roll, beta, "beta")?;
-        let cn = eval(c_yaw, beta, "beta")?;
-        let force_wind = Vec3::<Wind>::new(-cd.value * qs, cy.value * qs, -cl.value * qs);
-        // Strip-theory roll and yaw damping in stability axes (App. B3, eqs B.50-B.55).
-        let (sa, ca) = sca;
-        let p_s = air.p_radps * ca + air.r_radps * sa;
-        let r_s = -air.p_radps * sa + air.r_radps * ca;
-        let k = air.density_kgpm3 * v * wb.strip_integral_m4;
-        // k p_s and 2 k r_s are formed while the coefficients of alpha are computed.
-        let (kp, kr) = (k * p_s, 2.0 * k * r_s);
-        let l_damp = kr * cl.value - kp * (cl.slope + cd.value);
-        let n_damp = kp * (cd.slope - cl.value) - kr * cd.value;
-        let moment_stab = Vec3::<Stability>::new(
-            croll.value * qsb + l_damp,
-            cm.value * qsb,
-            cn.value * qsb + n_damp,
-        );
-        let mut wing_body = Wrench {
-            force_n: wind_to_body(force_wind, sca, scb),
-            moment_nm: stability_to_body(moment_stab, sca),
-        };
-        if let Some(plate) = &s.post_stall {
-            if outside(e.alpha_rad, alpha) | outside(e.beta_rad, beta) {
-                wing_body = plate.blend(wing_body, e, alpha, beta, angles, qs, qsb);
-            }
-        }
+        let mut wing_body = wing_body_fit(s, curves, &air, alpha, beta, angles, qs, qsb)?;
+        let e = &s.envelope;
 
         // Tails and stators in the duct-exit flow along body x (eqs 3.4-3.8, 3.12, 3.14-3.16).
         let qt_s = duct.dynamic_pressure_pa * area;
         // The tails' own flow speed bounds the rate term's: at V >= sqrt(T/(rho A)) this is the
         // thesis's `q l / V`; below, the fan's static exit velocity (docs/vtol.md).
-        let inv_v_rate = 1.0 / v.max(duct.induced_mps).max(s.rate_min_airspeed_mps);
+        // (Finite inputs: a comparison, not `f64::max`, which also orders NaN.)
+        let larger = |a: f64, b: f64| if a > b { a } else { b };
+        let inv_v_rate = 1.0 / larger(larger(v, duct.induced_mps), s.rate_min_airspeed_mps);
         let tails = DuctExit {
             inv_v_rate,
             qt_s,
@@ -436,6 +419,14 @@ impl ComponentBuildUp {
             outside(e.delta_s_rad, d.delta_s_rad),
         );
         envelope.set_if(EnvelopeFlags::THRUST, thrust_n < 0.0);
+        // Inside the envelope the fits stay as they are.
+        if let (true, Some(plate)) = (POST_STALL, &s.post_stall) {
+            if envelope.contains(EnvelopeFlags::ALPHA) | envelope.contains(EnvelopeFlags::BETA) {
+                let w = blend_weight(alpha, e.alpha_rad, plate.blend_alpha_rad)
+                    * blend_weight(beta, e.beta_rad, plate.blend_beta_rad);
+                wing_body = plate.blend(wing_body, w, angles, qs, qsb);
+            }
+        }
         Ok(Breakdown {
             wing_body,
             horizontal_tail,
@@ -448,18 +439,70 @@ impl ComponentBuildUp {
     }
 }
 
+/// The thesis's wing-body fits: forces in wind axes, moments in stability axes (eqs 3.1-3.3,
+/// 3.9-3.11), with the strip-theory damping, turned to body axes.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn wing_body_fit<C: Eval>(
+    s: &AeroSpec,
+    curves: &CurveSet<C>,
+    air: &AirData,
+    alpha: f64,
+    beta: f64,
+    angles: &FlowAngles,
+    qs: f64,
+    qsb: f64,
+) -> Result<Wrench, AeroError> {
+    let (sca, scb) = (angles.alpha, angles.beta);
+    let wb = &s.wing_body;
+    let [c_lift, c_drag, c_pitch, c_side, c_roll, c_yaw] = &curves.wing_body;
+    let cl = eval(c_lift, alpha, "alpha")?;
+    let cd = eval(c_drag, alpha, "alpha")?;
+    let cm = eval(c_pitch, alpha, "alpha")?;
+    let cy = eval(c_side, beta, "beta")?;
+    let croll = eval(c_roll, beta, "beta")?;
+    let cn = eval(c_yaw, beta, "beta")?;
+    let force_wind = Vec3::<Wind>::new(-cd.value * qs, cy.value * qs, -cl.value * qs);
+    // Strip-theory roll and yaw damping in stability axes (App. B3, eqs B.50-B.55).
+    let (sa, ca) = sca;
+    let p_s = air.p_radps * ca + air.r_radps * sa;
+    let r_s = -air.p_radps * sa + air.r_radps * ca;
+    let k = air.density_kgpm3 * air.airspeed_mps * wb.strip_integral_m4;
+    // k p_s and 2 k r_s are formed while the coefficients of alpha are computed.
+    let (kp, kr) = (k * p_s, 2.0 * k * r_s);
+    let l_damp = kr * cl.value - kp * (cl.slope + cd.value);
+    let n_damp = kp * (cd.slope - cl.value) - kr * cd.value;
+    let moment_stab = Vec3::<Stability>::new(
+        croll.value * qsb + l_damp,
+        cm.value * qsb,
+        cn.value * qsb + n_damp,
+    );
+    Ok(Wrench {
+        force_n: wind_to_body(force_wind, sca, scb),
+        moment_nm: stability_to_body(moment_stab, sca),
+    })
+}
+
 /// `x` modulo 2 pi, in (-pi, pi].
-#[inline]
+/// (Without `round`, which is a library call on the baseline x86-64; a finite `x` beyond
+/// 2^63 turns is not reduced further, it stays finite.)
+#[inline(always)]
 fn wrap_pi(x: f64) -> f64 {
     use core::f64::consts::{PI, TAU};
-    let r = x - TAU * (x / TAU).round();
-    if r <= -PI { r + TAU } else { r }
+    let r = x - TAU * ((x / TAU) as i64 as f64);
+    if r > PI {
+        r - TAU
+    } else if r <= -PI {
+        r + TAU
+    } else {
+        r
+    }
 }
 
 /// The blend weight of one angle: 1 on `[lo, hi]`, the smooth step `3 t^2 - 2 t^3` over `width`
 /// beyond each end (`t` from 1 at the end to 0 one width out: value and slope continuous), 0
 /// further out.
-#[inline]
+#[inline(always)]
 pub(crate) fn blend_weight(x: f64, [lo, hi]: [f64; 2], width: f64) -> f64 {
     let beyond = (x - hi).max(lo - x).max(0.0);
     let t = (1.0 - beyond / width).max(0.0);
@@ -486,21 +529,9 @@ impl PostStall {
         }
     }
 
-    /// The fits' wrench blended with the plate's, outside the envelope.
-    #[inline(never)]
-    #[allow(clippy::too_many_arguments)]
-    fn blend(
-        &self,
-        fit: Wrench,
-        envelope: &Envelope,
-        alpha: f64,
-        beta: f64,
-        angles: &FlowAngles,
-        qs: f64,
-        qsb: f64,
-    ) -> Wrench {
-        let w = blend_weight(alpha, envelope.alpha_rad, self.blend_alpha_rad)
-            * blend_weight(beta, envelope.beta_rad, self.blend_beta_rad);
+    /// The fits' wrench blended with the plate's with weight `w < 1` on the fits.
+    #[inline(always)]
+    fn blend(&self, fit: Wrench, w: f64, angles: &FlowAngles, qs: f64, qsb: f64) -> Wrench {
         let plate = self.plate(angles, qs, qsb);
         if w == 0.0 {
             return plate;
