@@ -217,6 +217,24 @@ impl ComponentBuildUp {
         Ok(self)
     }
 
+    /// The post-stall model in use (`None`: the fits alone, extrapolated by their policies).
+    pub fn post_stall(&self) -> Option<&PostStall> {
+        self.spec.post_stall.as_ref()
+    }
+
+    /// The same model with another post-stall model, or none (`None`: the thesis's fits alone
+    /// at every angle, as before the post-stall model existed).
+    ///
+    /// # Errors
+    /// As the `[aero.post_stall]` table of a vehicle file: non-finite coefficients, a
+    /// non-positive normal force or blend width, a blend that reaches a pole
+    /// ([`AeroError::BlendTooWide`]).
+    pub fn with_post_stall(mut self, post_stall: Option<PostStall>) -> Result<Self, AeroError> {
+        self.spec.post_stall = post_stall;
+        self.spec.validate()?;
+        Ok(self)
+    }
+
     /// The duct-exit flow for an airspeed, angle of attack, density and thrust (eqs 3.14-3.16).
     #[inline]
     pub fn duct_flow(

@@ -48,10 +48,9 @@ fn input(v: f64, alpha: f64, beta: f64, thrust_n: f64, surfaces: Surfaces) -> Ae
 
 /// The preset without its post-stall table: the thesis fits alone, extrapolated.
 fn fits_only() -> ComponentBuildUp {
-    let mut spec = thesis_mav().aero.spec().clone();
-    assert!(spec.post_stall.is_some());
-    spec.post_stall = None;
-    ComponentBuildUp::new(spec).unwrap()
+    let m = thesis_mav().aero;
+    assert!(m.post_stall().is_some());
+    m.with_post_stall(None).unwrap()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -532,6 +531,15 @@ fn bad_input_post_stall_and_thrust_data_name_the_field_and_value() {
         e.contains("blend_width") && e.contains("unknown field"),
         "{e}"
     );
+    // The same checks when the table is set in code.
+    let m = thesis_mav().aero;
+    let mut wide = *m.post_stall().unwrap();
+    wide.blend_beta_rad = 1.4;
+    assert!(matches!(
+        m.with_post_stall(Some(wide)),
+        Err(AeroError::BlendTooWide { ref field, value, .. })
+            if field == "aero.post_stall.blend_beta_rad" && value == 1.4
+    ));
     let e = load_err("max_thrust_n = 6.0", "max_thrust_n = -1.0");
     assert!(
         e.contains("aero.motor.max_thrust_n") && e.contains("-1"),
