@@ -200,6 +200,43 @@ fn analytic_far_outside_the_envelope_the_wing_body_is_the_flat_plate() {
     assert!(df < 1e-12 && dm < 1e-12, "{df:e} {dm:e}");
 }
 
+/// Half-way through the blend the smooth step is 1/2 (3/4 - 2/8): at alpha = 20 + 5 deg, beta
+/// = 0 the wing-body is the mean of the fits (the preset without its post-stall table) and the
+/// hand-computed plate; at a quarter (alpha = 20 + 2.5 deg) the weight on the fits is
+/// 3 (3/4)^2 - 2 (3/4)^3 = 27/32. V = 12 m/s, zero thrust and rates. Tolerance: rounding.
+#[test]
+fn analytic_the_blend_weight_is_the_smooth_step() {
+    let m = thesis_mav().aero;
+    let fits = fits_only();
+    let v = 12.0;
+    let qs = 0.5 * RHO * v * v * S;
+    for (alpha, w) in [
+        (0.349066 + BLEND / 2.0, 0.5),
+        (0.349066 + BLEND / 4.0, 27.0 / 32.0),
+    ] {
+        let i = input(v, alpha, 0.0, 0.0, Surfaces::default());
+        let got = m.breakdown(&i).unwrap().wing_body;
+        let fit = fits.breakdown(&i).unwrap().wing_body;
+        let (sa, ca) = alpha.sin_cos();
+        let plate = [-qs * C_X0 * ca, 0.0, -qs * C_N90 * sa];
+        let plate_m = [0.0, qs * B * C_M90 * sa, 0.0];
+        let f = [fit.force_n.x(), fit.force_n.y(), fit.force_n.z()];
+        let fm = [fit.moment_nm.x(), fit.moment_nm.y(), fit.moment_nm.z()];
+        let g = [got.force_n.x(), got.force_n.y(), got.force_n.z()];
+        let gm = [got.moment_nm.x(), got.moment_nm.y(), got.moment_nm.z()];
+        for k in 0..3 {
+            let want = w * f[k] + (1.0 - w) * plate[k];
+            assert!((g[k] - want).abs() < 1e-13, "force {k}: {} vs {want}", g[k]);
+            let want = w * fm[k] + (1.0 - w) * plate_m[k];
+            assert!(
+                (gm[k] - want).abs() < 1e-13,
+                "moment {k}: {} vs {want}",
+                gm[k]
+            );
+        }
+    }
+}
+
 fn surfaces_strategy() -> impl Strategy<Value = Surfaces> {
     (-0.3..0.3f64, -0.3..0.3f64, 0.0..0.17f64).prop_map(|(h, v, s)| Surfaces {
         delta_ht_rad: h,
