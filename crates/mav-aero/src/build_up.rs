@@ -3,15 +3,19 @@
 //! ```text
 //! qbar = rho V^2 / 2,  q_t = rho V_exit^2 / 2 = n^2 qbar        (duct-exit dynamic pressure)
 //! V_exit = V cos(alpha) + sqrt(T / (rho A))   (eq 3.14, first form: the one that fits the trims)
+//!          (or V cos(alpha)/2 + sqrt((V cos(alpha)/2)^2 + T/(rho A)), momentum theory);
+//!          at V = 0 both give q_t = T / (2 A): the tails and stators keep the fan's flow
 //!
 //! wing-body (wind axes):   [-D, C, -L] = qbar S [-C_D(a), C_y(b), -C_L(a)]
 //!   moments (stability):   [l, m, n]   = qbar S b [C_l(b), C_m(a), C_n(b)]
 //!   strip-theory damping:  l_s += rho V J [-(C_La + C_D) p_s + 2 C_L r_s]          (App. B3)
 //!                          n_s += rho V J [ (C_Da - C_L) p_s - 2 C_D r_s]
-//! horizontal tail, in the duct flow along body x (incidence a_h = d_HT + q l_HT / V):
+//! outside the envelope (with a PostStall table): w (the above) + (1 - w) (flat plate), C^1
+//! horizontal tail, in the duct flow along body x (incidence a_h = d_HT + q l_HT / V_rate,
+//! V_rate = max(V, sqrt(T / (rho A)), V_floor): V in cruise, the fan's exit velocity in hover):
 //!   F = q_t S [-C_D,HT(a_h), 0, -C_L,HT(a_h)]
 //!   M = q_t S b C_m,HT(d_HT) - l_HT q_t S [C_L,HT(a_h) - C_L,HT(d_HT)]          (rate damping)
-//! vertical tail (incidence a_v = d_VT + r l_VT / V):
+//! vertical tail (incidence a_v = d_VT + r l_VT / V_rate):
 //!   F = q_t S [-C_D,VT(a_v), C_Y,VT(a_v), 0],  N = -l_VT F_y  (or a moment curve like the HT)
 //! stators: F = q_t S [-C_D,S(d_S), 0, 0],  L = q_t S b C_l,S(d_S)
 //! motor reaction torque: L = k_Q T
@@ -25,10 +29,10 @@ use crate::AeroError;
 use crate::axes::{Wrench, stability_to_body, wind_to_body};
 use crate::compiled::{Compiled, CurveSet, SurfaceCurves};
 use crate::curve::{CurveValue, Eval, RangeError};
-use crate::input::{AeroInput, EnvelopeFlags, FlowAngles};
+use crate::input::{AeroInput, AirData, EnvelopeFlags, FlowAngles};
 use crate::model::{AeroModel, AeroOutput};
 use crate::plausibility::{Implausible, Plausibility};
-use crate::spec::{AeroSpec, DuctFlowLaw, ReferenceGeometry, positive};
+use crate::spec::{AeroSpec, DuctFlowLaw, PostStall, ReferenceGeometry, positive};
 
 /// The duct-exit flow at one evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -213,6 +217,24 @@ impl ComponentBuildUp {
         Ok(self)
     }
 
+    /// The post-stall model in use (`None`: the fits alone, extrapolated by their policies).
+    pub fn post_stall(&self) -> Option<&PostStall> {
+        self.spec.post_stall.as_ref()
+    }
+
+    /// The same model with another post-stall model, or none (`None`: the thesis's fits alone
+    /// at every angle, as before the post-stall model existed).
+    ///
+    /// # Errors
+    /// As the `[aero.post_stall]` table of a vehicle file: non-finite coefficients, a
+    /// non-positive normal force or blend width, a blend that reaches a pole
+    /// ([`AeroError::BlendTooWide`]).
+    pub fn with_post_stall(mut self, post_stall: Option<PostStall>) -> Result<Self, AeroError> {
+        self.spec.post_stall = post_stall;
+        self.spec.validate()?;
+        Ok(self)
+    }
+
     /// The duct-exit flow for an airspeed, angle of attack, density and thrust (eqs 3.14-3.16).
     #[inline]
     pub fn duct_flow(
@@ -234,12 +256,17 @@ impl ComponentBuildUp {
         thrust_n: f64,
     ) -> DuctFlow {
         let qbar = 0.5 * density_kgpm3 * airspeed_mps * airspeed_mps;
-        let induced =
-            (thrust_n.max(0.0) / (density_kgpm3 * self.spec.geometry.duct_exit_area_m2)).sqrt();
+        let induced_squared =
+            thrust_n.max(0.0) / (density_kgpm3 * self.spec.geometry.duct_exit_area_m2);
+        let induced = induced_squared.sqrt();
         let exit = match self.spec.duct_law {
             DuctFlowLaw::CosAlphaPlusInduced => airspeed_mps * cos_alpha + induced,
             DuctFlowLaw::OnePlusInduced => airspeed_mps + induced,
             DuctFlowLaw::ConstantFactor { factor } => factor.sqrt() * airspeed_mps,
+            DuctFlowLaw::Momentum => {
+                let half = 0.5 * airspeed_mps * cos_alpha;
+                half + (half * half + induced_squared).sqrt()
+            }
         };
         let dynamic_pressure_pa = match self.spec.duct_law {
             DuctFlowLaw::ConstantFactor { factor } => factor * qbar,
@@ -276,14 +303,24 @@ impl ComponentBuildUp {
         input: &AeroInput,
         angles: &FlowAngles,
     ) -> Result<Breakdown, AeroError> {
+        let e = &self.spec.envelope;
+        let (alpha, beta) = (input.air.alpha_rad, input.air.beta_rad);
+        // Beyond the fits' range with a post-stall model: out of line, decided before anything
+        // is computed (a call, even a cold one, in the middle of the build-up cost the thesis
+        // range a quarter of its time).
+        let post_stall = self.spec.post_stall.is_some()
+            & (outside(e.alpha_rad, alpha) | outside(e.beta_rad, beta));
         match &self.compiled {
-            Compiled::Extrapolating(curves) => self.build_up(curves, input, angles),
+            Compiled::Extrapolating(curves) if !post_stall => {
+                self.build_up::<_, false>(curves, input, angles)
+            }
             _ => self.build_up_cold(input, angles),
         }
     }
 
-    /// The build-up on curves with range policies or beyond cubics, kept out of line so that
-    /// the hot path's code and registers are the extrapolating cubics' alone.
+    /// The build-up on curves with range policies or beyond cubics, or beyond the envelope
+    /// with a post-stall model, kept out of line so that the hot path's code and registers are
+    /// the extrapolating cubics' alone.
     #[inline(never)]
     fn build_up_cold(
         &self,
@@ -291,14 +328,17 @@ impl ComponentBuildUp {
         angles: &FlowAngles,
     ) -> Result<Breakdown, AeroError> {
         match &self.compiled {
-            Compiled::Cubic(curves) => self.build_up(curves, input, angles),
-            _ => self.build_up(&CurveSet::of(&self.spec), input, angles),
+            Compiled::Extrapolating(curves) => self.build_up::<_, true>(curves, input, angles),
+            Compiled::Cubic(curves) => self.build_up::<_, true>(curves, input, angles),
+            Compiled::None => self.build_up::<_, true>(&CurveSet::of(&self.spec), input, angles),
         }
     }
 
-    /// The build-up on a set of the spec's curves (as they are, or compiled).
+    /// The build-up on a set of the spec's curves (as they are, or compiled); the post-stall
+    /// model only if `POST_STALL` (otherwise its inputs are inside the envelope, or it has
+    /// none).
     #[inline(always)]
-    fn build_up<C: Eval>(
+    fn build_up<C: Eval, const POST_STALL: bool>(
         &self,
         curves: &CurveSet<C>,
         input: &AeroInput,
@@ -330,44 +370,25 @@ impl ComponentBuildUp {
         let s = &self.spec;
         let (area, span) = (s.geometry.wing_area_m2, s.geometry.span_m);
         let v = air.airspeed_mps;
-        let (alpha, beta) = (air.alpha_rad, air.beta_rad);
-        let (sca, scb) = (angles.alpha, angles.beta);
+        let (mut alpha, beta) = (air.alpha_rad, air.beta_rad);
+        // The post-stall model reads alpha modulo 2 pi (the same sines and cosines).
+        if POST_STALL && s.post_stall.is_some() && alpha.abs() > core::f64::consts::PI {
+            alpha = wrap_pi(alpha);
+        }
+        let sca = angles.alpha;
         let duct = self.duct_flow_cos(v, sca.1, air.density_kgpm3, thrust_n);
         let qs = duct.freestream_dynamic_pressure_pa * area;
         let qsb = qs * span;
-
-        // Wing-body: forces in wind axes, moments in stability axes (eqs 3.1-3.3, 3.9-3.11).
-        let wb = &s.wing_body;
-        let [c_lift, c_drag, c_pitch, c_side, c_roll, c_yaw] = &curves.wing_body;
-        let cl = eval(c_lift, alpha, "alpha")?;
-        let cd = eval(c_drag, alpha, "alpha")?;
-        let cm = eval(c_pitch, alpha, "alpha")?;
-        let cy = eval(c_side, beta, "beta")?;
-        let croll = eval(c_roll, beta, "beta")?;
-        let cn = eval(c_yaw, beta, "beta")?;
-        let force_wind = Vec3::<Wind>::new(-cd.value * qs, cy.value * qs, -cl.value * qs);
-        // Strip-theory roll and yaw damping in stability axes (App. B3, eqs B.50-B.55).
-        let (sa, ca) = sca;
-        let p_s = air.p_radps * ca + air.r_radps * sa;
-        let r_s = -air.p_radps * sa + air.r_radps * ca;
-        let k = air.density_kgpm3 * v * wb.strip_integral_m4;
-        // k p_s and 2 k r_s are formed while the coefficients of alpha are computed.
-        let (kp, kr) = (k * p_s, 2.0 * k * r_s);
-        let l_damp = kr * cl.value - kp * (cl.slope + cd.value);
-        let n_damp = kp * (cd.slope - cl.value) - kr * cd.value;
-        let moment_stab = Vec3::<Stability>::new(
-            croll.value * qsb + l_damp,
-            cm.value * qsb,
-            cn.value * qsb + n_damp,
-        );
-        let wing_body = Wrench {
-            force_n: wind_to_body(force_wind, sca, scb),
-            moment_nm: stability_to_body(moment_stab, sca),
-        };
+        let mut wing_body = wing_body_fit(s, curves, &air, alpha, beta, angles, qs, qsb)?;
+        let e = &s.envelope;
 
         // Tails and stators in the duct-exit flow along body x (eqs 3.4-3.8, 3.12, 3.14-3.16).
         let qt_s = duct.dynamic_pressure_pa * area;
-        let inv_v_rate = 1.0 / v.max(s.rate_min_airspeed_mps);
+        // The tails' own flow speed bounds the rate term's: at V >= sqrt(T/(rho A)) this is the
+        // thesis's `q l / V`; below, the fan's static exit velocity (docs/vtol.md).
+        // (Finite inputs: a comparison, not `f64::max`, which also orders NaN.)
+        let larger = |a: f64, b: f64| if a > b { a } else { b };
+        let inv_v_rate = 1.0 / larger(larger(v, duct.induced_mps), s.rate_min_airspeed_mps);
         let tails = DuctExit {
             inv_v_rate,
             qt_s,
@@ -406,7 +427,6 @@ impl ComponentBuildUp {
             moment_nm: Vec3::new(s.motor.torque_per_thrust_m * thrust_n, 0.0, 0.0),
         };
 
-        let e = &s.envelope;
         let mut envelope = EnvelopeFlags::default();
         envelope.set_if(EnvelopeFlags::ALPHA, outside(e.alpha_rad, alpha));
         envelope.set_if(EnvelopeFlags::BETA, outside(e.beta_rad, beta));
@@ -417,6 +437,14 @@ impl ComponentBuildUp {
             outside(e.delta_s_rad, d.delta_s_rad),
         );
         envelope.set_if(EnvelopeFlags::THRUST, thrust_n < 0.0);
+        // Inside the envelope the fits stay as they are.
+        if let (true, Some(plate)) = (POST_STALL, &s.post_stall) {
+            if envelope.contains(EnvelopeFlags::ALPHA) | envelope.contains(EnvelopeFlags::BETA) {
+                let w = blend_weight(alpha, e.alpha_rad, plate.blend_alpha_rad)
+                    * blend_weight(beta, e.beta_rad, plate.blend_beta_rad);
+                wing_body = plate.blend(wing_body, w, angles, qs, qsb);
+            }
+        }
         Ok(Breakdown {
             wing_body,
             horizontal_tail,
@@ -429,7 +457,112 @@ impl ComponentBuildUp {
     }
 }
 
-/// The duct-exit flow over the tails: `q_t S`, the span, `1 / max(V, V_min)`.
+/// The thesis's wing-body fits: forces in wind axes, moments in stability axes (eqs 3.1-3.3,
+/// 3.9-3.11), with the strip-theory damping, turned to body axes.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn wing_body_fit<C: Eval>(
+    s: &AeroSpec,
+    curves: &CurveSet<C>,
+    air: &AirData,
+    alpha: f64,
+    beta: f64,
+    angles: &FlowAngles,
+    qs: f64,
+    qsb: f64,
+) -> Result<Wrench, AeroError> {
+    let (sca, scb) = (angles.alpha, angles.beta);
+    let wb = &s.wing_body;
+    let [c_lift, c_drag, c_pitch, c_side, c_roll, c_yaw] = &curves.wing_body;
+    let cl = eval(c_lift, alpha, "alpha")?;
+    let cd = eval(c_drag, alpha, "alpha")?;
+    let cm = eval(c_pitch, alpha, "alpha")?;
+    let cy = eval(c_side, beta, "beta")?;
+    let croll = eval(c_roll, beta, "beta")?;
+    let cn = eval(c_yaw, beta, "beta")?;
+    let force_wind = Vec3::<Wind>::new(-cd.value * qs, cy.value * qs, -cl.value * qs);
+    // Strip-theory roll and yaw damping in stability axes (App. B3, eqs B.50-B.55).
+    let (sa, ca) = sca;
+    let p_s = air.p_radps * ca + air.r_radps * sa;
+    let r_s = -air.p_radps * sa + air.r_radps * ca;
+    let k = air.density_kgpm3 * air.airspeed_mps * wb.strip_integral_m4;
+    // k p_s and 2 k r_s are formed while the coefficients of alpha are computed.
+    let (kp, kr) = (k * p_s, 2.0 * k * r_s);
+    let l_damp = kr * cl.value - kp * (cl.slope + cd.value);
+    let n_damp = kp * (cd.slope - cl.value) - kr * cd.value;
+    let moment_stab = Vec3::<Stability>::new(
+        croll.value * qsb + l_damp,
+        cm.value * qsb,
+        cn.value * qsb + n_damp,
+    );
+    Ok(Wrench {
+        force_n: wind_to_body(force_wind, sca, scb),
+        moment_nm: stability_to_body(moment_stab, sca),
+    })
+}
+
+/// `x` modulo 2 pi, in (-pi, pi].
+/// (Without `round`, which is a library call on the baseline x86-64; a finite `x` beyond
+/// 2^63 turns is not reduced further, it stays finite.)
+#[inline(always)]
+fn wrap_pi(x: f64) -> f64 {
+    use core::f64::consts::{PI, TAU};
+    let r = x - TAU * ((x / TAU) as i64 as f64);
+    if r > PI {
+        r - TAU
+    } else if r <= -PI {
+        r + TAU
+    } else {
+        r
+    }
+}
+
+/// The blend weight of one angle: 1 on `[lo, hi]`, the smooth step `3 t^2 - 2 t^3` over `width`
+/// beyond each end (`t` from 1 at the end to 0 one width out: value and slope continuous), 0
+/// further out.
+#[inline(always)]
+pub(crate) fn blend_weight(x: f64, [lo, hi]: [f64; 2], width: f64) -> f64 {
+    let beyond = (x - hi).max(lo - x).max(0.0);
+    let t = (1.0 - beyond / width).max(0.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+impl PostStall {
+    /// The flat-plate wrench at unit air velocity `u` in body axes (see [`PostStall`]).
+    #[inline]
+    pub(crate) fn plate(&self, angles: &FlowAngles, qs: f64, qsb: f64) -> Wrench {
+        let ((sa, ca), (sb, cb)) = (angles.alpha, angles.beta);
+        let (ux, uy, uz) = (ca * cb, sb, sa * cb);
+        Wrench {
+            force_n: Vec3::new(
+                -qs * self.axial_force_0 * ux,
+                -qs * self.side_force_90 * uy,
+                -qs * self.normal_force_90 * uz,
+            ),
+            moment_nm: Vec3::new(
+                qsb * self.roll_90 * uy,
+                qsb * self.pitch_90 * uz,
+                qsb * self.yaw_90 * uy,
+            ),
+        }
+    }
+
+    /// The fits' wrench blended with the plate's with weight `w < 1` on the fits.
+    #[inline(always)]
+    fn blend(&self, fit: Wrench, w: f64, angles: &FlowAngles, qs: f64, qsb: f64) -> Wrench {
+        let plate = self.plate(angles, qs, qsb);
+        if w == 0.0 {
+            return plate;
+        }
+        let mix = |a: Vec3<mav_frames::Body>, b: Vec3<mav_frames::Body>| a * w + b * (1.0 - w);
+        Wrench {
+            force_n: mix(fit.force_n, plate.force_n),
+            moment_nm: mix(fit.moment_nm, plate.moment_nm),
+        }
+    }
+}
+
+/// The duct-exit flow over the tails: `q_t S`, the span, `1 / V_rate`.
 struct DuctExit {
     inv_v_rate: f64,
     qt_s: f64,
