@@ -440,8 +440,8 @@ impl ComponentBuildUp {
         // Inside the envelope the fits stay as they are.
         if let (true, Some(plate)) = (POST_STALL, &s.post_stall) {
             if envelope.contains(EnvelopeFlags::ALPHA) | envelope.contains(EnvelopeFlags::BETA) {
-                let w = blend_weight(alpha, e.alpha_rad, plate.blend_alpha_rad)
-                    * blend_weight(beta, e.beta_rad, plate.blend_beta_rad);
+                let w = blend_weight(alpha, plate.fits_alpha(e), plate.blend_alpha_rad)
+                    * blend_weight(beta, plate.fits_beta(e), plate.blend_beta_rad);
                 wing_body = plate.blend(wing_body, w, angles, qs, qsb);
             }
         }

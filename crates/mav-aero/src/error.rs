@@ -168,7 +168,7 @@ pub enum AeroError {
     },
     /// A blend width of [`PostStall`](crate::PostStall) that reaches a pole of the sphere
     /// (alpha = +-180 deg, beta = +-90 deg) from the envelope's edge.
-    #[error("{field} = {value} reaches the pole from the envelope's edge: it must be below {max}")]
+    #[error("{field} = {value} reaches the pole from the fits' edge: it must be below {max}")]
     BlendTooWide {
         /// Dotted path of the width (`aero.post_stall.blend_alpha_rad`).
         field: String,
@@ -176,6 +176,23 @@ pub enum AeroError {
         value: f64,
         /// The bound it must stay below, rad.
         max: f64,
+    },
+    /// A post-stall fits range (`aero.post_stall.fits_alpha_rad`) that does not contain the
+    /// envelope's range: inside the envelope the fits act alone.
+    #[error(
+        "{field} = [{lo}, {hi}] must contain the envelope's range [{envelope_lo}, {envelope_hi}]"
+    )]
+    FitsRangeTooNarrow {
+        /// Dotted path of the range.
+        field: String,
+        /// Its lower bound, rad.
+        lo: f64,
+        /// Its upper bound, rad.
+        hi: f64,
+        /// The envelope's lower bound, rad.
+        envelope_lo: f64,
+        /// The envelope's upper bound, rad.
+        envelope_hi: f64,
     },
     /// A range of a [`Plausibility`](crate::Plausibility) with a NaN bound or `lo > hi`.
     #[error("{field} = [{lo:?}, {hi:?}] is not a range (needs lo <= hi and no NaN)")]

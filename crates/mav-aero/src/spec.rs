@@ -234,10 +234,19 @@ pub struct PostStall {
     pub pitch_90: f64,
     /// Yawing-moment coefficient per unit side component `u_y` (qbar S b).
     pub yaw_90: f64,
-    /// Width beyond the envelope's alpha range over which the fits give way to the plate, rad.
+    /// Width beyond the fits' alpha range over which the fits give way to the plate, rad.
     pub blend_alpha_rad: f64,
-    /// Width beyond the envelope's beta range over which the fits give way to the plate, rad.
+    /// Width beyond the fits' beta range over which the fits give way to the plate, rad.
     pub blend_beta_rad: f64,
+    /// The alpha range over which the fits act alone, rad (`None`: the envelope's): the CFD
+    /// range, or wider where the fits, extrapolated by their policies, still hold (a data
+    /// edge that is not a stall). It must contain the envelope's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fits_alpha_rad: Option<[f64; 2]>,
+    /// The beta range over which the fits act alone, rad (`None`: the envelope's); it must
+    /// contain the envelope's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fits_beta_rad: Option<[f64; 2]>,
 }
 
 /// The description of a component build-up model: plain data, checked by
@@ -346,6 +355,20 @@ impl AeroSpec {
 }
 
 impl PostStall {
+    /// The alpha range over which the fits act alone (the envelope's by default), rad.
+    #[inline(always)]
+    #[must_use]
+    pub fn fits_alpha(&self, envelope: &Envelope) -> [f64; 2] {
+        self.fits_alpha_rad.unwrap_or(envelope.alpha_rad)
+    }
+
+    /// The beta range over which the fits act alone (the envelope's by default), rad.
+    #[inline(always)]
+    #[must_use]
+    pub fn fits_beta(&self, envelope: &Envelope) -> [f64; 2] {
+        self.fits_beta_rad.unwrap_or(envelope.beta_rad)
+    }
+
     /// Finite coefficients, a positive plate normal force, and blend widths that keep the blend
     /// off the poles (alpha = +-180 deg, beta = +-90 deg), where only the plate is defined.
     fn validate(&self, envelope: &Envelope) -> Result<(), AeroError> {
@@ -360,17 +383,43 @@ impl PostStall {
         ] {
             finite(field, v)?;
         }
+        for (field, range, [elo, ehi]) in [
+            (
+                "aero.post_stall.fits_alpha_rad",
+                self.fits_alpha_rad,
+                envelope.alpha_rad,
+            ),
+            (
+                "aero.post_stall.fits_beta_rad",
+                self.fits_beta_rad,
+                envelope.beta_rad,
+            ),
+        ] {
+            if let Some([lo, hi]) = range {
+                finite(field, lo)?;
+                finite(field, hi)?;
+                if lo > elo || hi < ehi {
+                    return Err(AeroError::FitsRangeTooNarrow {
+                        field: field.to_owned(),
+                        lo,
+                        hi,
+                        envelope_lo: elo,
+                        envelope_hi: ehi,
+                    });
+                }
+            }
+        }
         for (field, width, [lo, hi], pole) in [
             (
                 "aero.post_stall.blend_alpha_rad",
                 self.blend_alpha_rad,
-                envelope.alpha_rad,
+                self.fits_alpha(envelope),
                 PI,
             ),
             (
                 "aero.post_stall.blend_beta_rad",
                 self.blend_beta_rad,
-                envelope.beta_rad,
+                self.fits_beta(envelope),
                 FRAC_PI_2,
             ),
         ] {

@@ -262,6 +262,16 @@ fn slope_bound(v: f64, thrust: f64) -> (f64, f64) {
     (f, m)
 }
 
+/// The preset's fits ranges (assumption A8 of docs/vtol.md): alpha -10 to 20 deg, beta
+/// +-20 deg; the blend boundaries are their edges and one width beyond.
+fn fits_ranges(m: &mav_aero::ComponentBuildUp) -> ([f64; 2], [f64; 2]) {
+    let p = m.post_stall().expect("the preset has a post-stall table");
+    let env = m.spec().envelope;
+    let (fa, fb) = (p.fits_alpha(&env), p.fits_beta(&env));
+    assert!((fa[0] + 0.174533).abs() < 1e-12 && (fb[1] - 0.349066).abs() < 1e-12);
+    (fa, fb)
+}
+
 fn delta(a: Wrench, b: Wrench) -> (f64, f64) {
     (
         (a.force_n - b.force_n).norm(),
@@ -301,14 +311,14 @@ proptest! {
     ) {
         let m = thesis_mav().aero;
         let h = if sign { 1e-6 } else { -1e-6 };
-        let env = m.spec().envelope;
+        let (fa, fb) = fits_ranges(&m);
         let edges = |[lo, hi]: [f64; 2]| [lo - BLEND, lo, hi, hi + BLEND];
         let (mut a, mut b) = (a, b);
         if snap < 4 {
             if which == 0 {
-                a = edges(env.alpha_rad)[snap] - h / 2.0;
+                a = edges(fa)[snap] - h / 2.0;
             } else {
-                b = edges(env.beta_rad)[snap] - h / 2.0;
+                b = edges(fb)[snap] - h / 2.0;
             }
         }
         let x = input(v, a, b, t, s);
@@ -325,7 +335,7 @@ proptest! {
         prop_assert!(dm <= lm * 1e-6 + fp, "|dM| = {dm:e} > {:e}", lm * 1e-6);
     }
 
-    /// C^1 across each blend boundary (the envelope's edges alpha = 0, 20 deg, beta = +-10 deg,
+    /// C^1 across each blend boundary (the fits' edges alpha = -10, 20 deg, beta = +-20 deg,
     /// and one blend width beyond each): the one-sided slopes `(f(x0 + h) - f(x0)) / h` and
     /// `(f(x0) - f(x0 - h)) / h` of every force and moment component agree within `h M2`, `M2`
     /// bounding the second derivative: the smooth step's `6 / width^2 = 197 / rad^2` times
@@ -341,16 +351,16 @@ proptest! {
         edge in 0usize..8,
     ) {
         let m = thesis_mav().aero;
-        let env = m.spec().envelope;
+        let (fa, fb) = fits_ranges(&m);
         let (is_alpha, x0) = match edge {
-            0 => (true, env.alpha_rad[0] - BLEND),
-            1 => (true, env.alpha_rad[0]),
-            2 => (true, env.alpha_rad[1]),
-            3 => (true, env.alpha_rad[1] + BLEND),
-            4 => (false, env.beta_rad[0] - BLEND),
-            5 => (false, env.beta_rad[0]),
-            6 => (false, env.beta_rad[1]),
-            _ => (false, env.beta_rad[1] + BLEND),
+            0 => (true, fa[0] - BLEND),
+            1 => (true, fa[0]),
+            2 => (true, fa[1]),
+            3 => (true, fa[1] + BLEND),
+            4 => (false, fb[0] - BLEND),
+            5 => (false, fb[0]),
+            6 => (false, fb[1]),
+            _ => (false, fb[1] + BLEND),
         };
         let at = |x: f64| {
             let i = if is_alpha {
@@ -548,9 +558,20 @@ fn bad_input_post_stall_and_thrust_data_name_the_field_and_value() {
         }
         other => panic!("expected a located error, got {other:?}"),
     }
+    // the pole at 90 deg, the fits' edge at 20 deg: below 70 deg = 1.2217 rad
     let e = load_err("blend_beta_rad = 0.174533", "blend_beta_rad = 1.4");
     assert!(
-        e.contains("aero.post_stall.blend_beta_rad") && e.contains("1.4") && e.contains("1.3962"),
+        e.contains("aero.post_stall.blend_beta_rad") && e.contains("1.4") && e.contains("1.2217"),
+        "{e}"
+    );
+    let e = load_err(
+        "fits_beta_rad = [-0.349066, 0.349066]",
+        "fits_beta_rad = [-0.1, 0.349066]",
+    );
+    assert!(
+        e.contains("aero.post_stall.fits_beta_rad")
+            && e.contains("-0.1")
+            && e.contains("must contain the envelope's range [-0.174533"),
         "{e}"
     );
     let e = load_err("normal_force_90 = 1.154", "normal_force_90 = 0.0");

@@ -17,6 +17,15 @@ fn aircraft() -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
     Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL)
 }
 
+/// The preset with the thesis fits alone beyond the CFD range (no post-stall blend,
+/// docs/vtol.md): the fits' polynomials extrapolated, as the trims outside the envelope
+/// below were first worked out on.
+fn fits_only() -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
+    let v = thesis_mav();
+    let aero = v.aero.with_post_stall(None).unwrap();
+    Aircraft::new(aero, v.mass, Calm, ConstantDensity::SEA_LEVEL)
+}
+
 // Tolerances (docs/model.md, "Tolerances"): thrust 5e-4 N, angles 2e-4 rad.
 const T_TOL: f64 = 5e-4;
 const A_TOL: f64 = 2e-4;
@@ -479,9 +488,11 @@ fn bad_input_conditions_are_errors_with_numbers() {
 /// Too slow for the fits: level flight at 10 m/s needs alpha = 0.3650 rad, beyond the 20 deg
 /// (0.349066 rad) of the CFD data (thesis App. A), with every control within its limits.
 /// The error carries alpha and beta; without the envelope check the same trim is returned.
+/// On the fits alone (extrapolated): with the post-stall blend the lift flattens beyond
+/// 20 deg and no level trim at 10 m/s exists (the last assertion).
 #[test]
 fn bad_input_outside_envelope_carries_alpha() {
-    let ac = aircraft();
+    let ac = fits_only();
     let c = TrimCondition::level(Level {
         airspeed_mps: 10.0,
         altitude_m: 100.0,
@@ -512,15 +523,26 @@ fn bad_input_outside_envelope_carries_alpha() {
     )
     .unwrap();
     assert_eq!(p.alpha_rad, alpha_rad);
+    // the preset, post-stall blend on: an error, not a trim beyond the lift it has
+    let e = trim(
+        &aircraft(),
+        &c,
+        &TrimOptions {
+            require_envelope: false,
+            ..Default::default()
+        },
+    );
+    assert!(e.is_err(), "{e:?}");
 }
 
 /// A control beyond its limit: `Infeasible` names the control, the value the trim needs and
 /// the limit. Level at 8 m/s needs delta_S = 0.2369 rad against the 10 deg (0.174533 rad) of
 /// thesis Table A.4; a 14.5 m/s climb at 15 m/s needs 7.0785 N against the default 6 N. The
-/// required values are the trims found with the limits widened (regress, 4 figures).
+/// required values are the trims found with the limits widened (regress, 4 figures), on the
+/// fits alone (the 8 m/s trim lies beyond the CFD range: see `fits_only`).
 #[test]
 fn bad_input_infeasible_names_control_required_and_limit() {
-    let ac = aircraft();
+    let ac = fits_only();
     let wide = TrimOptions {
         limits: mav_trim::TrimLimits {
             thrust_n: [0.0, 100.0],
