@@ -567,19 +567,27 @@ fn mode_bands<M: PartialEq + core::fmt::Display>(f: &Flight<M>) -> Vec<Band> {
 
 /// The heading against time in degrees, continuous through ±180° (the turns add up).
 fn unwrapped_heading_deg<M>(f: &Flight<M>) -> Vec<(f64, f64)> {
+    unwrapped_deg(
+        f.recording
+            .samples
+            .iter()
+            .map(|s| (s.t_s, s.state.euler().yaw_rad)),
+    )
+}
+
+/// An angle series `(t, rad)` in degrees, continuous through ±180°: each step adds the
+/// wrapped difference to the previous sample.
+pub(crate) fn unwrapped_deg(samples: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
     let mut last = None;
     let mut psi = 0.0;
-    f.recording
-        .samples
-        .iter()
-        .map(|s| {
-            let yaw = s.state.euler().yaw_rad;
+    samples
+        .map(|(t, a)| {
             psi = match last {
-                None => yaw,
-                Some(prev) => psi + mav_control::wrap_angle(yaw - prev),
+                None => a,
+                Some(prev) => psi + mav_control::wrap_angle(a - prev),
             };
-            last = Some(yaw);
-            (s.t_s, psi.to_degrees())
+            last = Some(a);
+            (t, psi.to_degrees())
         })
         .collect()
 }

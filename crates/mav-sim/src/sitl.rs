@@ -660,18 +660,28 @@ pub fn write_sitl_plots<M: Copy + PartialEq>(
         decimate(f.samples.iter().map(|s| (s.t_s, g(s))).collect())
     };
     let mut files = Vec::new();
+    // the heading continuous through ±180° (the half turn), true and estimated alike
+    let angle = |k: usize, g: &dyn Fn(&SitlSample) -> f64| -> Vec<(f64, f64)> {
+        if k == 2 {
+            decimate(crate::report::unwrapped_deg(
+                f.samples.iter().map(|s| (s.t_s, g(s))),
+            ))
+        } else {
+            series(&|s| g(s).to_degrees())
+        }
+    };
     let mut plot = Plot::new("SITL: attitude, true and estimated", "t [s]", "angle [deg]");
     for (k, name) in ["roll", "pitch", "heading"].iter().enumerate() {
         plot = plot
             .line(
                 &format!("{name} true"),
                 PALETTE[k],
-                series(&|s| s.true_euler_rad[k].to_degrees()),
+                angle(k, &|s| s.true_euler_rad[k]),
             )
             .markers(
                 &format!("{name} estimated"),
                 PALETTE[k],
-                series(&|s| s.estimated_euler_rad[k].to_degrees()),
+                angle(k, &|s| s.estimated_euler_rad[k]),
             );
     }
     let p = dir.join(format!("{prefix}_attitude.svg"));
