@@ -401,14 +401,29 @@ fn histograms(dir: &std::path::Path, out: &[Outcome]) -> std::io::Result<()> {
     let xt = col(|o| o.cross_track_m);
     std::fs::write(
         dir.join("hist_altitude_error.svg"),
-        histogram_svg("Monte Carlo: max |h - h_ref| in cruise", "m", &alt, 30),
+        histogram_svg(
+            "Monte Carlo: max |h - h_ref| in cruise",
+            "largest altitude error in cruise, |h - h_ref| [m]",
+            &alt,
+            30,
+        ),
     )?;
     std::fs::write(
         dir.join("hist_bank.svg"),
-        histogram_svg("Monte Carlo: max |bank| in cruise", "deg", &bank, 30),
+        histogram_svg(
+            "Monte Carlo: max |bank| in cruise",
+            "largest bank angle in cruise, |phi| [deg]",
+            &bank,
+            30,
+        ),
     )?;
     std::fs::write(
         dir.join("hist_cross_track.svg"),
-        histogram_svg("Monte Carlo: max |cross-track| in cruise", "m", &xt, 30),
+        histogram_svg(
+            "Monte Carlo: max |cross-track| in cruise",
+            "largest cross-track distance in cruise [m]",
+            &xt,
+            30,
+        ),
     )
 }
