@@ -326,11 +326,7 @@ fn report(setup: &Setup, s: &Summary, out: &[Outcome]) {
             alpha_max.to_degrees()
         );
     }
-    if setup.laws.envelope.is_some() && setup.scenario == Scenario::Sitl {
-        outln!(
-            "  envelope protection: not recorded by the sitl scenario (the flight computer does not report it yet)"
-        );
-    } else if setup.laws.envelope.is_some() {
+    if setup.laws.envelope.is_some() {
         let protected: Vec<f64> = out
             .iter()
             .map(|o| o.protected_s)

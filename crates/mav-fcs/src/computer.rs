@@ -35,7 +35,7 @@
 
 use mav_control::{
     Autopilot, FlightMode, Lateral, LateralGuidance, LateralInputs, Measurements, PidGains,
-    References, SampleTime, Scheduler, Transfer,
+    Protections, References, SampleTime, Scheduler, Transfer,
 };
 use mav_frames::{Controls, Surfaces};
 
@@ -211,6 +211,8 @@ pub struct Output<M> {
     pub estimate: Estimate,
     /// The references the loops used (ENGAGED), else the last ones.
     pub references: References,
+    /// What the envelope protections and limits did in this step (none outside ENGAGED).
+    pub protections: Protections,
 }
 
 /// The flight computer; see the [module docs](self).
@@ -602,6 +604,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
             _ => {}
         }
         // 4. commands
+        let mut protections = Protections::default();
         let (commands, mode_change) = if self.status == Status::Engaged {
             let e = *self.nav.estimate();
             let c = &self.config.estimator;
@@ -634,6 +637,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
                 }
             });
             self.references = step.references;
+            protections = step.protections;
             (step.commands, step.switched)
         } else {
             if self.status == Status::Aligning && self.nav.has_altitude() {
@@ -669,6 +673,7 @@ impl<M: Copy + PartialEq + core::fmt::Debug> FlightComputer<M> {
             servos: self.servos.map(&commands.surfaces),
             estimate: *self.nav.estimate(),
             references: self.references,
+            protections,
         }
     }
 }

@@ -497,3 +497,34 @@ fn req_airspeed_filter_follows_an_acceleration_and_quietens_the_pitot() {
     assert!(sd < 0.1, "rate standard deviation {sd} m/s²");
     assert!((mean - a).abs() < 0.05, "rate mean {mean} m/s²");
 }
+
+/// The computer reports what the envelope protections did, step by step: a bank reference
+/// beyond the envelope's bank limit is clipped and says so once ENGAGED, and not before.
+#[test]
+fn req_output_reports_the_envelope_protections() {
+    use mav_control::{Envelope, References};
+    let trim = Controls {
+        thrust_n: 2.1942,
+        ..Default::default()
+    };
+    let loops = LoopSet {
+        bank: true,
+        ..LoopSet::NONE
+    };
+    let modes = [FlightMode::new(0u8, trim)
+        .with_loops(loops)
+        .with_references(References {
+            bank_rad: 2.0 * Envelope::THESIS_MAV.bank_max_rad,
+            ..Default::default()
+        })];
+    let mut ap = Autopilot::thesis(trim, LoopSet::NONE).unwrap();
+    ap.set_envelope(Some(Envelope::THESIS_MAV)).unwrap();
+    let mut fcs =
+        FlightComputer::new(&FcsConfig::default(), ap, &modes, 0, Lateral::Heading).unwrap();
+    let first = fcs.step(0.0, &Inputs::default());
+    assert_eq!(first.status, Status::Aligning);
+    assert!(!first.protections.bank_limited);
+    let out = fcs.step(t(1), &inputs(1));
+    assert_eq!(out.status, Status::Engaged);
+    assert!(out.protections.bank_limited, "{:?}", out.protections);
+}

@@ -629,7 +629,11 @@ impl Setup {
                             references: &fl.references[k],
                             cross_track_m: fl.cross_track_m[k],
                             alpha_rad: s.air.alpha_rad,
-                            protected: false,
+                            // one SITL sample per control period, as the recording's
+                            protected: f
+                                .samples
+                                .get(k)
+                                .is_some_and(|x| x.protections.any_envelope()),
                         });
                     }
                     f.flight.recording

@@ -208,6 +208,8 @@ pub struct SitlSample {
     pub thrust_n: f64,
     /// The servo pulses the board produced, µs (δ_HT, δ_VT, δ_S; 0 before the first command).
     pub pulse_us: [f64; 3],
+    /// What the envelope protections did in this step ([`mav_fcs::Output::protections`]).
+    pub protections: mav_control::Protections,
 }
 
 /// A SITL flight: the same [`Flight`] the true-state flights give (so the same metrics
@@ -513,6 +515,7 @@ where
             actual: applied,
             thrust_n: thrust,
             pulse_us: pulses,
+            protections: out.protections,
         });
         if k % every == 0 {
             let truth = LateralInputs {
