@@ -182,3 +182,82 @@ fn req_energy_control_wins_the_monte_carlo_runs_the_separate_loops_lose() {
         );
     }
 }
+
+/// A heading step of 0.5 rad (29 deg) at 10 s in the level cruise at 15 m/s, heading hold
+/// (rudder) with the bank loop, the energy control on altitude and speed; without wind.
+fn heading_step(coordination: Option<mav::control::TurnCoordination>) -> Flight<HoldMode> {
+    use mav::control::{ExitCondition, FlightMode, Lateral, References};
+    let ac = thesis_aircraft();
+    let trims = profile_trims(&ac, 100.0).unwrap();
+    let mut start = trims.level.state;
+    start.position_ned = Vec3::new(0.0, 0.0, -100.0);
+    let at = |psi| References {
+        altitude_m: 100.0,
+        heading_rad: psi,
+        ..Default::default()
+    };
+    let modes = vec![
+        FlightMode::new(HoldMode::Hold, trims.level.controls)
+            .with_loops(ALTITUDE_HEADING_BANK)
+            .with_references(at(0.0))
+            .then(ExitCondition::AtTime { t_s: 10.0 }, HoldMode::Stepped),
+        FlightMode::new(HoldMode::Stepped, trims.level.controls)
+            .with_loops(ALTITUDE_HEADING_BANK)
+            .with_references(at(0.5)),
+    ];
+    let laws = Laws {
+        lateral: Lateral::Heading,
+        turn_coordination: coordination,
+        ..Laws::energy(weight_n(&mav::aero::thesis::thesis_mav()))
+    };
+    fly_with(
+        &ac,
+        &start,
+        modes,
+        HoldMode::Hold,
+        None,
+        &options(50.0),
+        &laws,
+    )
+    .unwrap()
+}
+
+/// Requirement (docs/flights.md, "Control beyond the thesis"): bank-to-turn coordination
+/// (`TurnCoordination::THESIS_MAV`) flies a 0.5 rad heading step with less sideslip than the
+/// rudder alone (the largest |beta| at most a quarter: 0.031 against 0.194 rad when this was
+/// written) and reaches the new heading (within 2 deg, to stay) sooner (5.1 against 8.9 s);
+/// its bank stays within the envelope's 0.5 rad.
+#[test]
+fn req_turn_coordination_turns_with_less_sideslip() {
+    let measure = |f: &Flight<HoldMode>| {
+        let s = &f.recording.samples;
+        let after = s.iter().filter(|x| x.t_s >= 10.0);
+        let beta = after
+            .clone()
+            .map(|x| x.air.beta_rad.abs())
+            .fold(0.0, f64::max);
+        let bank = after
+            .map(|x| x.state.euler().roll_rad.abs())
+            .fold(0.0, f64::max);
+        let off = |x: &mav::dynamics::simulation::RecordedSample| {
+            mav::control::wrap_angle(x.state.euler().yaw_rad - 0.5).abs() > 2f64.to_radians()
+        };
+        let settled = s.iter().rev().find(|x| off(x)).map_or(0.0, |x| x.t_s) - 10.0;
+        (beta, bank, settled)
+    };
+    let rudder = measure(&heading_step(None));
+    let coordinated = measure(&heading_step(Some(
+        mav::control::TurnCoordination::THESIS_MAV,
+    )));
+    eprintln!(
+        "rudder alone: |beta| {:.4} rad, |bank| {:.3} rad, within 2 deg after {:.1} s; \
+         coordinated: {:.4} rad, {:.3} rad, {:.1} s",
+        rudder.0, rudder.1, rudder.2, coordinated.0, coordinated.1, coordinated.2
+    );
+    assert!(
+        coordinated.0 <= 0.25 * rudder.0,
+        "{rudder:?} {coordinated:?}"
+    );
+    assert!(coordinated.2 < rudder.2, "{rudder:?} {coordinated:?}");
+    assert!(coordinated.1 <= 0.5 + 0.05, "{coordinated:?}");
+}

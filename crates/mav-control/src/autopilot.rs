@@ -13,6 +13,16 @@
 //! (T, theta_dem) = TECS(h_ref, hdot_ff, V_ref; h, hdot, V, theta, alpha)   (crate::energy)
 //! delta_HT = delta_HT,trim + pitch PID(theta_dem − theta)
 //! ```
+//! With a [`TurnCoordination`] ([`Autopilot::set_turn_coordination`], beyond the thesis) the
+//! heading error also banks the vehicle into the turn it asks for:
+//! ```text
+//! psi_dot_dem = clamp(k_psi wrap(psi_ref − psi_c), −r_max, r_max)
+//! psi_c      += psi_dot_dem dt                 (the heading loop's reference: it turns at the
+//!                                               demanded rate from the heading at engagement)
+//! bank_ref   += atan(V psi_dot_dem / g)        (the coordinated turn's bank, eq 3.46's relation)
+//! ```
+//! so the rudder follows a heading that turns as the bank turns the vehicle, instead of
+//! skidding it round towards a step.
 //! With an [`Envelope`] ([`Autopilot::set_envelope`]) the bank reference is clipped to the
 //! bank limit, and the energy control keeps the angle of attack and the airspeed inside it;
 //! [`Autopilot::protections`] says what acted in the last update. With a
@@ -111,6 +121,65 @@ pub struct Measurements {
     /// Angle of attack, rad (the energy control's alpha limiter; NaN: no limiting).
     pub alpha_rad: f64,
 }
+
+/// Bank-to-turn coordination (see the [module docs](self)): a heading error flown by the
+/// rudder alone skids; with this, the bank loop banks into the turn too.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnCoordination {
+    /// Heading error to turn-rate demand `k_psi`, 1/s.
+    pub heading_to_turn_rate_per_s: f64,
+    /// Largest turn-rate demand `r_max`, rad/s.
+    pub max_turn_rate_rps: f64,
+}
+
+impl TurnCoordination {
+    /// For the thesis MAV at 12-20 m/s: `k_psi` = 2 1/s (a 5 deg error asks 10 deg/s: the
+    /// heading reference's time constant 0.5 s, fast against the track guidance's), `r_max` =
+    /// 0.2 rad/s (the profile's turn, thesis sec.8.3: 0.30 rad of bank at 15 m/s). Our
+    /// choice, not thesis data: 1 and 0.5 1/s let the track guidance's cross-track grow past
+    /// the Monte Carlo's 20 m in 8 and 13 of 500 runs (docs/flights.md).
+    pub const THESIS_MAV: Self = Self {
+        heading_to_turn_rate_per_s: 2.0,
+        max_turn_rate_rps: 0.2,
+    };
+
+    /// # Errors
+    /// A gain or rate that is not finite and > 0.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("turn coordination gain", self.heading_to_turn_rate_per_s),
+            ("turn coordination rate limit", self.max_turn_rate_rps),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ControlError::NotPositive { name, value: v });
+            }
+        }
+        Ok(())
+    }
+
+    /// The turn rate the heading error asks for, rad/s (0 for a non-finite error).
+    #[must_use]
+    pub fn turn_rate_rps(&self, heading_error_rad: f64) -> f64 {
+        if !heading_error_rad.is_finite() {
+            return 0.0;
+        }
+        (self.heading_to_turn_rate_per_s * crate::block::wrap_angle(heading_error_rad))
+            .clamp(-self.max_turn_rate_rps, self.max_turn_rate_rps)
+    }
+
+    /// The bank of the coordinated turn at `turn_rate_rps` and `airspeed_mps`, rad (0 for a
+    /// non-finite airspeed).
+    #[must_use]
+    pub fn bank_rad(turn_rate_rps: f64, airspeed_mps: f64) -> f64 {
+        if !(turn_rate_rps.is_finite() && airspeed_mps.is_finite()) {
+            return 0.0;
+        }
+        crate::math::atan(airspeed_mps.max(0.0) * turn_rate_rps / G_MPS2)
+    }
+}
+
+/// Standard gravity, m/s².
+const G_MPS2: f64 = 9.806_65;
 
 /// The five loops.
 #[derive(Debug, Clone, PartialEq)]
@@ -213,6 +282,9 @@ pub struct Autopilot {
     envelope: Option<Envelope>,
     protections: Protections,
     schedule: Option<GainSchedule>,
+    coordination: Option<TurnCoordination>,
+    /// The coordinated heading reference `psi_c`, rad (NaN: starts at the measured heading).
+    coordinated_heading_rad: f64,
     /// The energy control is held off: its modes fly the altitude and airspeed loops.
     energy_standby: bool,
     /// The energy control engages from the last commands whatever the transfer (the end of
@@ -245,6 +317,8 @@ impl Autopilot {
             envelope: None,
             protections: Protections::default(),
             schedule: None,
+            coordination: None,
+            coordinated_heading_rad: f64::NAN,
             energy_standby: false,
             energy_handover: false,
         };
@@ -474,25 +548,45 @@ impl Autopilot {
         } else {
             Some(0.0)
         };
+        // bank-to-turn coordination: the heading reference turns at the demanded rate
+        let (heading_ref, turn_bank) = match (&self.coordination, act.heading && act.bank) {
+            (Some(c), true) if r.heading_rad.is_finite() && y.heading_rad.is_finite() => {
+                if p.heading || !self.coordinated_heading_rad.is_finite() {
+                    self.coordinated_heading_rad = y.heading_rad;
+                }
+                let rate = c.turn_rate_rps(r.heading_rad - self.coordinated_heading_rad);
+                self.coordinated_heading_rad =
+                    crate::block::wrap_angle(self.coordinated_heading_rad + rate * dt.seconds());
+                (
+                    self.coordinated_heading_rad,
+                    TurnCoordination::bank_rad(rate, y.airspeed_mps),
+                )
+            }
+            _ => {
+                self.coordinated_heading_rad = f64::NAN;
+                (r.heading_rad, 0.0)
+            }
+        };
         let vt = if act.heading {
             run(
                 &mut l.heading,
                 &mut p.heading,
                 transfer,
                 dt,
-                r.heading_rad,
+                heading_ref,
                 y.heading_rad,
                 ls.delta_vt_rad - ts.delta_vt_rad,
             )
         } else {
             Some(0.0)
         };
+        let bank_ref = r.bank_rad + turn_bank;
         let bank_ref = match envelope {
-            Some(e) if r.bank_rad.abs() > e.bank_max_rad => {
+            Some(e) if bank_ref.abs() > e.bank_max_rad => {
                 protections.bank_limited = act.bank;
-                r.bank_rad.clamp(-e.bank_max_rad, e.bank_max_rad)
+                bank_ref.clamp(-e.bank_max_rad, e.bank_max_rad)
             }
-            _ => r.bank_rad,
+            _ => bank_ref,
         };
         let st = if act.bank {
             run(
@@ -668,6 +762,26 @@ impl Autopilot {
         self.schedule = schedule;
     }
 
+    /// Bank-to-turn coordination (`None`, the default: the heading is flown by the rudder
+    /// alone, at the mode's bank reference): from the next update, in modes with both the
+    /// heading and the bank loop.
+    ///
+    /// # Errors
+    /// As [`TurnCoordination::validate`]; nothing changes then.
+    pub fn set_turn_coordination(&mut self, c: Option<TurnCoordination>) -> Result<()> {
+        if let Some(c) = &c {
+            c.validate()?;
+        }
+        self.coordination = c;
+        Ok(())
+    }
+
+    /// The bank-to-turn coordination, if any.
+    #[must_use]
+    pub fn turn_coordination(&self) -> Option<&TurnCoordination> {
+        self.coordination.as_ref()
+    }
+
     /// The gain schedule, if any.
     #[must_use]
     pub fn gain_schedule(&self) -> Option<&GainSchedule> {
@@ -694,6 +808,7 @@ impl Reset for Autopilot {
             tecs.reset();
         }
         self.protections = Protections::default();
+        self.coordinated_heading_rad = f64::NAN;
         self.pending = LoopSet::NONE;
         self.last = self.open_loop();
     }

@@ -18,7 +18,8 @@ pub mod thesis;
 
 pub use crate::actuator::{Actuator, ActuatorOptions, THESIS_SERVO_TIME_CONSTANT_S};
 pub use crate::autopilot::{
-    Autopilot, AutopilotLoops, ChannelLimits, Controls, LoopSet, Measurements, References, Transfer,
+    Autopilot, AutopilotLoops, ChannelLimits, Controls, LoopSet, Measurements, References,
+    Transfer, TurnCoordination,
 };
 pub use crate::block::{Controller, Limits, Reset, SampleTime, Siso, wrap_angle};
 pub use crate::displacement::DisplacementAutopilot;

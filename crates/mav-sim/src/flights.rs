@@ -319,6 +319,9 @@ pub struct Laws {
     /// Pitch, bank, heading and altitude gains scheduled over the airspeed
     /// ([`mav_control::GainSchedule`]; `None`: fixed gains).
     pub gain_schedule: Option<GainSchedule>,
+    /// Bank-to-turn coordination ([`mav_control::TurnCoordination`]; `None`: the heading
+    /// flown by the rudder alone at the mode's bank).
+    pub turn_coordination: Option<mav_control::TurnCoordination>,
 }
 
 impl Laws {
@@ -332,6 +335,7 @@ impl Laws {
         energy: None,
         envelope: None,
         gain_schedule: None,
+        turn_coordination: None,
     };
 
     /// Beyond the thesis: airspeed on thrust at 15 m/s, course hold with track guidance
@@ -347,6 +351,7 @@ impl Laws {
             energy: None,
             envelope: None,
             gain_schedule: None,
+            turn_coordination: None,
         }
     }
 
@@ -397,6 +402,7 @@ impl Laws {
             energy: Some(EnergyConfig::for_weight(weight_n)),
             envelope: Some(Envelope::THESIS_MAV),
             gain_schedule: Some(GainSchedule::thesis()),
+            turn_coordination: Some(mav_control::TurnCoordination::THESIS_MAV),
             ..Self::beyond_thesis()
         }
     }
@@ -432,6 +438,7 @@ impl Laws {
         }
         autopilot.set_envelope(self.envelope)?;
         autopilot.set_gain_schedule(self.gain_schedule);
+        autopilot.set_turn_coordination(self.turn_coordination)?;
         Ok((autopilot, self.lateral))
     }
 
