@@ -476,3 +476,34 @@ fn analytic_energy_standby_flies_the_separate_loops_and_hands_over_bumplessly() 
     let ht = (c.surfaces.delta_ht_rad - last.surfaces.delta_ht_rad).abs();
     assert!(ht < 1e-12, "delta_HT jumped by {ht} rad");
 }
+
+/// Bank-to-turn coordination, worked by hand: the turn rate is k_psi times the wrapped
+/// heading error, within r_max; the bank is that of the coordinated turn, atan(V r / g)
+X
+#[test]
+fn analytic_turn_coordination_rate_and_bank() {
+    use mav_control::TurnCoordination;
+    let c = TurnCoordination::THESIS_MAV;
+    let k = c.heading_to_turn_rate_per_s;
+    assert!((c.turn_rate_rps(0.01) - k * 0.01).abs() < 1e-15);
+    assert_eq!(c.turn_rate_rps(1.0), c.max_turn_rate_rps);
+    // wrapped: 2 pi − 0.01 is an error of −0.01
+    assert!((c.turn_rate_rps(std::f64::consts::TAU - 0.01) + k * 0.01).abs() < 1e-12);
+    assert!((TurnCoordination::bank_rad(0.2, 15.0) - (3.0f64 / G).atan()).abs() < 1e-15);
+    assert!((TurnCoordination::bank_rad(0.2, 15.0) - 0.296_874).abs() < 1e-6);
+    assert_eq!(c.turn_rate_rps(f64::NAN), 0.0);
+    assert_eq!(TurnCoordination::bank_rad(0.2, f64::NAN), 0.0);
+    for bad in [0.0, -1.0, f64::NAN] {
+        let b = TurnCoordination {
+            heading_to_turn_rate_per_s: bad,
+            ..c
+        };
+        assert!(matches!(
+            b.validate(),
+            Err(ControlError::NotPositive { name: "turn coordination gain", .. })
+        ));
+        let mut ap = Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap();
+        assert!(ap.set_turn_coordination(Some(b)).is_err());
+        assert!(ap.turn_coordination().is_none());
+    }
+}
