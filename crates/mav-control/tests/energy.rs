@@ -479,7 +479,7 @@ fn analytic_energy_standby_flies_the_separate_loops_and_hands_over_bumplessly() 
 
 /// Bank-to-turn coordination, worked by hand: the turn rate is k_psi times the wrapped
 /// heading error, within r_max; the bank is that of the coordinated turn, atan(V r / g)
-X
+/// (thesis eq 3.46's relation: 0.2 rad/s at 15 m/s is atan(3 / 9.80665) = 0.296874 rad).
 #[test]
 fn analytic_turn_coordination_rate_and_bank() {
     use mav_control::TurnCoordination;
