@@ -500,7 +500,10 @@ fn analytic_turn_coordination_rate_and_bank() {
         };
         assert!(matches!(
             b.validate(),
-            Err(ControlError::NotPositive { name: "turn coordination gain", .. })
+            Err(ControlError::NotPositive {
+                name: "turn coordination gain",
+                ..
+            })
         ));
         let mut ap = Autopilot::thesis(LEVEL, LoopSet::NONE).unwrap();
         assert!(ap.set_turn_coordination(Some(b)).is_err());

@@ -954,6 +954,36 @@ pub struct Results {
     rows: Vec<String>,
 }
 
+/// A line of a file for a message: quoted, control characters escaped, cut after 60
+/// characters ("…").
+fn shown(line: &str) -> String {
+    let mut out = String::from("\"");
+    for (n, c) in line.chars().enumerate() {
+        if n == 60 {
+            out.push('…');
+            break;
+        }
+        out.extend(c.escape_debug());
+    }
+    out.push('"');
+    out
+}
+
+/// Where two spec lines differ, for people: the first `key=value` that is not the same
+/// ("its laws=separate, file 1's laws=energy").
+fn spec_difference(a: &str, b: &str) -> String {
+    let (mut x, mut y) = (a.split(' '), b.split(' '));
+    loop {
+        match (x.next(), y.next()) {
+            (Some(p), Some(q)) if p == q => continue,
+            (Some(p), Some(q)) => return format!("its {}, file 1's {}", shown(p), shown(q)),
+            (Some(p), None) => return format!("its spec has {} more", shown(p)),
+            (None, Some(q)) => return format!("file 1's spec has {} more", shown(q)),
+            (None, None) => return "the spec lines differ in spacing".into(),
+        }
+    }
+}
+
 /// Reads a results file ([`write_results`]).
 ///
 /// # Errors
@@ -971,20 +1001,22 @@ pub fn read_results(text: &str) -> Result<Results, FlightError> {
     let want_first = want.lines().next().unwrap_or_default();
     if first != want_first {
         return Err(format!(
-            "not a results file of this version: first line {first:?}, expected {want_first:?}"
+            "not a results file of this version: first line {}, expected {}",
+            shown(first),
+            shown(want_first)
         )
         .into());
     }
     let (_, spec) = next("spec line")?;
     let spec_line = spec
         .strip_prefix("# spec ")
-        .ok_or_else(|| format!("second line {spec:?} is not '# spec ...'"))?
+        .ok_or_else(|| format!("second line {} is not '# spec ...'", shown(spec)))?
         .to_owned();
     let (_, shard) = next("shard line")?;
     let shard = Shard::parse(
         shard
             .strip_prefix("# shard ")
-            .ok_or_else(|| format!("third line {shard:?} is not '# shard K/M'"))?,
+            .ok_or_else(|| format!("third line {} is not '# shard K/M'", shown(shard)))?,
     )?;
     let (_, columns) = next("column names")?;
     if columns != RESULT_COLUMNS.join(",") {
@@ -1107,10 +1139,9 @@ pub fn merge_results(files: &[&str]) -> Result<(String, Vec<Outcome>), FlightErr
     for (i, r) in parsed.iter().enumerate() {
         if r.spec_line != first.spec_line {
             return Err(format!(
-                "file {} is another campaign: spec {:?}, file 1 has {:?}",
+                "file {} is another campaign: {}",
                 i + 1,
-                r.spec_line,
-                first.spec_line
+                spec_difference(&r.spec_line, &first.spec_line)
             )
             .into());
         }

@@ -65,7 +65,16 @@ fn bad_input_merge_refuses_mismatched_shards() {
     let a1 = results(&s, 2, 1, Shard::new(1, 2).unwrap()).0;
     let b1 = results(&s, 2, 9, Shard::new(1, 2).unwrap()).0;
     let e = |files: &[&str]| merge_results(files).unwrap_err().to_string();
-    assert!(e(&[&a0, &b1]).contains("another campaign"));
+    // seed 1 against seed 9: the message names the one key that differs
+    let other = e(&[&a0, &b1]);
+    assert!(
+        other.contains("file 2 is another campaign: its \"seed=9\", file 1's \"seed=1\""),
+        "{other}"
+    );
+    // a file that is not a results file: its first line quoted and cut at 60 characters
+    let junk = format!("{}\n", "x".repeat(500));
+    let bad = e(&[&a0, &junk]);
+    assert!(bad.contains(&format!("\"{}…\"", "x".repeat(60))), "{bad}");
     assert!(e(&[&a0, &a0]).contains("shard 0/2 is given twice"));
     assert!(e(&[&a0]).contains("shard 1/2 is missing"));
     assert!(e(&[&a0, &a1[..a1.len() / 2]]).contains("file 2"));
