@@ -11,6 +11,8 @@ use mav_aero::{
 };
 use proptest::prelude::*;
 
+mod common;
+
 const RHO: f64 = 1.225; // thesis ch.3 sec.2.1
 const G: f64 = 9.81; // thesis ch.3 sec.2.1
 
@@ -413,18 +415,9 @@ proptest! {
         mirrored.surfaces.delta_vt_rad = -i.surfaces.delta_vt_rad;
         mirrored.air.p_radps = -p;
         mirrored.air.r_radps = -r;
-        let without = |x: &AeroInput| {
-            let k = m.breakdown(x).unwrap();
-            k.total() + Wrench { force_n: mav_frames::Vec3::ZERO, moment_nm: -k.motor.moment_nm - k.stators.moment_nm }
-        };
-        let (wa, wb) = (without(&i), without(&mirrored));
-        let tol = 1e-12 * (1.0 + wa.force_n.norm() + wa.moment_nm.norm());
-        prop_assert!((wa.force_n.x() - wb.force_n.x()).abs() < tol);
-        prop_assert!((wa.force_n.z() - wb.force_n.z()).abs() < tol);
-        prop_assert!((wa.moment_nm.y() - wb.moment_nm.y()).abs() < tol);
-        prop_assert!((wa.force_n.y() + wb.force_n.y()).abs() < tol);
-        prop_assert!((wa.moment_nm.x() + wb.moment_nm.x()).abs() < tol);
-        prop_assert!((wa.moment_nm.z() + wb.moment_nm.z()).abs() < tol);
+        let (err, scale) =
+            common::mirror_error(&m.breakdown(&i).unwrap(), &m.breakdown(&mirrored).unwrap());
+        prop_assert!(err < 1e-12 * scale, "{err:e}");
     }
 }
 

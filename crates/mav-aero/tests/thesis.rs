@@ -12,6 +12,8 @@ use mav_aero::{
 use mav_frames::{Body, Vec3, Wind};
 use proptest::prelude::*;
 
+mod common;
+
 const RHO: f64 = 1.225; // thesis ch.3 sec.2.1 (qbar = 137.8125 N/m^2 at 15 m/s)
 const G: f64 = 9.81; // thesis ch.3 sec.2.1
 const V: f64 = 15.0; // thesis ch.3 sec.2.1, cruise
@@ -565,17 +567,9 @@ proptest! {
         mirrored.surfaces.delta_vt_rad = -i.surfaces.delta_vt_rad;
         mirrored.air.p_radps = -i.air.p_radps;
         mirrored.air.r_radps = -i.air.r_radps;
-        let a = m.breakdown(&i).unwrap();
-        let b = m.breakdown(&mirrored).unwrap();
-        let (wa, wb) = (a.total() + mav_aero::Wrench { force_n: Vec3::ZERO, moment_nm: -a.motor.moment_nm - a.stators.moment_nm },
-                        b.total() + mav_aero::Wrench { force_n: Vec3::ZERO, moment_nm: -b.motor.moment_nm - b.stators.moment_nm });
-        let tol = 1e-12 * (1.0 + wa.force_n.norm() + wa.moment_nm.norm());
-        prop_assert!((wa.force_n.x() - wb.force_n.x()).abs() < tol);
-        prop_assert!((wa.force_n.z() - wb.force_n.z()).abs() < tol);
-        prop_assert!((wa.moment_nm.y() - wb.moment_nm.y()).abs() < tol);
-        prop_assert!((wa.force_n.y() + wb.force_n.y()).abs() < tol);
-        prop_assert!((wa.moment_nm.x() + wb.moment_nm.x()).abs() < tol);
-        prop_assert!((wa.moment_nm.z() + wb.moment_nm.z()).abs() < tol);
+        let (err, scale) =
+            common::mirror_error(&m.breakdown(&i).unwrap(), &m.breakdown(&mirrored).unwrap());
+        prop_assert!(err < 1e-12 * scale, "{err:e}");
     }
 
     /// Wind -> body is a rotation: it preserves the norm and its transpose inverts it.
