@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 
 pub mod actuator;
+pub mod attitude;
 pub mod autopilot;
 pub mod block;
 pub mod displacement;
@@ -17,6 +18,7 @@ pub mod scheduler;
 pub mod thesis;
 
 pub use crate::actuator::{Actuator, ActuatorOptions, THESIS_SERVO_TIME_CONSTANT_S};
+pub use crate::attitude::{AttitudeController, AttitudeGains};
 pub use crate::autopilot::{
     Autopilot, AutopilotLoops, ChannelLimits, Controls, LoopSet, Measurements, References,
     Transfer, TurnCoordination,
