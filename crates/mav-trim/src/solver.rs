@@ -444,7 +444,11 @@ fn check_options(o: &TrimOptions) -> Result<(), TrimError> {
             });
         }
     }
-    let l = &o.limits;
+    check_limits(&o.limits)
+}
+
+/// Limits that are ranges: no NaN, min not above max.
+pub(crate) fn check_limits(l: &TrimLimits) -> Result<(), TrimError> {
     for (k, [min, max]) in [
         (THRUST, l.thrust_n),
         (DELTA_HT, l.delta_ht_rad),
