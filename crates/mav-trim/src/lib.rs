@@ -11,8 +11,9 @@ pub use solver::{
     TrimError, TrimLimits, TrimOptions, TrimPoint, TrimReport, Turn, UNKNOWN_NAMES, trim,
 };
 pub use transition::{
-    CORRIDOR_LOWEST_PITCH_RAD, CORRIDOR_PITCH_STEP_RAD, Corridor, CorridorPoint, Hover, MAX_CORRIDOR_POINTS, SteadyLevel, StatorCrossing, SteadyTrim,
-    TRANSITION_RESIDUAL_NAMES, TRANSITION_UNKNOWN_NAMES, TransitionOptions, TransitionReport,
-    stator_limit_crossings, transition_corridor, trim_hover, trim_steady_level,
+    CORRIDOR_LOWEST_PITCH_RAD, CORRIDOR_PITCH_STEP_RAD, Corridor, CorridorPoint, Hover,
+    MAX_CORRIDOR_POINTS, StatorCrossing, SteadyLevel, SteadyTrim, TRANSITION_RESIDUAL_NAMES,
+    TRANSITION_UNKNOWN_NAMES, TransitionOptions, TransitionReport, stator_limit_crossings,
+    transition_corridor, trim_hover, trim_steady_level,
 };
 pub use wind::{trim_in_wind, trimmed_in_wind, trimmed_in_wind_on_course};

@@ -188,7 +188,11 @@ fn check_condition(c: &SteadyLevel) -> Result<(), TrimError> {
 }
 
 /// The attitude `Rz(psi) Rx(mu) Ry(theta)` (body to NED) as a quaternion product.
-fn attitude(heading: f64, tilt: f64, pitch: f64) -> Rot<mav_dynamics::frames::Body, mav_dynamics::frames::Ned> {
+fn attitude(
+    heading: f64,
+    tilt: f64,
+    pitch: f64,
+) -> Rot<mav_dynamics::frames::Body, mav_dynamics::frames::Ned> {
     let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading)
         * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tilt)
         * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pitch);
@@ -304,7 +308,11 @@ fn solve<A: AeroModel, E: Atmosphere>(
     };
     if norm.is_nan() || norm > o.tolerance {
         let (k, v) = r.iter().enumerate().fold((0, 0.0f64), |best, (k, v)| {
-            if v.abs() > best.1.abs() { (k, *v) } else { best }
+            if v.abs() > best.1.abs() {
+                (k, *v)
+            } else {
+                best
+            }
         });
         return Err(TrimError::NotConverged {
             iterations,
@@ -467,7 +475,13 @@ pub fn trim_hover<A: AeroModel, E: Atmosphere>(
     check_options(options)?;
     let c = SteadyLevel::from(*hover);
     check_condition(&c)?;
-    let (z, p) = steady_unlimited(aircraft, &c, options, hover_guess(aircraft), Parameter::Airspeed)?;
+    let (z, p) = steady_unlimited(
+        aircraft,
+        &c,
+        options,
+        hover_guess(aircraft),
+        Parameter::Airspeed,
+    )?;
     within_limits(&z, p, options)
 }
 
