@@ -7,12 +7,14 @@
 //! air-relative: v_r = v - C_bn W_ned - v_gust,   w_r = w - w_gust
 //! V = |v_r|, alpha = atan2(w_r, u_r), beta = asin(v_r / V)
 //! thrust: T along body x
+//! ground contact (optional, crate::contact): F_aero += F_contact, M_aero += M_contact
 //! ```
 
 use mav_aero::{AeroInput, AeroModel, AeroOutput, AirData, MassProperties};
 use nalgebra::{Matrix3, Vector3};
 
 use crate::DynamicsError;
+use crate::contact::{ContactWrench, GroundContact};
 use crate::environment::{Atmosphere, WindField, WindSample};
 use crate::frames::{Body, Ned, Vec3};
 use crate::integrate::System;
@@ -46,6 +48,8 @@ pub struct Outputs {
     pub aero: AeroOutput,
     /// Body accelerations [u', v', w'] (m/s^2) and [p', q', r'] (rad/s^2).
     pub accelerations: [f64; 6],
+    /// The ground-contact wrench (zero without a [`GroundContact`], or in the air).
+    pub contact: ContactWrench,
 }
 
 /// A rigid aircraft in an atmosphere and a wind: a [`System`] of the 13-element state.
@@ -58,6 +62,7 @@ pub struct Aircraft<A, W, E> {
     wind: W,
     atmosphere: E,
     gravity_mps2: f64,
+    ground: Option<GroundContact>,
 }
 
 impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
@@ -71,6 +76,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             wind,
             atmosphere,
             gravity_mps2: THESIS_GRAVITY_MPS2,
+            ground: None,
         }
     }
 
@@ -99,7 +105,27 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             wind,
             atmosphere: self.atmosphere,
             gravity_mps2: self.gravity_mps2,
+            ground: self.ground,
         }
+    }
+
+    /// The same aircraft with a ground contact: its force and moment join the aerodynamic
+    /// wrench, and [`simulate`](crate::simulate) reports touchdowns and lift-offs instead of
+    /// stopping at [`SimOptions::ground_altitude_m`](crate::SimOptions::ground_altitude_m).
+    pub fn with_ground_contact(mut self, ground: GroundContact) -> Self {
+        self.ground = Some(ground);
+        self
+    }
+
+    /// The same aircraft without a ground contact (the default).
+    pub fn without_ground_contact(mut self) -> Self {
+        self.ground = None;
+        self
+    }
+
+    /// The ground contact, if any.
+    pub fn ground_contact(&self) -> Option<&GroundContact> {
+        self.ground.as_ref()
     }
 
     /// The aerodynamic model.
@@ -195,8 +221,23 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
         let gravity_body = Vector3::new(g * c_nb[(2, 0)], g * c_nb[(2, 1)], g * c_nb[(2, 2)]);
         // The aerodynamic force last: the thrust, gravity and w x v terms do not wait for it.
         let other = Vector3::new(u.thrust_n * self.inv_mass, 0.0, 0.0) + gravity_body - w.cross(&v);
-        let v_dot = f * self.inv_mass + other;
-        let w_dot = self.rates.rate_derivative(&w, &aero.wrench.moment_nm);
+        // Without a ground contact the arithmetic is exactly the contact-free model's.
+        let (v_dot, w_dot, contact) = match &self.ground {
+            None => (
+                f * self.inv_mass + other,
+                self.rates.rate_derivative(&w, &aero.wrench.moment_nm),
+                ContactWrench::default(),
+            ),
+            Some(ground) => {
+                let contact = ground.wrench(&position.vector(), &c_nb, &v, &w);
+                (
+                    (f + contact.force_n.vector()) * self.inv_mass + other,
+                    self.rates
+                        .rate_derivative(&w, &(aero.wrench.moment_nm + contact.moment_nm)),
+                    contact,
+                )
+            }
+        };
         let p_dot = c_nb * v;
         // q' = 1/2 q (x) [0, w]
         let q_dot = [
@@ -216,6 +257,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
             density_kgpm3: density,
             aero,
             accelerations: [v_dot.x, v_dot.y, v_dot.z, w_dot.x, w_dot.y, w_dot.z],
+            contact,
         };
         Ok((dx, outputs))
     }

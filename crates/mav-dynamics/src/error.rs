@@ -134,4 +134,32 @@ pub enum DynamicsError {
         /// The offending value (the time itself for time errors).
         value: f64,
     },
+    /// A ground contact with no points, or more than
+    /// [`MAX_CONTACT_POINTS`](crate::contact::MAX_CONTACT_POINTS).
+    #[error("ground contact needs 1 to {max} points, got {count}")]
+    ContactPointCount {
+        /// The points given.
+        count: usize,
+        /// The most a contact holds.
+        max: usize,
+    },
+    /// A ground-contact point with a NaN or infinite coordinate.
+    #[error("ground contact point {index} at {position_m:?} m (body axes) is not finite")]
+    ContactPoint {
+        /// Its index among the points given.
+        index: usize,
+        /// Its position, body axes from the c.g., m.
+        position_m: [f64; 3],
+    },
+    /// A ground-contact parameter out of its range.
+    #[error("ground contact {name} must be {valid}, got {value:?}")]
+    ContactParameter {
+        /// Which parameter (`stiffness_npm`, `damping_nspm`, `friction_coefficient`,
+        /// `friction_velocity_mps`, `ground_altitude_m`).
+        name: &'static str,
+        /// The value found.
+        value: f64,
+        /// Its valid range, in words.
+        valid: &'static str,
+    },
 }

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod aircraft;
+pub mod contact;
 pub mod environment;
 mod error;
 pub mod integrate;
@@ -11,6 +12,7 @@ mod state;
 pub use mav_frames as frames;
 
 pub use aircraft::{Aircraft, Controls, Outputs, THESIS_GRAVITY_MPS2};
+pub use contact::{ContactEvent, ContactEventKind, ContactParameters, GroundContact};
 pub use environment::{
     Atmosphere, Calm, ConstantDensity, ConstantWind, DiscreteGust, Dryden, DrydenParameters, Isa,
     WindField, WindSample, WindStep,

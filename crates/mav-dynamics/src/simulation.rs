@@ -16,11 +16,20 @@
 //! the airspeed, the body rates and the commanded surfaces are checked against
 //! [`SimOptions::plausibility`] at every control period (refused, or reported once per
 //! quantity in [`Recording::warnings`]).
+//!
+//! Ground contact: with an [`Aircraft::with_ground_contact`], the ground is part of the model
+//! ([`crate::contact`]): [`SimOptions::ground_altitude_m`] does not stop the run, and every
+//! change between no point and some point in the ground over a physics step is a
+//! [`ContactEvent`] in [`Recording::contact_events`] (at most
+//! [`MAX_CONTACT_EVENTS`](crate::contact::MAX_CONTACT_EVENTS), the rest counted).
 
 use mav_aero::{AeroModel, Implausible, Plausibility};
 
 use crate::DynamicsError;
 use crate::aircraft::{Aircraft, Controls, Outputs};
+use crate::contact::{
+    ContactEvent, ContactEventKind, GroundContact, MAX_CONTACT_EVENTS, pitch_roll_rad,
+};
 use crate::environment::{Atmosphere, WindField};
 use crate::integrate::Integrator;
 use crate::state::{AirRelative, State, StateVector};
@@ -80,7 +89,9 @@ pub struct SimOptions {
     pub integrator: Integrator,
     /// Renormalise the attitude quaternion after every step.
     pub renormalize_quaternion: bool,
-    /// Stop when the altitude falls below this, m (`None`: no ground).
+    /// Stop when the altitude falls below this, m (`None`: no ground). Ignored when the
+    /// aircraft has a ground contact ([`Aircraft::with_ground_contact`]): then the ground is
+    /// part of the model and the run goes on.
     pub ground_altitude_m: Option<f64>,
     /// Record every n-th control period (1: all).
     pub record_every: usize,
@@ -187,6 +198,114 @@ pub struct Recording {
     /// implausible value of each checked quantity, in time order (at most seven: airspeed,
     /// p, q, r and the three surfaces). Empty under `Error` (the run would have ended).
     pub warnings: Vec<SimWarning>,
+    /// With a ground contact: the touchdowns and lift-offs in time order, at most
+    /// [`MAX_CONTACT_EVENTS`](crate::contact::MAX_CONTACT_EVENTS) (empty without one). A
+    /// run that starts in contact starts without an event.
+    pub contact_events: Vec<ContactEvent>,
+    /// Contact events after the first [`MAX_CONTACT_EVENTS`](crate::contact::MAX_CONTACT_EVENTS),
+    /// counted, not kept.
+    pub contact_events_dropped: usize,
+}
+
+impl Recording {
+    /// The touchdowns, in time order.
+    pub fn touchdowns(&self) -> impl Iterator<Item = &ContactEvent> {
+        self.contact_events
+            .iter()
+            .filter(|e| e.kind == ContactEventKind::Touchdown)
+    }
+    /// The lift-offs, in time order.
+    pub fn lift_offs(&self) -> impl Iterator<Item = &ContactEvent> {
+        self.contact_events
+            .iter()
+            .filter(|e| e.kind == ContactEventKind::LiftOff)
+    }
+}
+
+/// The contact state of a run: whether some point is in the ground, and the events so far.
+struct ContactTracker<'a> {
+    ground: &'a GroundContact,
+    in_contact: bool,
+    events: Vec<ContactEvent>,
+    dropped: usize,
+}
+
+impl<'a> ContactTracker<'a> {
+    fn new(ground: &'a GroundContact, x: &StateVector) -> Self {
+        ContactTracker {
+            ground,
+            in_contact: lowest(ground, x).height_m < 0.0,
+            events: Vec::new(),
+            dropped: 0,
+        }
+    }
+
+    /// After the physics step from `x0` at `t0` to `x1` under `u`: an event if the contact
+    /// changed over it.
+    #[inline]
+    fn step<A: AeroModel, W: WindField, E: Atmosphere>(
+        &mut self,
+        aircraft: &Aircraft<A, W, E>,
+        t0: f64,
+        dt: f64,
+        x0: &StateVector,
+        x1: &StateVector,
+        u: &Controls,
+    ) -> Result<(), DynamicsError> {
+        let after = lowest(self.ground, x1);
+        let now = after.height_m < 0.0;
+        if now == self.in_contact {
+            return Ok(());
+        }
+        self.in_contact = now;
+        if self.events.len() >= MAX_CONTACT_EVENTS {
+            self.dropped += 1;
+            return Ok(());
+        }
+        // The crossing of the point that is lowest after the step (the first in at a
+        // touchdown, the last out at a lift-off), linear in its height over the step.
+        let before = State::from_vector(x0);
+        let c_nb = before.attitude.dcm();
+        let r = self.ground.points().nth(after.index).unwrap_or_default();
+        let h0 = self.ground.ground_altitude_m()
+            - before.position_ned.down()
+            - c_nb.row(2).dot(&r.vector().transpose());
+        let h1 = after.height_m;
+        let fraction = if h0 != h1 { h0 / (h0 - h1) } else { 0.0 };
+        let tau = dt * fraction.clamp(0.0, 1.0);
+        // The c.g.'s vertical velocity at the crossing: v + a tau, with the inertial
+        // acceleration d(C_nb v)/dt = C_nb (v' + w x v) of the state before the step.
+        let (dx, _) = aircraft.evaluate(t0, x0, u)?;
+        let v = before.velocity_body.vector();
+        let w = before.rates_body.vector();
+        let v_dot = nalgebra::Vector3::new(
+            dx[State::VELOCITY],
+            dx[State::VELOCITY + 1],
+            dx[State::VELOCITY + 2],
+        );
+        let v_down = c_nb.row(2).dot(&v.transpose());
+        let a_down = c_nb.row(2).dot(&(v_dot + w.cross(&v)).transpose());
+        let (pitch_rad, roll_rad) = pitch_roll_rad(&c_nb);
+        self.events.push(ContactEvent {
+            kind: if now {
+                ContactEventKind::Touchdown
+            } else {
+                ContactEventKind::LiftOff
+            },
+            time_s: t0 + tau,
+            point: after.index,
+            vertical_speed_mps: v_down + a_down * tau,
+            pitch_rad,
+            roll_rad,
+        });
+        Ok(())
+    }
+}
+
+/// The lowest contact point of a state vector.
+#[inline]
+fn lowest(ground: &GroundContact, x: &StateVector) -> crate::contact::LowestPoint {
+    ground.lowest_point(&State::from_vector(x))
 }
 
 /// Scales the quaternion (the four elements from [`State::ATTITUDE`]) to unit length. Within
@@ -419,6 +538,9 @@ where
         .propulsion
         .time_constant_s
         .map(|tau| 1.0 - (-dt / tau).exp());
+    let mut contact = aircraft
+        .ground_contact()
+        .map(|g| ContactTracker::new(g, &x));
     let mut stop = StopReason::Time;
     let mut t = 0.0;
     let mut k = 0usize;
@@ -433,7 +555,7 @@ where
             Err(e) => return Err(e),
         };
         checks.state(t, &state, &outputs.air)?;
-        if let Some(ground) = options.ground_altitude_m {
+        if let (Some(ground), None) = (options.ground_altitude_m, &contact) {
             if state.altitude_m() < ground && k > 0 {
                 stop = StopReason::GroundContact;
             }
@@ -499,22 +621,30 @@ where
                 thrust_n: current,
             };
             let ts = t + j as f64 * dt;
+            let x0 = x;
             x = options.integrator.step(aircraft, ts, &x, &u, dt)?;
             if options.renormalize_quaternion {
                 renormalize(&mut x);
             }
             check_finite(ts + dt, &x)?;
+            if let Some(tracker) = &mut contact {
+                tracker.step(aircraft, ts, dt, &x0, &x, &u)?;
+            }
         }
         thrust = Some(current);
         k += 1;
         t = k as f64 * options.control_dt_s;
     }
+    let (contact_events, contact_events_dropped) =
+        contact.map_or((Vec::new(), 0), |c| (c.events, c.dropped));
     Ok(Recording {
         final_state: State::from_vector(&x),
         final_time_s: t,
         samples,
         stop,
         warnings: checks.warnings,
+        contact_events,
+        contact_events_dropped,
     })
 }
 
