@@ -378,12 +378,13 @@ impl GroundContact {
 
 /// Pitch and roll of `C_nb` (3-2-1), rad, accurate through pitch +-90 deg: pitch =
 /// `atan2(-C_20, sqrt(C_21^2 + C_22^2))` (no `asin` of a number near 1), roll =
-/// `atan2(C_21, C_22)` (0 when both vanish, at pitch exactly +-90 deg, as
-/// [`Euler321::from_dcm`](crate::frames::Euler321::from_dcm) sets it at gimbal lock).
+/// `atan2(C_21, C_22)`, set to 0 within [`GIMBAL_LOCK_EPS`](crate::frames::GIMBAL_LOCK_EPS)
+/// of +-90 deg pitch (`1 - |C_20|` below it), where roll and yaw are one rotation, as
+/// [`Euler321::from_dcm`](crate::frames::Euler321::from_dcm) does.
 pub fn pitch_roll_rad(c_nb: &Matrix3<f64>) -> (f64, f64) {
     let (c20, c21, c22) = (c_nb[(2, 0)], c_nb[(2, 1)], c_nb[(2, 2)]);
     let pitch = (-c20).atan2(c21.hypot(c22));
-    let roll = if c21 == 0.0 && c22 == 0.0 {
+    let roll = if 1.0 - c20.abs() < crate::frames::GIMBAL_LOCK_EPS {
         0.0
     } else {
         c21.atan2(c22)
@@ -408,9 +409,10 @@ pub enum ContactEventKind {
 /// point and some point in the ground over one physics step).
 ///
 /// `time_s` is the instant the point crossed the ground plane, interpolated linearly in its
-/// height over the physics step; the speed is the c.g.'s at that instant, from the state
-/// before the step and its acceleration (`v + a tau`, exact in free fall); the attitude is
-/// the state's before the step (at most one physics step earlier).
+/// height over the physics step; the speed is the c.g.'s at that instant, from the end of the
+/// step that is off the ground (the state before a touchdown, after a lift-off) and its
+/// acceleration (`v + a (t_cross - t_free)`, exact in free fall); the attitude is that
+/// state's (at most one physics step away).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactEvent {
     /// Touchdown or lift-off.

@@ -264,20 +264,29 @@ impl<'a> ContactTracker<'a> {
         }
         // The crossing of the point that is lowest after the step (the first in at a
         // touchdown, the last out at a lift-off), linear in its height over the step.
-        let before = State::from_vector(x0);
-        let c_nb = before.attitude.dcm();
         let r = self.ground.points().nth(after.index).unwrap_or_default();
-        let h0 = self.ground.ground_altitude_m()
-            - before.position_ned.down()
-            - c_nb.row(2).dot(&r.vector().transpose());
-        let h1 = after.height_m;
+        let height = |x: &StateVector| {
+            let s = State::from_vector(x);
+            self.ground.ground_altitude_m()
+                - s.position_ned.down()
+                - s.attitude.dcm().row(2).dot(&r.vector().transpose())
+        };
+        let (h0, h1) = (height(x0), after.height_m);
         let fraction = if h0 != h1 { h0 / (h0 - h1) } else { 0.0 };
         let tau = dt * fraction.clamp(0.0, 1.0);
-        // The c.g.'s vertical velocity at the crossing: v + a tau, with the inertial
-        // acceleration d(C_nb v)/dt = C_nb (v' + w x v) of the state before the step.
-        let (dx, _) = aircraft.evaluate(t0, x0, u)?;
-        let v = before.velocity_body.vector();
-        let w = before.rates_body.vector();
+        // The c.g.'s vertical velocity at the crossing from the end of the step that is off
+        // the ground (before a touchdown, after a lift-off), v + a (t_cross - t_free), with
+        // its inertial acceleration d(C_nb v)/dt = C_nb (v' + w x v): exact in free fall.
+        let (t_free, x_free, offset) = if now {
+            (t0, x0, tau)
+        } else {
+            (t0 + dt, x1, tau - dt)
+        };
+        let free = State::from_vector(x_free);
+        let c_nb = free.attitude.dcm();
+        let (dx, _) = aircraft.evaluate(t_free, x_free, u)?;
+        let v = free.velocity_body.vector();
+        let w = free.rates_body.vector();
         let v_dot = nalgebra::Vector3::new(
             dx[State::VELOCITY],
             dx[State::VELOCITY + 1],
@@ -294,7 +303,7 @@ impl<'a> ContactTracker<'a> {
             },
             time_s: t0 + tau,
             point: after.index,
-            vertical_speed_mps: v_down + a_down * tau,
+            vertical_speed_mps: v_down + a_down * offset,
             pitch_rad,
             roll_rad,
         });
