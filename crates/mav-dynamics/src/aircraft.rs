@@ -229,7 +229,7 @@ impl<A: AeroModel, W: WindField, E: Atmosphere> Aircraft<A, W, E> {
                 ContactWrench::default(),
             ),
             Some(ground) => {
-                let contact = ground.wrench(&position.vector(), &c_nb, &v, &w);
+                let contact = ground.wrench(position.vector(), &c_nb, &v, &w);
                 (
                     (f + contact.force_n.vector()) * self.inv_mass + other,
                     self.rates

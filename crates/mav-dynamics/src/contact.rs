@@ -259,7 +259,9 @@ impl GroundContact {
 
     /// The contact points, body axes from the c.g., m.
     pub fn points(&self) -> impl ExactSizeIterator<Item = Vec3<Body>> + '_ {
-        self.points[..self.len].iter().map(|p| Vec3::from_vector(*p))
+        self.points[..self.len]
+            .iter()
+            .map(|p| Vec3::from_vector(*p))
     }
     /// How many points.
     pub fn len(&self) -> usize {
@@ -288,10 +290,10 @@ impl GroundContact {
     pub fn wrench_at(&self, state: &State) -> ContactWrench {
         let c_nb = state.attitude.dcm();
         self.wrench(
-            &state.position_ned.vector(),
+            state.position_ned.vector(),
             &c_nb,
-            &state.velocity_body.vector(),
-            &state.rates_body.vector(),
+            state.velocity_body.vector(),
+            state.rates_body.vector(),
         )
     }
 
@@ -368,8 +370,8 @@ impl GroundContact {
         self.points[..self.len]
             .iter()
             .map(|r| {
-                let d = state.position_ned.down() + down_row.dot(&r.transpose())
-                    - self.ground_down_m;
+                let d =
+                    state.position_ned.down() + down_row.dot(&r.transpose()) - self.ground_down_m;
                 if d > 0.0 { 0.5 * k * d * d } else { 0.0 }
             })
             .sum()

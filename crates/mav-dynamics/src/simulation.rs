@@ -293,7 +293,7 @@ impl<'a> ContactTracker<'a> {
             dx[State::VELOCITY + 2],
         );
         let v_down = c_nb.row(2).dot(&v.transpose());
-        let a_down = c_nb.row(2).dot(&(v_dot + w.cross(&v)).transpose());
+        let a_down = c_nb.row(2).dot(&(v_dot + w.cross(v)).transpose());
         let (pitch_rad, roll_rad) = pitch_roll_rad(&c_nb);
         self.events.push(ContactEvent {
             kind: if now {

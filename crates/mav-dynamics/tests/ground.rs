@@ -97,7 +97,9 @@ fn energy<A: AeroModel, W: WindField, E: Atmosphere>(a: &Aircraft<A, W, E>, s: &
         }
     }
     let v = s.velocity_body.norm();
-    0.5 * m * v * v + rotation + m * G * s.altitude_m()
+    0.5 * m * v * v
+        + rotation
+        + m * G * s.altitude_m()
         + a.ground_contact().unwrap().stored_energy_j(s)
 }
 
@@ -212,8 +214,11 @@ fn analytic_level_drop_peak_depth_is_the_damped_oscillator() {
     let static_m = MASS_KG * G / k;
     let v0 = (2.0 * G * h).sqrt();
     let (a, b) = (-static_m, (v0 - zeta * omega * static_m) / wd);
-    let x = |t: f64| static_m + (-zeta * omega * t).exp() * (a * (wd * t).cos() + b * (wd * t).sin());
-    let want = (0..100_000).map(|i| x(i as f64 * 1e-6)).fold(0.0f64, f64::max);
+    let x =
+        |t: f64| static_m + (-zeta * omega * t).exp() * (a * (wd * t).cos() + b * (wd * t).sin());
+    let want = (0..100_000)
+        .map(|i| x(i as f64 * 1e-6))
+        .fold(0.0f64, f64::max);
     assert!((got - want).abs() < 8e-6, "{got} vs {want}");
     assert!(want > 0.015 && want < 0.030, "{want}"); // about v0 / (e omega) + mg/K: 23 mm
 }
@@ -240,7 +245,10 @@ fn analytic_touchdown_speed_and_attitude_of_a_drop() {
         let rec = drop(&aircraft, &start, 0.6, 0.001, 0.01);
         let e = rec.touchdowns().next().copied().unwrap();
         let (v, t) = ((2.0 * G * h).sqrt(), (2.0 * h / G).sqrt());
-        assert!((e.vertical_speed_mps - v).abs() < 5.6e-4, "{h}: {e:?} vs {v}");
+        assert!(
+            (e.vertical_speed_mps - v).abs() < 5.6e-4,
+            "{h}: {e:?} vs {v}"
+        );
         assert!((e.time_s - t).abs() < 5.7e-5, "{h}: {e:?} vs {t}");
         assert!((e.pitch_rad - pitch_deg.to_radians()).abs() < 1e-9, "{e:?}");
         assert!((e.roll_rad - roll_deg.to_radians()).abs() < 1e-9, "{e:?}");
@@ -248,7 +256,9 @@ fn analytic_touchdown_speed_and_attitude_of_a_drop() {
             // sqrt(2 * 9.81 * 0.5) = 3.132 m/s at sqrt(1 / 9.81) = 0.319 s.
             let text = e.to_string();
             assert!(
-                text.starts_with("touchdown at 0.32 s: 3.13 m/s down, pitch 90.0 deg, roll 0.0 deg"),
+                text.starts_with(
+                    "touchdown at 0.32 s: 3.13 m/s down, pitch 90.0 deg, roll 0.0 deg"
+                ),
                 "{text}"
             );
         }
@@ -286,7 +296,13 @@ fn analytic_elastic_bounce_lifts_off_at_the_touchdown_speed() {
     let ground = GroundContact::ring(4, 0.1, -0.17, params, 0.0).unwrap();
     let aircraft = inert(ground);
     let h = 0.2;
-    let rec = drop(&aircraft, &released(&aircraft, tail_down(), h), 0.6, 1e-4, 0.01);
+    let rec = drop(
+        &aircraft,
+        &released(&aircraft, tail_down(), h),
+        0.6,
+        1e-4,
+        0.01,
+    );
     let (down, up) = (rec.contact_events[0], rec.contact_events[1]);
     assert_eq!(
         (down.kind, up.kind),
@@ -297,7 +313,10 @@ fn analytic_elastic_bounce_lifts_off_at_the_touchdown_speed() {
     let (w, delta) = ((k / MASS_KG).sqrt(), MASS_KG * G / k);
     let duration = (std::f64::consts::PI + 2.0 * (delta * w / v0).atan()) / w;
     assert!((up.vertical_speed_mps + v0).abs() < 1e-5, "{up:?} vs -{v0}");
-    assert!((down.vertical_speed_mps - v0).abs() < 1e-5, "{down:?} vs {v0}");
+    assert!(
+        (down.vertical_speed_mps - v0).abs() < 1e-5,
+        "{down:?} vs {v0}"
+    );
     assert!(
         (up.time_s - down.time_s - duration).abs() < 1e-7,
         "{} vs {duration}",
@@ -358,19 +377,44 @@ fn analytic_contact_wrench_at_a_sliding_state() {
     assert_eq!(got.points_in_contact, 4);
     for i in 0..3 {
         // Rounding of sums of terms of ~5 N (the quaternion's sqrt(1/2) puts 1e-16 into C_nb).
-        assert!((got.force_n.to_array()[i] - force[i]).abs() < 1e-12, "{got:?} vs {force:?}");
-        assert!((got.moment_nm.to_array()[i] - moment[i]).abs() < 1e-12, "{got:?} vs {moment:?}");
+        assert!(
+            (got.force_n.to_array()[i] - force[i]).abs() < 1e-12,
+            "{got:?} vs {force:?}"
+        );
+        assert!(
+            (got.moment_nm.to_array()[i] - moment[i]).abs() < 1e-12,
+            "{got:?} vs {moment:?}"
+        );
     }
     // The same through the aircraft: Outputs::contact, and u' carries F_x / m.
     let aircraft = inert(ground);
     let o = aircraft.outputs(0.0, &state, &Controls::default()).unwrap();
     assert_eq!(o.contact.points_in_contact, 4);
     assert!((o.contact.force_n - got.force_n).norm() < 1e-12, "{o:?}");
-    assert!((o.contact.moment_nm - got.moment_nm).norm() < 1e-12, "{o:?}");
+    assert!(
+        (o.contact.moment_nm - got.moment_nm).norm() < 1e-12,
+        "{o:?}"
+    );
     // u' = F_x / m - g (gravity along -x, tail down) - (w x v)_x = -(q w - r v).
     let u_dot = o.accelerations[0];
     let w_cross_v = w_body[1] * v_body[2] - w_body[2] * v_body[1];
-    assert!((u_dot - (got.force_n.x() / MASS_KG - G - w_cross_v)).abs() < 1e-9, "{u_dot}");
+    assert!(
+        (u_dot - (got.force_n.x() / MASS_KG - G - w_cross_v)).abs() < 1e-9,
+        "{u_dot}"
+    );
+    // Rising out of the ground faster than k d / c = 375 * 0.001 / 13.1 = 0.029 m/s: the
+    // damper would pull, the clamp holds the force at zero (N = max(0, k d + c d')).
+    let rising = State {
+        velocity_body: Vec3::new(0.05, 0.0, 0.0),
+        rates_body: Vec3::zeros(),
+        ..state
+    };
+    let w = ground.wrench_at(&rising);
+    assert_eq!(w.points_in_contact, 4);
+    assert!(
+        w.force_n.norm() < 1e-12 && w.moment_nm.norm() < 1e-12,
+        "{w:?}"
+    );
     // Out of the ground, nothing.
     let high = State {
         position_ned: Vec3::new(0.0, 0.0, -0.171),
@@ -429,7 +473,11 @@ fn analytic_contact_model_replaces_the_ground_stop() {
     let rec = simulate(&plain, &start, hold, &o).unwrap();
     assert_eq!(rec.stop, StopReason::GroundContact);
     let t = (2.0 * (start.altitude_m() - 0.5) / G).sqrt();
-    assert!(rec.final_time_s >= t && rec.final_time_s < t + 0.0101, "{}", rec.final_time_s);
+    assert!(
+        rec.final_time_s >= t && rec.final_time_s < t + 0.0101,
+        "{}",
+        rec.final_time_s
+    );
     assert!(rec.contact_events.is_empty());
     // A run that starts at rest in contact starts without an event and stays there.
     let resting = State {
@@ -444,27 +492,56 @@ fn analytic_contact_model_replaces_the_ground_stop() {
 #[test]
 fn bad_input_contact_data_is_a_named_error_with_the_numbers() {
     let ring = |p: [[f64; 3]; 3]| p.map(|q| Vec3::<Body>::new(q[0], q[1], q[2]));
-    let good = ring([[-0.17, 0.1, 0.0], [-0.17, -0.05, 0.087], [-0.17, -0.05, -0.087]]);
+    let good = ring([
+        [-0.17, 0.1, 0.0],
+        [-0.17, -0.05, 0.087],
+        [-0.17, -0.05, -0.087],
+    ]);
     let with = |f: fn(&mut ContactParameters)| {
         let mut p = THESIS_CONTACT;
         f(&mut p);
         GroundContact::new(&good, p, 0.0)
     };
     let param = |e: Result<GroundContact, DynamicsError>, name: &str, value: f64| match e {
-        Err(DynamicsError::ContactParameter { name: n, value: v, .. }) => {
+        Err(DynamicsError::ContactParameter {
+            name: n, value: v, ..
+        }) => {
             assert_eq!(n, name);
-            assert!(v == value || (v.is_nan() && value.is_nan()), "{v} vs {value}");
-            let text = DynamicsError::ContactParameter { name: n, value: v, valid: "" }.to_string();
-            assert!(text.contains(name) && text.contains(&format!("{value:?}")), "{text}");
+            assert!(
+                v == value || (v.is_nan() && value.is_nan()),
+                "{v} vs {value}"
+            );
+            let text = DynamicsError::ContactParameter {
+                name: n,
+                value: v,
+                valid: "",
+            }
+            .to_string();
+            assert!(
+                text.contains(name) && text.contains(&format!("{value:?}")),
+                "{text}"
+            );
         }
         other => panic!("{name}: {other:?}"),
     };
     param(with(|p| p.stiffness_npm = -375.0), "stiffness_npm", -375.0);
     param(with(|p| p.stiffness_npm = 0.0), "stiffness_npm", 0.0);
-    param(with(|p| p.damping_nspm = f64::NAN), "damping_nspm", f64::NAN);
+    param(
+        with(|p| p.damping_nspm = f64::NAN),
+        "damping_nspm",
+        f64::NAN,
+    );
     param(with(|p| p.damping_nspm = -1.0), "damping_nspm", -1.0);
-    param(with(|p| p.friction_coefficient = -0.5), "friction_coefficient", -0.5);
-    param(with(|p| p.friction_velocity_mps = 0.0), "friction_velocity_mps", 0.0);
+    param(
+        with(|p| p.friction_coefficient = -0.5),
+        "friction_coefficient",
+        -0.5,
+    );
+    param(
+        with(|p| p.friction_velocity_mps = 0.0),
+        "friction_velocity_mps",
+        0.0,
+    );
     param(
         GroundContact::new(&good, THESIS_CONTACT, f64::INFINITY),
         "ground_altitude_m",
@@ -480,16 +557,25 @@ fn bad_input_contact_data_is_a_named_error_with_the_numbers() {
     bad[2] = Vec3::new(-0.17, f64::NAN, 0.1);
     let e = GroundContact::new(&bad, THESIS_CONTACT, 0.0).unwrap_err();
     match e {
-        DynamicsError::ContactPoint { index: 2, position_m } => {
+        DynamicsError::ContactPoint {
+            index: 2,
+            position_m,
+        } => {
             assert_eq!(position_m[0], -0.17);
             assert!(position_m[1].is_nan());
             assert_eq!(position_m[2], 0.1);
         }
         ref other => panic!("{other:?}"),
     }
-    assert!(e.to_string().contains("point 2") && e.to_string().contains("NaN"), "{e}");
+    assert!(
+        e.to_string().contains("point 2") && e.to_string().contains("NaN"),
+        "{e}"
+    );
     let e = GroundContact::ring(4, f64::INFINITY, -0.17, THESIS_CONTACT, 0.0).unwrap_err();
-    assert!(matches!(e, DynamicsError::ContactPoint { index: 0, .. }), "{e:?}");
+    assert!(
+        matches!(e, DynamicsError::ContactPoint { index: 0, .. }),
+        "{e:?}"
+    );
     // No points, too many.
     for count in [0, MAX_CONTACT_POINTS + 1] {
         let points = vec![Vec3::<Body>::new(-0.17, 0.0, 0.0); count];
