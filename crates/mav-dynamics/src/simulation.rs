@@ -21,7 +21,7 @@
 //! ([`crate::contact`]): [`SimOptions::ground_altitude_m`] does not stop the run, and every
 //! change between no point and some point in the ground over a physics step is a
 //! [`ContactEvent`] in [`Recording::contact_events`] (at most
-//! [`MAX_CONTACT_EVENTS`](crate::contact::MAX_CONTACT_EVENTS), the rest counted).
+//! [`MAX_CONTACT_EVENTS`], the rest counted).
 
 use mav_aero::{AeroModel, Implausible, Plausibility};
 
@@ -199,10 +199,10 @@ pub struct Recording {
     /// p, q, r and the three surfaces). Empty under `Error` (the run would have ended).
     pub warnings: Vec<SimWarning>,
     /// With a ground contact: the touchdowns and lift-offs in time order, at most
-    /// [`MAX_CONTACT_EVENTS`](crate::contact::MAX_CONTACT_EVENTS) (empty without one). A
+    /// [`MAX_CONTACT_EVENTS`] (empty without one). A
     /// run that starts in contact starts without an event.
     pub contact_events: Vec<ContactEvent>,
-    /// Contact events after the first [`MAX_CONTACT_EVENTS`](crate::contact::MAX_CONTACT_EVENTS),
+    /// Contact events after the first [`MAX_CONTACT_EVENTS`],
     /// counted, not kept.
     pub contact_events_dropped: usize,
 }
