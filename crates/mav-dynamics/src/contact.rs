@@ -64,8 +64,9 @@ pub const THESIS_CONTACT: ContactParameters = ContactParameters {
 
 /// Assumption G1: the thesis tail-sitter rests on 4 points 0.17 m behind the c.g. along body
 /// -x (the duct exit and the tail tips; the thesis gives no c.g. position), on a ring of
-/// radius 0.1 m (the duct's "about 20 cm" diameter, thesis ch.3 sec.2.2), at the tails'
-/// 4 tips: +-y (horizontal tail) and +-z (vertical tail).
+/// radius 0.1 m (the duct's "about 20 cm" diameter of thesis ch.3, with its duct-exit
+/// correction, eqs 3.13-3.16), at the tails' 4 tips: +-y (horizontal tail) and +-z
+/// (vertical tail).
 pub const THESIS_CONTACT_POINTS_M: [[f64; 3]; 4] = [
     [-0.17, 0.1, 0.0],
     [-0.17, 0.0, 0.1],
