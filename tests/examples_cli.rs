@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const EXAMPLES: [&str; 15] = [
+const EXAMPLES: [&str; 16] = [
     "aero_breakdown",
     "altitude_hold",
     "climb",
@@ -21,6 +21,7 @@ const EXAMPLES: [&str; 15] = [
     "pitch_autopilot",
     "servo_test",
     "sitl_profile",
+    "transition_corridor",
     "trim_table",
     "turning_flight",
 ];
