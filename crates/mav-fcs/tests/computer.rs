@@ -12,19 +12,36 @@ use mav_frames::Controls;
 const DT: f64 = 0.01;
 const G: f64 = 9.81;
 
+/// The level trim's thrust (thesis Table 3.1), surfaces at 0: enough for these tests.
+const TRIM: Controls = Controls {
+    thrust_n: 2.1942,
+    surfaces: mav_frames::Surfaces {
+        delta_ht_rad: 0.0,
+        delta_vt_rad: 0.0,
+        delta_s_rad: 0.0,
+    },
+};
+
+/// A computer flying one mode (`mode` sets its loops and references on a mode at [`TRIM`]),
+/// its autopilot set up by `setup` (energy control, envelope).
+fn computer_with(
+    config: &FcsConfig,
+    mode: impl FnOnce(FlightMode<u8>) -> FlightMode<u8>,
+    setup: impl FnOnce(&mut Autopilot),
+) -> FlightComputer<u8> {
+    let modes = [mode(FlightMode::new(0u8, TRIM))];
+    let mut ap = Autopilot::thesis(TRIM, LoopSet::NONE).unwrap();
+    setup(&mut ap);
+    FlightComputer::new(config, ap, &modes, 0, Lateral::Heading).unwrap()
+}
+
 fn computer(config: &FcsConfig) -> FlightComputer<u8> {
-    let trim = Controls {
-        thrust_n: 2.1942,
-        ..Default::default()
-    };
     let loops = LoopSet {
         altitude: true,
         bank: true,
         ..LoopSet::NONE
     };
-    let modes = [FlightMode::new(0u8, trim).with_loops(loops)];
-    let ap = Autopilot::thesis(trim, LoopSet::NONE).unwrap();
-    FlightComputer::new(config, ap, &modes, 0, Lateral::Heading).unwrap()
+    computer_with(config, |m| m.with_loops(loops), |_| {})
 }
 
 /// Level at rest with a little noise-like variation on the gyro so that it never looks stuck.
@@ -393,21 +410,18 @@ fn req_without_a_barometer_when_configured_so() {
 #[test]
 fn req_energy_control_waits_for_a_settled_estimate() {
     use mav_control::{EnergyConfig, Tecs};
-    let trim = Controls {
-        thrust_n: 2.1942,
-        ..Default::default()
-    };
     let loops = LoopSet {
         energy: true,
         bank: true,
         ..LoopSet::NONE
     };
-    let modes = [FlightMode::new(0u8, trim).with_loops(loops)];
-    let mut ap = Autopilot::thesis(trim, LoopSet::NONE).unwrap();
-    ap.set_energy_control(Tecs::new(EnergyConfig::for_weight(4.5)).unwrap());
     let config = FcsConfig::default();
     let settle_s = config.estimator.settle_s;
-    let mut fcs = FlightComputer::new(&config, ap, &modes, 0, Lateral::Heading).unwrap();
+    let mut fcs = computer_with(
+        &config,
+        |m| m.with_loops(loops),
+        |ap| ap.set_energy_control(Tecs::new(EnergyConfig::for_weight(4.5)).unwrap()),
+    );
     let mut handed_over_at = None;
     for k in 0..1000 {
         let input = Inputs {
@@ -503,24 +517,20 @@ fn req_airspeed_filter_follows_an_acceleration_and_quietens_the_pitot() {
 #[test]
 fn req_output_reports_the_envelope_protections() {
     use mav_control::{Envelope, References};
-    let trim = Controls {
-        thrust_n: 2.1942,
-        ..Default::default()
-    };
     let loops = LoopSet {
         bank: true,
         ..LoopSet::NONE
     };
-    let modes = [FlightMode::new(0u8, trim)
-        .with_loops(loops)
-        .with_references(References {
-            bank_rad: 2.0 * Envelope::THESIS_MAV.bank_max_rad,
-            ..Default::default()
-        })];
-    let mut ap = Autopilot::thesis(trim, LoopSet::NONE).unwrap();
-    ap.set_envelope(Some(Envelope::THESIS_MAV)).unwrap();
-    let mut fcs =
-        FlightComputer::new(&FcsConfig::default(), ap, &modes, 0, Lateral::Heading).unwrap();
+    let mut fcs = computer_with(
+        &FcsConfig::default(),
+        |m| {
+            m.with_loops(loops).with_references(References {
+                bank_rad: 2.0 * Envelope::THESIS_MAV.bank_max_rad,
+                ..Default::default()
+            })
+        },
+        |ap| ap.set_envelope(Some(Envelope::THESIS_MAV)).unwrap(),
+    );
     let first = fcs.step(0.0, &Inputs::default());
     assert_eq!(first.status, Status::Aligning);
     assert!(!first.protections.bank_limited);
