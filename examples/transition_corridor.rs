@@ -11,7 +11,9 @@ use mav::dynamics::Aircraft;
 use mav::dynamics::environment::{Calm, ConstantDensity};
 use mav::sim::plot::Plot;
 use mav::sim::report::{PALETTE, Table, number};
-use mav::trim::{Corridor, CorridorPoint, TransitionOptions, TrimError, transition_corridor};
+use mav::trim::{
+    Corridor, CorridorPoint, Hover, TransitionOptions, TrimError, transition_corridor, trim_hover,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -127,6 +129,70 @@ fn series(points: &[CorridorPoint], f: &dyn Fn(&mav::trim::SteadyTrim) -> f64) -
         .collect()
 }
 
+/// The thesis's hover finding (ch.6 sec.2.1: the prototype weighs more than calculated and its
+/// motor cannot hover it), as a study: the hover thrust of the vehicle at other masses (the
+/// stators widened to +-0.8 rad so that they do not decide), against maximum thrusts, and
+/// the largest mass that hovers with the thrust to spare for control (20 % above the hover
+/// thrust, our assumption).
+fn mass_study() -> Result<(), mav::sim::flights::FlightError> {
+    let v = mav::aero::thesis::thesis_mav();
+    let mut o = TransitionOptions::default();
+    o.limits.delta_s_rad = [-0.8, 0.8];
+    o.limits.thrust_n = [0.0, 100.0];
+    let hover = Hover {
+        altitude_m: 10.0,
+        heading_rad: 0.0,
+    };
+    let masses = [0.30, 0.35, 0.40, 0.4587, 0.50, 0.55, 0.60];
+    let mut t = Table::new(&[
+        "mass [kg]",
+        "hover T [N]",
+        "T/W",
+        "5 N",
+        "6 N (preset)",
+        "7 N",
+        "8 N",
+    ]);
+    let mut per_newton = f64::NAN;
+    for m in masses {
+        let mass = mav::aero::MassProperties::new(m, *v.mass.inertia())?;
+        let ac = Aircraft::new(v.aero.clone(), mass, Calm, ConstantDensity::SEA_LEVEL);
+        let p = trim_hover(&ac, &hover, &o)?;
+        let th = p.controls.thrust_n;
+        per_newton = th / m;
+        let verdict = |t_max: f64| {
+            if th * 1.2 <= t_max {
+                "hovers, 20 % margin"
+            } else if th <= t_max {
+                "hovers, no margin"
+            } else {
+                "cannot hover"
+            }
+        };
+        t.row(&[
+            &number(m, 4, "", "-"),
+            &number(th, 3, "", "-"),
+            &number(th / (m * 9.806_65), 3, "", "-"),
+            verdict(5.0),
+            verdict(6.0),
+            verdict(7.0),
+            verdict(8.0),
+        ]);
+    }
+    outln!(
+        "\nHover against mass and maximum thrust (the thesis's hover finding, ch.6 sec.2.1; stators widened to +-0.8 rad)"
+    );
+    outln!("{t}");
+    outln!(
+        "  hover thrust {} per kg (the tails' and stators' drag in the fan's flow: T/W = {}); with 6 N the largest mass that hovers is {}, with a 20 % control margin {}",
+        number(per_newton, 3, "N", "-"),
+        number(per_newton / 9.806_65, 3, "", "-"),
+        number(6.0 / per_newton, 3, "kg", "-"),
+        number(6.0 / 1.2 / per_newton, 3, "kg", "-")
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     common::exit_status(try_main())
 }
@@ -161,6 +227,7 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     );
     outln!("\nDesign variant (not the thesis MAV): stators +-0.8 rad, thrust up to 8 N");
     outln!("{}", table(&variant));
+    mass_study()?;
     std::fs::create_dir_all(&a.out).map_err(mav::sim::report::at(&a.out))?;
     let stator = |pts: &[CorridorPoint]| series(pts, &|s| s.controls.surfaces.delta_s_rad);
     let limit = |y: f64| vec![(0.0, y), (20.0, y)];
