@@ -1,0 +1,147 @@
+//! Hover on the 6-DOF model (docs/vtol.md): the tilt-safe attitude controller of mav-control
+//! holding the hover trim of mav-trim, on the design variant the preset needs (its stators
+//! cannot hold the motor torque: stators widened to ±0.8 rad, 8 N of thrust).
+
+use mav::control::{AttitudeController, AttitudeGains, Limits};
+use mav::dynamics::environment::{Calm, ConstantDensity};
+use mav::dynamics::simulation::{ControlAction, SimOptions, StopReason, simulate};
+use mav::dynamics::{Aircraft, Controls, State};
+use mav::frames::{Body, Ned, Rot};
+use mav::trim::{Hover, TransitionOptions, trim_hover};
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// The design variant's limits: stators ±0.8 rad (the CFD stator data stop at 10 deg and are
+/// extrapolated linearly, docs/vtol.md A7), thrust to 8 N.
+fn variant() -> TransitionOptions {
+    let mut o = TransitionOptions::default();
+    o.limits.delta_s_rad = [-0.8, 0.8];
+    o.limits.thrust_n = [0.0, 8.0];
+    o
+}
+
+/// The control power of each surface at a state, N m per rad: `J (d omega_dot / d delta)` by
+/// central differences of the model (`[stators about x, tail about y, fin about z]`).
+fn control_power<A, W, E>(ac: &Aircraft<A, W, E>, s: &State, c: &Controls, j: [f64; 3]) -> [f64; 3]
+where
+    A: mav::aero::AeroModel,
+    W: mav::dynamics::environment::WindField,
+    E: mav::dynamics::environment::Atmosphere,
+{
+    let x = s.to_vector();
+    let h = 1e-4;
+    let accel = |c: &Controls| {
+        let (d, _) = ac.evaluate(0.0, &x, c).unwrap();
+        [d[State::RATES], d[State::RATES + 1], d[State::RATES + 2]]
+    };
+    let mut out = [0.0; 3];
+    for (k, o) in out.iter_mut().enumerate() {
+        let mut up = *c;
+        let mut down = *c;
+        let set = |c: &mut Controls, v: f64| match k {
+            0 => c.surfaces.delta_s_rad += v,
+            1 => c.surfaces.delta_ht_rad += v,
+            _ => c.surfaces.delta_vt_rad += v,
+        };
+        set(&mut up, h);
+        set(&mut down, -h);
+        *o = j[k] * (accel(&up)[k] - accel(&down)[k]) / (2.0 * h);
+    }
+    out
+}
+
+/// Requirement (docs/vtol.md, "Attitude control at any attitude"): from the hover trim tilted
+/// 0.2 rad about an axis between the body's y and z (the nose off the vertical, whatever
+/// Euler angles would call it), the attitude controller with a climb-rate loop on thrust
+/// brings the vehicle back upright: within 0.01 rad of the trim attitude after 5 s and to the
+/// end of 20 s, the altitude within 0.3 m of its start from 5 s on, never the stators beyond
+/// their ±0.8 rad.
+#[test]
+fn req_hover_attitude_hold_on_the_design_variant() {
+    let v = mav::aero::thesis::thesis_mav();
+    let inertia = v.mass.inertia();
+    let j = [inertia.ixx(), inertia.iyy(), inertia.izz()];
+    let m = v.mass.mass_kg();
+    let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let o = variant();
+    let hover = trim_hover(
+        &ac,
+        &Hover {
+            altitude_m: 10.0,
+            heading_rad: 0.0,
+        },
+        &o,
+    )
+    .unwrap();
+    let reference: Rot<Body, Ned> = hover.state.attitude;
+    let power = control_power(&ac, &hover.state, &hover.controls, j);
+    let gains = AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap();
+    let att = AttitudeController::new(gains, j).unwrap();
+    let lim = |trim: f64, [lo, hi]: [f64; 2]| Limits::new(lo - trim, hi - trim).unwrap();
+    let tc = hover.controls;
+    let limits = [
+        lim(tc.surfaces.delta_s_rad, o.limits.delta_s_rad),
+        lim(tc.surfaces.delta_ht_rad, [-0.349, 0.349]),
+        lim(tc.surfaces.delta_vt_rad, [-0.349, 0.349]),
+    ];
+    let mut start = hover.state;
+    let tilt = UnitQuaternion::from_axis_angle(
+        &nalgebra::Unit::new_normalize(Vector3::new(0.0, 1.0, 1.0)),
+        0.2,
+    );
+    start.attitude = Rot::from_quaternion(*hover.state.attitude.quaternion() * tilt);
+    let h0 = start.altitude_m();
+    let mut worst_stator = 0.0f64;
+    let mut controller = |_t: f64, s: &State, _o: &mav::dynamics::Outputs| {
+        let w = s.rates_body;
+        let moment = att.moment(&s.attitude, &reference, [w.x(), w.y(), w.z()]);
+        let d = AttitudeController::surfaces(moment, power, limits).unwrap();
+        // thrust: the hover trim's, plus a climb-rate loop (2 1/s on height, 2 1/s on rate)
+        // along the body's x, which the tilt turns away from the vertical
+        let climb = -s.velocity_ned().down();
+        let up_share = (-(s.attitude.dcm()[(2, 0)])).max(0.3);
+        let a_up = 2.0 * (h0 - s.altitude_m()) - 2.0 * climb;
+        let thrust = ((tc.thrust_n + m * a_up) / up_share).clamp(0.0, o.limits.thrust_n[1]);
+        let c = Controls {
+            thrust_n: thrust,
+            surfaces: mav::frames::Surfaces {
+                delta_s_rad: tc.surfaces.delta_s_rad + d.delta_s_rad,
+                delta_ht_rad: tc.surfaces.delta_ht_rad + d.delta_ht_rad,
+                delta_vt_rad: tc.surfaces.delta_vt_rad + d.delta_vt_rad,
+            },
+        };
+        worst_stator = worst_stator.max(c.surfaces.delta_s_rad.abs());
+        ControlAction::Hold(c)
+    };
+    let rec = simulate(
+        &ac,
+        &start,
+        &mut controller,
+        &SimOptions {
+            duration_s: 20.0,
+            physics_dt_s: 0.002,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(rec.stop, StopReason::Time);
+    let mut worst_angle = 0.0f64;
+    let mut worst_h = 0.0f64;
+    for x in rec.samples.iter().filter(|x| x.t_s >= 5.0) {
+        let e = x
+            .state
+            .attitude
+            .quaternion()
+            .angle_to(reference.quaternion());
+        worst_angle = worst_angle.max(e);
+        worst_h = worst_h.max((x.state.altitude_m() - h0).abs());
+    }
+    let end = rec.samples.last().unwrap().state.position_ned;
+    eprintln!(
+        "hover from a 0.2 rad tilt: attitude within {worst_angle:.5} rad, altitude within {worst_h:.4} m after 5 s; largest |delta_S| {worst_stator:.3} rad; drifted {:.1} m north, {:.1} m east in 20 s (no position hold)",
+        end.north(),
+        end.east()
+    );
+    assert!(worst_angle < 0.01, "{worst_angle} rad");
+    assert!(worst_h < 0.3, "{worst_h} m");
+    assert!(worst_stator <= 0.8 + 1e-12);
+}
