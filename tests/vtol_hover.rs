@@ -49,19 +49,31 @@ where
     out
 }
 
-/// Requirement (docs/vtol.md, "Attitude control at any attitude"): from the hover trim tilted
-/// 0.2 rad about an axis between the body's y and z (the nose off the vertical, whatever
-/// Euler angles would call it), the attitude controller with a climb-rate loop on thrust
-/// brings the vehicle back upright: within 0.01 rad of the trim attitude after 5 s and to the
-/// end of 20 s, the altitude within 0.3 m of its start from 5 s on, never the stators beyond
-/// their ±0.8 rad.
-#[test]
-fn req_hover_attitude_hold_on_the_design_variant() {
+/// What a hover flight did from `from_s` on.
+struct Hovered {
+    /// Largest angle from the hover trim's attitude, rad.
+    angle_rad: f64,
+    /// Largest |h − h0|, m.
+    altitude_m: f64,
+    /// Largest horizontal distance from the start, m.
+    position_m: f64,
+    /// Largest |delta_S| of the whole flight, rad.
+    stator_rad: f64,
+    /// Where it ended, north and east of the start, m.
+    end_ne_m: [f64; 2],
+}
+
+/// 20 s of hover on the design variant from the hover trim at 10 m tilted 0.2 rad about an
+/// axis between body y and z (the nose off the vertical, whatever Euler angles would call
+/// it): the attitude controller on the trim attitude, or with `hold` on the attitude a hover
+/// position hold asks for, and a climb-rate loop on thrust.
+fn fly_hover(hold: Option<mav::control::HoverHold>, from_s: f64) -> Hovered {
     let v = mav::aero::thesis::thesis_mav();
     let inertia = v.mass.inertia();
     let j = [inertia.ixx(), inertia.iyy(), inertia.izz()];
     let m = v.mass.mass_kg();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let g = ac.gravity_mps2();
     let o = variant();
     let hover = trim_hover(
         &ac,
@@ -72,7 +84,7 @@ fn req_hover_attitude_hold_on_the_design_variant() {
         &o,
     )
     .unwrap();
-    let reference: Rot<Body, Ned> = hover.state.attitude;
+    let trim_attitude: Rot<Body, Ned> = hover.state.attitude;
     let power = control_power(&ac, &hover.state, &hover.controls, j);
     let gains = AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap();
     let att = AttitudeController::new(gains, j).unwrap();
@@ -90,16 +102,28 @@ fn req_hover_attitude_hold_on_the_design_variant() {
     );
     start.attitude = Rot::from_quaternion(*hover.state.attitude.quaternion() * tilt);
     let h0 = start.altitude_m();
-    let mut worst_stator = 0.0f64;
+    let p0 = start.position_ned;
+    let mut stator_rad = 0.0f64;
     let mut controller = |_t: f64, s: &State, _o: &mav::dynamics::Outputs| {
         let w = s.rates_body;
+        let vel = s.velocity_ned();
+        let reference = match &hold {
+            Some(h) => {
+                let e = [
+                    p0.north() - s.position_ned.north(),
+                    p0.east() - s.position_ned.east(),
+                ];
+                h.reference(&trim_attitude, e, [vel.north(), vel.east()], g)
+                    .0
+            }
+            None => trim_attitude,
+        };
         let moment = att.moment(&s.attitude, &reference, [w.x(), w.y(), w.z()]);
         let d = AttitudeController::surfaces(moment, power, limits).unwrap();
         // thrust: the hover trim's, plus a climb-rate loop (2 1/s on height, 2 1/s on rate)
         // along the body's x, which the tilt turns away from the vertical
-        let climb = -s.velocity_ned().down();
         let up_share = (-(s.attitude.dcm()[(2, 0)])).max(0.3);
-        let a_up = 2.0 * (h0 - s.altitude_m()) - 2.0 * climb;
+        let a_up = 2.0 * (h0 - s.altitude_m()) + 2.0 * vel.down();
         let thrust = ((tc.thrust_n + m * a_up) / up_share).clamp(0.0, o.limits.thrust_n[1]);
         let c = Controls {
             thrust_n: thrust,
@@ -109,7 +133,7 @@ fn req_hover_attitude_hold_on_the_design_variant() {
                 delta_vt_rad: tc.surfaces.delta_vt_rad + d.delta_vt_rad,
             },
         };
-        worst_stator = worst_stator.max(c.surfaces.delta_s_rad.abs());
+        stator_rad = stator_rad.max(c.surfaces.delta_s_rad.abs());
         ControlAction::Hold(c)
     };
     let rec = simulate(
@@ -124,24 +148,64 @@ fn req_hover_attitude_hold_on_the_design_variant() {
     )
     .unwrap();
     assert_eq!(rec.stop, StopReason::Time);
-    let mut worst_angle = 0.0f64;
-    let mut worst_h = 0.0f64;
-    for x in rec.samples.iter().filter(|x| x.t_s >= 5.0) {
-        let e = x
-            .state
-            .attitude
-            .quaternion()
-            .angle_to(reference.quaternion());
-        worst_angle = worst_angle.max(e);
-        worst_h = worst_h.max((x.state.altitude_m() - h0).abs());
+    let mut out = Hovered {
+        angle_rad: 0.0,
+        altitude_m: 0.0,
+        position_m: 0.0,
+        stator_rad: 0.0,
+        end_ne_m: [0.0; 2],
+    };
+    for x in rec.samples.iter().filter(|x| x.t_s >= from_s) {
+        let p = x.state.position_ned;
+        out.angle_rad = out.angle_rad.max(
+            x.state
+                .attitude
+                .quaternion()
+                .angle_to(trim_attitude.quaternion()),
+        );
+        out.altitude_m = out.altitude_m.max((x.state.altitude_m() - h0).abs());
+        out.position_m = out
+            .position_m
+            .max((p.north() - p0.north()).hypot(p.east() - p0.east()));
+        out.end_ne_m = [p.north() - p0.north(), p.east() - p0.east()];
     }
-    let end = rec.samples.last().unwrap().state.position_ned;
+    out.stator_rad = stator_rad;
+    out
+}
+
+/// Requirement (docs/vtol.md, "Attitude control at any attitude"): from the hover trim tilted
+/// 0.2 rad, the attitude controller with a climb-rate loop on thrust brings the vehicle back
+/// upright: within 0.01 rad of the trim attitude from 5 s to the end of 20 s, the altitude
+/// within 0.3 m of its start, never the stators beyond their ±0.8 rad. Without a position
+/// loop it drifts on the velocity the tilt gave it.
+#[test]
+fn req_hover_attitude_hold_on_the_design_variant() {
+    let f = fly_hover(None, 5.0);
     eprintln!(
-        "hover from a 0.2 rad tilt: attitude within {worst_angle:.5} rad, altitude within {worst_h:.4} m after 5 s; largest |delta_S| {worst_stator:.3} rad; drifted {:.1} m north, {:.1} m east in 20 s (no position hold)",
-        end.north(),
-        end.east()
+        "hover from a 0.2 rad tilt: attitude within {:.5} rad, altitude within {:.4} m after 5 s; largest |delta_S| {:.3} rad; drifted {:.1} m north, {:.1} m east in 20 s (no position hold)",
+        f.angle_rad, f.altitude_m, f.stator_rad, f.end_ne_m[0], f.end_ne_m[1]
     );
-    assert!(worst_angle < 0.01, "{worst_angle} rad");
-    assert!(worst_h < 0.3, "{worst_h} m");
-    assert!(worst_stator <= 0.8 + 1e-12);
+    assert!(f.angle_rad < 0.01, "{} rad", f.angle_rad);
+    assert!(f.altitude_m < 0.3, "{} m", f.altitude_m);
+    assert!(f.stator_rad <= 0.8 + 1e-12);
+}
+
+/// Requirement (docs/vtol.md; the vertical mission's "hover holds position within 0.5 m and
+/// altitude within 0.3 m"): with the hover position hold (`HoverHold::second_order(0.8, 0.9,
+/// 0.3)`: 0.8 rad/s, six times slower than the attitude loop) the same tilted start never
+/// leaves 0.5 m around where it began, nor 0.3 m of its altitude, and is back within 5 cm
+/// from 10 s on; the stators within their travel.
+#[test]
+fn req_hover_position_hold_on_the_design_variant() {
+    let hold = mav::control::HoverHold::second_order(0.8, 0.9, 0.3).unwrap();
+    let whole = fly_hover(Some(hold), 0.0);
+    let settled = fly_hover(Some(hold), 10.0);
+    eprintln!(
+        "hover with position hold from a 0.2 rad tilt: within {:.3} m of the start and {:.4} m of its altitude over the flight, {:.4} m after 10 s; largest |delta_S| {:.3} rad",
+        whole.position_m, whole.altitude_m, settled.position_m, whole.stator_rad
+    );
+    assert!(whole.position_m < 0.5, "{} m", whole.position_m);
+    assert!(whole.altitude_m < 0.3, "{} m", whole.altitude_m);
+    assert!(settled.position_m < 0.05, "{} m", settled.position_m);
+    assert!(whole.stator_rad <= 0.8 + 1e-12);
 }

@@ -25,6 +25,7 @@ use mav_frames::{Body, Ned, Rot, Surfaces, Vec3};
 
 use crate::block::Limits;
 use crate::error::{ControlError, Result, finite, positive};
+use crate::math::sqrt;
 
 /// Gains per body axis `[x, y, z]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -189,5 +190,123 @@ impl AttitudeController {
             delta_ht_rad: d[1],
             delta_vt_rad: d[2],
         })
+    }
+}
+
+/// Hover position hold (beyond the thesis): the attitude reference that leans the thrust
+/// (body x, up in hover) towards the horizontal acceleration a position loop asks for, for
+/// [`AttitudeController`] to fly.
+///
+/// ```text
+/// a   = k_p (p_ref − p) − k_v v             north, east; |a| ≤ g tan(tilt_max)
+/// t   = (a_n, a_e, −g) / |…|                the thrust direction wanted, NED (up: −z)
+/// x_h = R_hover e_x                         the hover's thrust direction
+/// q   = normalise(1 + x_h · t, x_h × t)     the shortest rotation from x_h to t (no trig)
+/// R_ref = q ⊗ R_hover
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoverHold {
+    /// Position error to acceleration `k_p`, 1/s².
+    pub position_per_s2: f64,
+    /// Velocity to acceleration `k_v`, 1/s.
+    pub velocity_per_s: f64,
+    /// Largest lean of the thrust from the vertical, rad (below pi/2).
+    pub max_tilt_rad: f64,
+}
+
+impl HoverHold {
+    /// A second-order position loop of natural frequency `omega_rps` and damping `zeta`
+    /// (`k_p = omega²`, `k_v = 2 zeta omega`), leaning at most `max_tilt_rad`.
+    ///
+    /// # Errors
+    /// As [`validate`](Self::validate).
+    pub fn second_order(omega_rps: f64, zeta: f64, max_tilt_rad: f64) -> Result<Self> {
+        let h = Self {
+            position_per_s2: omega_rps * omega_rps,
+            velocity_per_s: 2.0 * zeta * omega_rps,
+            max_tilt_rad,
+        };
+        h.validate()?;
+        Ok(h)
+    }
+
+    /// # Errors
+    /// A gain not finite and > 0; a tilt limit outside (0, pi/2).
+    pub fn validate(&self) -> Result<()> {
+        positive("hover position gain", self.position_per_s2)?;
+        positive("hover velocity gain", self.velocity_per_s)?;
+        positive("hover tilt limit", self.max_tilt_rad)?;
+        if self.max_tilt_rad >= core::f64::consts::FRAC_PI_2 {
+            return Err(ControlError::OutOfRange {
+                name: "hover tilt limit",
+                value: self.max_tilt_rad,
+                lo: 0.0,
+                hi: core::f64::consts::FRAC_PI_2,
+            });
+        }
+        Ok(())
+    }
+
+    /// The horizontal acceleration demand, north and east, m/s² (`[0; 2]` for a non-finite
+    /// input), within `g tan(max_tilt)`.
+    #[must_use]
+    pub fn acceleration(
+        &self,
+        position_error_ne_m: [f64; 2],
+        velocity_ne_mps: [f64; 2],
+        gravity_mps2: f64,
+    ) -> [f64; 2] {
+        let inputs = [
+            position_error_ne_m[0],
+            position_error_ne_m[1],
+            velocity_ne_mps[0],
+            velocity_ne_mps[1],
+            gravity_mps2,
+        ];
+        if inputs.iter().any(|x| !x.is_finite()) {
+            return [0.0; 2];
+        }
+        let a = [
+            self.position_per_s2 * position_error_ne_m[0]
+                - self.velocity_per_s * velocity_ne_mps[0],
+            self.position_per_s2 * position_error_ne_m[1]
+                - self.velocity_per_s * velocity_ne_mps[1],
+        ];
+        let (s, c) = crate::math::sin_cos(self.max_tilt_rad);
+        let max = gravity_mps2.abs() * s / c;
+        let n = sqrt(a[0] * a[0] + a[1] * a[1]);
+        if n > max {
+            [a[0] * max / n, a[1] * max / n]
+        } else {
+            a
+        }
+    }
+
+    /// The attitude reference: `hover` leaned so that its body x points along the thrust
+    /// direction the acceleration demand needs (see the type's docs), and the demand.
+    #[must_use]
+    pub fn reference(
+        &self,
+        hover: &Rot<Body, Ned>,
+        position_error_ne_m: [f64; 2],
+        velocity_ne_mps: [f64; 2],
+        gravity_mps2: f64,
+    ) -> (Rot<Body, Ned>, [f64; 2]) {
+        let a = self.acceleration(position_error_ne_m, velocity_ne_mps, gravity_mps2);
+        let g = gravity_mps2.abs();
+        let n = sqrt(a[0] * a[0] + a[1] * a[1] + g * g);
+        if n == 0.0 {
+            return (*hover, a);
+        }
+        let t = Vec3::<Ned>::new(a[0] / n, a[1] / n, -g / n);
+        let x = *hover * Vec3::<Body>::new(1.0, 0.0, 0.0);
+        let u = x.cross(&t);
+        let w = 1.0 + x.dot(&t);
+        if w < 1e-9 {
+            // the thrust would have to turn half round: hold the hover attitude
+            return (*hover, a);
+        }
+        let tilt = Rot::<Ned, Ned>::from_wxyz(w, u.x(), u.y(), u.z());
+        (tilt * *hover, a)
     }
 }

@@ -18,7 +18,7 @@ pub mod scheduler;
 pub mod thesis;
 
 pub use crate::actuator::{Actuator, ActuatorOptions, THESIS_SERVO_TIME_CONSTANT_S};
-pub use crate::attitude::{AttitudeController, AttitudeGains};
+pub use crate::attitude::{AttitudeController, AttitudeGains, HoverHold};
 pub use crate::autopilot::{
     Autopilot, AutopilotLoops, ChannelLimits, Controls, LoopSet, Measurements, References,
     Transfer, TurnCoordination,

@@ -20,6 +20,10 @@ mod imp {
         x.atan()
     }
     #[inline]
+    pub(crate) fn sqrt(x: f64) -> f64 {
+        x.sqrt()
+    }
+    #[inline]
     pub(crate) fn rem_euclid(x: f64, m: f64) -> f64 {
         x.rem_euclid(m)
     }
@@ -42,6 +46,10 @@ mod imp {
     #[inline]
     pub(crate) fn atan(x: f64) -> f64 {
         libm::atan(x)
+    }
+    #[inline]
+    pub(crate) fn sqrt(x: f64) -> f64 {
+        libm::sqrt(x)
     }
     /// `x mod m` in `[0, m)` for `m > 0`, as `f64::rem_euclid` computes it.
     #[inline]

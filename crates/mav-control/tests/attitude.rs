@@ -144,3 +144,39 @@ fn analytic_allocation_and_its_bad_input() {
     let q = rot(hover());
     assert_eq!(c.moment(&q, &q, [f64::NAN, 0.0, 0.0]), [0.0; 3]);
 }
+
+/// Hover position hold worked by hand: no error, no lean; a position error north asks
+/// `k_p e` of acceleration and leans the thrust (body x) north by `atan(a / g)`, the shortest
+/// way from the hover attitude (the belly's heading kept: no turn about the thrust); the lean
+/// never passes the tilt limit.
+#[test]
+fn analytic_hover_hold_leans_the_thrust_towards_the_demand() {
+    use mav_control::HoverHold;
+    use mav_frames::Vec3;
+    let g = 9.80665;
+    let h = HoverHold::second_order(0.8, 0.9, 0.3).unwrap();
+    let q = rot(hover());
+    let (r, a) = h.reference(&q, [0.0, 0.0], [0.0, 0.0], g);
+    assert_eq!(a, [0.0, 0.0]);
+    assert!(r.quaternion().angle_to(q.quaternion()) < 1e-15);
+    // 1 m north: a = 0.64 m/s² north
+    let (r, a) = h.reference(&q, [1.0, 0.0], [0.0, 0.0], g);
+    assert!((a[0] - 0.64).abs() < 1e-12 && a[1] == 0.0, "{a:?}");
+    let x = r * Vec3::<Body>::new(1.0, 0.0, 0.0);
+    let lean = (x.north()).atan2(-x.down());
+    assert!((lean - (0.64f64 / g).atan()).abs() < 1e-12, "{lean}");
+    assert!(x.east().abs() < 1e-12);
+    // the belly (body z) still faces the hover's way, leaned with the thrust
+    let z0 = q * Vec3::<Body>::new(0.0, 0.0, 1.0);
+    let z = r * Vec3::<Body>::new(0.0, 0.0, 1.0);
+    assert!((z.east() - z0.east()).abs() < 1e-12);
+    // a large error: the lean stops at the limit
+    let (r, a) = h.reference(&q, [100.0, -100.0], [0.0, 0.0], g);
+    let x = r * Vec3::<Body>::new(1.0, 0.0, 0.0);
+    let lean = (x.north().hypot(x.east())).atan2(-x.down());
+    assert!((lean - 0.3).abs() < 1e-12, "{lean} {a:?}");
+    // bad data
+    assert!(HoverHold::second_order(0.8, 0.9, 1.6).is_err());
+    assert!(HoverHold::second_order(-0.8, 0.9, 0.3).is_err());
+    assert_eq!(h.acceleration([f64::NAN, 0.0], [0.0, 0.0], g), [0.0, 0.0]);
+}
