@@ -209,3 +209,156 @@ fn req_hover_position_hold_on_the_design_variant() {
     assert!(settled.position_m < 0.05, "{} m", settled.position_m);
     assert!(whole.stator_rad <= 0.8 + 1e-12);
 }
+
+/// The hover is judged from this long after the climb reaches 10 m, s: the end of the 1 m/s
+/// climb overshoots by 0.28 m at most, 2 s after it (a second-order altitude loop, 2 and
+/// 2 1/s, leaving a ramp).
+const HOVER_SETTLE_S: f64 = 3.0;
+
+/// Requirement (docs/vtol.md, the vertical part of the mission): on the design variant, from
+/// rest on its tail on the ground (`GroundContact::thesis_tail_sitter`), motor off for 1 s,
+/// then a climb at 1 m/s to 10 m, 10 s of hover, a descent at 0.4 m/s and the motor off at
+/// touchdown: one lift-off, one touchdown, no bounce; the hover within 0.3 m of 10 m and
+/// 0.5 m of the take-off point; the touchdown at most 0.5 m/s down and within 1 m of the
+/// take-off point.
+#[test]
+fn req_vertical_take_off_hover_and_landing_on_the_design_variant() {
+    use mav::dynamics::GroundContact;
+    let v = mav::aero::thesis::thesis_mav();
+    let inertia = v.mass.inertia();
+    let j = [inertia.ixx(), inertia.iyy(), inertia.izz()];
+    let m = v.mass.mass_kg();
+    let air = Aircraft::new(v.aero.clone(), v.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let g = air.gravity_mps2();
+    let o = variant();
+    let hover = trim_hover(
+        &air,
+        &Hover {
+            altitude_m: 10.0,
+            heading_rad: 0.0,
+        },
+        &o,
+    )
+    .unwrap();
+    let ground = GroundContact::thesis_tail_sitter();
+    let ac =
+        Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL).with_ground_contact(ground);
+    let trim_attitude: Rot<Body, Ned> = hover.state.attitude;
+    let power = control_power(&air, &hover.state, &hover.controls, j);
+    let att = AttitudeController::new(AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap(), j).unwrap();
+    let hold = mav::control::HoverHold::second_order(0.8, 0.9, 0.3).unwrap();
+    let lim = |trim: f64, [lo, hi]: [f64; 2]| Limits::new(lo - trim, hi - trim).unwrap();
+    let tc = hover.controls;
+    let limits = [
+        lim(tc.surfaces.delta_s_rad, o.limits.delta_s_rad),
+        lim(tc.surfaces.delta_ht_rad, [-0.349, 0.349]),
+        lim(tc.surfaces.delta_vt_rad, [-0.349, 0.349]),
+    ];
+    // at rest on the points: the c.g. their 0.17 m above the ground less the static deflection
+    let mut start = hover.state;
+    let low = ground.lowest_point(&start);
+    let sink = ground.static_deflection_m(m, g);
+    start.position_ned =
+        mav::frames::Vec3::new(0.0, 0.0, start.position_ned.down() + low.height_m + sink);
+    let h_ground = start.altitude_m();
+    let (t_up, rate_up, top, t_hover, rate_down) = (1.0, 1.0, 10.0, 10.0, 0.4);
+    let t_top = t_up + (top - h_ground) / rate_up;
+    let t_down = t_top + t_hover;
+    let reference = |t: f64| -> (f64, f64) {
+        if t < t_up {
+            (h_ground, 0.0)
+        } else if t < t_top {
+            (h_ground + rate_up * (t - t_up), rate_up)
+        } else if t < t_down {
+            (top, 0.0)
+        } else {
+            // down past the ground: the touchdown ends the descent
+            (
+                (top - rate_down * (t - t_down)).max(h_ground - 1.0),
+                -rate_down,
+            )
+        }
+    };
+    let p0 = start.position_ned;
+    let mut landed = false;
+    let mut controller = |t: f64, s: &State, _o: &mav::dynamics::Outputs| {
+        let on_ground = ground.lowest_point(s).height_m <= 0.0;
+        if t >= t_down && on_ground {
+            landed = true;
+        }
+        if t < t_up || landed {
+            return ControlAction::Hold(Controls {
+                thrust_n: 0.0,
+                surfaces: tc.surfaces,
+            });
+        }
+        let w = s.rates_body;
+        let vel = s.velocity_ned();
+        let e = [
+            p0.north() - s.position_ned.north(),
+            p0.east() - s.position_ned.east(),
+        ];
+        let r = hold
+            .reference(&trim_attitude, e, [vel.north(), vel.east()], g)
+            .0;
+        let moment = att.moment(&s.attitude, &r, [w.x(), w.y(), w.z()]);
+        let d = AttitudeController::surfaces(moment, power, limits).unwrap();
+        let (h_ref, hdot_ref) = reference(t);
+        let up_share = (-(s.attitude.dcm()[(2, 0)])).max(0.3);
+        let a_up = 2.0 * (h_ref - s.altitude_m()) + 2.0 * (hdot_ref + vel.down());
+        let thrust = ((tc.thrust_n + m * a_up) / up_share).clamp(0.0, o.limits.thrust_n[1]);
+        ControlAction::Hold(Controls {
+            thrust_n: thrust,
+            surfaces: mav::frames::Surfaces {
+                delta_s_rad: tc.surfaces.delta_s_rad + d.delta_s_rad,
+                delta_ht_rad: tc.surfaces.delta_ht_rad + d.delta_ht_rad,
+                delta_vt_rad: tc.surfaces.delta_vt_rad + d.delta_vt_rad,
+            },
+        })
+    };
+    let rec = simulate(
+        &ac,
+        &start,
+        &mut controller,
+        &SimOptions {
+            duration_s: t_down + (top - h_ground) / rate_down + 5.0,
+            physics_dt_s: 0.002,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let lift_offs: Vec<_> = rec.lift_offs().collect();
+    let touchdowns: Vec<_> = rec.touchdowns().collect();
+    for e in &rec.contact_events {
+        eprintln!("{e}");
+    }
+    assert_eq!(lift_offs.len(), 1, "{:?}", rec.contact_events);
+    assert_eq!(touchdowns.len(), 1, "{:?}", rec.contact_events);
+    assert!(lift_offs[0].time_s > t_up);
+    let td = touchdowns[0];
+    let at_td = rec
+        .samples
+        .iter()
+        .find(|x| x.t_s >= td.time_s)
+        .expect("a sample after the touchdown");
+    let miss = (at_td.state.position_ned.north() - p0.north())
+        .hypot(at_td.state.position_ned.east() - p0.east());
+    let (mut alt, mut pos) = (0.0f64, 0.0f64);
+    for x in rec
+        .samples
+        .iter()
+        .filter(|x| x.t_s >= t_top + HOVER_SETTLE_S && x.t_s < t_down)
+    {
+        alt = alt.max((x.state.altitude_m() - top).abs());
+        let p = x.state.position_ned;
+        pos = pos.max((p.north() - p0.north()).hypot(p.east() - p0.east()));
+    }
+    eprintln!(
+        "vertical mission: lift-off at {:.2} s, hover within {alt:.3} m of 10 m and {pos:.3} m of the take-off point, touchdown at {:.2} s at {:.3} m/s, {miss:.3} m from the take-off point",
+        lift_offs[0].time_s, td.time_s, td.vertical_speed_mps
+    );
+    assert!(alt < 0.3, "{alt} m");
+    assert!(pos < 0.5, "{pos} m");
+    assert!(td.vertical_speed_mps.abs() <= 0.5, "{td}");
+    assert!(miss < 1.0, "{miss} m");
+}
