@@ -134,7 +134,7 @@ fn series(points: &[CorridorPoint], f: &dyn Fn(&mav::trim::SteadyTrim) -> f64) -
 /// stators widened to +-0.8 rad so that they do not decide), against maximum thrusts, and
 /// the largest mass that hovers with the thrust to spare for control (20 % above the hover
 /// thrust, our assumption).
-fn mass_study() -> Result<(), mav::sim::flights::FlightError> {
+fn mass_study(dir: &std::path::Path) -> Result<PathBuf, mav::sim::flights::FlightError> {
     let v = mav::aero::thesis::thesis_mav();
     let mut o = TransitionOptions::default();
     o.limits.delta_s_rad = [-0.8, 0.8];
@@ -154,12 +154,14 @@ fn mass_study() -> Result<(), mav::sim::flights::FlightError> {
         "8 N",
     ]);
     let mut per_newton = f64::NAN;
+    let mut curve = Vec::with_capacity(masses.len());
     for m in masses {
         let mass = mav::aero::MassProperties::new(m, *v.mass.inertia())?;
         let ac = Aircraft::new(v.aero.clone(), mass, Calm, ConstantDensity::SEA_LEVEL);
         let p = trim_hover(&ac, &hover, &o)?;
         let th = p.controls.thrust_n;
         per_newton = th / m;
+        curve.push((m, th));
         let verdict = |t_max: f64| {
             if th * 1.2 <= t_max {
                 "hovers, 20 % margin"
@@ -190,7 +192,29 @@ fn mass_study() -> Result<(), mav::sim::flights::FlightError> {
         number(6.0 / per_newton, 3, "kg", "-"),
         number(6.0 / 1.2 / per_newton, 3, "kg", "-")
     );
-    Ok(())
+    let span = |y: f64| vec![(masses[0], y), (masses[masses.len() - 1], y)];
+    let mut plot = Plot::new(
+        "Hover thrust against mass (thesis ch.6 sec.2.1)",
+        "mass [kg]",
+        "thrust [N]",
+    )
+    .line("hover thrust", PALETTE[0], curve.clone())
+    .dashed(
+        "hover thrust + 20 % control margin",
+        PALETTE[0],
+        curve.iter().map(|&(m, t)| (m, 1.2 * t)).collect(),
+    )
+    .dashed("6 N (the preset's maximum)", PALETTE[1], span(6.0))
+    .dashed("8 N (the design variant's)", PALETTE[2], span(8.0))
+    .markers(
+        "the thesis MAV, 0.4587 kg",
+        PALETTE[3],
+        vec![(0.4587, curve[3].1)],
+    );
+    plot.y_range = Some((0.0, 1.2 * curve[curve.len() - 1].1 * 1.05));
+    let path = dir.join("hover_mass_study.svg");
+    std::fs::write(&path, plot.to_svg())?;
+    Ok(path)
 }
 
 fn main() -> ExitCode {
@@ -227,8 +251,8 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     );
     outln!("\nDesign variant (not the thesis MAV): stators +-0.8 rad, thrust up to 8 N");
     outln!("{}", table(&variant));
-    mass_study()?;
     std::fs::create_dir_all(&a.out).map_err(mav::sim::report::at(&a.out))?;
+    let p3 = mass_study(&a.out)?;
     let stator = |pts: &[CorridorPoint]| series(pts, &|s| s.controls.surfaces.delta_s_rad);
     let limit = |y: f64| vec![(0.0, y), (20.0, y)];
     let plot = Plot::new(
@@ -259,11 +283,16 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     );
     let p2 = a.out.join("corridor_pitch_thrust.svg");
     std::fs::write(&p2, plot.to_svg())?;
-    outln!(
-        "\n  wrote {} and {}",
-        p1.display(),
-        p2.file_name()
+    let name = |p: &std::path::Path| {
+        p.file_name()
             .map_or(String::new(), |f| f.to_string_lossy().into_owned())
+    };
+    outln!(
+        "\n  wrote {}, {} and {} into {}",
+        name(&p1),
+        name(&p2),
+        name(&p3),
+        a.out.display()
     );
     Ok(())
 }
