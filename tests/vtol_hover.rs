@@ -49,6 +49,76 @@ where
     out
 }
 
+/// The hover controller of these flights, on the design variant's hover trim at `altitude_m`:
+/// the tilt-safe attitude controller (rate loop 20 1/s, attitude 5 1/s, 1 rad/s) with the
+/// control powers of the trim, and thrust from the trim's plus a climb-rate loop (2 1/s on
+/// height, 2 1/s on rate) along the body's x, which a tilt turns away from the vertical.
+struct HoverControl {
+    hover: mav::trim::SteadyTrim,
+    attitude: AttitudeController,
+    power: [f64; 3],
+    limits: [Limits; 3],
+    mass_kg: f64,
+    thrust_max_n: f64,
+}
+
+impl HoverControl {
+    fn new<A, W, E>(ac: &Aircraft<A, W, E>, hover: mav::trim::SteadyTrim) -> Self
+    where
+        A: mav::aero::AeroModel,
+        W: mav::dynamics::environment::WindField,
+        E: mav::dynamics::environment::Atmosphere,
+    {
+        let i = ac.mass().inertia();
+        let j = [i.ixx(), i.iyy(), i.izz()];
+        let o = variant();
+        let tc = hover.controls;
+        let lim = |trim: f64, [lo, hi]: [f64; 2]| Limits::new(lo - trim, hi - trim).unwrap();
+        Self {
+            hover,
+            attitude: AttitudeController::new(AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap(), j)
+                .unwrap(),
+            power: control_power(ac, &hover.state, &tc, j),
+            limits: [
+                lim(tc.surfaces.delta_s_rad, o.limits.delta_s_rad),
+                lim(tc.surfaces.delta_ht_rad, [-0.349, 0.349]),
+                lim(tc.surfaces.delta_vt_rad, [-0.349, 0.349]),
+            ],
+            mass_kg: ac.mass().mass_kg(),
+            thrust_max_n: o.limits.thrust_n[1],
+        }
+    }
+
+    /// The commands at `s` for the attitude `reference`, the height `h_ref_m` and the climb
+    /// rate `climb_ref_mps`.
+    fn controls(
+        &self,
+        s: &State,
+        reference: &Rot<Body, Ned>,
+        h_ref_m: f64,
+        climb_ref_mps: f64,
+    ) -> Controls {
+        let w = s.rates_body;
+        let moment = self
+            .attitude
+            .moment(&s.attitude, reference, [w.x(), w.y(), w.z()]);
+        let d = AttitudeController::surfaces(moment, self.power, self.limits).unwrap();
+        let tc = self.hover.controls;
+        let up_share = (-(s.attitude.dcm()[(2, 0)])).max(0.3);
+        let a_up =
+            2.0 * (h_ref_m - s.altitude_m()) + 2.0 * (climb_ref_mps + s.velocity_ned().down());
+        let thrust = ((tc.thrust_n + self.mass_kg * a_up) / up_share).clamp(0.0, self.thrust_max_n);
+        Controls {
+            thrust_n: thrust,
+            surfaces: mav::frames::Surfaces {
+                delta_s_rad: tc.surfaces.delta_s_rad + d.delta_s_rad,
+                delta_ht_rad: tc.surfaces.delta_ht_rad + d.delta_ht_rad,
+                delta_vt_rad: tc.surfaces.delta_vt_rad + d.delta_vt_rad,
+            },
+        }
+    }
+}
+
 /// What a hover flight did from `from_s` on.
 struct Hovered {
     /// Largest angle from the hover trim's attitude, rad.
@@ -69,32 +139,19 @@ struct Hovered {
 /// position hold asks for, and a climb-rate loop on thrust.
 fn fly_hover(hold: Option<mav::control::HoverHold>, from_s: f64) -> Hovered {
     let v = mav::aero::thesis::thesis_mav();
-    let inertia = v.mass.inertia();
-    let j = [inertia.ixx(), inertia.iyy(), inertia.izz()];
-    let m = v.mass.mass_kg();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
     let g = ac.gravity_mps2();
-    let o = variant();
     let hover = trim_hover(
         &ac,
         &Hover {
             altitude_m: 10.0,
             heading_rad: 0.0,
         },
-        &o,
+        &variant(),
     )
     .unwrap();
+    let control = HoverControl::new(&ac, hover);
     let trim_attitude: Rot<Body, Ned> = hover.state.attitude;
-    let power = control_power(&ac, &hover.state, &hover.controls, j);
-    let gains = AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap();
-    let att = AttitudeController::new(gains, j).unwrap();
-    let lim = |trim: f64, [lo, hi]: [f64; 2]| Limits::new(lo - trim, hi - trim).unwrap();
-    let tc = hover.controls;
-    let limits = [
-        lim(tc.surfaces.delta_s_rad, o.limits.delta_s_rad),
-        lim(tc.surfaces.delta_ht_rad, [-0.349, 0.349]),
-        lim(tc.surfaces.delta_vt_rad, [-0.349, 0.349]),
-    ];
     let mut start = hover.state;
     let tilt = UnitQuaternion::from_axis_angle(
         &nalgebra::Unit::new_normalize(Vector3::new(0.0, 1.0, 1.0)),
@@ -105,7 +162,6 @@ fn fly_hover(hold: Option<mav::control::HoverHold>, from_s: f64) -> Hovered {
     let p0 = start.position_ned;
     let mut stator_rad = 0.0f64;
     let mut controller = |_t: f64, s: &State, _o: &mav::dynamics::Outputs| {
-        let w = s.rates_body;
         let vel = s.velocity_ned();
         let reference = match &hold {
             Some(h) => {
@@ -118,21 +174,7 @@ fn fly_hover(hold: Option<mav::control::HoverHold>, from_s: f64) -> Hovered {
             }
             None => trim_attitude,
         };
-        let moment = att.moment(&s.attitude, &reference, [w.x(), w.y(), w.z()]);
-        let d = AttitudeController::surfaces(moment, power, limits).unwrap();
-        // thrust: the hover trim's, plus a climb-rate loop (2 1/s on height, 2 1/s on rate)
-        // along the body's x, which the tilt turns away from the vertical
-        let up_share = (-(s.attitude.dcm()[(2, 0)])).max(0.3);
-        let a_up = 2.0 * (h0 - s.altitude_m()) + 2.0 * vel.down();
-        let thrust = ((tc.thrust_n + m * a_up) / up_share).clamp(0.0, o.limits.thrust_n[1]);
-        let c = Controls {
-            thrust_n: thrust,
-            surfaces: mav::frames::Surfaces {
-                delta_s_rad: tc.surfaces.delta_s_rad + d.delta_s_rad,
-                delta_ht_rad: tc.surfaces.delta_ht_rad + d.delta_ht_rad,
-                delta_vt_rad: tc.surfaces.delta_vt_rad + d.delta_vt_rad,
-            },
-        };
+        let c = control.controls(s, &reference, h0, 0.0);
         stator_rad = stator_rad.max(c.surfaces.delta_s_rad.abs());
         ControlAction::Hold(c)
     };
@@ -225,35 +267,25 @@ const HOVER_SETTLE_S: f64 = 3.0;
 fn req_vertical_take_off_hover_and_landing_on_the_design_variant() {
     use mav::dynamics::GroundContact;
     let v = mav::aero::thesis::thesis_mav();
-    let inertia = v.mass.inertia();
-    let j = [inertia.ixx(), inertia.iyy(), inertia.izz()];
     let m = v.mass.mass_kg();
     let air = Aircraft::new(v.aero.clone(), v.mass, Calm, ConstantDensity::SEA_LEVEL);
     let g = air.gravity_mps2();
-    let o = variant();
     let hover = trim_hover(
         &air,
         &Hover {
             altitude_m: 10.0,
             heading_rad: 0.0,
         },
-        &o,
+        &variant(),
     )
     .unwrap();
     let ground = GroundContact::thesis_tail_sitter();
     let ac =
         Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL).with_ground_contact(ground);
     let trim_attitude: Rot<Body, Ned> = hover.state.attitude;
-    let power = control_power(&air, &hover.state, &hover.controls, j);
-    let att = AttitudeController::new(AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap(), j).unwrap();
+    let control = HoverControl::new(&air, hover);
     let hold = mav::control::HoverHold::second_order(0.8, 0.9, 0.3).unwrap();
-    let lim = |trim: f64, [lo, hi]: [f64; 2]| Limits::new(lo - trim, hi - trim).unwrap();
     let tc = hover.controls;
-    let limits = [
-        lim(tc.surfaces.delta_s_rad, o.limits.delta_s_rad),
-        lim(tc.surfaces.delta_ht_rad, [-0.349, 0.349]),
-        lim(tc.surfaces.delta_vt_rad, [-0.349, 0.349]),
-    ];
     // at rest on the points: the c.g. their 0.17 m above the ground less the static deflection
     let mut start = hover.state;
     let low = ground.lowest_point(&start);
@@ -292,7 +324,6 @@ fn req_vertical_take_off_hover_and_landing_on_the_design_variant() {
                 surfaces: tc.surfaces,
             });
         }
-        let w = s.rates_body;
         let vel = s.velocity_ned();
         let e = [
             p0.north() - s.position_ned.north(),
@@ -301,20 +332,8 @@ fn req_vertical_take_off_hover_and_landing_on_the_design_variant() {
         let r = hold
             .reference(&trim_attitude, e, [vel.north(), vel.east()], g)
             .0;
-        let moment = att.moment(&s.attitude, &r, [w.x(), w.y(), w.z()]);
-        let d = AttitudeController::surfaces(moment, power, limits).unwrap();
         let (h_ref, hdot_ref) = reference(t);
-        let up_share = (-(s.attitude.dcm()[(2, 0)])).max(0.3);
-        let a_up = 2.0 * (h_ref - s.altitude_m()) + 2.0 * (hdot_ref + vel.down());
-        let thrust = ((tc.thrust_n + m * a_up) / up_share).clamp(0.0, o.limits.thrust_n[1]);
-        ControlAction::Hold(Controls {
-            thrust_n: thrust,
-            surfaces: mav::frames::Surfaces {
-                delta_s_rad: tc.surfaces.delta_s_rad + d.delta_s_rad,
-                delta_ht_rad: tc.surfaces.delta_ht_rad + d.delta_ht_rad,
-                delta_vt_rad: tc.surfaces.delta_vt_rad + d.delta_vt_rad,
-            },
-        })
+        ControlAction::Hold(control.controls(s, &r, h_ref, hdot_ref))
     };
     let rec = simulate(
         &ac,
