@@ -524,9 +524,12 @@ where
                 heading_rad: e_true.yaw_rad,
                 course_rad: state.ground_track_rad(),
             };
+            // the track is the mode's own heading reference through its entry point, as in
+            // the true-state flights (not the course the flight computer's guidance asks,
+            // which turns with the cross-track and would redefine the track every step)
             let mode = io.computer().scheduler().current();
-            let mut r = out.references;
-            let xt = observer.update(dt, mode.loops.heading, &mut r.heading_rad, &truth);
+            let mut psi = mode.references.heading_rad;
+            let xt = observer.update(dt, mode.loops.heading, &mut psi, &truth);
             mode_log.push(out.mode);
             ref_log.push(out.references);
             xt_log.push(xt.unwrap_or(f64::NAN));

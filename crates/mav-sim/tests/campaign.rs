@@ -105,5 +105,17 @@ fn req_a_campaign_flies_the_sitl() {
         "{a:?} {truth:?}"
     );
     assert_ne!(a.altitude_error_m, truth.altitude_error_m);
+    // regress: the SITL's cross-track was measured against a track that the flight
+    // computer's own course command redefined at every step, and read ~0 (0.007 m at most in
+    // 500 runs); measured against the mode's heading through its entry point, as on true
+    // states, the same draw is off its track by metres on both paths
+    eprintln!(
+        "cross-track: sitl {} m, true states {} m",
+        a.cross_track_m, truth.cross_track_m
+    );
+    assert!(
+        a.cross_track_m > 0.5 && truth.cross_track_m > 0.5,
+        "{a:?} {truth:?}"
+    );
     assert!(s.spec_line(1, 5).starts_with("scenario=sitl "));
 }
