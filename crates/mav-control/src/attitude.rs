@@ -136,10 +136,10 @@ impl AttitudeController {
         reference: &Rot<Body, Ned>,
         rates_rps: [f64; 3],
     ) -> [f64; 3] {
-        let a = self.angular_acceleration(attitude, reference, rates_rps);
         if rates_rps.iter().any(|w| !w.is_finite()) {
             return [0.0; 3];
         }
+        let a = self.angular_acceleration(attitude, reference, rates_rps);
         let j = self.inertia_kgm2;
         let w = Vec3::<Body>::new(rates_rps[0], rates_rps[1], rates_rps[2]);
         let h = Vec3::<Body>::new(j[0] * w.x(), j[1] * w.y(), j[2] * w.z());
