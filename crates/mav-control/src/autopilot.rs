@@ -44,7 +44,7 @@ use mav_frames::Surfaces;
 
 use crate::block::{Controller, Limits, Reset, SampleTime};
 use crate::energy::{EnergyInputs, Envelope, Protections, Tecs};
-use crate::error::{ControlError, Result};
+use crate::error::{ControlError, Result, finite};
 use crate::gain_schedule::GainSchedule;
 use crate::pid::{Pid, PidGains, PidOptions};
 use crate::thesis;
@@ -391,6 +391,42 @@ impl Autopilot {
         }
         self.active = active;
         self.energy_standby = standby;
+    }
+
+    /// Takes the control over from another controller that has been flying `commands` (a
+    /// hover or transition controller handing over to the wing-borne loops): the mode of
+    /// `trim` and `active`, with every active loop started bumplessly from `commands`
+    /// ([`Transfer::BumplessAll`]: the first update's commands equal them, clamped into the
+    /// channel limits, whatever the loops' earlier state).
+    ///
+    /// # Errors
+    /// As [`set_mode`](Self::set_mode); [`ControlError::NonFinite`] for a non-finite command.
+    /// Nothing changes then.
+    pub fn take_over(&mut self, trim: Controls, active: LoopSet, commands: Controls) -> Result<()> {
+        finite("thrust command", commands.thrust_n)?;
+        finite("delta_ht command", commands.surfaces.delta_ht_rad)?;
+        finite("delta_vt command", commands.surfaces.delta_vt_rad)?;
+        finite("delta_s command", commands.surfaces.delta_s_rad)?;
+        check_mode(&trim, &active, 0, self.energy.is_some())?;
+        // every loop of the mode starts anew
+        self.active = LoopSet::NONE;
+        self.pending = LoopSet::NONE;
+        self.energy_handover = false;
+        self.coordinated_heading_rad = f64::NAN;
+        self.switch(active, self.energy_standby);
+        self.trim = trim;
+        self.transfer = Transfer::BumplessAll;
+        self.apply_limits();
+        let l = self.limits;
+        self.last = Controls {
+            thrust_n: l.thrust.clamp(commands.thrust_n),
+            surfaces: Surfaces {
+                delta_ht_rad: l.delta_ht.clamp(commands.surfaces.delta_ht_rad),
+                delta_vt_rad: l.delta_vt.clamp(commands.surfaces.delta_vt_rad),
+                delta_s_rad: l.delta_s.clamp(commands.surfaces.delta_s_rad),
+            },
+        };
+        Ok(())
     }
 
     /// Holds the energy control off (`true`) or lets it fly (`false`, the default). On

@@ -119,6 +119,15 @@ pub enum ControlError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// A transition-corridor schedule that cannot be used
+    /// ([`CorridorSchedule::new`](crate::vtol::CorridorSchedule::new)).
+    #[error("corridor schedule row {row}: {reason}")]
+    BadCorridor {
+        /// Index of the offending row (the row count for a wrong count).
+        row: usize,
+        /// What is wrong.
+        reason: &'static str,
+    },
     /// A gain schedule with no rows.
     #[error("a gain schedule needs at least one row")]
     EmptyGainSchedule,

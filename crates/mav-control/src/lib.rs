@@ -16,6 +16,7 @@ mod math;
 pub mod pid;
 pub mod scheduler;
 pub mod thesis;
+pub mod vtol;
 
 pub use crate::actuator::{Actuator, ActuatorOptions, THESIS_SERVO_TIME_CONSTANT_S};
 pub use crate::attitude::{AttitudeController, AttitudeGains, HoverHold};
@@ -37,6 +38,10 @@ pub use crate::guidance::{
 };
 pub use crate::pid::{AntiWindup, DerivativeFilter, ErrorKind, Pid, PidGains, PidOptions};
 pub use crate::scheduler::{ExitCondition, FlightMode, Scheduler, Step, Transition};
+pub use crate::vtol::{
+    ClimbLoop, CorridorRow, CorridorSchedule, CruiseLaws, VtolConfig, VtolController, VtolInputs,
+    VtolPhase, VtolPlan, VtolStep,
+};
 /// The surface deflections the autopilot commands (`mav_frames::Surfaces`, one type for the
 /// workspace: what `mav_aero` and `mav_dynamics::Controls` take).
 pub use mav_frames::Surfaces;

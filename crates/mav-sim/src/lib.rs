@@ -11,3 +11,4 @@ pub mod plot;
 pub mod pty;
 pub mod report;
 pub mod sitl;
+pub mod vtol;

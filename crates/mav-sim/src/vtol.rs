@@ -1,0 +1,574 @@
+//! The vertical mission on the 6-DOF model (beyond the thesis; docs/vtol.md, "The vertical
+//! mission"): take-off from the tail on the ground contact, hover, the transition to the
+//! 15 m/s cruise trim, a cruise leg on the wing-borne autopilot, the back-transition, the
+//! hover over the landing point and the vertical landing, flown by
+//! [`mav_control::VtolController`]. The example `vtol_mission`, its test and the benchmark
+//! all fly it through [`VtolMission`].
+//!
+//! The thesis MAV cannot hover (its stators hold only a quarter of the motor torque in hover
+//! and its hover thrust is above the 6 N maximum: docs/vtol.md, "Torque authority in hover"),
+//! so the mission flies the documented design variant, [`design_variant`]: the same
+//! aerodynamics, mass and inertia, stators with ±0.8 rad of travel and a motor of 8 N.
+
+use mav_aero::thesis::thesis_mav;
+use mav_aero::{ComponentBuildUp, Vehicle};
+use mav_control::{
+    AttitudeController, AttitudeGains, ClimbLoop, CorridorRow, CorridorSchedule, CruiseLaws,
+    FlightMode, HoverHold, Limits, SampleTime, VtolConfig, VtolController, VtolInputs, VtolPhase,
+    VtolPlan,
+};
+use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, WindField};
+use mav_dynamics::frames::Vec3;
+use mav_dynamics::simulation::{
+    ControlAction, Propulsion, RecordedSample, Recording, SimOptions, simulate,
+};
+use mav_dynamics::{Aircraft, Controls, GroundContact, Outputs, State};
+use mav_trim::{
+    Corridor, Hover, SteadyLevel, SteadyTrim, TransitionOptions, transition_corridor, trim_hover,
+    trim_steady_level,
+};
+
+use crate::flights::{ALTITUDE_HEADING_BANK, FlightError, Laws};
+
+/// The design variant's limits (docs/vtol.md, "The vertical mission"): stators ±0.8 rad (the
+/// CFD stator data stop at 10 deg and are extrapolated linearly, assumption A7), thrust 0 to
+/// 8 N; the tails keep the CFD's ±0.349 rad (Table A.3).
+#[must_use]
+pub fn design_variant() -> TransitionOptions {
+    let mut o = TransitionOptions::default();
+    o.limits.delta_s_rad = [-1.0, 1.0];
+    o.limits.thrust_n = [0.0, 8.0];
+    o
+}
+
+/// The tails' travel in hover and transition, rad (the CFD range of Table A.3).
+pub const TAIL_TRAVEL_RAD: f64 = 0.349;
+
+/// The motor's thrust time constant of the mission, s (assumption: the thesis gives none; a
+/// 0.2 m fan spools in a few hundredths of a second).
+pub const THRUST_TIME_CONSTANT_S: f64 = 0.05;
+
+/// The control power of each surface at a state, N m per rad: `J (d omega_dot / d delta)` by
+/// central differences of the model (`[stators about x, tail about y, fin about z]`; the
+/// principal inertias `J`).
+///
+/// # Errors
+/// A model evaluation that fails.
+pub fn control_power<A, W, E>(
+    aircraft: &Aircraft<A, W, E>,
+    state: &State,
+    controls: &Controls,
+) -> Result<[f64; 3], FlightError>
+where
+    A: mav_aero::AeroModel,
+    W: WindField,
+    E: Atmosphere,
+{
+    let i = aircraft.mass().inertia();
+    let j = [i.ixx(), i.iyy(), i.izz()];
+    let x = state.to_vector();
+    let h = 1e-4;
+    let mut out = [0.0; 3];
+    for (k, o) in out.iter_mut().enumerate() {
+        let set = |v: f64| {
+            let mut c = *controls;
+            match k {
+                0 => c.surfaces.delta_s_rad += v,
+                1 => c.surfaces.delta_ht_rad += v,
+                _ => c.surfaces.delta_vt_rad += v,
+            }
+            c
+        };
+        let (up, _) = aircraft.evaluate(0.0, &x, &set(h))?;
+        let (down, _) = aircraft.evaluate(0.0, &x, &set(-h))?;
+        *o = j[k] * (up[State::RATES + k] - down[State::RATES + k]) / (2.0 * h);
+    }
+    Ok(out)
+}
+
+/// The corridor schedule of `aircraft` within `options`' limits: the hover trim, then the
+/// steady level states traced from 1 m/s to `top_mps` every 1 m/s (through the stall fold),
+/// each with its control powers, in falling pitch; and the trims it was built from.
+///
+/// # Errors
+/// A trim that fails, a corridor point without a trim below the cruise speed, a schedule the
+/// controller refuses.
+pub fn corridor_schedule<A, E>(
+    aircraft: &Aircraft<A, Calm, E>,
+    altitude_m: f64,
+    heading_rad: f64,
+    top_mps: f64,
+    options: &TransitionOptions,
+) -> Result<(CorridorSchedule, Vec<SteadyTrim>), FlightError>
+where
+    A: mav_aero::AeroModel,
+    E: Atmosphere,
+{
+    let hover = trim_hover(
+        aircraft,
+        &Hover {
+            altitude_m,
+            heading_rad,
+        },
+        options,
+    )?;
+    let corridor = Corridor::every(1.0, top_mps, altitude_m, heading_rad)?;
+    let mut trims = vec![hover];
+    for p in transition_corridor(aircraft, &corridor, options)? {
+        let t = p.trim.map_err(|e| {
+            format!(
+                "no steady level flight at {} m/s within the limits: {e}",
+                p.airspeed_mps
+            )
+        })?;
+        trims.push(t);
+    }
+    let mut rows: Vec<CorridorRow> = Vec::with_capacity(trims.len());
+    for t in &trims {
+        if rows.last().is_some_and(|r| t.pitch_rad >= r.pitch_rad) {
+            continue;
+        }
+        rows.push(CorridorRow {
+            pitch_rad: t.pitch_rad,
+            airspeed_mps: t.condition.airspeed_mps,
+            controls: t.controls,
+            control_power_nm_per_rad: control_power(aircraft, &t.state, &t.controls)?,
+        });
+    }
+    Ok((CorridorSchedule::new(&rows)?, trims))
+}
+
+/// The mission: the plan, the vehicle, the cruise laws and the simulation's steps.
+#[derive(Debug, Clone)]
+pub struct VtolMission {
+    /// What to fly.
+    pub plan: VtolPlan,
+    /// The vehicle (aerodynamics, mass and inertia).
+    pub vehicle: Vehicle,
+    /// The hover and transition limits ([`design_variant`]).
+    pub limits: TransitionOptions,
+    /// The cruise laws (energy control by default: [`Laws::energy_for`] with the heading
+    /// hold).
+    pub laws: Laws,
+    /// Physics step, s (RK4).
+    pub physics_dt_s: f64,
+    /// Control period, s.
+    pub control_dt_s: f64,
+    /// The flight ends this long after the landing, s (or at `max_duration_s`).
+    pub after_landing_s: f64,
+    /// The longest the flight may take, s.
+    pub max_duration_s: f64,
+}
+
+impl VtolMission {
+    /// The mission of docs/vtol.md on the design variant: [`VtolPlan::THESIS_MAV`], the
+    /// energy laws, physics at 200 Hz and control at 100 Hz.
+    ///
+    /// # Errors
+    /// The vehicle's envelope refused by the energy laws.
+    pub fn design_variant() -> Result<Self, FlightError> {
+        let vehicle = thesis_mav();
+        let laws = Laws {
+            lateral: mav_control::Lateral::Heading,
+            ..Laws::energy_for(&vehicle)?
+        };
+        Ok(Self {
+            plan: VtolPlan::THESIS_MAV,
+            vehicle,
+            limits: design_variant(),
+            laws,
+            physics_dt_s: 0.005,
+            control_dt_s: 0.01,
+            after_landing_s: 2.0,
+            max_duration_s: 400.0,
+        })
+    }
+
+    /// The aircraft in calm air (what the trims are of).
+    #[must_use]
+    pub fn aircraft(&self) -> Aircraft<ComponentBuildUp, Calm, ConstantDensity> {
+        let v = &self.vehicle;
+        Aircraft::new(v.aero.clone(), v.mass, Calm, ConstantDensity::SEA_LEVEL)
+    }
+
+    /// Trims, schedule and controller, and the start at rest on the ground.
+    ///
+    /// # Errors
+    /// A trim that fails; a plan or gain the controller refuses.
+    pub fn setup(&self) -> Result<VtolSetup, FlightError> {
+        let plan = &self.plan;
+        let air = self.aircraft();
+        let (corridor, trims) = corridor_schedule(
+            &air,
+            plan.hover_altitude_m,
+            plan.heading_rad,
+            plan.cruise_airspeed_mps + 5.0,
+            &self.limits,
+        )?;
+        let cruise = trim_steady_level(
+            &air,
+            &SteadyLevel {
+                airspeed_mps: plan.cruise_airspeed_mps,
+                altitude_m: plan.hover_altitude_m,
+                heading_rad: plan.heading_rad,
+            },
+            &self.limits,
+            // from the wing-borne corridor point nearest the cruise speed (the last traced)
+            trims.iter().rev().min_by(|a, b| {
+                let d =
+                    |t: &SteadyTrim| (t.condition.airspeed_mps - plan.cruise_airspeed_mps).abs();
+                d(a).total_cmp(&d(b))
+            }),
+        )?;
+        let modes = self.laws.apply(vec![
+            FlightMode::new((), cruise.controls).with_loops(ALTITUDE_HEADING_BANK),
+        ]);
+        let (autopilot, _) = self.laws.autopilot(&modes, ())?;
+        let i = air.mass().inertia();
+        let m = self.vehicle.mass.mass_kg();
+        let g = air.gravity_mps2();
+        let l = &self.limits.limits;
+        let config = VtolConfig {
+            mass_kg: m,
+            gravity_mps2: g,
+            surface_limits: [
+                Limits::new(l.delta_s_rad[0], l.delta_s_rad[1])?,
+                Limits::new(-TAIL_TRAVEL_RAD, TAIL_TRAVEL_RAD)?,
+                Limits::new(-TAIL_TRAVEL_RAD, TAIL_TRAVEL_RAD)?,
+            ],
+            thrust_limits: Limits::new(l.thrust_n[0], l.thrust_n[1])?,
+            attitude: AttitudeController::new(
+                AttitudeGains::uniform(20.0, 4.0, 1.0)?,
+                [i.ixx(), i.iyy(), i.izz()],
+            )?,
+            hold: HoverHold::second_order(0.8, 0.9, 0.3)?,
+            climb: ClimbLoop::DESIGN,
+        };
+        let controller = VtolController::new(
+            *plan,
+            config,
+            corridor,
+            CruiseLaws {
+                autopilot,
+                trim: cruise.controls,
+                trim_pitch_rad: cruise.pitch_rad,
+                loops: modes[0].loops,
+            },
+        )?;
+        let ground = GroundContact::thesis_tail_sitter();
+        // at rest on the tail's points: the c.g. their height above the ground less the
+        // static deflection
+        let mut start = trims[0].state;
+        start.position_ned = Vec3::new(0.0, 0.0, 0.0);
+        let low = ground.lowest_point(&start);
+        let sink = ground.static_deflection_m(m, g);
+        start.position_ned = Vec3::new(0.0, 0.0, low.height_m + sink);
+        Ok(VtolSetup {
+            controller,
+            ground,
+            start,
+            hover: trims[0],
+            cruise,
+            corridor: trims,
+        })
+    }
+
+    /// Flies the mission in calm air.
+    ///
+    /// # Errors
+    /// As [`setup`](Self::setup) and [`fly_in`](Self::fly_in).
+    pub fn fly(&self) -> Result<VtolFlight, FlightError> {
+        let setup = self.setup()?;
+        self.fly_in(&setup, Calm)
+    }
+
+    /// Flies the mission of `setup` in `wind`.
+    ///
+    /// # Errors
+    /// A simulation that fails (an implausible state), the controller's take-over refused.
+    pub fn fly_in<W: WindField>(
+        &self,
+        setup: &VtolSetup,
+        wind: W,
+    ) -> Result<VtolFlight, FlightError> {
+        let v = &self.vehicle;
+        let ac = Aircraft::new(v.aero.clone(), v.mass, wind, ConstantDensity::SEA_LEVEL)
+            .with_ground_contact(setup.ground);
+        let mut controller = setup.controller.clone();
+        let ground = setup.ground;
+        let dt = SampleTime::new(self.control_dt_s)?;
+        let mut phases: Vec<PhaseSpan> = Vec::with_capacity(VtolPhase::ALL.len());
+        let mut failure: Option<mav_control::ControlError> = None;
+        let mut landed_at = f64::NAN;
+        let after = self.after_landing_s;
+        let mut law = |t: f64, s: &State, o: &Outputs| {
+            let w = s.rates_body;
+            let p = s.position_ned;
+            let vel = s.velocity_ned();
+            let x = VtolInputs {
+                attitude: s.attitude,
+                rates_radps: [w.x(), w.y(), w.z()],
+                position_ned_m: [p.north(), p.east(), p.down()],
+                velocity_ned_mps: [vel.north(), vel.east(), vel.down()],
+                airspeed_mps: o.air.airspeed_mps,
+                alpha_rad: o.air.alpha_rad,
+                on_ground: ground.lowest_point(s).height_m <= 0.0,
+            };
+            match controller.update(dt, &x) {
+                Ok(step) => {
+                    if step.entered {
+                        if let Some(last) = phases.last_mut() {
+                            last.end_s = t;
+                        }
+                        phases.push(PhaseSpan {
+                            phase: step.phase,
+                            start_s: t,
+                            end_s: f64::NAN,
+                        });
+                        if step.phase == VtolPhase::Landed {
+                            landed_at = t;
+                        }
+                    }
+                    if t - landed_at >= after {
+                        ControlAction::Stop
+                    } else {
+                        ControlAction::Hold(step.controls)
+                    }
+                }
+                Err(e) => {
+                    failure = Some(e);
+                    ControlAction::Stop
+                }
+            }
+        };
+        let l = &self.limits.limits;
+        let recording = simulate(
+            &ac,
+            &setup.start,
+            &mut law,
+            &SimOptions {
+                physics_dt_s: self.physics_dt_s,
+                control_dt_s: self.control_dt_s,
+                duration_s: self.max_duration_s,
+                ground_altitude_m: None,
+                propulsion: Propulsion {
+                    time_constant_s: Some(THRUST_TIME_CONSTANT_S),
+                    min_thrust_n: l.thrust_n[0],
+                    max_thrust_n: l.thrust_n[1],
+                },
+                ..SimOptions::default()
+            },
+        )?;
+        if let Some(e) = failure {
+            return Err(e.into());
+        }
+        if let Some(last) = phases.last_mut() {
+            last.end_s = recording.final_time_s;
+        }
+        let metrics = VtolMetrics::of(&self.plan, &recording, &phases, &setup.start);
+        Ok(VtolFlight {
+            recording,
+            phases,
+            metrics,
+        })
+    }
+}
+
+/// What [`VtolMission::setup`] builds.
+#[derive(Debug, Clone)]
+pub struct VtolSetup {
+    /// The controller, before its first update.
+    pub controller: VtolController,
+    /// The ground contact (the tail's four points, docs/vtol.md).
+    pub ground: GroundContact,
+    /// The start: at rest on the tail over the origin.
+    pub start: State,
+    /// The hover trim at the plan's altitude.
+    pub hover: SteadyTrim,
+    /// The cruise trim.
+    pub cruise: SteadyTrim,
+    /// The corridor's trims, hover first, in the order traced.
+    pub corridor: Vec<SteadyTrim>,
+}
+
+/// When a phase was flown.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseSpan {
+    /// The phase.
+    pub phase: VtolPhase,
+    /// Entered at, s.
+    pub start_s: f64,
+    /// Left at (or the end of the flight), s.
+    pub end_s: f64,
+}
+
+/// A flown mission.
+#[derive(Debug, Clone)]
+pub struct VtolFlight {
+    /// The time history (every control period).
+    pub recording: Recording,
+    /// The phases flown, in order.
+    pub phases: Vec<PhaseSpan>,
+    /// The figures of docs/vtol.md.
+    pub metrics: VtolMetrics,
+}
+
+impl VtolFlight {
+    /// The span of `phase`, if it was flown.
+    #[must_use]
+    pub fn span(&self, phase: VtolPhase) -> Option<PhaseSpan> {
+        self.phases.iter().copied().find(|p| p.phase == phase)
+    }
+
+    /// The phase flown at `t_s` (the first phase before the first update).
+    #[must_use]
+    pub fn phase_at(&self, t_s: f64) -> VtolPhase {
+        self.phases
+            .iter()
+            .rev()
+            .find(|p| p.start_s <= t_s)
+            .map_or(VtolPhase::OnGround, |p| p.phase)
+    }
+}
+
+/// The mission's figures. Each is `None` where its phase was not reached.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VtolMetrics {
+    /// Whether the mission reached the ground again after its cruise.
+    pub completed: bool,
+    /// Lift-off time, s.
+    pub lift_off_s: Option<f64>,
+    /// Hover over the take-off point, from [`HOVER_SETTLE_S`] after its start: the largest
+    /// horizontal distance from the take-off point and |h − h_hover|, m.
+    pub hover_position_m: Option<f64>,
+    /// See [`hover_position_m`](Self::hover_position_m).
+    pub hover_altitude_m: Option<f64>,
+    /// The pitch-over: its duration, s; the largest |h − h_hover| in it, m; the airspeed at
+    /// its end, m/s.
+    pub pitch_over_s: Option<f64>,
+    /// See [`pitch_over_s`](Self::pitch_over_s).
+    pub pitch_over_altitude_m: Option<f64>,
+    /// See [`pitch_over_s`](Self::pitch_over_s).
+    pub pitch_over_end_airspeed_mps: Option<f64>,
+    /// Cruise: distance flown on the cruise autopilot, m; its largest |h − h_hover| and
+    /// |V − V_cruise| from [`CRUISE_SETTLE_S`] after the take-over, m and m/s.
+    pub cruise_distance_m: Option<f64>,
+    /// See [`cruise_distance_m`](Self::cruise_distance_m).
+    pub cruise_altitude_m: Option<f64>,
+    /// See [`cruise_distance_m`](Self::cruise_distance_m).
+    pub cruise_airspeed_mps: Option<f64>,
+    /// The back-transition: its largest |h − h_hover|, m, and the ground speed at its end,
+    /// m/s.
+    pub back_transition_altitude_m: Option<f64>,
+    /// See [`back_transition_altitude_m`](Self::back_transition_altitude_m).
+    pub back_transition_end_speed_mps: Option<f64>,
+    /// Hover over the landing point (the approach once its reference is there): the largest
+    /// horizontal distance from the point and |h − h_hover|, m.
+    pub target_hover_position_m: Option<f64>,
+    /// See [`target_hover_position_m`](Self::target_hover_position_m).
+    pub target_hover_altitude_m: Option<f64>,
+    /// Touchdown: time, s; vertical speed, m/s (down); distance from the landing point, m;
+    /// pitch, rad.
+    pub touchdown_s: Option<f64>,
+    /// See [`touchdown_s`](Self::touchdown_s).
+    pub touchdown_speed_mps: Option<f64>,
+    /// See [`touchdown_s`](Self::touchdown_s).
+    pub touchdown_miss_m: Option<f64>,
+    /// See [`touchdown_s`](Self::touchdown_s).
+    pub touchdown_pitch_rad: Option<f64>,
+    /// Touchdowns after the first (a bounce), and lift-offs after the first.
+    pub extra_contacts: usize,
+    /// The largest thrust, N, and |delta_S|, rad, of the flight.
+    pub max_thrust_n: f64,
+    /// See [`max_thrust_n`](Self::max_thrust_n).
+    pub max_stator_rad: f64,
+}
+
+/// The hover is judged from this long after it begins, s: the end of the 1 m/s climb
+/// overshoots by 0.28 m at most, 2 s after it (docs/vtol.md).
+pub const HOVER_SETTLE_S: f64 = 3.0;
+
+/// The cruise is judged from this long after the take-over, s (the transition's end
+/// settling on the cruise autopilot).
+pub const CRUISE_SETTLE_S: f64 = 10.0;
+
+fn max_over<'a>(
+    samples: impl Iterator<Item = &'a RecordedSample>,
+    f: impl Fn(&RecordedSample) -> f64,
+) -> Option<f64> {
+    samples.map(f).reduce(f64::max)
+}
+
+impl VtolMetrics {
+    fn of(plan: &VtolPlan, rec: &Recording, phases: &[PhaseSpan], start: &State) -> Self {
+        let span = |ph: VtolPhase| phases.iter().copied().find(|p| p.phase == ph);
+        let within = |from: f64, to: f64| {
+            rec.samples
+                .iter()
+                .filter(move |x| x.t_s >= from && x.t_s < to)
+        };
+        let h0 = plan.hover_altitude_m;
+        let dh = |x: &RecordedSample| (x.state.altitude_m() - h0).abs();
+        let from = |ne: [f64; 2]| {
+            move |x: &RecordedSample| {
+                let p = x.state.position_ned;
+                (p.north() - ne[0]).hypot(p.east() - ne[1])
+            }
+        };
+        let at = |t: f64| rec.samples.iter().find(|x| x.t_s >= t);
+        let origin = [start.position_ned.north(), start.position_ned.east()];
+        let mut m = Self {
+            max_thrust_n: max_over(rec.samples.iter(), |x| x.controls.thrust_n).unwrap_or(0.0),
+            max_stator_rad: max_over(rec.samples.iter(), |x| {
+                x.controls.surfaces.delta_s_rad.abs()
+            })
+            .unwrap_or(0.0),
+            ..Self::default()
+        };
+        m.lift_off_s = rec.lift_offs().next().map(|e| e.time_s);
+        if let Some(s) = span(VtolPhase::Hover) {
+            m.hover_position_m =
+                max_over(within(s.start_s + HOVER_SETTLE_S, s.end_s), from(origin));
+            m.hover_altitude_m = max_over(within(s.start_s + HOVER_SETTLE_S, s.end_s), dh);
+        }
+        if let Some(s) = span(VtolPhase::PitchOver) {
+            m.pitch_over_s = Some(s.end_s - s.start_s);
+            m.pitch_over_altitude_m = max_over(within(s.start_s, s.end_s), dh);
+            m.pitch_over_end_airspeed_mps = at(s.end_s).map(|x| x.air.airspeed_mps);
+        }
+        if let Some(s) = span(VtolPhase::Cruise) {
+            if let (Some(a), Some(b)) = (at(s.start_s), at(s.end_s)) {
+                let (pa, pb) = (a.state.position_ned, b.state.position_ned);
+                m.cruise_distance_m = Some((pb.north() - pa.north()).hypot(pb.east() - pa.east()));
+            }
+            m.cruise_altitude_m = max_over(within(s.start_s + CRUISE_SETTLE_S, s.end_s), dh);
+            m.cruise_airspeed_mps = max_over(within(s.start_s + CRUISE_SETTLE_S, s.end_s), |x| {
+                (x.air.airspeed_mps - plan.cruise_airspeed_mps).abs()
+            });
+        }
+        if let Some(s) = span(VtolPhase::BackTransition) {
+            m.back_transition_altitude_m = max_over(within(s.start_s, s.end_s), dh);
+            m.back_transition_end_speed_mps = at(s.end_s).map(|x| {
+                let v = x.state.velocity_ned();
+                v.north().hypot(v.east())
+            });
+        }
+        if let Some(s) = span(VtolPhase::Approach) {
+            // over the point for the plan's hover time before the descent
+            let from_s = s.end_s - plan.hover_over_target_s;
+            m.target_hover_position_m = max_over(within(from_s, s.end_s), from(plan.landing_ne_m));
+            m.target_hover_altitude_m = max_over(within(from_s, s.end_s), dh);
+        }
+        let descent = span(VtolPhase::Descent);
+        if let Some(td) = descent.and_then(|d| rec.touchdowns().find(|e| e.time_s >= d.start_s)) {
+            m.touchdown_s = Some(td.time_s);
+            m.touchdown_speed_mps = Some(td.vertical_speed_mps);
+            m.touchdown_pitch_rad = Some(td.pitch_rad);
+            m.touchdown_miss_m = at(td.time_s).map(from(plan.landing_ne_m));
+            m.completed = true;
+        }
+        m.extra_contacts =
+            rec.touchdowns().count().saturating_sub(1) + rec.lift_offs().count().saturating_sub(1);
+        m
+    }
+}

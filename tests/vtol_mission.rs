@@ -1,0 +1,144 @@
+//! The vertical mission on the 6-DOF model (docs/vtol.md, "The vertical mission"): take-off
+//! from the tail, hover at 10 m, the transition to the 15 m/s cruise trim, a cruise leg of at
+//! least 500 m on the cruise autopilot, the back-transition, the hover over the landing point
+//! and the vertical landing, on the documented design variant (the thesis MAV cannot hover:
+//! docs/vtol.md, "Torque authority in hover").
+
+use mav::control::VtolPhase;
+use mav::sim::vtol::{VtolFlight, VtolMission};
+use std::sync::OnceLock;
+
+/// One flight for every test of this file (13 ms in release, about 0.3 s in the test profile).
+fn flight() -> &'static VtolFlight {
+    static FLIGHT: OnceLock<VtolFlight> = OnceLock::new();
+    FLIGHT.get_or_init(|| {
+        let mission = VtolMission::design_variant().expect("the mission's laws");
+        mission.fly().expect("the mission flies")
+    })
+}
+
+fn some(x: Option<f64>, what: &str) -> f64 {
+    x.unwrap_or_else(|| panic!("{what}: the phase was not reached"))
+}
+
+/// Requirement (docs/vtol.md, "The vertical mission"): the mission flies every phase in order
+/// and ends on the ground, with one lift-off and one touchdown (no bounce).
+#[test]
+fn req_vtol_mission_flies_every_phase_in_order_and_lands() {
+    let f = flight();
+    let flown: Vec<VtolPhase> = f.phases.iter().map(|p| p.phase).collect();
+    assert_eq!(flown, VtolPhase::ALL.to_vec(), "{:?}", f.phases);
+    assert!(f.metrics.completed);
+    assert_eq!(
+        f.metrics.extra_contacts, 0,
+        "{:?}",
+        f.recording.contact_events
+    );
+    assert_eq!(f.recording.lift_offs().count(), 1);
+    assert_eq!(f.recording.touchdowns().count(), 1);
+}
+
+/// Requirement (docs/vtol.md, "The vertical mission"): hover holds position within 0.5 m and
+/// altitude within 0.3 m, over the take-off point (from 3 s after the climb's end) and over
+/// the landing point (from the arrival).
+#[test]
+fn req_vtol_mission_hovers_within_half_a_metre_and_thirty_centimetres() {
+    let m = &flight().metrics;
+    let (p0, h0) = (
+        some(m.hover_position_m, "hover"),
+        some(m.hover_altitude_m, "hover"),
+    );
+    let (p1, h1) = (
+        some(m.target_hover_position_m, "hover over the landing point"),
+        some(m.target_hover_altitude_m, "hover over the landing point"),
+    );
+    eprintln!(
+        "hover over the take-off point: within {p0:.3} m and {h0:.3} m of 10 m; over the landing point: {p1:.3} m, {h1:.3} m"
+    );
+    assert!(p0 < 0.5 && p1 < 0.5, "{p0} m, {p1} m");
+    assert!(h0 < 0.3 && h1 < 0.3, "{h0} m, {h1} m");
+}
+
+/// Requirement (docs/vtol.md, "The vertical mission"): the altitude changes by at most 3 m in
+/// the transition and in the back-transition; the pitch-over reaches the hand-over airspeed
+/// (14 m/s) within the stated 15 s; the cruise autopilot flies at least 500 m.
+#[test]
+fn req_vtol_mission_transitions_within_three_metres() {
+    let m = &flight().metrics;
+    let up = some(m.pitch_over_altitude_m, "pitch-over");
+    let back = some(m.back_transition_altitude_m, "back-transition");
+    let t = some(m.pitch_over_s, "pitch-over");
+    let v = some(m.pitch_over_end_airspeed_mps, "pitch-over");
+    let leg = some(m.cruise_distance_m, "cruise");
+    eprintln!(
+        "pitch-over {t:.2} s to {v:.2} m/s, altitude within {up:.3} m; back-transition within {back:.3} m; cruise leg {leg:.1} m"
+    );
+    assert!(up <= 3.0, "{up} m");
+    assert!(back <= 3.0, "{back} m");
+    assert!(t <= 15.0, "{t} s");
+    assert!(v >= 14.0, "{v} m/s");
+    assert!(leg >= 500.0, "{leg} m");
+}
+
+/// Requirement (docs/vtol.md, "The vertical mission"): touchdown within 1 m of the landing
+/// point at no more than 0.5 m/s, upright (within 5 deg of 90 deg pitch).
+#[test]
+fn req_vtol_mission_lands_on_the_point_gently() {
+    let m = &flight().metrics;
+    let miss = some(m.touchdown_miss_m, "touchdown");
+    let speed = some(m.touchdown_speed_mps, "touchdown");
+    let pitch = some(m.touchdown_pitch_rad, "touchdown");
+    eprintln!(
+        "touchdown {miss:.3} m from the landing point at {speed:.3} m/s, pitch {:.2} deg",
+        pitch.to_degrees()
+    );
+    assert!(miss < 1.0, "{miss} m");
+    assert!(speed.abs() <= 0.5, "{speed} m/s");
+    assert!((pitch.to_degrees() - 90.0).abs() < 5.0, "{pitch} rad");
+}
+
+/// The hand-over to the cruise autopilot is bumpless: the surface commands of the first
+/// cruise update are within 0.02 rad of the transition's last (the elevator's rate limit of
+/// a servo in one 10 ms period is of this order), and the cruise then holds 10 m within
+/// 0.3 m and 15 m/s within 0.5 m/s from 10 s after the hand-over. The thrust is recorded as
+/// the motor's lagged value, so it is continuous by construction and not checked here.
+#[test]
+fn unit_vtol_mission_hands_over_to_cruise_without_a_bump() {
+    let f = flight();
+    let cruise = f.span(VtolPhase::Cruise).expect("a cruise");
+    let s = &f.recording.samples;
+    let i = s
+        .iter()
+        .position(|x| x.t_s >= cruise.start_s)
+        .expect("a sample in the cruise");
+    let (a, b) = (s[i - 1].controls.surfaces, s[i].controls.surfaces);
+    let jumps = [
+        (a.delta_ht_rad - b.delta_ht_rad).abs(),
+        (a.delta_vt_rad - b.delta_vt_rad).abs(),
+        (a.delta_s_rad - b.delta_s_rad).abs(),
+    ];
+    let m = &f.metrics;
+    let h = some(m.cruise_altitude_m, "cruise");
+    let v = some(m.cruise_airspeed_mps, "cruise");
+    eprintln!(
+        "hand-over at {:.2} s: surface steps {:.4} / {:.4} / {:.4} rad; cruise within {h:.3} m and {v:.3} m/s",
+        cruise.start_s, jumps[0], jumps[1], jumps[2]
+    );
+    assert!(jumps.iter().all(|j| *j < 0.02), "{jumps:?}");
+    assert!(h < 0.3, "{h} m");
+    assert!(v < 0.5, "{v} m/s");
+}
+
+/// The stators stay within the variant's travel and the thrust within its 8 N; the design
+/// variant's stators are needed beyond the thesis's ±0.1745 rad (docs/vtol.md).
+#[test]
+fn unit_vtol_mission_stays_within_the_variant_limits() {
+    let m = &flight().metrics;
+    eprintln!(
+        "largest |delta_S| {:.3} rad, largest thrust {:.2} N",
+        m.max_stator_rad, m.max_thrust_n
+    );
+    assert!(m.max_stator_rad <= 1.0 + 1e-12);
+    assert!(m.max_stator_rad > 0.1745);
+    assert!(m.max_thrust_n <= 8.0 + 1e-12);
+}
