@@ -237,7 +237,7 @@ fn largest(rec: &Recording, from_s: f64, f: impl Fn(&mav::dynamics::RecordedSamp
 /// model damps the roll rate p. The strip-theory damping (App. B3) scales with the free-stream
 /// V, the wing-body moments with `qbar`, both zero; the tails' rate terms take q and r only;
 /// the stators' moment (eq 3.12) has no rate term. With the stators at the travel and the thrust
-/// at the hover thrust this deflection needs (hand: 4.865 N, inside the preset's 6 N, not the
+/// at the hover thrust this deflection needs (hand: 4.867 N, inside the preset's 6 N, not the
 /// 6.077 N of the 0.79 rad trim), the altitude holds and the net moment
 /// `T (k_Q - |C_l,dS| d_S S b / (2 A))` spins the airframe up at a constant
 /// `p' = 43.08 rad/s^2`, without end: no settled rate, no time constant.
