@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const EXAMPLES: [&str; 16] = [
+const EXAMPLES: [&str; 17] = [
     "aero_breakdown",
     "altitude_hold",
     "climb",
@@ -24,6 +24,7 @@ const EXAMPLES: [&str; 16] = [
     "transition_corridor",
     "trim_table",
     "turning_flight",
+    "vtol_mission",
 ];
 
 fn example(name: &str) -> PathBuf {
@@ -105,6 +106,20 @@ fn bad_input_monte_carlo_validates_its_numbers() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
         assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn bad_input_vtol_mission_validates_its_wind() {
+    for bad in ["1,2", "1,2,x", "nan,0,0", "1,2,3,4"] {
+        let o = run("vtol_mission", &["--wind", bad]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {o:?}");
+        assert!(
+            err.contains("--wind takes three finite speeds N,E,D in m/s"),
+            "{bad}: {err}"
+        );
+        assert!(err.contains(bad), "{bad}: {err}");
     }
 }
 
