@@ -6,6 +6,10 @@
 //! physics 200 Hz, rayon over the cores): 20 runs (seeds 1-20), whose time x 25 estimates
 //! the 500 runs of the goal (<= 30 s on 2 cores).
 //! And the profile through the whole software path (`mav_sim::sitl`, goal <= 100 ms).
+//! And the vertical mission (`mav_sim::vtol`, docs/vtol.md: take-off, hover, transition,
+//! 500 m of cruise, back-transition, landing; physics 200 Hz on the ground contact, control
+//! 100 Hz): the flight alone (goal <= 50 ms) and with its set-up (the hover trim, the
+//! corridor's trims and control powers).
 
 use std::hint::black_box;
 
@@ -81,6 +85,18 @@ fn bench(c: &mut Criterion) {
                 .collect();
             out
         })
+    });
+    let mission = mav_sim::vtol::VtolMission::design_variant().expect("the mission's laws");
+    let vtol = mission.setup().expect("the mission's trims");
+    group.bench_function("vtol mission, physics 200 Hz", |b| {
+        b.iter(|| {
+            mission
+                .fly_in(black_box(&vtol), mav_dynamics::environment::Calm)
+                .expect("the mission flies")
+        })
+    });
+    group.bench_function("vtol mission with its set-up", |b| {
+        b.iter(|| black_box(&mission).fly().expect("the mission flies"))
     });
     group.finish();
 }
