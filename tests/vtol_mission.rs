@@ -103,7 +103,7 @@ fn req_vtol_mission_lands_on_the_point_gently() {
 /// 0.3 m and 15 m/s within 0.5 m/s from 10 s after the hand-over. The thrust is recorded as
 /// the motor's lagged value, so it is continuous by construction and not checked here.
 #[test]
-fn unit_vtol_mission_hands_over_to_cruise_without_a_bump() {
+fn req_vtol_mission_hands_over_to_cruise_without_a_bump() {
     let f = flight();
     let cruise = f.span(VtolPhase::Cruise).expect("a cruise");
     let s = &f.recording.samples;
@@ -132,7 +132,7 @@ fn unit_vtol_mission_hands_over_to_cruise_without_a_bump() {
 /// The stators stay within the variant's travel and the thrust within its 8 N; the design
 /// variant's stators are needed beyond the thesis's ±0.1745 rad (docs/vtol.md).
 #[test]
-fn unit_vtol_mission_stays_within_the_variant_limits() {
+fn req_vtol_mission_stays_within_the_variant_limits() {
     let m = &flight().metrics;
     eprintln!(
         "largest |delta_S| {:.3} rad, largest thrust {:.2} N",
@@ -141,4 +141,92 @@ fn unit_vtol_mission_stays_within_the_variant_limits() {
     assert!(m.max_stator_rad <= 1.0 + 1e-12);
     assert!(m.max_stator_rad > 0.1745);
     assert!(m.max_thrust_n <= 8.0 + 1e-12);
+}
+
+/// Requirement (docs/vtol.md, "The vertical mission"): the mission's physics step (200 Hz,
+/// RK4) is converged: at 1 kHz every phase starts within 0.05 s (five control periods) of
+/// the 200 Hz flight's and the touchdown point is within 1 cm of it. The phase changes are
+/// threshold crossings (the arrival over the landing point: within 0.25 m at under
+/// 0.2 m/s), where a few millimetres of difference shift the crossing by a few periods.
+#[test]
+fn req_vtol_mission_at_200_hz_matches_1_khz() {
+    let coarse = flight();
+    let mut mission = VtolMission::design_variant().unwrap();
+    mission.physics_dt_s = 0.001;
+    let fine = mission.fly().unwrap();
+    assert_eq!(fine.phases.len(), coarse.phases.len());
+    let mut worst = 0.0f64;
+    for (a, b) in fine.phases.iter().zip(&coarse.phases) {
+        assert_eq!(a.phase, b.phase);
+        worst = worst.max((a.start_s - b.start_s).abs());
+        assert!((a.start_s - b.start_s).abs() <= 0.05 + 1e-9, "{a:?} {b:?}");
+    }
+    eprintln!("phase starts 1 kHz vs 200 Hz: at most {worst:.3} s apart");
+    let td = |f: &VtolFlight| {
+        let t = f.metrics.touchdown_s.expect("a touchdown");
+        let x = f.recording.samples.iter().find(|x| x.t_s >= t).unwrap();
+        [x.state.position_ned.north(), x.state.position_ned.east()]
+    };
+    let (a, b) = (td(&fine), td(coarse));
+    let d = (a[0] - b[0]).hypot(a[1] - b[1]);
+    eprintln!("touchdown points 1 kHz vs 200 Hz: {d:.2e} m apart");
+    assert!(d < 0.01, "{d} m");
+}
+
+/// A non-finite measurement (a failed sensor) holds the last commands and the phase; a plan
+/// the controller cannot fly is refused with the offending value.
+#[test]
+fn bad_input_vtol_controller_holds_on_non_finite_inputs_and_refuses_bad_plans() {
+    use mav::control::{SampleTime, VtolController, VtolInputs};
+    let mission = VtolMission::design_variant().unwrap();
+    let setup = mission.setup().unwrap();
+    let mut c = setup.controller.clone();
+    let s = setup.start;
+    let p = s.position_ned;
+    let x = VtolInputs {
+        attitude: s.attitude,
+        rates_radps: [0.0; 3],
+        position_ned_m: [p.north(), p.east(), p.down()],
+        velocity_ned_mps: [0.0; 3],
+        airspeed_mps: 0.0,
+        alpha_rad: 0.0,
+        on_ground: true,
+    };
+    let dt = SampleTime::from_hz(100.0).unwrap();
+    // into the climb
+    let mut last = c.update(dt, &x).unwrap();
+    for _ in 0..150 {
+        last = c.update(dt, &x).unwrap();
+    }
+    assert_eq!(last.phase, VtolPhase::Climb);
+    for bad in [
+        VtolInputs {
+            airspeed_mps: f64::NAN,
+            ..x
+        },
+        VtolInputs {
+            position_ned_m: [0.0, f64::INFINITY, 0.0],
+            ..x
+        },
+        VtolInputs {
+            rates_radps: [f64::NAN; 3],
+            ..x
+        },
+    ] {
+        let step = c.update(dt, &bad).unwrap();
+        assert_eq!(step.controls, last.controls);
+        assert_eq!(step.phase, VtolPhase::Climb);
+        assert!(!step.entered);
+    }
+    let mut plan = *c.plan();
+    plan.descent_rate_mps = -0.4;
+    let e = VtolController::new(
+        plan,
+        setup.controller.config(),
+        *setup.controller.corridor(),
+        setup.controller.cruise_laws().clone(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("descent rate"), "{e}");
+    assert!(e.to_string().contains("-0.4"), "{e}");
 }

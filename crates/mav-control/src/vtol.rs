@@ -590,6 +590,18 @@ impl VtolController {
         &self.cruise.autopilot
     }
 
+    /// The vehicle and loops.
+    #[must_use]
+    pub fn config(&self) -> VtolConfig {
+        self.config
+    }
+
+    /// The cruise laws (as built, before the cruise).
+    #[must_use]
+    pub fn cruise_laws(&self) -> &CruiseLaws {
+        &self.cruise
+    }
+
     fn enter(&mut self, phase: VtolPhase) {
         self.phase = phase;
         self.phase_start_s = self.t_s;
@@ -886,7 +898,7 @@ mod tests {
     }
 
     #[test]
-    fn corridor_interpolates_between_rows_and_holds_the_ends() {
+    fn analytic_corridor_interpolates_between_rows_and_holds_the_ends() {
         let s = CorridorSchedule::new(&[row(1.5, 6.0), row(1.0, 4.0), row(0.2, 2.0)]).unwrap();
         assert_eq!(s.at_pitch(1.6).controls.thrust_n, 6.0);
         assert_eq!(s.at_pitch(0.0).controls.thrust_n, 2.0);
@@ -895,8 +907,36 @@ mod tests {
         assert_eq!(s.at_pitch(f64::NAN).controls.thrust_n, 6.0);
     }
 
+    /// The pitch for an airspeed through a stall fold: the corridor's speed rises to 13,
+    /// falls to 10 and rises again as the pitch falls; the map follows the branch from hover
+    /// up to 13 m/s and the wing-borne branch above (hand interpolation of the rows).
     #[test]
-    fn corridor_refuses_bad_rows() {
+    fn analytic_pitch_for_airspeed_steps_over_the_fold() {
+        let r = |pitch_rad: f64, v: f64| CorridorRow {
+            airspeed_mps: v,
+            ..row(pitch_rad, 1.0)
+        };
+        let s = CorridorSchedule::new(&[
+            r(1.5, 0.0),
+            r(1.0, 5.0),
+            r(0.5, 13.0),
+            r(0.4, 10.0),
+            r(0.3, 11.0),
+            r(0.1, 15.0),
+        ])
+        .unwrap();
+        assert_eq!(s.pitch_for_airspeed(0.0), 1.5);
+        assert_eq!(s.pitch_for_airspeed(f64::NAN), 1.5);
+        assert!((s.pitch_for_airspeed(2.5) - 1.25).abs() < 1e-12);
+        // 12 m/s: between the 5 and 13 m/s rows of the branch from hover, not the fold's
+        assert!((s.pitch_for_airspeed(12.0) - (1.0 - 0.5 * 7.0 / 8.0)).abs() < 1e-12);
+        // 14 m/s: above the fold's top, between the 11 and 15 m/s wing-borne rows
+        assert!((s.pitch_for_airspeed(14.0) - (0.3 - 0.2 * 3.0 / 4.0)).abs() < 1e-12);
+        assert_eq!(s.pitch_for_airspeed(40.0), 0.1);
+    }
+
+    #[test]
+    fn bad_input_corridor_refuses_bad_rows() {
         assert!(CorridorSchedule::new(&[row(1.5, 6.0)]).is_err());
         assert!(CorridorSchedule::new(&[row(1.0, 6.0), row(1.5, 4.0)]).is_err());
         let mut r = row(1.0, 4.0);
@@ -908,7 +948,7 @@ mod tests {
     }
 
     #[test]
-    fn plan_is_validated() {
+    fn bad_input_plan_is_validated() {
         assert!(VtolPlan::THESIS_MAV.validate().is_ok());
         let mut p = VtolPlan::THESIS_MAV;
         p.descent_rate_mps = 0.0;

@@ -559,3 +559,98 @@ fn analytic_scheduler_reengage_restarts_every_loop() {
         assert_abs_diff_eq!(s.time_in_mode_s(), 3.01, epsilon = 1e-9);
     }
 }
+
+/// `Autopilot::take_over`: a controller that flew other commands (the hover and transition
+/// controller of `mav_control::vtol`) hands over; the first update's commands are the
+/// handed-over ones on every channel with a loop, whatever the errors and the loops' earlier
+/// state (the identity `u = u_given` of a bumpless engagement), and the loops then move on
+/// from there (the second update differs by the loops' increments alone, finite).
+#[test]
+fn analytic_take_over_starts_every_loop_from_the_handed_over_commands() {
+    let all = LoopSet {
+        altitude: true,
+        heading: true,
+        bank: true,
+        airspeed: true,
+        ..LoopSet::NONE
+    };
+    let mut ap = Autopilot::thesis(LEVEL, all).unwrap();
+    let r = References {
+        altitude_m: 10.0,
+        heading_rad: 0.0,
+        airspeed_mps: 15.0,
+        ..Default::default()
+    };
+    let y = Measurements {
+        altitude_m: 9.2,
+        heading_rad: 0.05,
+        bank_rad: -0.02,
+        airspeed_mps: 14.0,
+        pitch_rad: 0.2,
+        ..Default::default()
+    };
+    // the loops have history of their own
+    for _ in 0..50 {
+        ap.update(dt(), &r, &y);
+    }
+    let given = Controls {
+        thrust_n: 3.7,
+        surfaces: Surfaces {
+            delta_ht_rad: -0.08,
+            delta_vt_rad: 0.01,
+            delta_s_rad: 0.13,
+        },
+    };
+    ap.take_over(LEVEL, all, given).unwrap();
+    let first = ap.update(dt(), &r, &y);
+    assert_abs_diff_eq!(first.thrust_n, given.thrust_n, epsilon = 1e-12);
+    assert_abs_diff_eq!(
+        first.surfaces.delta_ht_rad,
+        given.surfaces.delta_ht_rad,
+        epsilon = 1e-12
+    );
+    assert_abs_diff_eq!(
+        first.surfaces.delta_vt_rad,
+        given.surfaces.delta_vt_rad,
+        epsilon = 1e-12
+    );
+    assert_abs_diff_eq!(
+        first.surfaces.delta_s_rad,
+        given.surfaces.delta_s_rad,
+        epsilon = 1e-12
+    );
+    let second = ap.update(dt(), &r, &y);
+    assert!(
+        second.thrust_n > first.thrust_n,
+        "the airspeed loop acts on the 1 m/s error"
+    );
+}
+
+/// `Autopilot::take_over` refuses a non-finite command with its name and changes nothing.
+#[test]
+fn bad_input_take_over_refuses_a_non_finite_command() {
+    let loops = LoopSet {
+        altitude: true,
+        ..LoopSet::NONE
+    };
+    let mut ap = Autopilot::thesis(LEVEL, loops).unwrap();
+    let mut twin = ap.clone();
+    let mut bad = LEVEL;
+    bad.surfaces.delta_vt_rad = f64::NAN;
+    let e = ap.take_over(CLIMB, loops, bad).unwrap_err();
+    assert!(e.to_string().contains("delta_vt command"), "{e}");
+    // the same commands as an autopilot that was never asked
+    let (r, y) = (
+        References {
+            altitude_m: 100.0,
+            ..Default::default()
+        },
+        Measurements {
+            altitude_m: 99.0,
+            ..Default::default()
+        },
+    );
+    for _ in 0..3 {
+        assert_eq!(ap.update(dt(), &r, &y), twin.update(dt(), &r, &y));
+    }
+}
