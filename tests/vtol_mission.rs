@@ -230,3 +230,37 @@ fn bad_input_vtol_controller_holds_on_non_finite_inputs_and_refuses_bad_plans() 
     assert!(e.to_string().contains("descent rate"), "{e}");
     assert!(e.to_string().contains("-0.4"), "{e}");
 }
+
+/// Requirement (docs/vtol.md, "The vertical mission", in wind): in the thesis's wind (Fig
+/// 4.16: 2 m/s towards north, 3.5 m/s towards east, 2.75 m/s down, constant) the mission still
+/// meets the calm air's bounds: hover within 0.5 m and 0.3 m, the transitions within 3 m,
+/// touchdown within 1 m at no more than 0.5 m/s. The trims and the corridor are of calm air;
+/// the hover loops' integrators take the wind's steady push.
+#[test]
+fn req_vtol_mission_in_the_thesis_wind() {
+    use mav::dynamics::environment::ConstantWind;
+    use mav::dynamics::frames::{Ned, Vec3};
+    let mission = VtolMission::design_variant().unwrap();
+    let setup = mission.setup().unwrap();
+    let w = mav::sim::flights::THESIS_WIND_NED;
+    let f = mission
+        .fly_in(
+            &setup,
+            ConstantWind {
+                velocity_ned: Vec3::<Ned>::new(w[0], w[1], w[2]),
+            },
+        )
+        .unwrap();
+    let m = &f.metrics;
+    eprintln!("in the thesis wind: {m:?}");
+    assert!(m.completed);
+    assert_eq!(m.extra_contacts, 0);
+    assert!(some(m.hover_position_m, "hover") < 0.5);
+    assert!(some(m.target_hover_position_m, "hover over the landing point") < 0.5);
+    assert!(some(m.hover_altitude_m, "hover") < 0.3);
+    assert!(some(m.target_hover_altitude_m, "hover over the landing point") < 0.3);
+    assert!(some(m.pitch_over_altitude_m, "pitch-over") <= 3.0);
+    assert!(some(m.back_transition_altitude_m, "back-transition") <= 3.0);
+    assert!(some(m.touchdown_miss_m, "touchdown") < 1.0);
+    assert!(some(m.touchdown_speed_mps, "touchdown").abs() <= 0.5);
+}

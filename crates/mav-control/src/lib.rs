@@ -39,8 +39,8 @@ pub use crate::guidance::{
 pub use crate::pid::{AntiWindup, DerivativeFilter, ErrorKind, Pid, PidGains, PidOptions};
 pub use crate::scheduler::{ExitCondition, FlightMode, Scheduler, Step, Transition};
 pub use crate::vtol::{
-    ClimbLoop, CorridorRow, CorridorSchedule, CruiseLaws, VtolConfig, VtolController, VtolInputs,
-    VtolPhase, VtolPlan, VtolStep,
+    ClimbLoop, CorridorRow, CorridorSchedule, CruiseLaws, HoverIntegral, VtolConfig,
+    VtolController, VtolInputs, VtolPhase, VtolPlan, VtolStep,
 };
 /// The surface deflections the autopilot commands (`mav_frames::Surfaces`, one type for the
 /// workspace: what `mav_aero` and `mav_dynamics::Controls` take).

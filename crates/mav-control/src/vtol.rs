@@ -305,9 +305,9 @@ pub struct VtolPlan {
     pub back_transition_distance_m: f64,
     /// Speed of the hover approach to the landing point, m/s.
     pub approach_speed_mps: f64,
-    /// The approach's reference brakes to the landing point at this deceleration, m/s²
-    /// (its speed `min(approach_speed, sqrt(2 a d))` at a distance `d` from the point).
-    pub approach_deceleration_mps2: f64,
+    /// The climb's and the approach's references brake to their end at this deceleration,
+    /// m/s² (their speed `min(v, sqrt(2 a d))` at a distance `d` from the end).
+    pub braking_deceleration_mps2: f64,
     /// The vehicle has arrived over the landing point within this horizontal distance, m,
     pub arrival_radius_m: f64,
     /// and below this ground speed, m/s.
@@ -337,7 +337,7 @@ impl VtolPlan {
         landing_ne_m: [640.0, 0.0],
         back_transition_distance_m: 75.0,
         approach_speed_mps: 2.0,
-        approach_deceleration_mps2: 0.5,
+        braking_deceleration_mps2: 0.5,
         arrival_radius_m: 0.25,
         arrival_speed_mps: 0.2,
         hover_over_target_s: 5.0,
@@ -366,7 +366,7 @@ impl VtolPlan {
             ("cruise airspeed", self.cruise_airspeed_mps),
             ("back-transition distance", self.back_transition_distance_m),
             ("approach speed", self.approach_speed_mps),
-            ("approach deceleration", self.approach_deceleration_mps2),
+            ("braking deceleration", self.braking_deceleration_mps2),
             ("arrival radius", self.arrival_radius_m),
             ("arrival speed", self.arrival_speed_mps),
             ("descent rate", self.descent_rate_mps),
@@ -406,6 +406,45 @@ impl ClimbLoop {
     }
 }
 
+/// Integral action of the hover loops (zero steady offset in a steady wind): the position
+/// loop's acceleration gains `k_i ∫(p_ref − p) dt` (added as the position error
+/// `(k_i / k_p) ∫ e dt` to [`HoverHold`]'s), the altitude loop's `k_ih ∫(h_ref − h) dt`; each
+/// integral's contribution within `max_accel`. The position integral runs in every hover
+/// phase (reset at the climb's and the approach's start), the height integral while the
+/// vehicle holds or descends (not in the climb, whose ramp would wind it up; reset at the
+/// hover's and the approach's start).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoverIntegral {
+    /// Position integral gain `k_i`, 1/s³ (0: none).
+    pub position_per_s3: f64,
+    /// Height integral gain `k_ih`, 1/s³ (0: none).
+    pub height_per_s3: f64,
+    /// Largest acceleration of each integral, m/s².
+    pub max_accel_mps2: f64,
+}
+
+impl HoverIntegral {
+    /// The gains of docs/vtol.md: `k_i = 0.1` 1/s³ under the position loop's `k_p = 0.64`,
+    /// `k_v = 1.44` (the third-order loop `s³ + k_v s² + k_p s + k_i` is stable for
+    /// `k_i < k_v k_p = 0.92`), `k_ih = 0.5` under the altitude loop's 2 and 2 (stable for
+    /// `k_ih < 4`), each within 2.5 m/s² (the position loop's whole demand is limited by
+    /// its 0.3 rad of tilt, 3.0 m/s²).
+    pub const DESIGN: Self = Self {
+        position_per_s3: 0.1,
+        height_per_s3: 0.5,
+        max_accel_mps2: 2.5,
+    };
+
+    /// # Errors
+    /// A gain not finite or below zero; a limit not finite and > 0.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::time_constant_like("hover position integral gain", self.position_per_s3)?;
+        crate::error::time_constant_like("hover height integral gain", self.height_per_s3)?;
+        positive("hover integral limit", self.max_accel_mps2)?;
+        Ok(())
+    }
+}
+
 /// The vehicle and the loops of a [`VtolController`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VtolConfig {
@@ -424,6 +463,8 @@ pub struct VtolConfig {
     pub hold: HoverHold,
     /// The altitude loop on thrust.
     pub climb: ClimbLoop,
+    /// The hover loops' integral action.
+    pub integral: HoverIntegral,
 }
 
 /// The cruise autopilot and the mode it takes over in.
@@ -509,6 +550,12 @@ pub struct VtolController {
     over_target_since_s: f64,
     /// The altitude where the descent began, m.
     descent_start_m: f64,
+    /// The climb's altitude reference, m.
+    climb_ref_m: f64,
+    /// `∫(p_ref − p) dt` of the hover phases, north and east, m s.
+    position_integral_ms: [f64; 2],
+    /// `∫(h_ref − h) dt` of the hover phases, m s.
+    height_integral_ms: f64,
     last: Controls,
     started: bool,
 }
@@ -530,6 +577,7 @@ impl VtolController {
         plan.validate()?;
         config.climb.validate()?;
         config.hold.validate()?;
+        config.integral.validate()?;
         positive("mass", config.mass_kg)?;
         positive("gravity", config.gravity_mps2)?;
         finite("cruise trim pitch", cruise.trim_pitch_rad)?;
@@ -561,6 +609,9 @@ impl VtolController {
             carrot_ne_m: [0.0; 2],
             over_target_since_s: f64::NAN,
             descent_start_m: 0.0,
+            climb_ref_m: 0.0,
+            position_integral_ms: [0.0; 2],
+            height_integral_ms: 0.0,
             last,
             started: false,
         })
@@ -603,6 +654,12 @@ impl VtolController {
     }
 
     fn enter(&mut self, phase: VtolPhase) {
+        if matches!(phase, VtolPhase::Climb | VtolPhase::Approach) {
+            self.position_integral_ms = [0.0; 2];
+        }
+        if matches!(phase, VtolPhase::Hover | VtolPhase::Approach) {
+            self.height_integral_ms = 0.0;
+        }
         self.phase = phase;
         self.phase_start_s = self.t_s;
         self.entered = true;
@@ -650,8 +707,11 @@ impl VtolController {
         let (s_psi, c_psi) = sin_cos(plan.heading_rad);
         let ahead = (plan.landing_ne_m[0] - p[0]) * c_psi + (plan.landing_ne_m[1] - p[1]) * s_psi;
         match self.phase {
-            VtolPhase::OnGround if tau >= plan.spool_up_s => self.enter(VtolPhase::Climb),
-            VtolPhase::Climb if self.climb_reference().0 >= plan.hover_altitude_m => {
+            VtolPhase::OnGround if tau >= plan.spool_up_s => {
+                self.climb_ref_m = self.ground_altitude_m;
+                self.enter(VtolPhase::Climb);
+            }
+            VtolPhase::Climb if self.climb_ref_m >= plan.hover_altitude_m => {
                 self.enter(VtolPhase::Hover);
             }
             VtolPhase::Hover if tau >= plan.hover_s => {
@@ -698,9 +758,14 @@ impl VtolController {
                 },
                 self.hover_attitude(),
             ),
-            VtolPhase::Climb | VtolPhase::Hover => {
-                let (h_ref, rate) = self.climb_reference();
-                self.hover_commands(x, self.origin_ne_m, [0.0; 2], h_ref, rate)
+            VtolPhase::Climb => {
+                let rate = self.climb_rate(dt);
+                let h_ref = self.climb_ref_m;
+                self.hover_commands(x, (self.origin_ne_m, [0.0; 2]), h_ref, rate, dt)
+            }
+            VtolPhase::Hover => {
+                let h = plan.hover_altitude_m;
+                self.hover_commands(x, (self.origin_ne_m, [0.0; 2]), h, 0.0, dt)
             }
             VtolPhase::PitchOver => {
                 let target = self
@@ -723,7 +788,7 @@ impl VtolController {
                 let dist = sqrt(d[0] * d[0] + d[1] * d[1]);
                 let speed = plan
                     .approach_speed_mps
-                    .min(sqrt(2.0 * plan.approach_deceleration_mps2 * dist));
+                    .min(sqrt(2.0 * plan.braking_deceleration_mps2 * dist));
                 let step = speed * dt.seconds();
                 let v = if dist <= step {
                     self.carrot_ne_m = plan.landing_ne_m;
@@ -740,7 +805,7 @@ impl VtolController {
                     self.carrot_ne_m = [n + d[0] * step / dist, e + d[1] * step / dist];
                     [d[0] / dist * speed, d[1] / dist * speed]
                 };
-                self.hover_commands(x, self.carrot_ne_m, v, plan.hover_altitude_m, 0.0)
+                self.hover_commands(x, (self.carrot_ne_m, v), plan.hover_altitude_m, 0.0, dt)
             }
             VtolPhase::Descent => {
                 // down past the ground: the first contact ends the descent
@@ -748,10 +813,10 @@ impl VtolController {
                     .max(self.ground_altitude_m - 1.0);
                 self.hover_commands(
                     x,
-                    plan.landing_ne_m,
-                    [0.0; 2],
+                    (plan.landing_ne_m, [0.0; 2]),
                     h_ref,
                     -plan.descent_rate_mps,
+                    dt,
                 )
             }
             VtolPhase::Cruise => {
@@ -791,15 +856,21 @@ impl VtolController {
         self.pitch_ref_rad = target_rad.clamp(p - step, p + step);
     }
 
-    /// The climb's altitude reference and its rate.
-    fn climb_reference(&self) -> (f64, f64) {
+    /// Moves the climb's altitude reference on by one update and returns its rate, m/s: the
+    /// plan's climb rate, braking to the hover altitude at the braking deceleration.
+    fn climb_rate(&mut self, dt: SampleTime) -> f64 {
         let plan = &self.plan;
-        let tau = self.t_s - self.phase_start_s;
-        let h = self.ground_altitude_m + plan.climb_rate_mps * tau;
-        if h >= plan.hover_altitude_m || self.phase != VtolPhase::Climb {
-            (plan.hover_altitude_m, 0.0)
+        let left = plan.hover_altitude_m - self.climb_ref_m;
+        let rate = plan
+            .climb_rate_mps
+            .min(sqrt(2.0 * plan.braking_deceleration_mps2 * left.max(0.0)));
+        let step = rate * dt.seconds();
+        if step >= left {
+            self.climb_ref_m = plan.hover_altitude_m;
+            0.0
         } else {
-            (h, plan.climb_rate_mps)
+            self.climb_ref_m += step;
+            rate
         }
     }
 
@@ -836,23 +907,42 @@ impl VtolController {
     /// Hover: position hold on `target_ne` moving at `target_v_ne`, the altitude loop on
     /// thrust.
     fn hover_commands(
-        &self,
+        &mut self,
         x: &VtolInputs,
-        target_ne: [f64; 2],
-        target_v_ne: [f64; 2],
+        target: ([f64; 2], [f64; 2]),
         h_ref: f64,
         rate_ref: f64,
+        dt: SampleTime,
     ) -> (Controls, Rot<Body, Ned>) {
+        let (target_ne, target_v_ne) = target;
         let p = x.position_ned_m;
         let v = x.velocity_ned_mps;
-        let (reference, _) = self.config.hold.reference(
+        let e = [target_ne[0] - p[0], target_ne[1] - p[1]];
+        let i = self.config.integral;
+        let hold = self.config.hold;
+        // the integrals, each within its acceleration limit
+        let bound = |k: f64| if k > 0.0 { i.max_accel_mps2 / k } else { 0.0 };
+        let (bp, bh) = (bound(i.position_per_s3), bound(i.height_per_s3));
+        for (s, e) in self.position_integral_ms.iter_mut().zip(e) {
+            *s = (*s + e * dt.seconds()).clamp(-bp, bp);
+        }
+        if self.phase != VtolPhase::Climb {
+            self.height_integral_ms =
+                (self.height_integral_ms + (h_ref + p[2]) * dt.seconds()).clamp(-bh, bh);
+        }
+        let lift = i.position_per_s3 / hold.position_per_s2;
+        let (reference, _) = hold.reference(
             &self.hover_attitude(),
-            [target_ne[0] - p[0], target_ne[1] - p[1]],
+            [
+                e[0] + lift * self.position_integral_ms[0],
+                e[1] + lift * self.position_integral_ms[1],
+            ],
             [v[0] - target_v_ne[0], v[1] - target_v_ne[1]],
             self.config.gravity_mps2,
         );
         let row = self.corridor.rows()[0];
         let (a_up, up) = self.climb_demand(x, h_ref, rate_ref);
+        let a_up = a_up + i.height_per_s3 * self.height_integral_ms;
         let thrust = (row.controls.thrust_n + self.config.mass_kg * a_up) / up;
         (
             Controls {

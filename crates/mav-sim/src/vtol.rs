@@ -243,6 +243,7 @@ impl VtolMission {
             )?,
             hold: HoverHold::second_order(0.8, 0.9, 0.3)?,
             climb: ClimbLoop::DESIGN,
+            integral: mav_control::vtol::HoverIntegral::DESIGN,
         };
         let controller = VtolController::new(
             *plan,
