@@ -19,36 +19,6 @@ fn variant() -> TransitionOptions {
     o
 }
 
-/// The control power of each surface at a state, N m per rad: `J (d omega_dot / d delta)` by
-/// central differences of the model (`[stators about x, tail about y, fin about z]`).
-fn control_power<A, W, E>(ac: &Aircraft<A, W, E>, s: &State, c: &Controls, j: [f64; 3]) -> [f64; 3]
-where
-    A: mav::aero::AeroModel,
-    W: mav::dynamics::environment::WindField,
-    E: mav::dynamics::environment::Atmosphere,
-{
-    let x = s.to_vector();
-    let h = 1e-4;
-    let accel = |c: &Controls| {
-        let (d, _) = ac.evaluate(0.0, &x, c).unwrap();
-        [d[State::RATES], d[State::RATES + 1], d[State::RATES + 2]]
-    };
-    let mut out = [0.0; 3];
-    for (k, o) in out.iter_mut().enumerate() {
-        let mut up = *c;
-        let mut down = *c;
-        let set = |c: &mut Controls, v: f64| match k {
-            0 => c.surfaces.delta_s_rad += v,
-            1 => c.surfaces.delta_ht_rad += v,
-            _ => c.surfaces.delta_vt_rad += v,
-        };
-        set(&mut up, h);
-        set(&mut down, -h);
-        *o = j[k] * (accel(&up)[k] - accel(&down)[k]) / (2.0 * h);
-    }
-    out
-}
-
 /// The hover controller of these flights, on the design variant's hover trim at `altitude_m`:
 /// the tilt-safe attitude controller (rate loop 20 1/s, attitude 5 1/s, 1 rad/s) with the
 /// control powers of the trim, and thrust from the trim's plus a climb-rate loop (2 1/s on
@@ -78,7 +48,7 @@ impl HoverControl {
             hover,
             attitude: AttitudeController::new(AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap(), j)
                 .unwrap(),
-            power: control_power(ac, &hover.state, &tc, j),
+            power: mav::sim::vtol::control_power(ac, &hover.state, &tc).unwrap(),
             limits: [
                 lim(tc.surfaces.delta_s_rad, o.limits.delta_s_rad),
                 lim(tc.surfaces.delta_ht_rad, [-0.349, 0.349]),

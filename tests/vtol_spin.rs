@@ -122,35 +122,6 @@ fn tilt(s: &State) -> f64 {
     (-(s.attitude.dcm()[(2, 0)])).clamp(-1.0, 1.0).acos()
 }
 
-/// The control power of each surface at a state, N m per rad (as tests/vtol_hover.rs).
-fn control_power<A, W, E>(ac: &Aircraft<A, W, E>, s: &State, c: &Controls, j: [f64; 3]) -> [f64; 3]
-where
-    A: mav::aero::AeroModel,
-    W: mav::dynamics::environment::WindField,
-    E: mav::dynamics::environment::Atmosphere,
-{
-    let x = s.to_vector();
-    let h = 1e-4;
-    let accel = |c: &Controls| {
-        let (d, _) = ac.evaluate(0.0, &x, c).unwrap();
-        [d[State::RATES], d[State::RATES + 1], d[State::RATES + 2]]
-    };
-    let mut out = [0.0; 3];
-    for (k, o) in out.iter_mut().enumerate() {
-        let mut up = *c;
-        let mut down = *c;
-        let set = |c: &mut Controls, v: f64| match k {
-            0 => c.surfaces.delta_s_rad += v,
-            1 => c.surfaces.delta_ht_rad += v,
-            _ => c.surfaces.delta_vt_rad += v,
-        };
-        set(&mut up, h);
-        set(&mut down, -h);
-        *o = j[k] * (accel(&up)[k] - accel(&down)[k]) / (2.0 * h);
-    }
-    out
-}
-
 /// The tilt-only reference: the attitude itself, turned the shortest way so that its body x
 /// points up. The error `q⁻¹ ⊗ q_ref` is then a rotation about an axis normal to body x (no
 /// x component): the controller corrects the tilt and leaves the spin angle free.
@@ -174,7 +145,7 @@ fn fly(thrust_n: f64, hold_altitude: bool, duration_s: f64, tilt0: f64, p0: f64)
     let j = [i.ixx(), i.iyy(), i.izz()];
     let mut start = upright_at_rest();
     let trim = saturated(thrust_n);
-    let power = control_power(&ac, &start, &trim, j);
+    let power = mav::sim::vtol::control_power(&ac, &start, &trim).unwrap();
     let attitude =
         AttitudeController::new(AttitudeGains::uniform(20.0, 4.0, 1.0).unwrap(), j).unwrap();
     let lim = |trim: f64, lo: f64, hi: f64| Limits::new(lo - trim, hi - trim).unwrap();
