@@ -168,9 +168,18 @@ fn figures(f: &VtolFlight) -> Table {
             "< 1 m",
         ])
         .row(&[
-            "touchdown: pitch",
-            &n(m.touchdown_pitch_rad.map(f64::to_degrees), 1, "deg"),
-            "90 deg",
+            "touchdown: tilt from the vertical",
+            &n(m.touchdown_tilt_rad.map(f64::to_degrees), 1, "deg"),
+            "<= 15 deg",
+        ])
+        .row(&[
+            "touchdown within the limits (speed, tilt, no bounce)",
+            if m.touchdown_within_limits {
+                "yes"
+            } else {
+                "no"
+            },
+            "yes",
         ])
         .row(&[
             "bounces (contacts after the first)",

@@ -95,6 +95,7 @@ fn req_vtol_mission_lands_on_the_point_gently() {
     assert!(miss < 1.0, "{miss} m");
     assert!(speed.abs() <= 0.5, "{speed} m/s");
     assert!((pitch.to_degrees() - 90.0).abs() < 5.0, "{pitch} rad");
+    assert!(m.touchdown_within_limits);
 }
 
 /// The hand-over to the cruise autopilot is bumpless: the surface commands of the first
@@ -263,4 +264,17 @@ fn req_vtol_mission_in_the_thesis_wind() {
     assert!(some(m.back_transition_altitude_m, "back-transition") <= 3.0);
     assert!(some(m.touchdown_miss_m, "touchdown") < 1.0);
     assert!(some(m.touchdown_speed_mps, "touchdown").abs() <= 0.5);
+    assert!(m.touchdown_within_limits, "{m:?}");
+}
+
+/// A plan whose descent is faster than its touchdown limit is refused, with both numbers.
+#[test]
+fn bad_input_vtol_plan_descending_faster_than_the_touchdown_limit() {
+    let mut plan = mav::control::VtolPlan::THESIS_MAV;
+    plan.descent_rate_mps = 0.7;
+    let e = plan.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("descent rate") && e.contains("0.7") && e.contains("0.5"),
+        "{e}"
+    );
 }

@@ -314,8 +314,10 @@ pub struct VtolPlan {
     pub arrival_speed_mps: f64,
     /// Hover over the landing point, from the arrival, before the descent, s.
     pub hover_over_target_s: f64,
-    /// Descent rate of the vertical landing, m/s.
+    /// Descent rate of the vertical landing, m/s (at most the touchdown limit).
     pub descent_rate_mps: f64,
+    /// The fastest the vehicle may touch down, m/s (the landing gear's limit).
+    pub touchdown_limit_mps: f64,
 }
 
 impl VtolPlan {
@@ -342,10 +344,12 @@ impl VtolPlan {
         arrival_speed_mps: 0.2,
         hover_over_target_s: 5.0,
         descent_rate_mps: 0.4,
+        touchdown_limit_mps: 0.5,
     };
 
     /// # Errors
-    /// A non-finite value; a duration below zero; a rate, speed, altitude or lead not > 0.
+    /// A non-finite value; a duration below zero; a rate, speed, altitude or lead not > 0; a
+    /// descent rate above the touchdown limit ([`ControlError::OutOfRange`]).
     pub fn validate(&self) -> Result<()> {
         for (name, v) in [
             ("spool-up time", self.spool_up_s),
@@ -370,8 +374,17 @@ impl VtolPlan {
             ("arrival radius", self.arrival_radius_m),
             ("arrival speed", self.arrival_speed_mps),
             ("descent rate", self.descent_rate_mps),
+            ("touchdown limit", self.touchdown_limit_mps),
         ] {
             positive(name, v)?;
+        }
+        if self.descent_rate_mps > self.touchdown_limit_mps {
+            return Err(ControlError::OutOfRange {
+                name: "descent rate (m/s; at most the touchdown limit)",
+                value: self.descent_rate_mps,
+                lo: 0.0,
+                hi: self.touchdown_limit_mps,
+            });
         }
         finite("heading", self.heading_rad)?;
         finite("landing point north", self.landing_ne_m[0])?;

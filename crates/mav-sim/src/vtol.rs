@@ -477,13 +477,24 @@ pub struct VtolMetrics {
     pub touchdown_miss_m: Option<f64>,
     /// See [`touchdown_s`](Self::touchdown_s).
     pub touchdown_pitch_rad: Option<f64>,
+    /// The tilt of body x from the vertical at the touchdown, rad.
+    pub touchdown_tilt_rad: Option<f64>,
     /// Touchdowns after the first (a bounce), and lift-offs after the first.
     pub extra_contacts: usize,
+    /// Whether the touchdown was within the plan's limit
+    /// ([`VtolPlan::touchdown_limit_mps`]), upright within [`TOUCHDOWN_TILT_LIMIT_RAD`],
+    /// without a bounce.
+    pub touchdown_within_limits: bool,
     /// The largest thrust, N, and |delta_S|, rad, of the flight.
     pub max_thrust_n: f64,
     /// See [`max_thrust_n`](Self::max_thrust_n).
     pub max_stator_rad: f64,
 }
+
+/// The largest tilt from the vertical at a touchdown within limits, rad: 15 deg, half the
+/// angle at which the c.g. leaves the support of the tail's four points (0.1 m off the axis,
+/// 0.17 m behind the c.g.: `atan(0.1 / 0.17)` = 30.5 deg).
+pub const TOUCHDOWN_TILT_LIMIT_RAD: f64 = 0.2618;
 
 /// The hover is judged from this long after it begins, s: the end of the 1 m/s climb
 /// overshoots by 0.28 m at most, 2 s after it (docs/vtol.md).
@@ -566,10 +577,17 @@ impl VtolMetrics {
             m.touchdown_speed_mps = Some(td.vertical_speed_mps);
             m.touchdown_pitch_rad = Some(td.pitch_rad);
             m.touchdown_miss_m = at(td.time_s).map(from(plan.landing_ne_m));
+            m.touchdown_tilt_rad =
+                at(td.time_s).map(|x| (-x.state.attitude.dcm()[(2, 0)]).clamp(-1.0, 1.0).acos());
             m.completed = true;
         }
         m.extra_contacts =
             rec.touchdowns().count().saturating_sub(1) + rec.lift_offs().count().saturating_sub(1);
+        m.touchdown_within_limits = m.extra_contacts == 0
+            && m.touchdown_speed_mps
+                .is_some_and(|v| v.abs() <= plan.touchdown_limit_mps)
+            && m.touchdown_tilt_rad
+                .is_some_and(|t| t <= TOUCHDOWN_TILT_LIMIT_RAD);
         m
     }
 }
