@@ -34,7 +34,8 @@ pub use models::LongitudinalOptions;
 pub use modes::{DynamicMode, ModeKind, Modes, lateral_modes, longitudinal_modes};
 #[cfg(feature = "nonlinear")]
 pub use nonlinear::{
-    Linearization, LinearizeOptions, linearize, linearize_lateral, linearize_trim,
+    Linearization, LinearizeOptions, RotationLinearization, linearize, linearize_hover,
+    linearize_lateral, linearize_rotation, linearize_trim,
 };
 pub use state_space::{Eigen, StateSpace};
 pub use tf::{BodePoint, TransferFunction};

@@ -38,13 +38,13 @@
 
 use mav_aero::AeroModel;
 use mav_dynamics::environment::{Atmosphere, WindField};
-use mav_dynamics::frames::{Euler321, Rot, Vec3};
+use mav_dynamics::frames::{Body, Euler321, Ned, Rot, Vec3};
 use mav_dynamics::{Aircraft, Controls, State, StateVector, System};
-use mav_trim::TrimPoint;
-use nalgebra::DMatrix;
+use mav_trim::{SteadyTrim, TrimPoint};
+use nalgebra::{DMatrix, Vector3};
 
 use crate::derivatives::ReferenceCondition;
-use crate::derivatives::{Axes, Body, LateralDerivatives, LongitudinalDerivatives};
+use crate::derivatives::{Axes, LateralDerivatives, LongitudinalDerivatives};
 use crate::error::{LinearError, Result, finite, positive};
 use crate::models::{self, LongitudinalOptions};
 use crate::state_space::StateSpace;
@@ -141,21 +141,9 @@ pub struct Linearization {
     ///
     /// Only the first eight entries measure how well the point is trimmed.
     pub residual: [f64; full::N_STATES],
-    /// Model evaluations used (`2 (12 + 4) + 1`).
+    /// Model evaluations used (`2 (12 + 4) + 1`; 6 more at rest, where the velocity columns
+    /// take two steps: module docs).
     pub evaluations: usize,
-}
-
-fn state_of(x: &[f64; full::N_STATES]) -> State {
-    State {
-        position_ned: Vec3::new(x[full::NORTH], x[full::EAST], -x[full::H]),
-        velocity_body: Vec3::new(x[full::U], x[full::V], x[full::W]),
-        attitude: Rot::from_euler(Euler321 {
-            roll_rad: x[full::PHI],
-            pitch_rad: x[full::THETA],
-            yaw_rad: x[full::PSI],
-        }),
-        rates_body: Vec3::new(x[full::P], x[full::Q], x[full::R]),
-    }
 }
 
 fn controls_of(u: &[f64; full::N_INPUTS]) -> Controls {
@@ -169,44 +157,175 @@ fn controls_of(u: &[f64; full::N_INPUTS]) -> Controls {
     }
 }
 
-/// A minimal state with its 13-element model state and the sines and cosines of `phi`,
-/// `theta` that the Euler kinematics need.
-#[derive(Clone, Copy)]
-struct Point {
-    x: [f64; full::N_STATES],
-    model: StateVector,
-    sin_phi: f64,
-    cos_phi: f64,
-    sin_theta: f64,
-    cos_theta: f64,
+/// The attitude coordinates of the minimal state (its entries 6, 7, 8): how they set the
+/// model's quaternion, and how the model's derivative reads back as their rates. The rest of
+/// the minimal state (velocities, rates, position) and the whole finite-difference machinery
+/// are the same for every chart: the 3-2-1 Euler angles of [`linearize`] ([`EulerChart`])
+/// and the rotation vector of [`linearize_rotation`] ([`RotationChart`]).
+trait Chart {
+    /// What [`Chart::rates`] needs of a point besides its states (sines and cosines), found
+    /// once per point.
+    type Cache: Copy;
+    /// The attitude of the coordinates `a`, and the cache.
+    fn attitude(&self, a: [f64; 3]) -> Result<(Rot<Body, Ned>, Self::Cache)>;
+    /// The rates of the coordinates at the minimal state `x` (its coordinates `x[6..9]`),
+    /// from the model state `model` and its derivative `dx`.
+    fn rates(
+        &self,
+        x: &[f64; full::N_STATES],
+        cache: &Self::Cache,
+        model: &StateVector,
+        dx: &StateVector,
+    ) -> [f64; 3];
 }
 
-impl Point {
-    /// Builds the point from scratch (Euler angles -> quaternion, sines and cosines).
-    fn new(x: [f64; full::N_STATES]) -> Result<Self> {
-        let (sin_phi, cos_phi) = x[full::PHI].sin_cos();
-        let (sin_theta, cos_theta) = x[full::THETA].sin_cos();
+/// The 3-2-1 Euler angles `phi, theta, psi` (module docs), singular at `|theta| = pi/2`.
+#[derive(Clone, Copy)]
+struct EulerChart;
+
+/// The sines and cosines of `phi` and `theta`: `[sin phi, cos phi, sin theta, cos theta]`.
+type EulerTrig = [f64; 4];
+
+impl Chart for EulerChart {
+    type Cache = EulerTrig;
+
+    fn attitude(&self, a: [f64; 3]) -> Result<(Rot<Body, Ned>, EulerTrig)> {
+        let (sin_phi, cos_phi) = a[0].sin_cos();
+        let (sin_theta, cos_theta) = a[1].sin_cos();
         if cos_theta.abs() < 1e-6 {
             return Err(LinearError::InvalidParameter {
                 name: "theta",
-                value: x[full::THETA],
+                value: a[1],
                 reason: "Euler angles are singular at |theta| = pi/2",
             });
         }
+        let attitude = Rot::from_euler(Euler321 {
+            roll_rad: a[0],
+            pitch_rad: a[1],
+            yaw_rad: a[2],
+        });
+        Ok((attitude, [sin_phi, cos_phi, sin_theta, cos_theta]))
+    }
+
+    fn rates(
+        &self,
+        x: &[f64; full::N_STATES],
+        trig: &EulerTrig,
+        _model: &StateVector,
+        _dx: &StateVector,
+    ) -> [f64; 3] {
+        let [sf, cf, st, ct] = *trig;
+        let (p, q, r) = (x[full::P], x[full::Q], x[full::R]);
+        let qr = q * sf + r * cf;
+        [p + qr * st / ct, q * cf - r * sf, qr / ct]
+    }
+}
+
+/// The rotation vector `delta` about a fixed reference attitude `R0`: `R = R0 Exp(delta)`
+/// (module docs), regular for `|delta| < pi` at any `R0`.
+#[derive(Clone, Copy)]
+struct RotationChart {
+    reference: Rot<Body, Ned>,
+}
+
+impl Chart for RotationChart {
+    type Cache = ();
+
+    fn attitude(&self, a: [f64; 3]) -> Result<(Rot<Body, Ned>, ())> {
+        let angle = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        if angle >= MAX_ROTATION_RAD {
+            return Err(LinearError::InvalidParameter {
+                name: "|delta| (rotation vector)",
+                value: angle,
+                reason: "the rotation-vector chart is singular at |delta| = pi",
+            });
+        }
+        // Exp(delta) = [cos(|delta|/2), sin(|delta|/2) delta/|delta|]
+        let (s, c) = (0.5 * angle).sin_cos();
+        let k = if angle > 0.0 { s / angle } else { 0.5 };
+        let exp = Rot::<Body, Body>::from_wxyz(c, k * a[0], k * a[1], k * a[2]);
+        Ok((self.reference * exp, ()))
+    }
+
+    fn rates(
+        &self,
+        x: &[f64; full::N_STATES],
+        _cache: &(),
+        model: &StateVector,
+        dx: &StateVector,
+    ) -> [f64; 3] {
+        let k = State::ATTITUDE;
+        let omega = body_rate(
+            [model[k], model[k + 1], model[k + 2], model[k + 3]],
+            [dx[k], dx[k + 1], dx[k + 2], dx[k + 3]],
+        );
+        let d = Vector3::new(x[rotation::ROT_X], x[rotation::ROT_Y], x[rotation::ROT_Z]);
+        let rates = right_jacobian_inverse(&d, &Vector3::from(omega));
+        [rates.x, rates.y, rates.z]
+    }
+}
+
+/// The rotation vector's angle beyond which [`RotationChart`] refuses a point (rad): its
+/// kinematics (the inverse right Jacobian) are singular at pi.
+const MAX_ROTATION_RAD: f64 = 3.0;
+
+/// The body rate of a quaternion derivative: `omega = 2 vec(conj(q) (x) q') / |q|^2`, the
+/// inverse of the model's `q' = q (x) [0, omega] / 2` (`q` scalar first).
+fn body_rate(q: [f64; 4], dq: [f64; 4]) -> [f64; 3] {
+    let (w, v) = (q[0], Vector3::new(q[1], q[2], q[3]));
+    let (dw, dv) = (dq[0], Vector3::new(dq[1], dq[2], dq[3]));
+    let n2 = w * w + v.norm_squared();
+    let s = if n2 > 0.0 { 2.0 / n2 } else { 2.0 };
+    let omega = (dv * w - v * dw - v.cross(&dv)) * s;
+    [omega.x, omega.y, omega.z]
+}
+
+/// `delta' = J_r^-1(delta) omega = omega + delta x omega / 2 + c delta x (delta x omega)`,
+/// `c = 1/theta^2 - (1 + cos theta) / (2 theta sin theta)`, `theta = |delta|` (the rate of the
+/// rotation vector of `R = R0 Exp(delta)` with `R0` fixed and `R' = R [omega]x`). For
+/// `theta < 1e-2`, `c = 1/12 + theta^2/720 + theta^4/30240` (the series; its next term is
+/// below 1e-14 of `c` there).
+fn right_jacobian_inverse(d: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64> {
+    let t2 = d.norm_squared();
+    let c = if t2 < 1e-4 {
+        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+    } else {
+        let t = t2.sqrt();
+        1.0 / t2 - (1.0 + t.cos()) / (2.0 * t * t.sin())
+    };
+    let dxw = d.cross(omega);
+    omega + dxw * 0.5 + d.cross(&dxw) * c
+}
+
+/// A minimal state with its 13-element model state and what its chart's kinematics need.
+#[derive(Clone, Copy)]
+struct Point<K: Copy> {
+    x: [f64; full::N_STATES],
+    model: StateVector,
+    cache: K,
+}
+
+impl<K: Copy> Point<K> {
+    /// Builds the point from scratch (the chart's attitude, its cache).
+    fn new<C: Chart<Cache = K>>(chart: &C, x: [f64; full::N_STATES]) -> Result<Self> {
+        let (attitude, cache) = chart.attitude([x[6], x[7], x[8]])?;
+        let state = State {
+            position_ned: Vec3::new(x[full::NORTH], x[full::EAST], -x[full::H]),
+            velocity_body: Vec3::new(x[full::U], x[full::V], x[full::W]),
+            attitude,
+            rates_body: Vec3::new(x[full::P], x[full::Q], x[full::R]),
+        };
         Ok(Self {
             x,
-            model: state_of(&x).to_vector(),
-            sin_phi,
-            cos_phi,
-            sin_theta,
-            cos_theta,
+            model: state.to_vector(),
+            cache,
         })
     }
 
     /// The point with state `j` set to `value`. A velocity, rate or position moves one
-    /// element of the model state (the same numbers [`Point::new`] would give); an Euler
-    /// angle rebuilds the attitude.
-    fn with(&self, j: usize, value: f64) -> Result<Self> {
+    /// element of the model state (the same numbers [`Point::new`] would give); an attitude
+    /// coordinate rebuilds the attitude.
+    fn with<C: Chart<Cache = K>>(&self, chart: &C, j: usize, value: f64) -> Result<Self> {
         let mut x = self.x;
         x[j] = value;
         let k = match j {
@@ -214,7 +333,7 @@ impl Point {
             full::P | full::Q | full::R => State::RATES + j - full::P,
             full::NORTH | full::EAST => State::POSITION + j - full::NORTH,
             full::H => State::POSITION + 2,
-            _ => return Self::new(x),
+            _ => return Self::new(chart, x),
         };
         let mut p = Self { x, ..*self };
         p.model[k] = if j == full::H { -value } else { value };
@@ -222,18 +341,17 @@ impl Point {
     }
 }
 
-/// The minimal-state derivative `f(x, u)` (module docs).
-fn reduced<S: System<13, Input = Controls>>(
+/// The minimal-state derivative `f(x, u)` (module docs): the model's velocity, rate and
+/// position derivatives, the chart's attitude rates.
+fn reduced<S: System<13, Input = Controls>, C: Chart>(
     model: &S,
+    chart: &C,
     t_s: f64,
-    pt: &Point,
+    pt: &Point<C::Cache>,
     u: &[f64; full::N_INPUTS],
 ) -> Result<[f64; full::N_STATES]> {
-    let (sf, cf, st, ct) = (pt.sin_phi, pt.cos_phi, pt.sin_theta, pt.cos_theta);
     let dx = model.derivative(t_s, &pt.model, &controls_of(u))?;
-    let x = &pt.x;
-    let (p, q, r) = (x[full::P], x[full::Q], x[full::R]);
-    let qr = q * sf + r * cf;
+    let attitude = chart.rates(&pt.x, &pt.cache, &pt.model, &dx);
     let mut f = [0.0; full::N_STATES];
     f[full::U] = dx[State::VELOCITY];
     f[full::V] = dx[State::VELOCITY + 1];
@@ -241,9 +359,7 @@ fn reduced<S: System<13, Input = Controls>>(
     f[full::P] = dx[State::RATES];
     f[full::Q] = dx[State::RATES + 1];
     f[full::R] = dx[State::RATES + 2];
-    f[full::PHI] = p + qr * st / ct;
-    f[full::THETA] = q * cf - r * sf;
-    f[full::PSI] = qr / ct;
+    f[6..9].copy_from_slice(&attitude);
     f[full::NORTH] = dx[State::POSITION];
     f[full::EAST] = dx[State::POSITION + 1];
     f[full::H] = -dx[State::POSITION + 2];
@@ -256,17 +372,17 @@ fn step(x: f64, o: &LinearizeOptions) -> f64 {
     (x + h) - x
 }
 
-/// The operating point as minimal state and inputs (checked finite), after checking the
-/// options.
+/// The operating point as minimal state (with the attitude coordinates `attitude`) and
+/// inputs (checked finite), after checking the options.
 fn operating_point(
     state: &State,
     controls: &Controls,
+    attitude: [f64; 3],
     options: &LinearizeOptions,
 ) -> Result<([f64; full::N_STATES], [f64; full::N_INPUTS])> {
     positive("step_factor", options.step_factor)?;
     positive("min_scale", options.min_scale)?;
     finite("time_s", options.time_s)?;
-    let euler = state.euler();
     let (v, w) = (state.velocity_body, state.rates_body);
     let p = state.position_ned;
     let x0 = [
@@ -276,9 +392,9 @@ fn operating_point(
         w.x(),
         w.y(),
         w.z(),
-        euler.roll_rad,
-        euler.pitch_rad,
-        euler.yaw_rad,
+        attitude[0],
+        attitude[1],
+        attitude[2],
         p.north(),
         p.east(),
         -p.down(),
@@ -312,26 +428,55 @@ where
     Ok(core::array::from_fn(|i| (fp[i] - fm[i]) / (2.0 * h)))
 }
 
-/// Column `j` of `A`: `(f(x0 + h e_j) - f(x0 - h e_j)) / (2 h)` (two model evaluations).
-fn state_column<S: System<13, Input = Controls>>(
+/// `true` if the operating point is at rest (`|v| <= h` for the steps `h` of the velocity
+/// columns): the velocity columns then take [`rest_column`]'s two-step form.
+fn at_rest<K: Copy>(base: &Point<K>, options: &LinearizeOptions) -> bool {
+    let v = [base.x[full::U], base.x[full::V], base.x[full::W]];
+    let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    v.iter().all(|&x| speed <= step(x, options))
+}
+
+/// Column `j` of `A`: `D(h) = (f(x0 + h e_j) - f(x0 - h e_j)) / (2 h)` (two model
+/// evaluations), or for a velocity column at rest ([`at_rest`]) `2 D(h) - D(2 h)` (four).
+///
+/// At rest the steps cross zero airspeed, where the flow angles jump by pi: the wing-body
+/// forces `qbar S C(alpha, beta)` are homogeneous of degree 2 in the velocity, so their
+/// central difference is `h (C(+) - C(-)) / 2`, first order in `h` where their derivative is
+/// 0. `2 D(h) - D(2 h)` cancels that term exactly and keeps the `O(h^2)` error of the smooth
+/// rest (the duct flow, linear in `u`).
+fn state_column<S: System<13, Input = Controls>, C: Chart>(
     model: &S,
+    chart: &C,
     t_s: f64,
-    base: &Point,
+    base: &Point<C::Cache>,
     u0: &[f64; full::N_INPUTS],
     j: usize,
     options: &LinearizeOptions,
 ) -> Result<[f64; full::N_STATES]> {
     let xj = base.x[j];
-    central(step(xj, options), |d| {
-        reduced(model, t_s, &base.with(j, xj + d)?, u0)
-    })
+    let h = step(xj, options);
+    let mut column = |h: f64| {
+        central(h, |d| {
+            reduced(model, chart, t_s, &base.with(chart, j, xj + d)?, u0)
+        })
+    };
+    let d1 = column(h)?;
+    if !(VELOCITIES.contains(&j) && at_rest(base, options)) {
+        return Ok(d1);
+    }
+    let d2 = column(2.0 * h)?;
+    Ok(core::array::from_fn(|i| 2.0 * d1[i] - d2[i]))
 }
 
+/// The velocity states `u, v, w`.
+const VELOCITIES: [usize; 3] = [full::U, full::V, full::W];
+
 /// Column `j` of `B` (two model evaluations).
-fn input_column<S: System<13, Input = Controls>>(
+fn input_column<S: System<13, Input = Controls>, C: Chart>(
     model: &S,
+    chart: &C,
     t_s: f64,
-    base: &Point,
+    base: &Point<C::Cache>,
     u0: &[f64; full::N_INPUTS],
     j: usize,
     options: &LinearizeOptions,
@@ -339,9 +484,55 @@ fn input_column<S: System<13, Input = Controls>>(
     central(step(u0[j], options), |d| {
         let mut u = *u0;
         u[j] += d;
-        reduced(model, t_s, base, &u)
+        reduced(model, chart, t_s, base, &u)
     })
 }
+
+/// The full Jacobian on a chart, labelled with `states`: `(system, residual, evaluations)`
+/// (the derivative at the operating point; `2 (12 + 4) + 1` model evaluations, 6 more at
+/// rest, [`state_column`]).
+fn jacobian<S: System<13, Input = Controls>, C: Chart>(
+    model: &S,
+    chart: &C,
+    x0: [f64; full::N_STATES],
+    u0: &[f64; full::N_INPUTS],
+    options: &LinearizeOptions,
+    states: &[&str; full::N_STATES],
+) -> Result<(StateSpace, [f64; full::N_STATES], usize)> {
+    let t = options.time_s;
+    let base = Point::new(chart, x0)?;
+    let evaluations = if at_rest(&base, options) {
+        FULL_EVALUATIONS + 2 * VELOCITIES.len()
+    } else {
+        FULL_EVALUATIONS
+    };
+    let residual = reduced(model, chart, t, &base, u0)?;
+    let mut a = DMatrix::zeros(full::N_STATES, full::N_STATES);
+    let mut b = DMatrix::zeros(full::N_STATES, full::N_INPUTS);
+    for j in 0..full::N_STATES {
+        let col = state_column(model, chart, t, &base, u0, j, options)?;
+        a.column_mut(j).copy_from_slice(&col);
+    }
+    for j in 0..full::N_INPUTS {
+        let col = input_column(model, chart, t, &base, u0, j, options)?;
+        b.column_mut(j).copy_from_slice(&col);
+    }
+    let n = full::N_STATES;
+    let system = StateSpace::labelled(
+        a,
+        b,
+        DMatrix::identity(n, n),
+        DMatrix::zeros(n, full::N_INPUTS),
+        states,
+        &full::INPUTS,
+        states,
+    )?;
+    Ok((system, residual, evaluations))
+}
+
+/// Model evaluations of a full linearisation: `2 (12 + 4)` for the columns, 1 for the
+/// residual.
+const FULL_EVALUATIONS: usize = 2 * (full::N_STATES + full::N_INPUTS) + 1;
 
 /// Linearises any 13-state model of `mav-dynamics` with [`Controls`] input (an
 /// [`Aircraft`], or a wrapper of one) about `state`, `controls` by central differences on
@@ -360,36 +551,17 @@ pub fn linearize<S: System<13, Input = Controls>>(
     controls: &Controls,
     options: &LinearizeOptions,
 ) -> Result<Linearization> {
-    let (x0, u0) = operating_point(state, controls, options)?;
-    let t = options.time_s;
-    let base = Point::new(x0)?;
-    let residual = reduced(model, t, &base, &u0)?;
-    let mut a = DMatrix::zeros(full::N_STATES, full::N_STATES);
-    let mut b = DMatrix::zeros(full::N_STATES, full::N_INPUTS);
-    for j in 0..full::N_STATES {
-        let col = state_column(model, t, &base, &u0, j, options)?;
-        a.column_mut(j).copy_from_slice(&col);
-    }
-    for j in 0..full::N_INPUTS {
-        let col = input_column(model, t, &base, &u0, j, options)?;
-        b.column_mut(j).copy_from_slice(&col);
-    }
-    let n = full::N_STATES;
-    let system = StateSpace::labelled(
-        a,
-        b,
-        DMatrix::identity(n, n),
-        DMatrix::zeros(n, full::N_INPUTS),
-        &full::STATES,
-        &full::INPUTS,
-        &full::STATES,
-    )?;
+    let e = state.euler();
+    let euler = [e.roll_rad, e.pitch_rad, e.yaw_rad];
+    let (x0, u0) = operating_point(state, controls, euler, options)?;
+    let (system, residual, evaluations) =
+        jacobian(model, &EulerChart, x0, &u0, options, &full::STATES)?;
     let reference = still_air_reference(&x0)?;
     Ok(Linearization {
         system,
         reference,
         residual,
-        evaluations: 2 * (full::N_STATES + full::N_INPUTS) + 1,
+        evaluations,
     })
 }
 
@@ -407,6 +579,108 @@ pub fn linearize_trim<A: AeroModel, W: WindField, E: Atmosphere>(
     let mut lin = linearize(aircraft, &trim.state, &trim.controls, options)?;
     lin.reference = trim_reference(aircraft, trim, options, lin.reference)?;
     Ok(lin)
+}
+
+/// Index constants of the attitude-error state of [`linearize_rotation`]: the minimal state
+/// of [`full`] with the Euler angles replaced by a rotation vector (the other indices and
+/// the inputs are those of [`full`]).
+pub mod rotation {
+    pub use super::full::{
+        DELTA_HT, DELTA_S, DELTA_VT, EAST, H, INPUTS, N_INPUTS, N_STATES, NORTH, P, Q, R, THRUST,
+        U, V, W,
+    };
+    /// `rot_x` (rad): the body-x component of the rotation vector `delta` of
+    /// `R = R0 Exp(delta)` (a small rotation about the operating point's body x axis, the
+    /// fan axis).
+    pub const ROT_X: usize = 6;
+    /// `rot_y` (rad): the body-y component of `delta`.
+    pub const ROT_Y: usize = 7;
+    /// `rot_z` (rad): the body-z component of `delta`.
+    pub const ROT_Z: usize = 8;
+    /// State labels, in index order.
+    pub const STATES: [&str; N_STATES] = [
+        "u", "v", "w", "p", "q", "r", "rot_x", "rot_y", "rot_z", "north", "east", "h",
+    ];
+}
+
+/// A numerical linearisation on the attitude-error state of [`rotation`], valid at any
+/// attitude (hover included).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotationLinearization {
+    /// `x' = A x + B u`, `y = x` on the states of [`rotation::STATES`] and the inputs of
+    /// [`full::INPUTS`] (labelled).
+    pub system: StateSpace,
+    /// The reference attitude `R0` (body -> NED) about which the rotation vector is measured.
+    pub attitude: Rot<Body, Ned>,
+    /// `f(x0, u0)`: the derivative at the operating point, in the order of
+    /// [`rotation::STATES`]. At a trim the velocity and rate entries are zero (to the trim's
+    /// tolerance); the rotation-vector entries are the body rates of the point (`delta' =
+    /// omega0`: zero in hover and straight flight, the turn rate in body axes in a turn); the
+    /// position entries are the ground velocity and the climb rate.
+    pub residual: [f64; full::N_STATES],
+    /// Model evaluations used (`2 (12 + 4) + 1`, and 6 more at rest: the velocity columns
+    /// through zero airspeed take two steps, module docs).
+    pub evaluations: usize,
+}
+
+/// Linearises any 13-state model of `mav-dynamics` with [`Controls`] input about `state`,
+/// `controls` by central differences on the attitude-error state of [`rotation`]: the
+/// attitude is `R = R0 Exp(delta)` with `R0` the attitude of `state` and `delta` (rad) a
+/// rotation vector in the operating point's body axes (module docs). Unlike [`linearize`]
+/// it holds at any attitude, `|theta| = 90 deg` (a tail-sitter's hover) included, and needs
+/// no airspeed (no reference condition is formed). Same step rule and options as
+/// [`linearize`].
+///
+/// # Errors
+/// [`LinearError::InvalidParameter`] for a bad step rule (or a step that takes `|delta|` to
+/// 3 rad, where the chart nears its singularity at pi),
+/// [`LinearError::NonFinite`] for a non-finite operating point (velocities, rates, position,
+/// inputs; a non-finite attitude quaternion is reported as the entry `6 + k` of its
+/// component `k = w, x, y, z`) or Jacobian entry,
+/// [`LinearError::Model`] if the model refuses an evaluation.
+pub fn linearize_rotation<S: System<13, Input = Controls>>(
+    model: &S,
+    state: &State,
+    controls: &Controls,
+    options: &LinearizeOptions,
+) -> Result<RotationLinearization> {
+    let q = state.attitude.quaternion().quaternion();
+    for (k, value) in [q.w, q.i, q.j, q.k].into_iter().enumerate() {
+        if !value.is_finite() {
+            return Err(LinearError::NonFinite {
+                name: "operating point attitude quaternion (w, x, y, z at 6 + k)",
+                row: rotation::ROT_X + k,
+                col: 0,
+                value,
+            });
+        }
+    }
+    let (x0, u0) = operating_point(state, controls, [0.0; 3], options)?;
+    let chart = RotationChart {
+        reference: state.attitude,
+    };
+    let (system, residual, evaluations) =
+        jacobian(model, &chart, x0, &u0, options, &rotation::STATES)?;
+    Ok(RotationLinearization {
+        system,
+        attitude: state.attitude,
+        residual,
+        evaluations,
+    })
+}
+
+/// Linearises an aircraft about a hover trim of `mav-trim` (`trim_hover`, or any
+/// [`SteadyTrim`] of `trim_steady_level`): [`linearize_rotation`] at the trim's state and
+/// controls. Its modes are [`crate::modes::hover_modes`].
+///
+/// # Errors
+/// As [`linearize_rotation`].
+pub fn linearize_hover<A: AeroModel, W: WindField, E: Atmosphere>(
+    aircraft: &Aircraft<A, W, E>,
+    hover: &SteadyTrim,
+    options: &LinearizeOptions,
+) -> Result<RotationLinearization> {
+    linearize_rotation(aircraft, &hover.state, &hover.controls, options)
 }
 
 /// The reference condition of [`linearize`]: still air, thesis gravity, `I_xz = 0`.
@@ -476,16 +750,18 @@ pub fn linearize_lateral<A: AeroModel, W: WindField, E: Atmosphere>(
     trim: &TrimPoint,
     options: &LinearizeOptions,
 ) -> Result<StateSpace> {
-    let (x0, u0) = operating_point(&trim.state, &trim.controls, options)?;
+    let e = trim.state.euler();
+    let euler = [e.roll_rad, e.pitch_rad, e.yaw_rad];
+    let (x0, u0) = operating_point(&trim.state, &trim.controls, euler, options)?;
     let t = options.time_s;
-    let base = Point::new(x0)?;
+    let base = Point::new(&EulerChart, x0)?;
     let mut a = [[0.0; full::N_STATES]; 5];
     for (col, &j) in a.iter_mut().zip(LATERAL_STATES.iter()) {
-        *col = state_column(aircraft, t, &base, &u0, j, options)?;
+        *col = state_column(aircraft, &EulerChart, t, &base, &u0, j, options)?;
     }
     let mut b = [[0.0; full::N_STATES]; 2];
     for (col, &j) in b.iter_mut().zip(LATERAL_INPUTS.iter()) {
-        *col = input_column(aircraft, t, &base, &u0, j, options)?;
+        *col = input_column(aircraft, &EulerChart, t, &base, &u0, j, options)?;
     }
     let reference = trim_reference(aircraft, trim, options, still_air_reference(&x0)?)?;
     let ls = LATERAL_STATES;
@@ -567,17 +843,16 @@ mod tests {
         let x = [
             14.8, 0.3, 2.1, 0.05, -0.02, 0.01, 0.2, 0.15, 1.1, 12.0, -4.0, 100.0,
         ];
-        let base = Point::new(x).unwrap();
+        let base = Point::new(&EulerChart, x).unwrap();
         for j in 0..full::N_STATES {
             for h in [1e-5, -3e-6] {
-                let moved = base.with(j, x[j] + h).unwrap();
+                let moved = base.with(&EulerChart, j, x[j] + h).unwrap();
                 let mut y = x;
                 y[j] += h;
-                let fresh = Point::new(y).unwrap();
+                let fresh = Point::new(&EulerChart, y).unwrap();
                 assert_eq!(moved.x, fresh.x, "state {j}");
                 assert_eq!(moved.model, fresh.model, "state {j}");
-                let trig = |p: &Point| [p.sin_phi, p.cos_phi, p.sin_theta, p.cos_theta];
-                assert_eq!(trig(&moved), trig(&fresh), "state {j}");
+                assert_eq!(moved.cache, fresh.cache, "state {j}");
             }
         }
     }
