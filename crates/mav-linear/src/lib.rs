@@ -31,6 +31,8 @@ pub use formulas::DerivativeInputs;
 pub use linalg::C64;
 pub use margins::{GainMargin, Margins, PhaseMargin};
 pub use models::LongitudinalOptions;
+#[cfg(feature = "nonlinear")]
+pub use modes::hover_modes;
 pub use modes::{DynamicMode, ModeKind, Modes, lateral_modes, longitudinal_modes};
 #[cfg(feature = "nonlinear")]
 pub use nonlinear::{

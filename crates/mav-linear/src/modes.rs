@@ -21,6 +21,16 @@
 //!   Dutch roll and the other is a coupled roll-spiral oscillation. With four real roots the
 //!   largest modulus is the roll, the smallest the spiral, the middle two the (aperiodic)
 //!   Dutch roll.
+//! * Hover ([`hover_modes`], the 12 states of `nonlinear::rotation`): the states are grouped
+//!   by axis, heave `{u}`, spin `{p, rot_x}`, tilt about body y `{w, q, rot_y}`, tilt about
+//!   body z `{v, r, rot_z}`, position `{north, east}`, altitude `{h}`. If `A` is block
+//!   triangular in these groups (no chain of couplings above `1e-9 max|A_ij|` leads from a
+//!   group back to itself; a symmetric vehicle in hover), the eigenvalues of `A` are exactly
+//!   those of the groups' diagonal blocks, and each block's roots are its group's mode: this
+//!   keeps the repeated, defective zero roots of the integrator chains (tilt -> velocity ->
+//!   position) exact, where the eigenvalues of the full `A` split them by `eps^(1/3)`.
+//!   Otherwise (the axes couple both ways) each eigenvalue of `A` goes to the group with the
+//!   largest sum of eigenvector magnitudes over its states.
 
 use crate::error::{LinearError, Result};
 use crate::linalg::C64;
@@ -47,6 +57,18 @@ pub enum ModeKind {
     RollSpiral,
     /// Heading (integrator) mode.
     Heading,
+    /// Hover: heave, the translation along body x (the fan axis, vertical in hover) and its
+    /// damping (state `u`).
+    Heave,
+    /// Hover: spin about body x, the fan axis (states `p`, `rot_x`).
+    Spin,
+    /// Hover: tilt about body y with the translation along body z that the tilted thrust
+    /// drives (states `w`, `q`, `rot_y`; the "pendulum" of a hovering helicopter).
+    TiltBodyY,
+    /// Hover: tilt about body z with the translation along body y (states `v`, `r`, `rot_z`).
+    TiltBodyZ,
+    /// Hover: horizontal position (integrator) mode (states `north`, `east`).
+    Position,
 }
 
 /// One mode: an eigenvalue (upper half plane for a pair) and its eigenvector.
@@ -112,6 +134,140 @@ impl Modes {
     pub fn all(&self, kind: ModeKind) -> impl Iterator<Item = &DynamicMode> {
         self.modes.iter().filter(move |m| m.kind == kind)
     }
+}
+
+/// The state groups of [`hover_modes`], in the order of its result.
+#[cfg(feature = "nonlinear")]
+const HOVER_GROUPS: [(ModeKind, &[usize]); 6] = {
+    use crate::nonlinear::rotation as x;
+    [
+        (ModeKind::Heave, &[x::U]),
+        (ModeKind::Spin, &[x::P, x::ROT_X]),
+        (ModeKind::TiltBodyY, &[x::W, x::Q, x::ROT_Y]),
+        (ModeKind::TiltBodyZ, &[x::V, x::R, x::ROT_Z]),
+        (ModeKind::Position, &[x::NORTH, x::EAST]),
+        (ModeKind::Altitude, &[x::H]),
+    ]
+};
+
+/// Identifies the hover modes of a 12-state model on the attitude-error state of
+/// [`crate::nonlinear::rotation`] (labels [`crate::nonlinear::rotation::STATES`], as
+/// [`crate::nonlinear::linearize_hover`] gives it), by the rule of the module docs. The
+/// modes come group by group (heave, spin, tilt about y, tilt about z, position, altitude),
+/// each group's roots by ascending modulus; a complex pair appears once. Each mode's
+/// eigenvector is that of the eigenvalue of the full `A` nearest to its root (for a repeated
+/// root, one vector of its eigenspace: a defective root has fewer vectors than roots).
+///
+/// # Errors
+/// [`LinearError::DimensionMismatch`] unless the system has 12 states,
+/// [`LinearError::UnknownLabel`] for a state label other than those of
+/// [`crate::nonlinear::rotation::STATES`] (the first that differs),
+/// [`LinearError::EigenNotConverged`].
+#[cfg(feature = "nonlinear")]
+pub fn hover_modes(sys: &StateSpace) -> Result<Modes> {
+    use crate::nonlinear::rotation;
+    use nalgebra::DMatrix;
+    let n = sys.n_states();
+    if n != rotation::N_STATES {
+        return Err(LinearError::DimensionMismatch {
+            name: "A (hover)",
+            rows: n,
+            cols: n,
+            expected_rows: rotation::N_STATES,
+            expected_cols: rotation::N_STATES,
+        });
+    }
+    if let Some(label) = sys
+        .states()
+        .iter()
+        .zip(rotation::STATES)
+        .find_map(|(got, want)| (got != want).then(|| got.clone()))
+    {
+        return Err(LinearError::UnknownLabel {
+            kind: "state",
+            label,
+        });
+    }
+    let a = sys.a();
+    let e = sys.eigen()?;
+    let tol = 1e-9 * a.amax();
+    // depends[g][h]: the derivative of a state of group g depends on a state of group h
+    let mut depends = [[false; 6]; 6];
+    for (g, (_, rows)) in HOVER_GROUPS.iter().enumerate() {
+        for (h, (_, cols)) in HOVER_GROUPS.iter().enumerate() {
+            depends[g][h] = g != h
+                && rows
+                    .iter()
+                    .any(|&i| cols.iter().any(|&j| a[(i, j)].abs() > tol));
+        }
+    }
+    let mut used = vec![false; n];
+    let mut nearest = |z: C64| {
+        let k = (0..n).filter(|&k| !used[k]).min_by(|&i, &j| {
+            (e.values[i] - z)
+                .norm()
+                .total_cmp(&(e.values[j] - z).norm())
+        });
+        if let Some(k) = k {
+            used[k] = true;
+        }
+        k.map_or_else(Vec::new, |k| column(&e, k))
+    };
+    let mut modes = Vec::new();
+    if acyclic(&depends) {
+        for (kind, states) in HOVER_GROUPS {
+            let m = states.len();
+            let block = DMatrix::from_fn(m, m, |i, j| a[(states[i], states[j])]);
+            let zero = DMatrix::zeros(m, 1);
+            let sub = StateSpace::new(block, zero, DMatrix::identity(m, m), DMatrix::zeros(m, 1))?;
+            let roots = sub.eigen()?.values;
+            for z in roots {
+                let eigenvector = nearest(z);
+                if z.im < 0.0 {
+                    continue; // the pair's upper member carries the mode
+                }
+                modes.push(DynamicMode {
+                    kind,
+                    eigenvalue: z,
+                    eigenvector,
+                });
+            }
+        }
+    } else {
+        let all: Vec<usize> = (0..n).collect();
+        let reps = representatives(&e, &all);
+        let group_of = |k: usize| {
+            let v = e.vectors.column(k);
+            let share = |s: &[usize]| s.iter().map(|&i| v[i].norm()).sum::<f64>();
+            (0..HOVER_GROUPS.len())
+                .max_by(|&x, &y| share(HOVER_GROUPS[x].1).total_cmp(&share(HOVER_GROUPS[y].1)))
+        };
+        for (g, (kind, _)) in HOVER_GROUPS.iter().enumerate() {
+            for &k in reps.iter().filter(|&&k| group_of(k) == Some(g)) {
+                modes.push(DynamicMode {
+                    kind: *kind,
+                    eigenvalue: e.values[k],
+                    eigenvector: column(&e, k),
+                });
+            }
+        }
+    }
+    Ok(Modes { modes })
+}
+
+/// `true` if the dependency graph of the groups has no cycle (Kahn's elimination).
+#[cfg(feature = "nonlinear")]
+fn acyclic(depends: &[[bool; 6]; 6]) -> bool {
+    let mut removed = [false; 6];
+    for _ in 0..6 {
+        // a group none of whose remaining dependencies is left can go
+        let Some(g) = (0..6).find(|&g| !removed[g] && (0..6).all(|h| removed[h] || !depends[g][h]))
+        else {
+            return false;
+        };
+        removed[g] = true;
+    }
+    true
 }
 
 fn column(e: &Eigen, k: usize) -> Vec<C64> {

@@ -455,7 +455,7 @@ fn state_column<S: System<13, Input = Controls>, C: Chart>(
 ) -> Result<[f64; full::N_STATES]> {
     let xj = base.x[j];
     let h = step(xj, options);
-    let mut column = |h: f64| {
+    let column = |h: f64| {
         central(h, |d| {
             reduced(model, chart, t_s, &base.with(chart, j, xj + d)?, u0)
         })
