@@ -409,6 +409,7 @@ fn try_main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     );
 
     our_model_modes(&lm, &am)?;
+    hover_modes_table()?;
 
     // ---------------------------------------------------------------- plots
     std::fs::create_dir_all(&out).map_err(mav::sim::report::at(&out))?;
@@ -611,6 +612,89 @@ fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Err
         "  (ours num. = central-difference Jacobian of the 6-DOF model; ours anal. = eqs \
          4.21-4.36 with n^2, which neglect the duct-flow\n   dependence on u and alpha, the \
          body-fixed tail force and the drag rotation with beta: docs/validation.md)"
+    );
+    Ok(())
+}
+
+/// The hover modes of our model (docs/vtol.md, "Linearisation about hover"): the
+/// rotation-vector linearisation at the hover trim of the design variant, beside the cruise
+/// modes above.
+fn hover_modes_table() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+    use mav::aero::thesis::thesis_mav;
+    use mav::dynamics::Aircraft;
+    use mav::dynamics::environment::{Calm, ConstantDensity};
+    use mav::linear::hover_modes;
+    use mav::linear::nonlinear::{LinearizeOptions, linearize_hover};
+    use mav::trim::{Hover, TransitionOptions, trim_hover};
+
+    let v = thesis_mav();
+    let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
+    let mut o = TransitionOptions::default();
+    o.limits.delta_s_rad = [-0.8, 0.8];
+    o.limits.thrust_n = [0.0, 8.0];
+    let h = trim_hover(
+        &ac,
+        &Hover {
+            altitude_m: 10.0,
+            heading_rad: 0.0,
+        },
+        &o,
+    )?;
+    let lin = linearize_hover(&ac, &h, &LinearizeOptions::default())?;
+    let modes = hover_modes(&lin.system)?;
+    outln!(
+        "\nHover (design variant: stators ±0.8 rad, thrust to 8 N): thrust {:.4} N, d_S {:.4} rad; \
+         rotation-vector linearisation (the Euler angles are singular at 90 deg of pitch)",
+        h.controls.thrust_n,
+        h.controls.surfaces.delta_s_rad
+    );
+    outln!(
+        "  {:<40} {:>22} {:>14} {:>9}  {}",
+        "mode",
+        "eigenvalue [1/s]",
+        "omega_n [rad/s]",
+        "damping",
+        "time"
+    );
+    for m in &modes.modes {
+        let name = match m.kind {
+            ModeKind::Heave => "heave (along body x, the fan axis)",
+            ModeKind::Spin => "spin about body x (p, rot_x)",
+            ModeKind::TiltBodyY => "tilt about body y + translation along z",
+            ModeKind::TiltBodyZ => "tilt about body z + translation along y",
+            ModeKind::Position => "horizontal position (north, east)",
+            ModeKind::Altitude => "altitude",
+            _ => "other",
+        };
+        let z = m.eigenvalue;
+        let eig = if z.im == 0.0 {
+            format!("{:.4}", z.re)
+        } else {
+            format!("{:.4} ± {:.4}i", z.re, z.im)
+        };
+        let (damping, time) = if z.norm() == 0.0 {
+            ("-".to_owned(), "neutral: 0, an integrator".to_owned())
+        } else if let Some(t) = m.time_to_double() {
+            (
+                format!("{:.3}", m.damping_ratio()),
+                format!("unstable, doubles in {t:.2} s"),
+            )
+        } else {
+            (
+                format!("{:.3}", m.damping_ratio()),
+                format!("stable, time constant {:.3} s", m.time_constant()),
+            )
+        };
+        outln!(
+            "  {name:<40} {eig:>22} {:>14.4} {damping:>9}  {time}",
+            m.natural_frequency()
+        );
+    }
+    outln!(
+        "  (no restoring moment and no drag across the fan axis at rest: a tilt accelerates the \
+         vehicle sideways at g per rad and nothing brings it back;\n   the zero roots of each \
+         tilt are a chain tilt -> velocity -> position, which grows like t^2 after a tilt: \
+         docs/vtol.md)"
     );
     Ok(())
 }

@@ -19,6 +19,26 @@
 //!                     is exact. Truncation O(h^2 f''') and rounding O(eps |f| / h) balance
 //!                     at k ~ eps^(1/3): about 1e-10 relative for this model.
 //! ```
+//! Attitude-error state of [`linearize_rotation`] / [`linearize_hover`] (any attitude, hover
+//! at 90 deg of pitch included; labels in [`rotation`]):
+//! ```text
+//! state (12)          x = [u, v, w, p, q, r, rot_x, rot_y, rot_z, north, east, h]
+//! attitude            R = R0 Exp(delta), delta = [rot_x, rot_y, rot_z] (rad), a rotation
+//!                     vector in the body axes of the operating point R0 (fixed)
+//! kinematics          omega = 2 vec(conj(q) (x) q') / |q|^2   (the model's own q')
+//!                     delta' = J_r^-1(delta) omega
+//!                            = omega + delta x omega / 2 + c delta x (delta x omega),
+//!                     c = 1/|delta|^2 - (1 + cos|delta|) / (2 |delta| sin|delta|)   (-> 1/12)
+//! linearised at x0    d delta' = d omega - omega0 x d delta / 2   (omega0 = 0 in hover and
+//!                     straight flight: d delta' = d omega exactly)
+//! ```
+//! (The chart is fixed at R0, so the linear model is time-invariant, like the Euler one; a
+//! chart turning with the reference rate would read `delta' = omega - omega0 - omega0 x
+//! delta` instead. Both agree where omega0 = 0.) At rest (`|v| <= h`) the velocity columns
+//! are `2 D(h) - D(2h)` of the central differences `D`: the steps cross zero airspeed,
+//! where the wing-body forces (homogeneous of degree 2 in the velocity, with flow angles
+//! that jump by pi) give `D(h)` an `O(h)` error that this cancels exactly.
+//!
 //! Decoupled models (same state order and labels as [`crate::models`]):
 //! ```text
 //! longitudinal  x = [u, w, q, theta (, h)], input delta_HT: rows/columns of the full A, B
