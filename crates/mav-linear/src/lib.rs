@@ -31,10 +31,13 @@ pub use formulas::DerivativeInputs;
 pub use linalg::C64;
 pub use margins::{GainMargin, Margins, PhaseMargin};
 pub use models::LongitudinalOptions;
+#[cfg(feature = "nonlinear")]
+pub use modes::hover_modes;
 pub use modes::{DynamicMode, ModeKind, Modes, lateral_modes, longitudinal_modes};
 #[cfg(feature = "nonlinear")]
 pub use nonlinear::{
-    Linearization, LinearizeOptions, linearize, linearize_lateral, linearize_trim,
+    Linearization, LinearizeOptions, RotationLinearization, linearize, linearize_hover,
+    linearize_lateral, linearize_rotation, linearize_trim,
 };
 pub use state_space::{Eigen, StateSpace};
 pub use tf::{BodePoint, TransferFunction};
