@@ -625,13 +625,12 @@ fn hover_modes_table() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     use mav::dynamics::environment::{Calm, ConstantDensity};
     use mav::linear::hover_modes;
     use mav::linear::nonlinear::{LinearizeOptions, linearize_hover};
-    use mav::trim::{Hover, TransitionOptions, trim_hover};
+    use mav::trim::{Hover, trim_hover};
 
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    let mut o = TransitionOptions::default();
-    o.limits.delta_s_rad = [-0.8, 0.8];
-    o.limits.thrust_n = [0.0, 8.0];
+    // the vertical mission's design variant (docs/vtol.md): its limits hold the hover trim
+    let o = mav::sim::vtol::design_variant();
     let h = trim_hover(
         &ac,
         &Hover {
@@ -643,8 +642,10 @@ fn hover_modes_table() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let lin = linearize_hover(&ac, &h, &LinearizeOptions::default())?;
     let modes = hover_modes(&lin.system)?;
     outln!(
-        "\nHover (design variant: stators ±0.8 rad, thrust to 8 N): thrust {:.4} N, d_S {:.4} rad; \
+        "\nHover (design variant: stators ±{} rad, thrust to {} N): thrust {:.4} N, d_S {:.4} rad; \
          rotation-vector linearisation (the Euler angles are singular at 90 deg of pitch)",
+        o.limits.delta_s_rad[1],
+        o.limits.thrust_n[1],
         h.controls.thrust_n,
         h.controls.surfaces.delta_s_rad
     );
