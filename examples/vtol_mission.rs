@@ -308,7 +308,13 @@ fn write_plots(
         .map(|x| (x.state.position_ned.east(), x.state.position_ned.north()))
         .collect();
     let plan = setup.controller.plan();
-    let mut plot = Plot::new("Ground track", "east [m]", "north [m]")
+    // the east axis magnified (at least +-20 m): the track's few metres across 640 m
+    let wide = track
+        .iter()
+        .map(|p| p.0.abs())
+        .fold(20.0f64, f64::max)
+        .ceil();
+    let mut plot = Plot::new("Ground track (east magnified)", "east [m]", "north [m]")
         .line("flown", PALETTE[0], track)
         .markers("take-off point", PALETTE[1], vec![(0.0, 0.0)])
         .markers(
@@ -316,7 +322,7 @@ fn write_plots(
             PALETTE[2],
             vec![(plan.landing_ne_m[1], plan.landing_ne_m[0])],
         );
-    plot.x_range = Some((-20.0, 20.0));
+    plot.x_range = Some((-wide, wide));
     let p2 = dir.join("vtol_ground_track.svg");
     std::fs::write(&p2, plot.to_svg()).map_err(at(&p2))?;
     let flown = |phase: VtolPhase| -> Vec<(f64, f64)> {
