@@ -1,11 +1,13 @@
 #![doc = include_str!("../README.md")]
 
 mod fixed_point;
+mod newton;
 mod solver;
 mod transition;
 mod wind;
 
 pub use fixed_point::{FixedPointOptions, FixedPointReport, thesis_fixed_point};
+pub use newton::NewtonReport;
 pub use solver::{
     Climb, FlightPath, LateralConstraint, Level, MAX_ITERATIONS, RESIDUAL_NAMES, TrimCondition,
     TrimError, TrimLimits, TrimOptions, TrimPoint, TrimReport, Turn, UNKNOWN_NAMES, trim,

@@ -8,14 +8,19 @@
 //! residual  r = [u', v', w', p', q', r', v_down + climb_rate, lateral constraint]
 //! Newton    J dz = -r (J by forward differences), z += s dz, s halved until |r| decreases
 //! ```
+//!
+//! The iteration is the crate's one damped Newton solver (`newton.rs`), shared with the hover
+//! and corridor trims.
 
 use mav_aero::{AeroInput, AeroModel, AirData, Surfaces};
 use mav_dynamics::environment::Atmosphere;
 use mav_dynamics::frames::{Euler321, Rot, Vec3};
 use mav_dynamics::{Aircraft, Controls, DynamicsError, State};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
 use mav_dynamics::environment::Calm;
+
+use crate::newton::{self, LineSearch, NewtonOptions, NewtonReport, UNBOUNDED};
 
 /// Names of the unknowns, in order.
 pub const UNKNOWN_NAMES: [&str; 8] = [
@@ -39,6 +44,17 @@ const DELTA_VT: usize = 4;
 const DELTA_S: usize = 5;
 const BANK: usize = 6;
 const PITCH: usize = 7;
+
+/// Where the line search keeps the unknowns: the angles (alpha, beta, bank, pitch) within
+/// +-1.5 rad, to stay physical; the controls free (their limits are checked on the result).
+const SEARCH_BOUNDS: [[f64; 2]; 8] = {
+    let mut b = [UNBOUNDED; 8];
+    b[ALPHA] = [-1.5, 1.5];
+    b[BETA] = [-1.5, 1.5];
+    b[BANK] = [-1.5, 1.5];
+    b[PITCH] = [-1.5, 1.5];
+    b
+};
 
 /// Names of the residual equations, in order.
 pub const RESIDUAL_NAMES: [&str; 8] = [
@@ -242,18 +258,8 @@ impl Default for TrimOptions {
     }
 }
 
-/// How a trim went.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrimReport {
-    /// Newton iterations.
-    pub iterations: usize,
-    /// Model evaluations.
-    pub evaluations: usize,
-    /// Final residual norm.
-    pub residual_norm: f64,
-    /// Final residuals, in the order of [`RESIDUAL_NAMES`].
-    pub residuals: [f64; 8],
-}
+/// How a trim went: the residuals in the order of [`RESIDUAL_NAMES`].
+pub type TrimReport = NewtonReport<8>;
 
 /// A trimmed flight condition: a state that `mav-dynamics` starts from directly, its
 /// controls, and the report.
@@ -575,69 +581,15 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
             / mav_dynamics::THESIS_GRAVITY_MPS2)
             .atan();
     }
-    let mut r = residual(aircraft, condition, lateral, &z)?;
-    let mut norm = r.norm();
-    let mut evaluations = 1;
-    let mut iterations = 0;
-    while norm > options.tolerance && iterations < options.max_iterations {
-        iterations += 1;
-        let mut jac = SMatrix::<f64, 8, 8>::zeros();
-        for j in 0..UNKNOWN_NAMES.len() {
-            let h = options.jacobian_step * (1.0 + z[j].abs());
-            let mut zp = z;
-            zp[j] += h;
-            let rp = residual(aircraft, condition, lateral, &zp)?;
-            jac.set_column(j, &((rp - r) / h));
-        }
-        evaluations += 8;
-        let dz = jac.lu().solve(&(-r)).ok_or(TrimError::SingularJacobian {
-            iteration: iterations,
-        })?;
-        if !dz.iter().all(|v| v.is_finite()) {
-            return Err(TrimError::SingularJacobian {
-                iteration: iterations,
-            });
-        }
-        let mut step = 1.0;
-        loop {
-            let mut zn = z + dz * step;
-            // Keep the angles physical while searching.
-            for k in [ALPHA, BETA, BANK, PITCH] {
-                zn[k] = zn[k].clamp(-1.5, 1.5);
-            }
-            let rn = residual(aircraft, condition, lateral, &zn)?;
-            evaluations += 1;
-            if rn.norm() < norm || step < 1e-4 {
-                z = zn;
-                r = rn;
-                norm = rn.norm();
-                break;
-            }
-            step *= 0.5;
-        }
-    }
-    let report = TrimReport {
-        iterations,
-        evaluations,
-        residual_norm: norm,
-        residuals: r.into(),
+    let newton = NewtonOptions {
+        tolerance: options.tolerance,
+        max_iterations: options.max_iterations,
+        jacobian_step: options.jacobian_step,
+        line_search: LineSearch::HALVING,
     };
-    if norm.is_nan() || norm > options.tolerance {
-        let (k, v) = r.iter().enumerate().fold((0, 0.0f64), |best, (k, v)| {
-            if v.abs() > best.1.abs() {
-                (k, *v)
-            } else {
-                best
-            }
-        });
-        return Err(TrimError::NotConverged {
-            iterations,
-            residual: norm,
-            tolerance: options.tolerance,
-            worst: RESIDUAL_NAMES[k],
-            worst_value: v,
-        });
-    }
+    let (z, report) = newton::solve(z, &SEARCH_BOUNDS, &RESIDUAL_NAMES, &newton, |z| {
+        residual(aircraft, condition, lateral, z)
+    })?;
     let l = &options.limits;
     for (k, range) in [
         (THRUST, l.thrust_n),

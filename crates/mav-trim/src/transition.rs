@@ -10,6 +10,9 @@
 //! Newton    J dz = -r (J by forward differences), z += s dz, s halved until |r| decreases
 //! ```
 //!
+//! The iteration is the crate's one damped Newton solver (`newton.rs`), shared with
+//! [`crate::trim`].
+//!
 //! `theta` is the pitch (about the body y axis, after the heading), `mu` a lateral tilt about
 //! the horizontal axis along the flight direction. With `psi = 0`, the body axes are
 //! `x = (cos theta, 0, -sin theta)` rotated by `mu` about north: in cruise `mu` is a bank about
@@ -30,8 +33,9 @@ use mav_aero::{AeroInput, AeroModel, AirData, EnvelopeFlags, Surfaces};
 use mav_dynamics::environment::{Atmosphere, Calm};
 use mav_dynamics::frames::{Rot, Vec3};
 use mav_dynamics::{Aircraft, Controls, State};
-use nalgebra::{SMatrix, SVector, UnitQuaternion, Vector3};
+use nalgebra::{SVector, UnitQuaternion, Vector3};
 
+use crate::newton::{self, LineSearch, NewtonOptions, NewtonReport, UNBOUNDED};
 use crate::solver::{TrimError, TrimLimits, check_iterations, check_limits};
 
 /// Names of the unknowns of the hover and corridor trims, in order.
@@ -117,18 +121,9 @@ impl Default for TransitionOptions {
     }
 }
 
-/// How a hover or corridor trim went.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TransitionReport {
-    /// Newton iterations.
-    pub iterations: usize,
-    /// Model evaluations.
-    pub evaluations: usize,
-    /// Final residual norm.
-    pub residual_norm: f64,
-    /// Final residuals, in the order of [`TRANSITION_RESIDUAL_NAMES`].
-    pub residuals: [f64; 6],
-}
+/// How a hover or corridor trim went: the residuals in the order of
+/// [`TRANSITION_RESIDUAL_NAMES`].
+pub type TransitionReport = NewtonReport<6>;
 
 /// A steady level state at any airspeed (hover included).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -247,82 +242,40 @@ fn residual<A: AeroModel, E: Atmosphere>(
     Ok(Z::from_column_slice(&out.accelerations))
 }
 
+/// Where the line search keeps the unknowns: the attitude physical, from nose down to beyond
+/// vertical (or the airspeed, at a given pitch, between 0 and 100 m/s), and less than a
+/// quarter turn of lateral tilt; the controls free (their limits are checked on the result).
+fn search_bounds(by: Parameter) -> [[f64; 2]; 6] {
+    let mut b = [UNBOUNDED; 6];
+    b[PITCH] = match by {
+        Parameter::Airspeed => [-1.5, 3.0],
+        Parameter::Pitch(_) => [0.0, 100.0],
+    };
+    b[TILT] = [-1.5, 1.5];
+    b
+}
+
 /// Newton from `z`, without limits: the model's equilibrium.
 fn solve<A: AeroModel, E: Atmosphere>(
     ac: &Aircraft<A, Calm, E>,
     c: &SteadyLevel,
     o: &TransitionOptions,
-    mut z: Z,
+    z: Z,
     by: Parameter,
 ) -> Result<(Z, TransitionReport), TrimError> {
-    let mut r = residual(ac, c, &z, by)?;
-    let mut norm = r.norm();
-    let mut evaluations = 1;
-    let mut iterations = 0;
-    while norm > o.tolerance && iterations < o.max_iterations {
-        iterations += 1;
-        let mut jac = SMatrix::<f64, 6, 6>::zeros();
-        for j in 0..6 {
-            let h = o.jacobian_step * (1.0 + z[j].abs());
-            let mut zp = z;
-            zp[j] += h;
-            let rp = residual(ac, c, &zp, by)?;
-            jac.set_column(j, &((rp - r) / h));
-        }
-        evaluations += 6;
-        let dz = jac.lu().solve(&(-r)).ok_or(TrimError::SingularJacobian {
-            iteration: iterations,
-        })?;
-        if !dz.iter().all(|v| v.is_finite()) {
-            return Err(TrimError::SingularJacobian {
-                iteration: iterations,
-            });
-        }
-        let mut step = 1.0;
-        loop {
-            let mut zn = z + dz * step;
-            // Keep the attitude physical while searching: from nose down to beyond vertical
-            // (or the airspeed between 0 and 100 m/s), and less than a quarter turn of
-            // lateral tilt.
-            zn[PITCH] = match by {
-                Parameter::Airspeed => zn[PITCH].clamp(-1.5, 3.0),
-                Parameter::Pitch(_) => zn[PITCH].clamp(0.0, 100.0),
-            };
-            zn[TILT] = zn[TILT].clamp(-1.5, 1.5);
-            let rn = residual(ac, c, &zn, by)?;
-            evaluations += 1;
-            if rn.norm() < norm || step < 1e-4 {
-                z = zn;
-                r = rn;
-                norm = rn.norm();
-                break;
-            }
-            step *= 0.5;
-        }
-    }
-    let report = TransitionReport {
-        iterations,
-        evaluations,
-        residual_norm: norm,
-        residuals: r.into(),
+    let newton = NewtonOptions {
+        tolerance: o.tolerance,
+        max_iterations: o.max_iterations,
+        jacobian_step: o.jacobian_step,
+        line_search: LineSearch::HALVING,
     };
-    if norm.is_nan() || norm > o.tolerance {
-        let (k, v) = r.iter().enumerate().fold((0, 0.0f64), |best, (k, v)| {
-            if v.abs() > best.1.abs() {
-                (k, *v)
-            } else {
-                best
-            }
-        });
-        return Err(TrimError::NotConverged {
-            iterations,
-            residual: norm,
-            tolerance: o.tolerance,
-            worst: TRANSITION_RESIDUAL_NAMES[k],
-            worst_value: v,
-        });
-    }
-    Ok((z, report))
+    newton::solve(
+        z,
+        &search_bounds(by),
+        &TRANSITION_RESIDUAL_NAMES,
+        &newton,
+        |z| residual(ac, c, z, by),
+    )
 }
 
 fn point<A: AeroModel, E: Atmosphere>(
