@@ -22,20 +22,46 @@ use std::process::ExitCode;
 const USAGE: &str = "\
 The vertical mission (beyond the thesis, docs/vtol.md): take-off from the tail, hover at
 10 m, transition to 15 m/s, 500 m of cruise, back-transition, hover over the landing point
-640 m north and vertical landing, on the design variant (stators +-1 rad, thrust to 8 N).
+670 m north and vertical landing, on the design variant (stators +-1 rad, thrust to 8 N).
 
 Usage: cargo run --release --example vtol_mission -- [OPTIONS]
 
 Options:
   --wind N,E,D  a constant wind, m/s towards north, east and down (default: calm; the trims
                 and the corridor are of calm air)
+  --winds N     a wind study instead: N missions (1 to 100000), each in a constant wind
+                drawn from the seed, horizontal uniform over a disc of --max-wind H m/s in
+                any direction, vertical uniform within +-V m/s; prints how many met every
+                bound of docs/vtol.md and what the others missed
+  --max-wind H,V  the wind study's largest horizontal and vertical wind, m/s (default 3,1.5)
+  --seed S      the wind study's seed (default 1; run k draws from S + k)
   --out DIR     output directory (default $CARGO_TARGET_DIR/mav-out/vtol_mission, else
                 target/mav-out/vtol_mission)
   -h, --help    this text";
 
 struct Args {
     wind_ned_mps: Option<[f64; 3]>,
+    winds: Option<u64>,
+    max_wind_mps: [f64; 2],
+    seed: u64,
     out: PathBuf,
+}
+
+fn max_wind(text: &str) -> Result<[f64; 2], String> {
+    let bad =
+        || format!("--max-wind takes two speeds H,V in m/s, each finite and >= 0, got \"{text}\"");
+    let parts: Vec<&str> = text.split(',').collect();
+    if parts.len() != 2 {
+        return Err(bad());
+    }
+    let mut w = [0.0; 2];
+    for (w, p) in w.iter_mut().zip(parts) {
+        *w = p.trim().parse::<f64>().map_err(|_| bad())?;
+        if !(w.is_finite() && *w >= 0.0) {
+            return Err(bad());
+        }
+    }
+    Ok(w)
 }
 
 fn wind(text: &str) -> Result<[f64; 3], String> {
@@ -58,12 +84,25 @@ fn args() -> Args {
     use common::{Long, Short};
     common::parse_args(USAGE, |p| {
         let (mut wind_ned_mps, mut out) = (None, None);
+        let (mut winds, mut max_wind_mps, mut seed) = (None, [3.0, 1.5], 1u64);
         while let Some(arg) = p.next()? {
             match arg {
                 Long("wind") => {
                     let text = lexopt::ValueExt::string(p.value()?)?;
                     wind_ned_mps = Some(wind(&text).map_err(lexopt::Error::from)?);
                 }
+                Long("winds") => {
+                    let n: u64 = common::value(p, "--winds")?;
+                    if !(1..=100_000).contains(&n) {
+                        return Err(format!("--winds must be 1 to 100000, got {n}").into());
+                    }
+                    winds = Some(n);
+                }
+                Long("max-wind") => {
+                    let text = lexopt::ValueExt::string(p.value()?)?;
+                    max_wind_mps = max_wind(&text).map_err(lexopt::Error::from)?;
+                }
+                Long("seed") => seed = common::value(p, "--seed")?,
                 Long("out") => out = Some(PathBuf::from(p.value()?)),
                 Short('h') | Long("help") => common::help(USAGE),
                 _ => return Err(arg.unexpected()),
@@ -71,6 +110,9 @@ fn args() -> Args {
         }
         Ok(Args {
             wind_ned_mps,
+            winds,
+            max_wind_mps,
+            seed,
             out: common::out_dir("vtol_mission", out),
         })
     })
@@ -308,7 +350,7 @@ fn write_plots(
         .map(|x| (x.state.position_ned.east(), x.state.position_ned.north()))
         .collect();
     let plan = setup.controller.plan();
-    // the east axis magnified (at least +-20 m): the track's few metres across 640 m
+    // the east axis magnified (at least +-20 m): the track's few metres across 670 m
     let wide = track
         .iter()
         .map(|p| p.0.abs())
@@ -361,10 +403,61 @@ fn main() -> ExitCode {
     common::exit_status(try_main())
 }
 
+/// The wind study: `n` missions in seeded constant winds.
+fn wind_study(
+    mission: &VtolMission,
+    setup: &VtolSetup,
+    n: u64,
+    seed: u64,
+    max: [f64; 2],
+) -> Result<(), mav::sim::flights::FlightError> {
+    use mav::sim::vtol::{MissionBounds, study_wind};
+    use rayon::prelude::*;
+    let runs: Vec<_> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let w = study_wind(seed, k, max[0], max[1]);
+            let wind = ConstantWind {
+                velocity_ned: Vec3::<Ned>::new(w[0], w[1], w[2]),
+            };
+            let missed = match mission.fly_in(setup, wind) {
+                Ok(f) => f.metrics.shortfalls(&MissionBounds::DOCS),
+                Err(e) => vec![format!("the flight failed: {e}")],
+            };
+            (k, w, missed)
+        })
+        .collect();
+    let met = runs.iter().filter(|r| r.2.is_empty()).count();
+    outln!(
+        "Wind study (docs/vtol.md): {n} missions on the design variant, each in a constant wind up to {} m/s horizontal (uniform over the disc, any direction) and +-{} m/s vertical, seed {seed}",
+        max[0],
+        max[1]
+    );
+    outln!(
+        "  {met} of {n} met every bound ({:.1} %)",
+        100.0 * met as f64 / n as f64
+    );
+    let mut t = Table::new(&["run", "wind N, E, D [m/s]", "missed"]);
+    for (k, w, missed) in runs.iter().filter(|r| !r.2.is_empty()) {
+        t.row(&[
+            &k.to_string(),
+            &format!("{:.2}, {:.2}, {:.2}", w[0], w[1], w[2]),
+            &missed.join("; "),
+        ]);
+    }
+    if met < runs.len() {
+        outln!("\n{t}\n  (run k again alone: --wind N,E,D with its wind)");
+    }
+    Ok(())
+}
+
 fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     let a = args();
     let mission = VtolMission::design_variant()?;
     let setup = mission.setup()?;
+    if let Some(n) = a.winds {
+        return wind_study(&mission, &setup, n, a.seed, a.max_wind_mps);
+    }
     let flight = match a.wind_ned_mps {
         None => mission.fly_in(&setup, Calm)?,
         Some(w) => mission.fly_in(
@@ -390,6 +483,14 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     );
     outln!("\nPhases\n{}", phases(&flight));
     outln!("\nFigures\n{}", figures(&flight));
+    let missed = flight
+        .metrics
+        .shortfalls(&mav::sim::vtol::MissionBounds::DOCS);
+    if missed.is_empty() {
+        outln!("\n  every bound of docs/vtol.md met");
+    } else {
+        outln!("\n  bounds missed: {}", missed.join("; "));
+    }
     if !flight.metrics.completed {
         outln!(
             "\n  the mission did not land: {}",

@@ -110,7 +110,7 @@ fn bad_input_monte_carlo_validates_its_numbers() {
 }
 
 #[test]
-fn bad_input_vtol_mission_validates_its_wind() {
+fn bad_input_vtol_mission_validates_its_winds_and_seed() {
     for bad in ["1,2", "1,2,x", "nan,0,0", "1,2,3,4"] {
         let o = run("vtol_mission", &["--wind", bad]);
         let err = String::from_utf8_lossy(&o.stderr);
@@ -120,6 +120,21 @@ fn bad_input_vtol_mission_validates_its_wind() {
             "{bad}: {err}"
         );
         assert!(err.contains(bad), "{bad}: {err}");
+    }
+    for (args, says) in [
+        (&["--winds", "0"][..], "--winds must be 1 to 100000, got 0"),
+        (&["--winds", "many"][..], "--winds \"many\""),
+        (&["--max-wind", "3"][..], "--max-wind takes two speeds H,V"),
+        (
+            &["--max-wind", "3,-1"][..],
+            "--max-wind takes two speeds H,V",
+        ),
+        (&["--seed", "-1"][..], "--seed \"-1\""),
+    ] {
+        let o = run("vtol_mission", args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
+        assert!(err.contains(says), "{args:?}: {err}");
     }
 }
 

@@ -278,3 +278,42 @@ fn bad_input_vtol_plan_descending_faster_than_the_touchdown_limit() {
         "{e}"
     );
 }
+
+/// The wind study's draws lie within their bounds (horizontal within the disc, vertical
+/// within ±V), are reproducible from the seed and run index, and fill the disc (the mean
+/// squared horizontal speed of a uniform disc of radius R is R²/2).
+#[test]
+fn prop_vtol_study_winds_lie_within_their_bounds() {
+    use mav::sim::vtol::study_wind;
+    let (h, v) = (3.0, 1.5);
+    let n = 4000;
+    let mut mean_sq = 0.0;
+    for k in 0..n {
+        let w = study_wind(7, k, h, v);
+        assert!(w[0].hypot(w[1]) <= h + 1e-12, "{w:?}");
+        assert!(w[2].abs() <= v, "{w:?}");
+        assert_eq!(w, study_wind(7, k, h, v));
+        mean_sq += (w[0] * w[0] + w[1] * w[1]) / n as f64;
+    }
+    // 4000 draws: the standard error of the mean of r² (variance R⁴/12) is 0.041 m²/s²
+    assert!((mean_sq - h * h / 2.0).abs() < 0.2, "{mean_sq}");
+}
+
+/// A flight's shortfalls name each bound it misses with its number, and nothing for a bound
+/// it meets.
+#[test]
+fn req_vtol_metrics_name_the_bounds_they_miss() {
+    use mav::sim::vtol::{MissionBounds, VtolMetrics};
+    let good = flight().metrics;
+    assert!(good.shortfalls(&MissionBounds::DOCS).is_empty());
+    let bad = VtolMetrics {
+        hover_position_m: Some(0.6),
+        touchdown_s: None,
+        touchdown_miss_m: None,
+        ..good
+    };
+    let missed = bad.shortfalls(&MissionBounds::DOCS);
+    assert_eq!(missed.len(), 2, "{missed:?}");
+    assert!(missed[0].contains("hover distance over the take-off point 0.600 m (bound 0.5 m)"));
+    assert!(missed[1].contains("touchdown distance from the landing point: not reached"));
+}

@@ -324,7 +324,7 @@ impl VtolPlan {
     /// The mission of docs/vtol.md: 1 s on the ground, a 1 m/s climb to 10 m, 10 s of hover,
     /// the pitch-over heading north with the pitch reference 3 m/s of airspeed ahead (at most
     /// 0.3 rad/s) and the hand-over at 14 m/s to the 15 m/s cruise, cruise until 75 m before
-    /// the landing point 640 m north, the pitch-up 3 m/s of airspeed behind, the approach at
+    /// the landing point 670 m north, the pitch-up 3 m/s of airspeed behind, the approach at
     /// 2 m/s, 5 s of hover within 0.25 m of the point and a 0.4 m/s descent.
     pub const THESIS_MAV: Self = Self {
         spool_up_s: 1.0,
@@ -336,7 +336,7 @@ impl VtolPlan {
         handover_airspeed_mps: 14.0,
         heading_rad: 0.0,
         cruise_airspeed_mps: 15.0,
-        landing_ne_m: [640.0, 0.0],
+        landing_ne_m: [670.0, 0.0],
         back_transition_distance_m: 75.0,
         approach_speed_mps: 2.0,
         braking_deceleration_mps2: 0.5,

@@ -591,3 +591,126 @@ impl VtolMetrics {
         m
     }
 }
+
+/// The bounds a flown mission is held to (docs/vtol.md, "The vertical mission").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MissionBounds {
+    /// Hover over the take-off and the landing point: largest horizontal distance, m.
+    pub hover_position_m: f64,
+    /// Hover: largest |h − h_hover|, m.
+    pub hover_altitude_m: f64,
+    /// Pitch-over and back-transition: largest |h − h_hover|, m.
+    pub transition_altitude_m: f64,
+    /// Pitch-over: longest time from hover to the hand-over, s.
+    pub pitch_over_s: f64,
+    /// Shortest cruise leg on the cruise autopilot, m.
+    pub cruise_leg_m: f64,
+    /// Touchdown: largest distance from the landing point, m (its speed and tilt: the
+    /// plan's touchdown limits, [`VtolMetrics::touchdown_within_limits`]).
+    pub touchdown_miss_m: f64,
+}
+
+impl MissionBounds {
+    /// The bounds of docs/vtol.md: 0.5 m and 0.3 m in hover, 3 m in the transitions, 15 s of
+    /// pitch-over, 500 m of cruise, touchdown within 1 m.
+    pub const DOCS: Self = Self {
+        hover_position_m: 0.5,
+        hover_altitude_m: 0.3,
+        transition_altitude_m: 3.0,
+        pitch_over_s: 15.0,
+        cruise_leg_m: 500.0,
+        touchdown_miss_m: 1.0,
+    };
+}
+
+impl VtolMetrics {
+    /// The bounds this flight misses, in words with its numbers (empty: it met every one).
+    #[must_use]
+    pub fn shortfalls(&self, b: &MissionBounds) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut above = |what: &str, value: Option<f64>, bound: f64, unit: &str| match value {
+            None => out.push(format!("{what}: not reached")),
+            Some(v) if v.is_nan() || v > bound => {
+                out.push(format!("{what} {v:.3} {unit} (bound {bound} {unit})"));
+            }
+            Some(_) => {}
+        };
+        above(
+            "hover distance over the take-off point",
+            self.hover_position_m,
+            b.hover_position_m,
+            "m",
+        );
+        above(
+            "hover altitude error over the take-off point",
+            self.hover_altitude_m,
+            b.hover_altitude_m,
+            "m",
+        );
+        above(
+            "pitch-over altitude change",
+            self.pitch_over_altitude_m,
+            b.transition_altitude_m,
+            "m",
+        );
+        above("pitch-over time", self.pitch_over_s, b.pitch_over_s, "s");
+        above(
+            "back-transition altitude change",
+            self.back_transition_altitude_m,
+            b.transition_altitude_m,
+            "m",
+        );
+        above(
+            "hover distance over the landing point",
+            self.target_hover_position_m,
+            b.hover_position_m,
+            "m",
+        );
+        above(
+            "hover altitude error over the landing point",
+            self.target_hover_altitude_m,
+            b.hover_altitude_m,
+            "m",
+        );
+        above(
+            "touchdown distance from the landing point",
+            self.touchdown_miss_m,
+            b.touchdown_miss_m,
+            "m",
+        );
+        match self.cruise_distance_m {
+            None => out.push("cruise: not reached".to_string()),
+            Some(d) if !(d >= b.cruise_leg_m) => {
+                out.push(format!(
+                    "cruise leg {d:.1} m (at least {} m)",
+                    b.cruise_leg_m
+                ));
+            }
+            Some(_) => {}
+        }
+        if self.touchdown_s.is_some() && !self.touchdown_within_limits {
+            out.push(format!(
+                "touchdown beyond its limits: {} m/s down, {} deg of tilt, {} bounces",
+                self.touchdown_speed_mps
+                    .map_or("-".into(), |v| format!("{v:.3}")),
+                self.touchdown_tilt_rad
+                    .map_or("-".into(), |t| format!("{:.1}", t.to_degrees())),
+                self.extra_contacts
+            ));
+        }
+        out
+    }
+}
+
+/// The `k`-th wind of a seeded wind study, NED, m/s: horizontal uniform over the disc of
+/// radius `max_horizontal_mps` (any direction), vertical uniform in `±max_vertical_mps`
+/// (rand's `SmallRng` seeded with `seed + k`, so any run can be flown again alone).
+#[must_use]
+pub fn study_wind(seed: u64, k: u64, max_horizontal_mps: f64, max_vertical_mps: f64) -> [f64; 3] {
+    use rand::{Rng as _, SeedableRng as _};
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(seed.wrapping_add(k));
+    let r = max_horizontal_mps * rng.random::<f64>().sqrt();
+    let (s, c) = (core::f64::consts::TAU * rng.random::<f64>()).sin_cos();
+    let d = max_vertical_mps * (2.0 * rng.random::<f64>() - 1.0);
+    [r * c, r * s, d]
+}
