@@ -680,7 +680,7 @@ impl VtolMetrics {
         );
         match self.cruise_distance_m {
             None => out.push("cruise: not reached".to_string()),
-            Some(d) if !(d >= b.cruise_leg_m) => {
+            Some(d) if d.is_nan() || d < b.cruise_leg_m => {
                 out.push(format!(
                     "cruise leg {d:.1} m (at least {} m)",
                     b.cruise_leg_m
