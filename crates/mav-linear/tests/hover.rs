@@ -48,6 +48,19 @@ fn hover(ac: &Craft) -> SteadyTrim {
 /// (tests/nonlinear.rs, "TIGHT"); 1e-8 leaves 10 x.
 const FD_ABS: f64 = 1e-8;
 
+/// The 15 m/s level trim at 100 m (thesis Table 3.1's cruise).
+fn level_trim(ac: &Craft) -> mav_trim::TrimPoint {
+    trim(
+        ac,
+        &TrimCondition::level(Level {
+            airspeed_mps: 15.0,
+            altitude_m: 100.0,
+        }),
+        &TrimOptions::default(),
+    )
+    .unwrap()
+}
+
 /// At the 15 m/s level trim (thesis Table 3.1) both charts describe the same dynamics: with
 /// the Euler-rate map derived by hand, `d delta = E d(phi, theta, psi)`,
 ///
@@ -62,15 +75,7 @@ const FD_ABS: f64 = 1e-8;
 #[test]
 fn analytic_rotation_and_euler_linearisations_agree_at_cruise() {
     let ac = aircraft();
-    let p = trim(
-        &ac,
-        &TrimCondition::level(Level {
-            airspeed_mps: 15.0,
-            altitude_m: 100.0,
-        }),
-        &TrimOptions::default(),
-    )
-    .unwrap();
+    let p = level_trim(&ac);
     let o = LinearizeOptions::default();
     let euler = linearize_trim(&ac, &p, &o).unwrap();
     let rot = linearize_rotation(&ac, &p.state, &p.controls, &o).unwrap();
@@ -336,15 +341,7 @@ fn bad_input_non_finite_hover_state_and_wrong_system() {
         })
     ));
     // the Euler linearisation of a cruise trim has phi where hover_modes wants rot_x
-    let p = trim(
-        &ac,
-        &TrimCondition::level(Level {
-            airspeed_mps: 15.0,
-            altitude_m: 100.0,
-        }),
-        &TrimOptions::default(),
-    )
-    .unwrap();
+    let p = level_trim(&ac);
     let euler = linearize_trim(&ac, &p, &o).unwrap();
     match hover_modes(&euler.system) {
         Err(LinearError::UnknownLabel { label, .. }) => assert_eq!(label, "phi"),
