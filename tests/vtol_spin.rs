@@ -330,20 +330,12 @@ fn req_preset_hover_holds_the_tilt_while_the_spin_grows() {
     let h0 = rec.samples[0].state.altitude_m();
     let tilt_after = largest(&rec, 2.0, |x| tilt(&x.state));
     let altitude = largest(&rec, 0.0, |x| (x.state.altitude_m() - h0).abs());
-    let tails = largest(&rec, 2.0, |x| {
-        x.controls
-            .surfaces
-            .delta_ht_rad
-            .abs()
-            .max(x.controls.surfaces.delta_vt_rad.abs())
-    });
-    let tails_all = largest(&rec, 0.0, |x| {
-        x.controls
-            .surfaces
-            .delta_ht_rad
-            .abs()
-            .max(x.controls.surfaces.delta_vt_rad.abs())
-    });
+    let tail = |x: &mav::dynamics::simulation::RecordedSample| {
+        let s = x.controls.surfaces;
+        s.delta_ht_rad.abs().max(s.delta_vt_rad.abs())
+    };
+    let tails = largest(&rec, 2.0, tail);
+    let tails_all = largest(&rec, 0.0, tail);
     let stator_low = rec
         .samples
         .iter()
