@@ -629,8 +629,8 @@ fn hover_modes_table() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
 
     let v = thesis_mav();
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    // the vertical mission's design variant (docs/vtol.md): its limits hold the hover trim
-    let o = mav::sim::vtol::design_variant();
+    // the vertical mission's wide-stator variant (docs/vtol.md): its limits hold the hover trim
+    let o = mav::sim::vtol::wide_stator_limits();
     let h = trim_hover(
         &ac,
         &Hover {

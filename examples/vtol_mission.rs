@@ -15,18 +15,22 @@ use mav::dynamics::frames::{Ned, Vec3};
 use mav::sim::csv::{Cell, CsvWriter};
 use mav::sim::plot::{Plot, figure_svg};
 use mav::sim::report::{PALETTE, Table, at, number};
-use mav::sim::vtol::{VtolFlight, VtolMission, VtolSetup};
+use mav::sim::vtol::{DesignVariant, VtolFlight, VtolMission, VtolSetup};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 const USAGE: &str = "\
 The vertical mission (beyond the thesis, docs/vtol.md): take-off from the tail, hover at
 10 m, transition to 15 m/s, 500 m of cruise, back-transition, hover over the landing point
-670 m north and vertical landing, on the design variant (stators +-1 rad, thrust to 8 N).
+700 m north and vertical landing, on a design variant (the thesis MAV cannot hover: its
+stators hold a quarter of the motor torque).
 
 Usage: cargo run --release --example vtol_mission -- [OPTIONS]
 
 Options:
+  --variant V   counter-rotating (default: the thesis MAV with a counter-rotating fan pair, no
+                motor torque, its own stators, 8 N) or wide-stators (one fan, stators
+                +-1 rad, 8 N)
   --wind N,E,D  a constant wind, m/s towards north, east and down (default: calm; the trims
                 and the corridor are of calm air)
   --winds N     a wind study instead: N missions (1 to 100000), each in a constant wind
@@ -40,6 +44,7 @@ Options:
   -h, --help    this text";
 
 struct Args {
+    variant: DesignVariant,
     wind_ned_mps: Option<[f64; 3]>,
     winds: Option<u64>,
     max_wind_mps: [f64; 2],
@@ -85,6 +90,7 @@ fn args() -> Args {
     common::parse_args(USAGE, |p| {
         let (mut wind_ned_mps, mut out) = (None, None);
         let (mut winds, mut max_wind_mps, mut seed) = (None, [3.0, 1.5], 1u64);
+        let mut variant = DesignVariant::CounterRotating;
         while let Some(arg) = p.next()? {
             match arg {
                 Long("wind") => {
@@ -103,12 +109,18 @@ fn args() -> Args {
                     max_wind_mps = max_wind(&text).map_err(lexopt::Error::from)?;
                 }
                 Long("seed") => seed = common::value(p, "--seed")?,
+                Long("variant") => {
+                    let name = common::choice(p, "--variant", &DesignVariant::NAMES)?;
+                    variant = DesignVariant::named(name)
+                        .map_err(|e| lexopt::Error::from(e.to_string()))?;
+                }
                 Long("out") => out = Some(PathBuf::from(p.value()?)),
                 Short('h') | Long("help") => common::help(USAGE),
                 _ => return Err(arg.unexpected()),
             }
         }
         Ok(Args {
+            variant,
             wind_ned_mps,
             winds,
             max_wind_mps,
@@ -131,7 +143,12 @@ fn phases(f: &VtolFlight) -> Table {
     t
 }
 
-fn figures(f: &VtolFlight) -> Table {
+fn figures(f: &VtolFlight, limits: &mav::trim::TransitionOptions) -> Table {
+    let l = &limits.limits;
+    let (thrust_max, stator_max) = (
+        format!("<= {} N", l.thrust_n[1]),
+        format!("<= {:.4} rad", l.delta_s_rad[1].max(-l.delta_s_rad[0])),
+    );
     let m = &f.metrics;
     let n = |x: Option<f64>, d: usize, unit: &str| {
         number(x.unwrap_or(f64::NAN), d, unit, "not reached")
@@ -231,12 +248,12 @@ fn figures(f: &VtolFlight) -> Table {
         .row(&[
             "largest thrust",
             &format!("{:.2} N", m.max_thrust_n),
-            "<= 8 N",
+            &thrust_max,
         ])
         .row(&[
             "largest |delta_S|",
             &format!("{:.3} rad", m.max_stator_rad),
-            "<= 1 rad",
+            &stator_max,
         ]);
     t
 }
@@ -405,6 +422,7 @@ fn main() -> ExitCode {
 
 /// The wind study: `n` missions in seeded constant winds.
 fn wind_study(
+    variant: DesignVariant,
     mission: &VtolMission,
     setup: &VtolSetup,
     n: u64,
@@ -429,7 +447,8 @@ fn wind_study(
         .collect();
     let met = runs.iter().filter(|r| r.2.is_empty()).count();
     outln!(
-        "Wind study (docs/vtol.md): {n} missions on the design variant, each in a constant wind up to {} m/s horizontal (uniform over the disc, any direction) and +-{} m/s vertical, seed {seed}",
+        "Wind study (docs/vtol.md): {n} missions on {}, each in a constant wind up to {} m/s horizontal (uniform over the disc, any direction) and +-{} m/s vertical, seed {seed}",
+        variant.describe(),
         max[0],
         max[1]
     );
@@ -453,10 +472,10 @@ fn wind_study(
 
 fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     let a = args();
-    let mission = VtolMission::design_variant()?;
+    let mission = VtolMission::for_variant(a.variant)?;
     let setup = mission.setup()?;
     if let Some(n) = a.winds {
-        return wind_study(&mission, &setup, n, a.seed, a.max_wind_mps);
+        return wind_study(a.variant, &mission, &setup, n, a.seed, a.max_wind_mps);
     }
     let flight = match a.wind_ned_mps {
         None => mission.fly_in(&setup, Calm)?,
@@ -467,12 +486,9 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
             },
         )?,
     };
-    let l = &mission.limits.limits;
     outln!(
-        "The vertical mission (docs/vtol.md) on the design variant: the thesis MAV's aerodynamics, mass and inertia, stators {} to {} rad, thrust up to {} N; {}",
-        l.delta_s_rad[0],
-        l.delta_s_rad[1],
-        l.thrust_n[1],
+        "The vertical mission (docs/vtol.md) on {}; {}",
+        a.variant.describe(),
         match a.wind_ned_mps {
             None => "calm air".to_string(),
             Some(w) => format!(
@@ -482,7 +498,7 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
         }
     );
     outln!("\nPhases\n{}", phases(&flight));
-    outln!("\nFigures\n{}", figures(&flight));
+    outln!("\nFigures\n{}", figures(&flight, &mission.limits));
     let missed = flight
         .metrics
         .shortfalls(&mav::sim::vtol::MissionBounds::DOCS);

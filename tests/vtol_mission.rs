@@ -1,11 +1,12 @@
 //! The vertical mission on the 6-DOF model (docs/vtol.md, "The vertical mission"): take-off
 //! from the tail, hover at 10 m, the transition to the 15 m/s cruise trim, a cruise leg of at
 //! least 500 m on the cruise autopilot, the back-transition, the hover over the landing point
-//! and the vertical landing, on the documented design variant (the thesis MAV cannot hover:
-//! docs/vtol.md, "Torque authority in hover").
+//! and the vertical landing, on the documented design variants (the thesis MAV cannot hover:
+//! docs/vtol.md, "Torque authority in hover"): the counter-rotating fan pair (the default)
+//! and the wide stators.
 
 use mav::control::VtolPhase;
-use mav::sim::vtol::{VtolFlight, VtolMission};
+use mav::sim::vtol::{DesignVariant, MissionBounds, VtolFlight, VtolMission, study_wind};
 use std::sync::OnceLock;
 
 /// One flight for every test of this file (13 ms in release, about 0.3 s in the test profile).
@@ -130,8 +131,9 @@ fn req_vtol_mission_hands_over_to_cruise_without_a_bump() {
     assert!(v < 0.5, "{v} m/s");
 }
 
-/// The stators stay within the variant's travel and the thrust within its 8 N; the design
-/// variant's stators are needed beyond the thesis's ±0.1745 rad (docs/vtol.md).
+/// The counter-rotating variant flies on the preset's own stators: without the motor torque
+/// they only steer (within 0.05 rad of neutral, under a third of their travel); in calm air
+/// the thrust stays within the preset's 6 N (the variant's 8 N are for the wind).
 #[test]
 fn req_vtol_mission_stays_within_the_variant_limits() {
     let m = &flight().metrics;
@@ -139,9 +141,51 @@ fn req_vtol_mission_stays_within_the_variant_limits() {
         "largest |delta_S| {:.3} rad, largest thrust {:.2} N",
         m.max_stator_rad, m.max_thrust_n
     );
-    assert!(m.max_stator_rad <= 1.0 + 1e-12);
-    assert!(m.max_stator_rad > 0.1745);
+    assert!(m.max_stator_rad <= 0.05, "{} rad", m.max_stator_rad);
+    assert!(m.max_thrust_n <= 6.0 + 1e-12);
+}
+
+/// Requirement (docs/vtol.md, "The vertical mission"): the second variant, one fan with
+/// stators of ±1.0 rad and 8 N, flies the same mission within the same bounds, its stators
+/// beyond the thesis's 0.1745 rad (they hold the motor torque: 0.7913 rad in hover) and
+/// within their travel.
+#[test]
+fn req_vtol_mission_on_the_wide_stator_variant() {
+    let mission = VtolMission::for_variant(DesignVariant::WideStators).unwrap();
+    let f = mission.fly().unwrap();
+    let m = &f.metrics;
+    let missed = m.shortfalls(&MissionBounds::DOCS);
+    eprintln!(
+        "wide stators: {missed:?}; largest |delta_S| {:.3} rad, thrust {:.2} N",
+        m.max_stator_rad, m.max_thrust_n
+    );
+    assert!(missed.is_empty(), "{missed:?}");
+    assert!(m.max_stator_rad > 0.7913 && m.max_stator_rad <= 1.0 + 1e-12);
     assert!(m.max_thrust_n <= 8.0 + 1e-12);
+}
+
+/// Requirement (docs/vtol.md, "In wind: a study"): the counter-rotating variant meets every
+/// bound in each of the study's first 40 winds of seed 1 up to 3 m/s horizontal and
+/// ±0.5 m/s vertical (the study's 500 all do).
+#[test]
+fn req_vtol_mission_counter_rotating_meets_every_bound_in_study_winds() {
+    use mav::dynamics::environment::ConstantWind;
+    use mav::dynamics::frames::{Ned, Vec3};
+    let mission = VtolMission::design_variant().unwrap();
+    let setup = mission.setup().unwrap();
+    for k in 0..40 {
+        let w = study_wind(1, k, 3.0, 0.5);
+        let f = mission
+            .fly_in(
+                &setup,
+                ConstantWind {
+                    velocity_ned: Vec3::<Ned>::new(w[0], w[1], w[2]),
+                },
+            )
+            .unwrap();
+        let missed = f.metrics.shortfalls(&MissionBounds::DOCS);
+        assert!(missed.is_empty(), "run {k}, wind {w:?}: {missed:?}");
+    }
 }
 
 /// Requirement (docs/vtol.md, "The vertical mission"): the mission's physics step (200 Hz,

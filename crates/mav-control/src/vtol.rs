@@ -12,7 +12,8 @@
 //!                 transition_lead (pitching over while the airspeed builds), moving at most
 //!                 at transition_pitch_rate, down to the cruise trim's pitch; thrust and
 //!                 surfaces fed forward from the corridor at the reference pitch, an altitude
-//!                 loop on thrust; until the airspeed reaches handover_airspeed
+//!                 loop on thrust; until the airspeed reaches handover_airspeed (or, after
+//!                 handover_wait at the trim's pitch, handover_min_airspeed)
 //! Cruise          the wing-borne autopilot (Table 4.7 loops, or the energy control), taken
 //!                 over bumplessly from the transition's commands ([`Autopilot::take_over`]);
 //!                 until back_transition_distance before the landing point along the heading
@@ -294,6 +295,13 @@ pub struct VtolPlan {
     /// The pitch-over hands over to the cruise autopilot once the pitch reference has reached
     /// the cruise trim's and the airspeed this, m/s.
     pub handover_airspeed_mps: f64,
+    /// or, once the pitch reference has held the cruise trim's for `handover_wait_s`, this
+    /// lower airspeed, m/s (in an updraft the altitude hold takes the thrust the
+    /// acceleration needs: the cruise autopilot's energy control then trades height for
+    /// speed with the pitch)
+    pub handover_min_airspeed_mps: f64,
+    /// See [`handover_min_airspeed_mps`](Self::handover_min_airspeed_mps), s.
+    pub handover_wait_s: f64,
     /// Heading of the transition, cruise and back-transition, rad.
     pub heading_rad: f64,
     /// Cruise airspeed, m/s.
@@ -323,8 +331,8 @@ pub struct VtolPlan {
 impl VtolPlan {
     /// The mission of docs/vtol.md: 1 s on the ground, a 1 m/s climb to 10 m, 10 s of hover,
     /// the pitch-over heading north with the pitch reference 3 m/s of airspeed ahead (at most
-    /// 0.3 rad/s) and the hand-over at 14 m/s to the 15 m/s cruise, cruise until 75 m before
-    /// the landing point 670 m north, the pitch-up 3 m/s of airspeed behind, the approach at
+    /// 0.3 rad/s) and the hand-over at 14 m/s (12 m/s after 3 s at the trim pitch) to the 15 m/s cruise, cruise until 75 m before
+    /// the landing point 700 m north, the pitch-up 3 m/s of airspeed behind, the approach at
     /// 2 m/s, 5 s of hover within 0.25 m of the point and a 0.4 m/s descent.
     pub const THESIS_MAV: Self = Self {
         spool_up_s: 1.0,
@@ -334,9 +342,11 @@ impl VtolPlan {
         transition_lead_mps: 3.0,
         transition_pitch_rate_rps: 0.3,
         handover_airspeed_mps: 14.0,
+        handover_min_airspeed_mps: 12.0,
+        handover_wait_s: 3.0,
         heading_rad: 0.0,
         cruise_airspeed_mps: 15.0,
-        landing_ne_m: [670.0, 0.0],
+        landing_ne_m: [700.0, 0.0],
         back_transition_distance_m: 75.0,
         approach_speed_mps: 2.0,
         braking_deceleration_mps2: 0.5,
@@ -353,6 +363,7 @@ impl VtolPlan {
     pub fn validate(&self) -> Result<()> {
         for (name, v) in [
             ("spool-up time", self.spool_up_s),
+            ("hand-over wait", self.handover_wait_s),
             ("hover time", self.hover_s),
             (
                 "hover time over the landing point",
@@ -367,6 +378,7 @@ impl VtolPlan {
             ("transition lead", self.transition_lead_mps),
             ("transition pitch rate", self.transition_pitch_rate_rps),
             ("hand-over airspeed", self.handover_airspeed_mps),
+            ("lowest hand-over airspeed", self.handover_min_airspeed_mps),
             ("cruise airspeed", self.cruise_airspeed_mps),
             ("back-transition distance", self.back_transition_distance_m),
             ("approach speed", self.approach_speed_mps),
@@ -437,13 +449,13 @@ pub struct HoverIntegral {
 }
 
 impl HoverIntegral {
-    /// The gains of docs/vtol.md: `k_i = 0.1` 1/s³ under the position loop's `k_p = 0.64`,
+    /// The gains of docs/vtol.md: `k_i = 0.2` 1/s³ under the position loop's `k_p = 0.64`,
     /// `k_v = 1.44` (the third-order loop `s³ + k_v s² + k_p s + k_i` is stable for
     /// `k_i < k_v k_p = 0.92`), `k_ih = 0.5` under the altitude loop's 2 and 2 (stable for
     /// `k_ih < 4`), each within 2.5 m/s² (the position loop's whole demand is limited by
     /// its 0.3 rad of tilt, 3.0 m/s²).
     pub const DESIGN: Self = Self {
-        position_per_s3: 0.1,
+        position_per_s3: 0.2,
         height_per_s3: 0.5,
         max_accel_mps2: 2.5,
     };
@@ -557,6 +569,8 @@ pub struct VtolController {
     origin_ne_m: [f64; 2],
     /// The transitions' pitch reference, rad.
     pitch_ref_rad: f64,
+    /// When the pitch-over's reference reached the cruise trim's pitch, s (NaN: not yet).
+    at_trim_pitch_since_s: f64,
     /// The approach's moving position reference, north and east, m.
     carrot_ne_m: [f64; 2],
     /// When the approach's reference reached the landing point, s (NaN: not yet).
@@ -619,6 +633,7 @@ impl VtolController {
             ground_altitude_m: 0.0,
             origin_ne_m: [0.0; 2],
             pitch_ref_rad: 0.0,
+            at_trim_pitch_since_s: f64::NAN,
             carrot_ne_m: [0.0; 2],
             over_target_since_s: f64::NAN,
             descent_start_m: 0.0,
@@ -733,7 +748,9 @@ impl VtolController {
             }
             VtolPhase::PitchOver
                 if self.pitch_ref_rad <= self.cruise.trim_pitch_rad
-                    && x.airspeed_mps >= plan.handover_airspeed_mps =>
+                    && (x.airspeed_mps >= plan.handover_airspeed_mps
+                        || (self.t_s - self.at_trim_pitch_since_s >= plan.handover_wait_s
+                            && x.airspeed_mps >= plan.handover_min_airspeed_mps)) =>
             {
                 let c = &mut self.cruise;
                 c.autopilot.take_over(c.trim, c.loops, self.last)?;
@@ -786,6 +803,11 @@ impl VtolController {
                     .pitch_for_airspeed(x.airspeed_mps + plan.transition_lead_mps)
                     .max(self.cruise.trim_pitch_rad);
                 self.move_pitch_reference(target, dt);
+                if self.pitch_ref_rad <= self.cruise.trim_pitch_rad
+                    && !self.at_trim_pitch_since_s.is_finite()
+                {
+                    self.at_trim_pitch_since_s = self.t_s;
+                }
                 self.transition_commands(x, self.pitch_ref_rad)
             }
             VtolPhase::BackTransition => {

@@ -5,17 +5,18 @@
 //! [`mav_control::VtolController`]. The example `vtol_mission`, its test and the benchmark
 //! all fly it through [`VtolMission`].
 //!
-//! The thesis MAV cannot hover (its stators hold only a quarter of the motor torque in hover
-//! and its hover thrust is above the 6 N maximum: docs/vtol.md, "Torque authority in hover"),
-//! so the mission flies the documented design variant, [`design_variant`]: the same
-//! aerodynamics, mass and inertia, stators with ±0.8 rad of travel and a motor of 8 N.
+//! The thesis MAV cannot hover (its stators hold only a quarter of the motor torque in hover:
+//! docs/vtol.md, "Torque authority in hover"), so the mission flies a documented design
+//! variant ([`DesignVariant`]): by default the thesis MAV with a counter-rotating fan pair
+//! (no motor torque, every other datum the preset's), or the single fan with stators of
+//! ±1.0 rad and a motor of 8 N.
 
 use mav_aero::thesis::thesis_mav;
 use mav_aero::{ComponentBuildUp, Vehicle};
 use mav_control::{
     AttitudeController, AttitudeGains, ClimbLoop, CorridorRow, CorridorSchedule, CruiseLaws,
-    FlightMode, HoverHold, Limits, SampleTime, VtolConfig, VtolController, VtolInputs, VtolPhase,
-    VtolPlan,
+    FlightMode, HoverHold, HoverIntegral, Limits, SampleTime, VtolConfig, VtolController,
+    VtolInputs, VtolPhase, VtolPlan,
 };
 use mav_dynamics::environment::{Atmosphere, Calm, ConstantDensity, WindField};
 use mav_dynamics::frames::Vec3;
@@ -30,15 +31,107 @@ use mav_trim::{
 
 use crate::flights::{ALTITUDE_HEADING_BANK, FlightError, Laws};
 
-/// The design variant's limits (docs/vtol.md, "The vertical mission"): stators ±0.8 rad (the
-/// CFD stator data stop at 10 deg and are extrapolated linearly, assumption A7), thrust 0 to
-/// 8 N; the tails keep the CFD's ±0.349 rad (Table A.3).
+/// The wide-stator variant's limits (docs/vtol.md, "The vertical mission"): stators
+/// ±1.0 rad (the CFD stator data stop at 10 deg and are extrapolated linearly, assumption
+/// A7), thrust 0 to 8 N; the tails keep the CFD's ±0.349 rad (Table A.3).
 #[must_use]
-pub fn design_variant() -> TransitionOptions {
+pub fn wide_stator_limits() -> TransitionOptions {
     let mut o = TransitionOptions::default();
     o.limits.delta_s_rad = [-1.0, 1.0];
     o.limits.thrust_n = [0.0, 8.0];
     o
+}
+
+/// The design variants the vertical mission flies (docs/vtol.md, "The vertical mission").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DesignVariant {
+    /// The thesis MAV with a counter-rotating fan pair: the motor torque `k_Q T` cancelled
+    /// (`torque_per_thrust_m` = 0), every other datum the preset's: the stators' 0.1745 rad
+    /// of travel (mirrored to both sides, the CFD data being one-sided), the same mass and
+    /// inertia (assumption M7); the pair's thrust to 8 N (the preset's 6 N hovers it in calm
+    /// air, 5.73 N at most over the mission, but not in the thesis's 2.75 m/s downdraft).
+    CounterRotating,
+    /// The thesis MAV with stators of ±1.0 rad and a motor of 8 N ([`wide_stator_limits`]).
+    WideStators,
+}
+
+impl DesignVariant {
+    /// The names the example takes, in this order.
+    pub const NAMES: [&'static str; 2] = ["counter-rotating", "wide-stators"];
+
+    /// The variant of a name of [`NAMES`](Self::NAMES).
+    ///
+    /// # Errors
+    /// An unknown name (the message lists the known ones).
+    pub fn named(name: &str) -> Result<Self, FlightError> {
+        match name {
+            "counter-rotating" => Ok(Self::CounterRotating),
+            "wide-stators" => Ok(Self::WideStators),
+            _ => Err(format!(
+                "unknown design variant \"{name}\" (one of: {})",
+                Self::NAMES.join(", ")
+            )
+            .into()),
+        }
+    }
+
+    /// The variant in words.
+    #[must_use]
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::CounterRotating => {
+                "the thesis MAV with a counter-rotating fan pair (no motor torque), its stators (+-0.1745 rad), thrust to 8 N"
+            }
+            Self::WideStators => "the thesis MAV with stators of +-1.0 rad and thrust to 8 N",
+        }
+    }
+
+    /// The vehicle.
+    ///
+    /// # Errors
+    /// The changed aerodynamic data refused (cannot happen with the preset's).
+    pub fn vehicle(self) -> Result<Vehicle, FlightError> {
+        let mut v = thesis_mav();
+        if self == Self::CounterRotating {
+            let mut spec = v.aero.spec().clone();
+            spec.motor.torque_per_thrust_m = 0.0;
+            v.aero = ComponentBuildUp::new(spec)?;
+            v.name = format!("{} with a counter-rotating fan pair", v.name);
+        }
+        Ok(v)
+    }
+
+    /// The hover loops' integral action: [`HoverIntegral::DESIGN`], the wide stators with
+    /// half its position gain (0.1 1/s³: near their travel in a wind, the faster integral's
+    /// tilt demands saturate them; with 0.2 the thesis's wind pushes their first hover 1.09 m
+    /// off the take-off point, docs/vtol.md).
+    #[must_use]
+    pub fn hover_integral(self) -> HoverIntegral {
+        match self {
+            Self::CounterRotating => HoverIntegral::DESIGN,
+            Self::WideStators => HoverIntegral {
+                position_per_s3: 0.1,
+                ..HoverIntegral::DESIGN
+            },
+        }
+    }
+
+    /// The hover and transition limits.
+    #[must_use]
+    pub fn limits(self) -> TransitionOptions {
+        match self {
+            Self::CounterRotating => {
+                // the CFD stator data cover 0 to 10 deg (Table A.4): mirrored for the negative
+                // side (the vanes are symmetric, assumption M7)
+                let mut o = TransitionOptions::default();
+                let travel = o.limits.delta_s_rad[1];
+                o.limits.delta_s_rad = [-travel, travel];
+                o.limits.thrust_n = [0.0, 8.0];
+                o
+            }
+            Self::WideStators => wide_stator_limits(),
+        }
+    }
 }
 
 /// The tails' travel in hover and transition, rad (the CFD range of Table A.3).
@@ -141,11 +234,13 @@ where
 /// The mission: the plan, the vehicle, the cruise laws and the simulation's steps.
 #[derive(Debug, Clone)]
 pub struct VtolMission {
+    /// The design variant flown.
+    pub variant: DesignVariant,
     /// What to fly.
     pub plan: VtolPlan,
     /// The vehicle (aerodynamics, mass and inertia).
     pub vehicle: Vehicle,
-    /// The hover and transition limits ([`design_variant`]).
+    /// The hover and transition limits ([`DesignVariant::limits`]).
     pub limits: TransitionOptions,
     /// The cruise laws (energy control by default: [`Laws::energy_for`] with the heading
     /// hold).
@@ -161,21 +256,31 @@ pub struct VtolMission {
 }
 
 impl VtolMission {
-    /// The mission of docs/vtol.md on the design variant: [`VtolPlan::THESIS_MAV`], the
-    /// energy laws, physics at 200 Hz and control at 100 Hz.
+    /// The mission of docs/vtol.md on the default design variant,
+    /// [`DesignVariant::CounterRotating`]: see [`for_variant`](Self::for_variant).
+    ///
+    /// # Errors
+    /// As [`for_variant`](Self::for_variant).
+    pub fn design_variant() -> Result<Self, FlightError> {
+        Self::for_variant(DesignVariant::CounterRotating)
+    }
+
+    /// The mission of docs/vtol.md on `variant`: [`VtolPlan::THESIS_MAV`], the energy laws
+    /// with the heading hold, physics at 200 Hz and control at 100 Hz.
     ///
     /// # Errors
     /// The vehicle's envelope refused by the energy laws.
-    pub fn design_variant() -> Result<Self, FlightError> {
-        let vehicle = thesis_mav();
+    pub fn for_variant(variant: DesignVariant) -> Result<Self, FlightError> {
+        let vehicle = variant.vehicle()?;
         let laws = Laws {
             lateral: mav_control::Lateral::Heading,
             ..Laws::energy_for(&vehicle)?
         };
         Ok(Self {
+            variant,
             plan: VtolPlan::THESIS_MAV,
             vehicle,
-            limits: design_variant(),
+            limits: variant.limits(),
             laws,
             physics_dt_s: 0.005,
             control_dt_s: 0.01,
@@ -243,7 +348,7 @@ impl VtolMission {
             )?,
             hold: HoverHold::second_order(0.8, 0.9, 0.3)?,
             climb: ClimbLoop::DESIGN,
-            integral: mav_control::vtol::HoverIntegral::DESIGN,
+            integral: self.variant.hover_integral(),
         };
         let controller = VtolController::new(
             *plan,
