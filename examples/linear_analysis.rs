@@ -617,20 +617,34 @@ fn our_model_modes(lm: &Modes, am: &Modes) -> Result<(), Box<dyn std::error::Err
 }
 
 /// The hover modes of our model (docs/vtol.md, "Linearisation about hover"): the
-/// rotation-vector linearisation at the hover trim of the design variant, beside the cruise
-/// modes above.
+/// rotation-vector linearisation at the hover trim of each design variant of the vertical
+/// mission, beside the cruise modes above.
 fn hover_modes_table() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
-    use mav::aero::thesis::thesis_mav;
+    use mav::sim::vtol::DesignVariant;
+    for variant in [DesignVariant::WideStators, DesignVariant::CounterRotating] {
+        hover_modes_of(variant)?;
+    }
+    outln!(
+        "  (no restoring moment and no drag across the fan axis at rest: a tilt accelerates the \
+         vehicle sideways at g per rad and nothing brings it back;\n   the zero roots of each \
+         tilt are a chain tilt -> velocity -> position, which grows like t^2 after a tilt: \
+         docs/vtol.md)"
+    );
+    Ok(())
+}
+
+fn hover_modes_of(
+    variant: mav::sim::vtol::DesignVariant,
+) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     use mav::dynamics::Aircraft;
     use mav::dynamics::environment::{Calm, ConstantDensity};
     use mav::linear::hover_modes;
     use mav::linear::nonlinear::{LinearizeOptions, linearize_hover};
     use mav::trim::{Hover, trim_hover};
 
-    let v = thesis_mav();
+    let v = variant.vehicle()?;
     let ac = Aircraft::new(v.aero, v.mass, Calm, ConstantDensity::SEA_LEVEL);
-    // the vertical mission's wide-stator variant (docs/vtol.md): its limits hold the hover trim
-    let o = mav::sim::vtol::wide_stator_limits();
+    let o = variant.limits();
     let h = trim_hover(
         &ac,
         &Hover {
@@ -642,10 +656,9 @@ fn hover_modes_table() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let lin = linearize_hover(&ac, &h, &LinearizeOptions::default())?;
     let modes = hover_modes(&lin.system)?;
     outln!(
-        "\nHover (design variant: stators ±{} rad, thrust to {} N): thrust {:.4} N, d_S {:.4} rad; \
+        "\nHover of {}: thrust {:.4} N, d_S {:.4} rad; \
          rotation-vector linearisation (the Euler angles are singular at 90 deg of pitch)",
-        o.limits.delta_s_rad[1],
-        o.limits.thrust_n[1],
+        variant.describe(),
         h.controls.thrust_n,
         h.controls.surfaces.delta_s_rad
     );
@@ -691,12 +704,6 @@ fn hover_modes_table() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             m.natural_frequency()
         );
     }
-    outln!(
-        "  (no restoring moment and no drag across the fan axis at rest: a tilt accelerates the \
-         vehicle sideways at g per rad and nothing brings it back;\n   the zero roots of each \
-         tilt are a chain tilt -> velocity -> position, which grows like t^2 after a tilt: \
-         docs/vtol.md)"
-    );
     Ok(())
 }
 
