@@ -20,6 +20,10 @@ mod imp {
         x.atan()
     }
     #[inline]
+    pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
+    #[inline]
     pub(crate) fn sqrt(x: f64) -> f64 {
         x.sqrt()
     }
@@ -46,6 +50,10 @@ mod imp {
     #[inline]
     pub(crate) fn atan(x: f64) -> f64 {
         libm::atan(x)
+    }
+    #[inline]
+    pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+        libm::atan2(y, x)
     }
     #[inline]
     pub(crate) fn sqrt(x: f64) -> f64 {

@@ -43,9 +43,11 @@ use mav_frames::{Body, Controls, Euler321, Ned, Rot, Surfaces};
 
 use crate::attitude::{AttitudeController, HoverHold};
 use crate::autopilot::{Autopilot, LoopSet, Measurements, References};
+use crate::block::Reset as _;
 use crate::block::{Limits, SampleTime};
 use crate::error::{ControlError, Result, finite, positive};
-use crate::math::{sin_cos, sqrt};
+use crate::guidance::{Lateral, LateralGuidance, LateralInputs};
+use crate::math::{atan2, sin_cos, sqrt};
 
 /// The most rows a [`CorridorSchedule`] holds.
 pub const MAX_CORRIDOR_ROWS: usize = 64;
@@ -503,6 +505,10 @@ pub struct CruiseLaws {
     pub trim_pitch_rad: f64,
     /// The loops of the cruise mode (altitude or energy, heading, bank).
     pub loops: LoopSet,
+    /// How the heading loop's reference is formed from the plan's heading, read as the
+    /// course of the cruise leg ([`Lateral::Track`]: the leg's track through the hand-over
+    /// point is held against a crosswind).
+    pub lateral: Lateral,
 }
 
 /// What the vehicle measures, each update.
@@ -557,6 +563,7 @@ pub struct VtolController {
     config: VtolConfig,
     corridor: CorridorSchedule,
     cruise: CruiseLaws,
+    guidance: LateralGuidance,
     phase: VtolPhase,
     entered: bool,
     /// Time since the first update, s.
@@ -625,6 +632,7 @@ impl VtolController {
             plan,
             config,
             corridor,
+            guidance: LateralGuidance::new(cruise.lateral),
             cruise,
             phase: VtolPhase::OnGround,
             entered: true,
@@ -754,6 +762,7 @@ impl VtolController {
             {
                 let c = &mut self.cruise;
                 c.autopilot.take_over(c.trim, c.loops, self.last)?;
+                self.guidance.reset();
                 self.enter(VtolPhase::Cruise);
             }
             VtolPhase::Cruise if ahead <= plan.back_transition_distance_m => {
@@ -856,9 +865,22 @@ impl VtolController {
             }
             VtolPhase::Cruise => {
                 let e = x.attitude.to_euler();
+                let v = x.velocity_ned_mps;
+                let mut heading_ref = plan.heading_rad;
+                self.guidance.update(
+                    dt,
+                    true,
+                    &mut heading_ref,
+                    &LateralInputs {
+                        north_m: p[0],
+                        east_m: p[1],
+                        heading_rad: e.yaw_rad,
+                        course_rad: atan2(v[1], v[0]),
+                    },
+                );
                 let r = References {
                     altitude_m: plan.hover_altitude_m,
-                    heading_rad: plan.heading_rad,
+                    heading_rad: heading_ref,
                     airspeed_mps: plan.cruise_airspeed_mps,
                     ..References::default()
                 };

@@ -242,8 +242,8 @@ pub struct VtolMission {
     pub vehicle: Vehicle,
     /// The hover and transition limits ([`DesignVariant::limits`]).
     pub limits: TransitionOptions,
-    /// The cruise laws (energy control by default: [`Laws::energy_for`] with the heading
-    /// hold).
+    /// The cruise laws (energy control by default: [`Laws::energy_for`], with its track
+    /// guidance on the plan's heading through the hand-over point).
     pub laws: Laws,
     /// Physics step, s (RK4).
     pub physics_dt_s: f64,
@@ -266,16 +266,13 @@ impl VtolMission {
     }
 
     /// The mission of docs/vtol.md on `variant`: [`VtolPlan::THESIS_MAV`], the energy laws
-    /// with the heading hold, physics at 200 Hz and control at 100 Hz.
+    /// (with their track guidance), physics at 200 Hz and control at 100 Hz.
     ///
     /// # Errors
     /// The vehicle's envelope refused by the energy laws.
     pub fn for_variant(variant: DesignVariant) -> Result<Self, FlightError> {
         let vehicle = variant.vehicle()?;
-        let laws = Laws {
-            lateral: mav_control::Lateral::Heading,
-            ..Laws::energy_for(&vehicle)?
-        };
+        let laws = Laws::energy_for(&vehicle)?;
         Ok(Self {
             variant,
             plan: VtolPlan::THESIS_MAV,
@@ -328,7 +325,7 @@ impl VtolMission {
         let modes = self.laws.apply(vec![
             FlightMode::new((), cruise.controls).with_loops(ALTITUDE_HEADING_BANK),
         ]);
-        let (autopilot, _) = self.laws.autopilot(&modes, ())?;
+        let (autopilot, lateral) = self.laws.autopilot(&modes, ())?;
         let i = air.mass().inertia();
         let m = self.vehicle.mass.mass_kg();
         let g = air.gravity_mps2();
@@ -359,6 +356,7 @@ impl VtolMission {
                 trim: cruise.controls,
                 trim_pitch_rad: cruise.pitch_rad,
                 loops: modes[0].loops,
+                lateral,
             },
         )?;
         let ground = GroundContact::thesis_tail_sitter();
