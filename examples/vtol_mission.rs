@@ -1,10 +1,12 @@
 //! The vertical mission (beyond the thesis, docs/vtol.md "The vertical mission"): take-off
 //! from the tail, hover at 10 m, the transition to the 15 m/s cruise trim, a cruise leg of
 //! 500 m on the cruise autopilot, the back-transition, the hover over the landing point and
-//! the vertical landing, on the design variant (the thesis MAV cannot hover: its stators hold
-//! a quarter of the motor torque). Prints the phases and the figures; writes a CSV and plots.
+//! the vertical landing, on a design variant (the thesis MAV cannot hover: its stators hold
+//! 0.22 of the motor torque): a counter-rotating fan pair by default, or wider stators.
+//! Prints the phases and the figures; writes a CSV and plots; or flies a wind study.
 //!
-//! `cargo run --release --example vtol_mission -- [--wind N,E,D] [--out DIR]`
+//! `cargo run --release --example vtol_mission -- [--variant V] [--wind N,E,D | --winds N
+//! [--max-wind H,V] [--seed S]] [--out DIR]`
 
 mod common;
 
@@ -23,7 +25,7 @@ const USAGE: &str = "\
 The vertical mission (beyond the thesis, docs/vtol.md): take-off from the tail, hover at
 10 m, transition to 15 m/s, 500 m of cruise, back-transition, hover over the landing point
 700 m north and vertical landing, on a design variant (the thesis MAV cannot hover: its
-stators hold a quarter of the motor torque).
+stators hold 0.22 of the motor torque).
 
 Usage: cargo run --release --example vtol_mission -- [OPTIONS]
 
@@ -355,11 +357,7 @@ fn write_plots(
             ),
     ];
     let p1 = dir.join("vtol_mission.svg");
-    std::fs::write(
-        &p1,
-        figure_svg("The vertical mission on the design variant", &panels),
-    )
-    .map_err(at(&p1))?;
+    std::fs::write(&p1, figure_svg("The vertical mission", &panels)).map_err(at(&p1))?;
     let track: Vec<(f64, f64)> = f
         .recording
         .samples
