@@ -130,6 +130,10 @@ fn bad_input_vtol_mission_validates_its_winds_and_seed() {
             "--max-wind takes two speeds H,V",
         ),
         (&["--seed", "-1"][..], "--seed \"-1\""),
+        (
+            &["--variant", "nope"][..],
+            "--variant \"nope\": not one of counter-rotating, wide-stators",
+        ),
     ] {
         let o = run("vtol_mission", args);
         let err = String::from_utf8_lossy(&o.stderr);
