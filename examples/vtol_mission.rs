@@ -12,8 +12,7 @@ mod common;
 
 use common::outln;
 use mav::control::VtolPhase;
-use mav::dynamics::environment::{Calm, ConstantWind};
-use mav::dynamics::frames::{Ned, Vec3};
+use mav::dynamics::environment::Calm;
 use mav::sim::csv::{Cell, CsvWriter};
 use mav::sim::plot::{Plot, figure_svg};
 use mav::sim::report::{PALETTE, Table, at, number};
@@ -433,10 +432,7 @@ fn wind_study(
         .into_par_iter()
         .map(|k| {
             let w = study_wind(seed, k, max[0], max[1]);
-            let wind = ConstantWind {
-                velocity_ned: Vec3::<Ned>::new(w[0], w[1], w[2]),
-            };
-            let missed = match mission.fly_in(setup, wind) {
+            let missed = match mission.fly_in_constant_wind(setup, w) {
                 Ok(f) => f.metrics.shortfalls(&MissionBounds::DOCS),
                 Err(e) => vec![format!("the flight failed: {e}")],
             };
@@ -477,12 +473,7 @@ fn try_main() -> Result<(), mav::sim::flights::FlightError> {
     }
     let flight = match a.wind_ned_mps {
         None => mission.fly_in(&setup, Calm)?,
-        Some(w) => mission.fly_in(
-            &setup,
-            ConstantWind {
-                velocity_ned: Vec3::<Ned>::new(w[0], w[1], w[2]),
-            },
-        )?,
+        Some(w) => mission.fly_in_constant_wind(&setup, w)?,
     };
     outln!(
         "The vertical mission (docs/vtol.md) on {}; {}",

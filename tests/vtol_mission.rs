@@ -169,20 +169,11 @@ fn req_vtol_mission_on_the_wide_stator_variant() {
 /// ±0.5 m/s vertical (the study's 500 all do).
 #[test]
 fn req_vtol_mission_counter_rotating_meets_every_bound_in_study_winds() {
-    use mav::dynamics::environment::ConstantWind;
-    use mav::dynamics::frames::{Ned, Vec3};
     let mission = VtolMission::design_variant().unwrap();
     let setup = mission.setup().unwrap();
     for k in 0..40 {
         let w = study_wind(1, k, 3.0, 0.5);
-        let f = mission
-            .fly_in(
-                &setup,
-                ConstantWind {
-                    velocity_ned: Vec3::<Ned>::new(w[0], w[1], w[2]),
-                },
-            )
-            .unwrap();
+        let f = mission.fly_in_constant_wind(&setup, w).unwrap();
         let missed = f.metrics.shortfalls(&MissionBounds::DOCS);
         assert!(missed.is_empty(), "run {k}, wind {w:?}: {missed:?}");
     }
@@ -283,19 +274,10 @@ fn bad_input_vtol_controller_holds_on_non_finite_inputs_and_refuses_bad_plans() 
 /// the hover loops' integrators take the wind's steady push.
 #[test]
 fn req_vtol_mission_in_the_thesis_wind() {
-    use mav::dynamics::environment::ConstantWind;
-    use mav::dynamics::frames::{Ned, Vec3};
     let mission = VtolMission::design_variant().unwrap();
     let setup = mission.setup().unwrap();
     let w = mav::sim::flights::THESIS_WIND_NED;
-    let f = mission
-        .fly_in(
-            &setup,
-            ConstantWind {
-                velocity_ned: Vec3::<Ned>::new(w[0], w[1], w[2]),
-            },
-        )
-        .unwrap();
+    let f = mission.fly_in_constant_wind(&setup, w).unwrap();
     let m = &f.metrics;
     eprintln!("in the thesis wind: {m:?}");
     assert!(m.completed);

@@ -386,6 +386,25 @@ impl VtolMission {
         self.fly_in(&setup, Calm)
     }
 
+    /// Flies the mission of `setup` in a constant wind, NED, m/s (the air's velocity over the
+    /// ground: `[2.0, 3.5, 2.75]` is the thesis's wind of Fig 4.16).
+    ///
+    /// # Errors
+    /// As [`fly_in`](Self::fly_in).
+    pub fn fly_in_constant_wind(
+        &self,
+        setup: &VtolSetup,
+        wind_ned_mps: [f64; 3],
+    ) -> Result<VtolFlight, FlightError> {
+        let [n, e, d] = wind_ned_mps;
+        self.fly_in(
+            setup,
+            mav_dynamics::environment::ConstantWind {
+                velocity_ned: Vec3::new(n, e, d),
+            },
+        )
+    }
+
     /// Flies the mission of `setup` in `wind`.
     ///
     /// # Errors
