@@ -1,6 +1,7 @@
 //! Hover on the 6-DOF model (docs/vtol.md): the tilt-safe attitude controller of mav-control
-//! holding the hover trim of mav-trim, on the design variant the preset needs (its stators
-//! cannot hold the motor torque: stators widened to ±0.8 rad, 8 N of thrust).
+//! holding the hover trim of mav-trim, on the wide-stator design variant of the vertical
+//! mission (the preset's stators cannot hold the motor torque: stators widened to ±1.0 rad,
+//! 8 N of thrust; docs/vtol.md, "The design variants it flies").
 
 use mav::control::{AttitudeController, AttitudeGains, Limits};
 use mav::dynamics::environment::{Calm, ConstantDensity};
@@ -10,13 +11,10 @@ use mav::frames::{Body, Ned, Rot};
 use mav::trim::{Hover, TransitionOptions, trim_hover};
 use nalgebra::{UnitQuaternion, Vector3};
 
-/// The design variant's limits: stators ±0.8 rad (the CFD stator data stop at 10 deg and are
-/// extrapolated linearly, docs/vtol.md A7), thrust to 8 N.
+/// The wide-stator variant's limits: stators ±1.0 rad (the CFD stator data stop at 10 deg and
+/// are extrapolated linearly, docs/vtol.md A7), thrust to 8 N.
 fn variant() -> TransitionOptions {
-    let mut o = TransitionOptions::default();
-    o.limits.delta_s_rad = [-0.8, 0.8];
-    o.limits.thrust_n = [0.0, 8.0];
-    o
+    mav::sim::vtol::wide_stator_limits()
 }
 
 /// The hover controller of these flights, on the design variant's hover trim at `altitude_m`:
@@ -188,7 +186,7 @@ fn fly_hover(hold: Option<mav::control::HoverHold>, from_s: f64) -> Hovered {
 /// Requirement (docs/vtol.md, "Attitude control at any attitude"): from the hover trim tilted
 /// 0.2 rad, the attitude controller with a climb-rate loop on thrust brings the vehicle back
 /// upright: within 0.01 rad of the trim attitude from 5 s to the end of 20 s, the altitude
-/// within 0.3 m of its start, never the stators beyond their ±0.8 rad. Without a position
+/// within 0.3 m of its start, never the stators beyond their ±1.0 rad. Without a position
 /// loop it drifts on the velocity the tilt gave it.
 #[test]
 fn req_hover_attitude_hold_on_the_design_variant() {
@@ -199,7 +197,7 @@ fn req_hover_attitude_hold_on_the_design_variant() {
     );
     assert!(f.angle_rad < 0.01, "{} rad", f.angle_rad);
     assert!(f.altitude_m < 0.3, "{} m", f.altitude_m);
-    assert!(f.stator_rad <= 0.8 + 1e-12);
+    assert!(f.stator_rad <= variant().limits.delta_s_rad[1] + 1e-12);
 }
 
 /// Requirement (docs/vtol.md; the vertical mission's "hover holds position within 0.5 m and
@@ -219,7 +217,7 @@ fn req_hover_position_hold_on_the_design_variant() {
     assert!(whole.position_m < 0.5, "{} m", whole.position_m);
     assert!(whole.altitude_m < 0.3, "{} m", whole.altitude_m);
     assert!(settled.position_m < 0.05, "{} m", settled.position_m);
-    assert!(whole.stator_rad <= 0.8 + 1e-12);
+    assert!(whole.stator_rad <= variant().limits.delta_s_rad[1] + 1e-12);
 }
 
 /// The hover is judged from this long after the climb reaches 10 m, s: the end of the 1 m/s
@@ -342,12 +340,31 @@ fn req_vertical_take_off_hover_and_landing_on_the_design_variant() {
         let p = x.state.position_ned;
         pos = pos.max((p.north() - p0.north()).hypot(p.east() - p0.east()));
     }
+    // the descent weakens the exit flow: the torque balance needs 0.7913 / 0.937 = 0.844 rad
+    // at 0.4 m/s (docs/vtol.md, "The design variants it flies"); on ±0.8 rad stators this
+    // flight saturated them for the whole descent and spun up to 88 rad/s
+    let travel = variant().limits.delta_s_rad[1];
+    let descent = rec
+        .samples
+        .iter()
+        .filter(|x| x.t_s >= t_down && x.t_s < td.time_s);
+    let (mut saturated_s, mut spin) = (0.0, 0.0f64);
+    for x in descent {
+        if x.controls.surfaces.delta_s_rad >= travel - 1e-9 {
+            saturated_s += 0.01;
+        }
+        spin = spin.max(x.state.rates_body.x().abs());
+    }
     eprintln!(
-        "vertical mission: lift-off at {:.2} s, hover within {alt:.3} m of 10 m and {pos:.3} m of the take-off point, touchdown at {:.2} s at {:.3} m/s, {miss:.3} m from the take-off point",
+        "vertical mission: lift-off at {:.2} s, hover within {alt:.3} m of 10 m and {pos:.3} m of the take-off point, touchdown at {:.2} s at {:.3} m/s, {miss:.3} m from the take-off point; in the descent the stators at their {travel} rad for {saturated_s:.1} s, the spin at most {spin:.3} rad/s",
         lift_offs[0].time_s, td.time_s, td.vertical_speed_mps
     );
     assert!(alt < 0.3, "{alt} m");
     assert!(pos < 0.5, "{pos} m");
     assert!(td.vertical_speed_mps.abs() <= 0.5, "{td}");
     assert!(miss < 1.0, "{miss} m");
+    // the spin about the fan's axis held: within 0.1 rad/s (the attitude loop's rate limit is
+    // 1 rad/s; a saturated stator lets it grow by tens of rad/s, docs/vtol.md)
+    assert!(spin < 0.1, "{spin} rad/s");
+    assert!(saturated_s < 0.5, "{saturated_s} s");
 }
