@@ -120,6 +120,16 @@ impl AttitudeController {
         if rates_rps.iter().any(|w| !w.is_finite()) {
             return [0.0; 3];
         }
+        self.demand(attitude, reference, rates_rps)
+    }
+
+    /// The angular-acceleration demand for finite rates.
+    fn demand(
+        &self,
+        attitude: &Rot<Body, Ned>,
+        reference: &Rot<Body, Ned>,
+        rates_rps: [f64; 3],
+    ) -> [f64; 3] {
         let e = Self::error(attitude, reference);
         let g = &self.gains;
         core::array::from_fn(|k| {
@@ -139,7 +149,7 @@ impl AttitudeController {
         if rates_rps.iter().any(|w| !w.is_finite()) {
             return [0.0; 3];
         }
-        let a = self.angular_acceleration(attitude, reference, rates_rps);
+        let a = self.demand(attitude, reference, rates_rps);
         let j = self.inertia_kgm2;
         let w = Vec3::<Body>::new(rates_rps[0], rates_rps[1], rates_rps[2]);
         let h = Vec3::<Body>::new(j[0] * w.x(), j[1] * w.y(), j[2] * w.z());

@@ -582,8 +582,6 @@ pub struct VtolController {
     carrot_ne_m: [f64; 2],
     /// When the approach's reference reached the landing point, s (NaN: not yet).
     over_target_since_s: f64,
-    /// The altitude where the descent began, m.
-    descent_start_m: f64,
     /// The climb's altitude reference, m.
     climb_ref_m: f64,
     /// `∫(p_ref − p) dt` of the hover phases, north and east, m s.
@@ -644,7 +642,6 @@ impl VtolController {
             at_trim_pitch_since_s: f64::NAN,
             carrot_ne_m: [0.0; 2],
             over_target_since_s: f64::NAN,
-            descent_start_m: 0.0,
             climb_ref_m: 0.0,
             position_integral_ms: [0.0; 2],
             height_integral_ms: 0.0,
@@ -780,7 +777,6 @@ impl VtolController {
                 if self.over_target_since_s.is_finite()
                     && self.t_s - self.over_target_since_s >= plan.hover_over_target_s =>
             {
-                self.descent_start_m = plan.hover_altitude_m;
                 self.enter(VtolPhase::Descent);
             }
             VtolPhase::Descent if x.on_ground => self.enter(VtolPhase::Landed),
@@ -853,7 +849,7 @@ impl VtolController {
             }
             VtolPhase::Descent => {
                 // down past the ground: the first contact ends the descent
-                let h_ref = (self.descent_start_m - plan.descent_rate_mps * tau)
+                let h_ref = (plan.hover_altitude_m - plan.descent_rate_mps * tau)
                     .max(self.ground_altitude_m - 1.0);
                 self.hover_commands(
                     x,

@@ -52,6 +52,28 @@ pub struct Outputs {
     pub contact: ContactWrench,
 }
 
+impl Outputs {
+    /// The aerodynamic input of these air data with `controls` and the body rates relative to
+    /// the air `rates_radps` (`[p, q, r]`, rad/s; zero for a point's derivatives without its
+    /// rate terms): what the trims and the linearisation ask the aerodynamic model at a state.
+    #[must_use]
+    pub fn aero_input(&self, controls: &Controls, rates_radps: [f64; 3]) -> AeroInput {
+        AeroInput {
+            air: AirData {
+                airspeed_mps: self.air.airspeed_mps,
+                alpha_rad: self.air.alpha_rad,
+                beta_rad: self.air.beta_rad,
+                density_kgpm3: self.density_kgpm3,
+                p_radps: rates_radps[0],
+                q_radps: rates_radps[1],
+                r_radps: rates_radps[2],
+            },
+            surfaces: controls.surfaces,
+            thrust_n: controls.thrust_n,
+        }
+    }
+}
+
 /// A rigid aircraft in an atmosphere and a wind: a [`System`] of the 13-element state.
 #[derive(Debug, Clone)]
 pub struct Aircraft<A, W, E> {

@@ -157,19 +157,7 @@ pub fn derivative_inputs_at<W: WindField, E: Atmosphere>(
     tail: TailFactor,
 ) -> Result<DerivativeInputs> {
     let out = aircraft.outputs(0.0, state, controls)?;
-    let point = AeroInput {
-        air: mav_aero::AirData {
-            airspeed_mps: out.air.airspeed_mps,
-            alpha_rad: out.air.alpha_rad,
-            beta_rad: out.air.beta_rad,
-            density_kgpm3: out.density_kgpm3,
-            p_radps: 0.0,
-            q_radps: 0.0,
-            r_radps: 0.0,
-        },
-        surfaces: controls.surfaces,
-        thrust_n: controls.thrust_n,
-    };
+    let point = out.aero_input(controls, [0.0; 3]);
     derivative_inputs(aircraft.aero(), aircraft.mass(), &point, tail)
 }
 

@@ -12,7 +12,7 @@
 //! The iteration is the crate's one damped Newton solver (`newton.rs`), shared with the hover
 //! and corridor trims.
 
-use mav_aero::{AeroInput, AeroModel, AirData, Surfaces};
+use mav_aero::{AeroModel, Surfaces};
 use mav_dynamics::environment::Atmosphere;
 use mav_dynamics::frames::{Euler321, Rot, Vec3};
 use mav_dynamics::{Aircraft, Controls, DynamicsError, State};
@@ -414,6 +414,21 @@ pub enum TrimError {
 type Z = SVector<f64, 8>;
 
 /// An iteration bound in `1..=MAX_ITERATIONS`.
+/// The Newton solver's options: a positive finite tolerance and Jacobian step, a bounded
+/// iteration count (the general trim and the hover and corridor trims alike).
+pub(crate) fn check_solver(
+    tolerance: f64,
+    jacobian_step: f64,
+    max_iterations: usize,
+) -> Result<(), TrimError> {
+    for (name, value) in [("tolerance", tolerance), ("jacobian_step", jacobian_step)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(TrimError::InvalidOption { name, value });
+        }
+    }
+    check_iterations(max_iterations)
+}
+
 pub(crate) fn check_iterations(max_iterations: usize) -> Result<(), TrimError> {
     if (1..=MAX_ITERATIONS).contains(&max_iterations) {
         Ok(())
@@ -428,15 +443,7 @@ pub(crate) fn check_iterations(max_iterations: usize) -> Result<(), TrimError> {
 /// The options make sense: positive finite tolerance and Jacobian step, a bounded iteration
 /// count, a finite initial guess and bank, limits that are ranges.
 fn check_options(o: &TrimOptions) -> Result<(), TrimError> {
-    for (name, value) in [
-        ("tolerance", o.tolerance),
-        ("jacobian_step", o.jacobian_step),
-    ] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(TrimError::InvalidOption { name, value });
-        }
-    }
-    check_iterations(o.max_iterations)?;
+    check_solver(o.tolerance, o.jacobian_step, o.max_iterations)?;
     for (name, value) in INITIAL_GUESS_NAMES.into_iter().zip(o.initial_guess) {
         if !value.is_finite() {
             return Err(TrimError::InvalidOption { name, value });
@@ -623,20 +630,10 @@ pub fn trim<A: AeroModel, E: Atmosphere>(
     }
     // The aerodynamic model's own duct law at the trimmed air data (still air: the rates
     // relative to the air are the body rates).
-    let rates = state.rates_body;
-    let duct = aircraft.aero().duct_flow_at(&AeroInput {
-        air: AirData {
-            airspeed_mps: out.air.airspeed_mps,
-            alpha_rad: out.air.alpha_rad,
-            beta_rad: out.air.beta_rad,
-            density_kgpm3: out.density_kgpm3,
-            p_radps: rates.x(),
-            q_radps: rates.y(),
-            r_radps: rates.z(),
-        },
-        surfaces: controls.surfaces,
-        thrust_n: controls.thrust_n,
-    });
+    let w = state.rates_body;
+    let duct = aircraft
+        .aero()
+        .duct_flow_at(&out.aero_input(&controls, [w.x(), w.y(), w.z()]));
     Ok(TrimPoint {
         condition: *condition,
         state,

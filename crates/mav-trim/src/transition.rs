@@ -29,14 +29,14 @@
 //! At `theta = 90 deg`, `mu = 0` the body z axis (the belly) points along the heading `psi`:
 //! pitching the nose down from there flies off along `psi`.
 
-use mav_aero::{AeroInput, AeroModel, AirData, EnvelopeFlags, Surfaces};
+use mav_aero::{AeroModel, EnvelopeFlags, Surfaces};
 use mav_dynamics::environment::{Atmosphere, Calm};
 use mav_dynamics::frames::{Rot, Vec3};
 use mav_dynamics::{Aircraft, Controls, State};
 use nalgebra::{SVector, UnitQuaternion, Vector3};
 
 use crate::newton::{self, LineSearch, NewtonOptions, NewtonReport, UNBOUNDED};
-use crate::solver::{TrimError, TrimLimits, check_iterations, check_limits};
+use crate::solver::{TrimError, TrimLimits, check_limits, check_solver};
 
 /// Names of the unknowns of the hover and corridor trims, in order.
 pub const TRANSITION_UNKNOWN_NAMES: [&str; 6] = [
@@ -151,15 +151,7 @@ pub struct SteadyTrim {
 }
 
 fn check_options(o: &TransitionOptions) -> Result<(), TrimError> {
-    for (name, value) in [
-        ("tolerance", o.tolerance),
-        ("jacobian_step", o.jacobian_step),
-    ] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(TrimError::InvalidOption { name, value });
-        }
-    }
-    check_iterations(o.max_iterations)?;
+    check_solver(o.tolerance, o.jacobian_step, o.max_iterations)?;
     check_limits(&o.limits)
 }
 
@@ -288,19 +280,7 @@ fn point<A: AeroModel, E: Atmosphere>(
     let (state, controls) = build(c, z, by);
     let (pitch, airspeed_mps) = pitch_and_speed(c, z, by);
     let out = ac.outputs(0.0, &state, &controls)?;
-    let duct = ac.aero().duct_flow_at(&AeroInput {
-        air: AirData {
-            airspeed_mps: out.air.airspeed_mps,
-            alpha_rad: out.air.alpha_rad,
-            beta_rad: out.air.beta_rad,
-            density_kgpm3: out.density_kgpm3,
-            p_radps: 0.0,
-            q_radps: 0.0,
-            r_radps: 0.0,
-        },
-        surfaces: controls.surfaces,
-        thrust_n: controls.thrust_n,
-    });
+    let duct = ac.aero().duct_flow_at(&out.aero_input(&controls, [0.0; 3]));
     Ok(SteadyTrim {
         condition: SteadyLevel { airspeed_mps, ..*c },
         state,
